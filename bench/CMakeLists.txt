@@ -1,0 +1,1 @@
+# Google Benchmark executables (added per module).

@@ -1,0 +1,61 @@
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "core/text_parse.h"
+
+namespace orslam {
+namespace {
+
+std::filesystem::path write_temp(const std::string& name, const std::string& text) {
+  std::filesystem::create_directories(ORSLAM_TEST_TMP);
+  const auto path = std::filesystem::path(ORSLAM_TEST_TMP) / name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(TextParse, SplitsOnSpacesTabsAndCommas) {
+  const auto fields = split_fields("  1.5,2\t 3 ,, 4\r");
+  ASSERT_EQ(fields.size(), 4u);
+  EXPECT_EQ(fields[0], "1.5");
+  EXPECT_EQ(fields[3], "4");
+}
+
+TEST(TextParse, ParsesDoublesStrictly) {
+  double v = 0;
+  EXPECT_TRUE(parse_double("1.25e-3", v));
+  EXPECT_DOUBLE_EQ(v, 1.25e-3);
+  EXPECT_TRUE(parse_double("+2", v));
+  EXPECT_DOUBLE_EQ(v, 2.0);
+  EXPECT_FALSE(parse_double("1.2x", v));
+  EXPECT_FALSE(parse_double("", v));
+  EXPECT_FALSE(parse_double("nan", v));
+}
+
+TEST(TextParse, SkipsCommentsAndBlankLinesAndKeepsLineNumbers) {
+  const auto path = write_temp("lines.txt", "# header\n\n1 2\n  \n# x\n3 4\n");
+  std::vector<std::size_t> lines;
+  for_each_data_line(path, [&](std::size_t line, const std::vector<std::string_view>&) { lines.push_back(line); });
+  EXPECT_EQ(lines, (std::vector<std::size_t>{3, 6}));
+}
+
+TEST(TextParse, BadNumberNamesFileLineAndColumn) {
+  const auto path = write_temp("bad.txt", "1 2\n3 oops\n");
+  try {
+    for_each_data_line(path, [&](std::size_t line, const std::vector<std::string_view>& f) {
+      field_as_double(path, line, f, 1);
+    });
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 2u);
+    EXPECT_NE(std::string(e.what()).find("bad.txt:2: bad number 'oops' in column 2"), std::string::npos) << e.what();
+  }
+}
+
+TEST(TextParse, MissingFileIsReported) {
+  EXPECT_THROW(read_text_file("/nonexistent/orslam.txt"), InputError);
+}
+
+}  // namespace
+}  // namespace orslam
