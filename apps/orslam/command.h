@@ -1,0 +1,32 @@
+#pragma once
+// Subcommand registry. Each cmd_<name>.cpp defines a static CommandRegistration:
+//
+//   static const CommandRegistration kEval{"eval", "Evaluate trajectories and masks",
+//       [](CLI::App& sub) { ...add options...; return [=] { ...run...; return 0; }; }};
+//
+// The setup function adds options to its subcommand and returns the action that
+// runs when the subcommand is chosen; the action returns the process exit code.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+namespace orslam::cli {
+
+using CommandAction = std::function<int()>;
+using CommandSetup = std::function<CommandAction(CLI::App&)>;
+
+struct CommandInfo {
+  std::string name;
+  std::string description;
+  CommandSetup setup;
+};
+
+std::vector<CommandInfo>& command_registry();
+
+struct CommandRegistration {
+  CommandRegistration(std::string name, std::string description, CommandSetup setup);
+};
+
+}  // namespace orslam::cli

@@ -1,0 +1,39 @@
+// orslam: semantic RGB-D SLAM for surgical robots. One binary, one subcommand per job.
+#include <algorithm>
+#include <cstdio>
+#include <map>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "command.h"
+#include "core/error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"orslam: semantic RGB-D SLAM for surgical robots in the operating room"};
+  app.require_subcommand(1);
+  auto& registry = orslam::cli::command_registry();
+  std::sort(registry.begin(), registry.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
+  std::map<CLI::App*, orslam::cli::CommandAction> actions;
+  for (const auto& command : registry) {
+    CLI::App* sub = app.add_subcommand(command.name, command.description);
+    actions[sub] = command.setup(*sub);
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    for (const auto& [sub, action] : actions) {
+      if (sub->parsed()) return action();
+    }
+  } catch (const orslam::Error& e) {
+    fmt::print(stderr, "orslam: error: {}\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "orslam: internal error: {}\n", e.what());
+    return 3;
+  }
+  return 1;
+}

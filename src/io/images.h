@@ -1,0 +1,20 @@
+#pragma once
+// Image readers that check what they read. Each throws InputError naming the file
+// when it is missing, not an image, of another size than expected (width/height 0
+// = any) or of the wrong bit depth.
+#include <filesystem>
+
+#include <opencv2/core.hpp>
+
+namespace orslam {
+
+cv::Mat read_color_image(const std::filesystem::path& path, int width = 0, int height = 0);  // CV_8UC3 (BGR)
+cv::Mat read_gray_image(const std::filesystem::path& path, int width = 0, int height = 0);   // CV_8UC1
+cv::Mat read_depth_image(const std::filesystem::path& path, int width = 0, int height = 0);  // CV_16UC1
+cv::Mat read_ir_image(const std::filesystem::path& path, int width = 0, int height = 0);     // CV_16UC1
+cv::Mat read_label_image(const std::filesystem::path& path, int width = 0, int height = 0);  // CV_8UC1
+
+// PNG writer that creates parent folders and throws InputError on failure.
+void write_png(const std::filesystem::path& path, const cv::Mat& image);
+
+}  // namespace orslam

@@ -1,0 +1,80 @@
+#include "io/intrinsics.h"
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+#include "io/yaml_util.h"
+
+namespace orslam {
+
+CameraIntrinsics tum_intrinsics_preset(const std::string& name) {
+  CameraIntrinsics in;
+  in.depth_scale = 5000.0;
+  in.camera.width = 640;
+  in.camera.height = 480;
+  PinholeCamera& c = in.camera;
+  if (name == "fr1") {
+    c.fx = 517.3, c.fy = 516.5, c.cx = 318.6, c.cy = 255.3;
+    c.distortion = {0.2624, -0.9531, -0.0054, 0.0026, 1.1633};
+  } else if (name == "fr2") {
+    c.fx = 520.9, c.fy = 521.0, c.cx = 325.1, c.cy = 249.7;
+    c.distortion = {0.2312, -0.7849, -0.0033, -0.0001, 0.9172};
+  } else if (name == "fr3") {
+    c.fx = 535.4, c.fy = 539.2, c.cx = 320.1, c.cy = 247.6;  // images already undistorted
+  } else {
+    throw ConfigError(fmt::format("unknown intrinsics preset '{}' (use fr1, fr2, fr3 or a YAML file)", name));
+  }
+  return in;
+}
+
+CameraIntrinsics read_intrinsics_yaml(const std::filesystem::path& path) {
+  const YAML::Node root = load_yaml_file(path);
+  CameraIntrinsics in;
+  PinholeCamera& c = in.camera;
+  c.width = yaml_required<int>(root, "width", path);
+  c.height = yaml_required<int>(root, "height", path);
+  c.fx = yaml_required<double>(root, "fx", path);
+  c.fy = yaml_required<double>(root, "fy", path);
+  c.cx = yaml_required<double>(root, "cx", path);
+  c.cy = yaml_required<double>(root, "cy", path);
+  if (const YAML::Node d = root["distortion"]) {
+    try {
+      c.distortion = d.as<std::vector<double>>();
+    } catch (const YAML::Exception&) {
+      throw InputError(path, static_cast<std::size_t>(d.Mark().line + 1), "'distortion' must be a list of numbers");
+    }
+  }
+  if (root["depth_scale"]) in.depth_scale = yaml_required<double>(root, "depth_scale", path);
+  try {
+    c.validate();
+  } catch (const ConfigError& e) {
+    throw InputError(path, e.what());
+  }
+  if (!(in.depth_scale > 0.0)) throw InputError(path, "depth_scale must be positive");
+  return in;
+}
+
+void write_intrinsics_yaml(const std::filesystem::path& path, const CameraIntrinsics& in) {
+  YAML::Node root;
+  root["width"] = in.camera.width;
+  root["height"] = in.camera.height;
+  root["fx"] = in.camera.fx;
+  root["fy"] = in.camera.fy;
+  root["cx"] = in.camera.cx;
+  root["cy"] = in.camera.cy;
+  YAML::Node d(YAML::NodeType::Sequence);
+  for (double v : in.camera.distortion) d.push_back(v);
+  d.SetStyle(YAML::EmitterStyle::Flow);
+  root["distortion"] = d;
+  root["depth_scale"] = in.depth_scale;
+  save_yaml_file(path, root);
+}
+
+CameraIntrinsics intrinsics_from_argument(const std::string& preset_or_file) {
+  if (preset_or_file == "fr1" || preset_or_file == "fr2" || preset_or_file == "fr3") {
+    return tum_intrinsics_preset(preset_or_file);
+  }
+  return read_intrinsics_yaml(preset_or_file);
+}
+
+}  // namespace orslam

@@ -1,0 +1,218 @@
+#include "io/rig.h"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+#include "io/association.h"
+#include "io/yaml_util.h"
+
+namespace orslam {
+namespace {
+
+constexpr double kMaxAssociationDifference = 0.02;
+
+std::optional<Pose> optional_pose(const YAML::Node& node, const std::string& key, const std::filesystem::path& path) {
+  if (!node || !node[key]) return std::nullopt;
+  return yaml_pose(node[key], path, key);
+}
+
+void put_pose(YAML::Node& node, const std::string& key, const std::optional<Pose>& pose) {
+  if (pose) node[key] = pose_to_yaml(*pose);
+}
+
+RigCamera parse_camera(const YAML::Node& n, const std::filesystem::path& path, std::size_t index) {
+  const std::string where = fmt::format("cameras[{}].", index);
+  RigCamera cam;
+  cam.name = yaml_required<std::string>(n, "name", path, where);
+  PinholeCamera& c = cam.intrinsics.camera;
+  c.width = yaml_required<int>(n, "width", path, where);
+  c.height = yaml_required<int>(n, "height", path, where);
+  c.fx = yaml_required<double>(n, "fx", path, where);
+  c.fy = yaml_required<double>(n, "fy", path, where);
+  c.cx = yaml_required<double>(n, "cx", path, where);
+  c.cy = yaml_required<double>(n, "cy", path, where);
+  if (n["distortion"]) {
+    try {
+      c.distortion = n["distortion"].as<std::vector<double>>();
+    } catch (const YAML::Exception&) {
+      throw InputError(path, static_cast<std::size_t>(n["distortion"].Mark().line + 1),
+                       fmt::format("'{}distortion' must be a list of numbers", where));
+    }
+  }
+  cam.intrinsics.depth_scale = n["depth_scale"] ? yaml_required<double>(n, "depth_scale", path, where) : 1000.0;
+  const std::string mount = n["mount"] ? yaml_required<std::string>(n, "mount", path, where) : "base";
+  if (mount != "base" && mount != "op") {
+    throw InputError(path, static_cast<std::size_t>(n["mount"].Mark().line + 1),
+                     fmt::format("'{}mount' must be base or op, found '{}'", where, mount));
+  }
+  cam.mount = mount == "op" ? Mount::op : Mount::base;
+  try {
+    c.validate();
+  } catch (const ConfigError& e) {
+    throw InputError(path, static_cast<std::size_t>(n.Mark().line + 1), fmt::format("camera '{}': {}", cam.name, e.what()));
+  }
+  return cam;
+}
+
+// Finds, for each frame, the file of `list` nearest in time (within 0.02 s).
+void attach_nearest(std::vector<RgbdFrame>& frames, const std::vector<StampedFile>& list,
+                    std::filesystem::path RgbdFrame::*member) {
+  const std::vector<double> t = timestamps_of(list);
+  for (RgbdFrame& f : frames) {
+    const std::size_t i = closest_index(t, f.timestamp);
+    if (i < t.size() && std::abs(t[i] - f.timestamp) < kMaxAssociationDifference) f.*member = list[i].path;
+  }
+}
+
+}  // namespace
+
+std::map<int, std::string> default_classes() {
+  return {{kBackground, "background"},     {kOrTable, "or_table"},         {kHuman, "human"},
+          {kCeilingLight, "ceiling_light"}, {kMayoStand, "mayo_stand"},     {kSterileTable, "sterile_table"},
+          {kPatientSideCart, "patient_side_cart"}, {kOtherEquipment, "other_equipment"}};
+}
+
+const RigCamera& RigConfig::camera(const std::string& name) const {
+  for (const RigCamera& c : cameras) {
+    if (c.name == name) return c;
+  }
+  std::string names;
+  for (const RigCamera& c : cameras) names += (names.empty() ? "" : ", ") + c.name;
+  throw ConfigError(fmt::format("no camera named '{}' in the rig (cameras: {})", name, names));
+}
+
+int RigConfig::class_id(const std::string& name) const {
+  for (const auto& [id, class_name] : classes) {
+    if (class_name == name) return id;
+  }
+  throw ConfigError(fmt::format("no class named '{}' in the rig", name));
+}
+
+RigConfig read_rig_yaml(const std::filesystem::path& path) {
+  const YAML::Node root = load_yaml_file(path);
+  RigConfig config;
+  const YAML::Node cameras = root["cameras"];
+  if (!cameras || !cameras.IsSequence() || cameras.size() == 0) {
+    throw InputError(path, "'cameras' must be a non-empty list");
+  }
+  for (std::size_t i = 0; i < cameras.size(); ++i) {
+    RigCamera cam = parse_camera(cameras[i], path, i);
+    for (const RigCamera& other : config.cameras) {
+      if (other.name == cam.name) throw InputError(path, fmt::format("camera name '{}' appears twice", cam.name));
+    }
+    config.cameras.push_back(std::move(cam));
+  }
+  if (const YAML::Node classes = root["classes"]) {
+    config.classes.clear();
+    try {
+      for (const auto& kv : classes) config.classes[kv.first.as<int>()] = kv.second.as<std::string>();
+    } catch (const YAML::Exception&) {
+      throw InputError(path, static_cast<std::size_t>(classes.Mark().line + 1), "'classes' must map integer ids to names");
+    }
+  }
+  const YAML::Node calibration = root["calibration"];
+  config.calibration.X_cam_op_from_op = optional_pose(calibration, "X_cam_op_from_op", path);
+  config.calibration.Y_cam_base_from_base = optional_pose(calibration, "Y_cam_base_from_base", path);
+  if (const YAML::Node gt = root["ground_truth"]) {
+    RigGroundTruth g;
+    g.X_cam_op_from_op = optional_pose(gt, "X_cam_op_from_op", path);
+    g.Y_cam_base_from_base = optional_pose(gt, "Y_cam_base_from_base", path);
+    g.marker_from_base = optional_pose(gt, "marker_from_base", path);
+    g.board_from_base = optional_pose(gt, "board_from_base", path);
+    if (gt["square_size"]) g.square_size = yaml_required<double>(gt, "square_size", path, "ground_truth.");
+    if (gt["board_rows"]) g.board_rows = yaml_required<int>(gt, "board_rows", path, "ground_truth.");
+    if (gt["board_cols"]) g.board_cols = yaml_required<int>(gt, "board_cols", path, "ground_truth.");
+    config.ground_truth = g;
+  }
+  return config;
+}
+
+void write_rig_yaml(const std::filesystem::path& path, const RigConfig& config) {
+  YAML::Node root;
+  for (const RigCamera& cam : config.cameras) {
+    YAML::Node n;
+    const PinholeCamera& c = cam.intrinsics.camera;
+    n["name"] = cam.name;
+    n["width"] = c.width;
+    n["height"] = c.height;
+    n["fx"] = c.fx;
+    n["fy"] = c.fy;
+    n["cx"] = c.cx;
+    n["cy"] = c.cy;
+    YAML::Node d(YAML::NodeType::Sequence);
+    for (double v : c.distortion) d.push_back(v);
+    d.SetStyle(YAML::EmitterStyle::Flow);
+    n["distortion"] = d;
+    n["depth_scale"] = cam.intrinsics.depth_scale;
+    n["mount"] = cam.mount == Mount::op ? "op" : "base";
+    root["cameras"].push_back(n);
+  }
+  for (const auto& [id, name] : config.classes) root["classes"][id] = name;
+  if (config.calibration.X_cam_op_from_op || config.calibration.Y_cam_base_from_base) {
+    YAML::Node calibration;
+    put_pose(calibration, "X_cam_op_from_op", config.calibration.X_cam_op_from_op);
+    put_pose(calibration, "Y_cam_base_from_base", config.calibration.Y_cam_base_from_base);
+    root["calibration"] = calibration;
+  }
+  if (config.ground_truth) {
+    const RigGroundTruth& g = *config.ground_truth;
+    YAML::Node gt;
+    put_pose(gt, "X_cam_op_from_op", g.X_cam_op_from_op);
+    put_pose(gt, "Y_cam_base_from_base", g.Y_cam_base_from_base);
+    put_pose(gt, "marker_from_base", g.marker_from_base);
+    put_pose(gt, "board_from_base", g.board_from_base);
+    if (g.square_size) gt["square_size"] = *g.square_size;
+    if (g.board_rows) gt["board_rows"] = *g.board_rows;
+    if (g.board_cols) gt["board_cols"] = *g.board_cols;
+    root["ground_truth"] = gt;
+  }
+  save_yaml_file(path, root);
+}
+
+const RigCameraStream& RigSequence::stream(const std::string& camera_name) const {
+  for (const RigCameraStream& s : streams) {
+    if (s.camera.name == camera_name) return s;
+  }
+  config.camera(camera_name);  // throws with the list of names
+  throw ConfigError(fmt::format("camera '{}' has no stream", camera_name));
+}
+
+std::filesystem::path rig_camera_dir(const std::filesystem::path& dir, const std::string& camera_name) {
+  return dir / "cameras" / camera_name;
+}
+
+RigSequence open_rig_sequence(const std::filesystem::path& dir) {
+  if (!std::filesystem::is_directory(dir)) throw InputError(dir, "rig sequence folder not found");
+  RigSequence seq;
+  seq.dir = dir;
+  seq.config = read_rig_yaml(dir / "rig.yaml");
+  if (std::filesystem::exists(dir / "kinematics.txt")) seq.kinematics = read_trajectory(dir / "kinematics.txt");
+  if (std::filesystem::exists(dir / "base_groundtruth.txt")) {
+    seq.base_ground_truth = read_trajectory(dir / "base_groundtruth.txt");
+  }
+  for (const RigCamera& cam : seq.config.cameras) {
+    const auto cam_dir = rig_camera_dir(dir, cam.name);
+    if (!std::filesystem::is_directory(cam_dir)) throw InputError(cam_dir, "camera folder not found");
+    RigCameraStream stream;
+    stream.camera = cam;
+    if (std::filesystem::exists(cam_dir / "rgb.txt")) {
+      stream.frames = associate_rgb_depth(read_frame_list(cam_dir / "rgb.txt"), read_frame_list(cam_dir / "depth.txt"),
+                                          kMaxAssociationDifference);
+    }
+    if (std::filesystem::exists(cam_dir / "ir.txt")) {
+      attach_nearest(stream.frames, read_frame_list(cam_dir / "ir.txt"), &RgbdFrame::ir);
+    }
+    if (std::filesystem::exists(cam_dir / "labels.txt")) {
+      attach_nearest(stream.frames, read_frame_list(cam_dir / "labels.txt"), &RgbdFrame::labels);
+    }
+    if (std::filesystem::exists(cam_dir / "groundtruth.txt")) {
+      stream.ground_truth = read_trajectory(cam_dir / "groundtruth.txt");
+    }
+    seq.streams.push_back(std::move(stream));
+  }
+  return seq;
+}
+
+}  // namespace orslam

@@ -1,0 +1,90 @@
+#pragma once
+// Rig sequences, orslam's multi-camera format (DESIGN.md "Data formats"):
+//   rig.yaml, kinematics.txt, base_groundtruth.txt, cameras/<name>/{rgb,depth,ir,labels}.txt
+//   with the images and groundtruth.txt, and calibration/ for calibration captures.
+// Every camera folder is itself a TUM RGB-D sequence.
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "io/intrinsics.h"
+#include "io/trajectory.h"
+#include "io/tum_sequence.h"
+
+namespace orslam {
+
+enum class Mount { base, op };
+
+struct RigCamera {
+  std::string name;
+  CameraIntrinsics intrinsics;  // depth_scale 1000 (mm) in orslam's own sequences
+  Mount mount = Mount::base;
+};
+
+// Poses under calibration: (estimated) or ground_truth: (synthetic data).
+struct RigExtrinsics {
+  std::optional<Pose> X_cam_op_from_op;
+  std::optional<Pose> Y_cam_base_from_base;
+};
+
+struct RigGroundTruth : RigExtrinsics {
+  std::optional<Pose> marker_from_base;
+  std::optional<Pose> board_from_base;  // calibration captures
+  std::optional<double> square_size;    // metres
+  std::optional<int> board_rows;        // inner corners along y (e.g. 6)
+  std::optional<int> board_cols;        // inner corners along x (e.g. 9)
+};
+
+// Label ids fixed by DESIGN.md.
+enum LabelId : int {
+  kBackground = 0,
+  kOrTable = 1,
+  kHuman = 2,
+  kCeilingLight = 3,
+  kMayoStand = 4,
+  kSterileTable = 5,
+  kPatientSideCart = 6,
+  kOtherEquipment = 7,
+};
+std::map<int, std::string> default_classes();
+
+struct RigConfig {
+  std::vector<RigCamera> cameras;
+  std::map<int, std::string> classes = default_classes();
+  RigExtrinsics calibration;
+  std::optional<RigGroundTruth> ground_truth;
+
+  // Throws ConfigError naming the camera when absent.
+  const RigCamera& camera(const std::string& name) const;
+  // Throws ConfigError when no class has that name.
+  int class_id(const std::string& name) const;
+};
+
+RigConfig read_rig_yaml(const std::filesystem::path& path);
+void write_rig_yaml(const std::filesystem::path& path, const RigConfig& config);
+
+struct RigCameraStream {
+  RigCamera camera;
+  std::vector<RgbdFrame> frames;  // rgb+depth associated; ir/labels by nearest timestamp where present
+  Trajectory ground_truth;        // world_from_cam; empty when unknown
+};
+
+struct RigSequence {
+  std::filesystem::path dir;
+  RigConfig config;
+  Trajectory kinematics;         // op_from_base(t); empty when the file is absent
+  Trajectory base_ground_truth;  // world_from_marker; empty when unknown
+  std::vector<RigCameraStream> streams;  // in rig.yaml order
+
+  const RigCameraStream& stream(const std::string& camera_name) const;
+};
+
+// Reads rig.yaml, kinematics.txt and every camera's lists (not the images).
+RigSequence open_rig_sequence(const std::filesystem::path& dir);
+
+// Paths inside a rig sequence.
+std::filesystem::path rig_camera_dir(const std::filesystem::path& dir, const std::string& camera_name);
+
+}  // namespace orslam

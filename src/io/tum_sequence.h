@@ -1,0 +1,37 @@
+#pragma once
+// TUM RGB-D sequences (rgb.txt, depth.txt, optional groundtruth.txt), read as is.
+#include <filesystem>
+#include <vector>
+
+#include "io/frame_list.h"
+#include "io/intrinsics.h"
+#include "io/trajectory.h"
+
+namespace orslam {
+
+// One associated frame. ir/labels are empty paths where the sequence has none.
+struct RgbdFrame {
+  double timestamp = 0.0;  // the colour image's timestamp
+  std::filesystem::path rgb;
+  double depth_timestamp = 0.0;
+  std::filesystem::path depth;
+  std::filesystem::path ir;
+  std::filesystem::path labels;
+};
+
+struct TumSequence {
+  std::filesystem::path dir;
+  CameraIntrinsics intrinsics;
+  std::vector<RgbdFrame> frames;  // sorted by timestamp
+  Trajectory ground_truth;        // world_from_cam; empty when the file is absent
+};
+
+// Associates rgb and depth by nearest timestamp within max_difference (associate.py).
+std::vector<RgbdFrame> associate_rgb_depth(const std::vector<StampedFile>& rgb, const std::vector<StampedFile>& depth,
+                                           double max_difference = 0.02);
+
+// Throws InputError when the folder or a list is missing or malformed.
+TumSequence open_tum_sequence(const std::filesystem::path& dir, const CameraIntrinsics& intrinsics,
+                              double max_difference = 0.02);
+
+}  // namespace orslam

@@ -1,0 +1,79 @@
+#include "io/yaml_util.h"
+
+#include <fstream>
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+
+namespace orslam {
+
+YAML::Node load_yaml_file(const std::filesystem::path& path) {
+  if (!std::filesystem::exists(path)) throw InputError(path, "file not found");
+  try {
+    return YAML::LoadFile(path.string());
+  } catch (const YAML::ParserException& e) {
+    throw InputError(path, static_cast<std::size_t>(e.mark.line + 1), "YAML syntax error: " + e.msg);
+  } catch (const YAML::BadFile&) {
+    throw InputError(path, "cannot be read");
+  }
+}
+
+template <typename T>
+T yaml_required(const YAML::Node& node, const std::string& key, const std::filesystem::path& path,
+                const std::string& where) {
+  const YAML::Node value = node[key];
+  if (!value) {
+    throw InputError(path, node.Mark().line >= 0 ? static_cast<std::size_t>(node.Mark().line + 1) : 0,
+                     fmt::format("missing key '{}{}'", where, key));
+  }
+  try {
+    return value.as<T>();
+  } catch (const YAML::Exception&) {
+    throw InputError(path, static_cast<std::size_t>(value.Mark().line + 1),
+                     fmt::format("bad value for '{}{}'", where, key));
+  }
+}
+
+template double yaml_required<double>(const YAML::Node&, const std::string&, const std::filesystem::path&,
+                                      const std::string&);
+template int yaml_required<int>(const YAML::Node&, const std::string&, const std::filesystem::path&,
+                                const std::string&);
+template std::string yaml_required<std::string>(const YAML::Node&, const std::string&, const std::filesystem::path&,
+                                                const std::string&);
+
+Pose yaml_pose(const YAML::Node& node, const std::filesystem::path& path, const std::string& key) {
+  const std::size_t line = static_cast<std::size_t>(node.Mark().line + 1);
+  if (!node.IsSequence() || node.size() != 7) {
+    throw InputError(path, line, fmt::format("'{}' must be [tx, ty, tz, qx, qy, qz, qw]", key));
+  }
+  std::array<double, 7> v{};
+  try {
+    for (std::size_t i = 0; i < 7; ++i) v[i] = node[i].as<double>();
+  } catch (const YAML::Exception&) {
+    throw InputError(path, line, fmt::format("'{}' has a non-numeric entry", key));
+  }
+  if (Eigen::Vector4d(v[3], v[4], v[5], v[6]).norm() < 1e-9) {
+    throw InputError(path, line, fmt::format("'{}' has a zero quaternion", key));
+  }
+  return pose_from_array(v);
+}
+
+YAML::Node pose_to_yaml(const Pose& pose) {
+  YAML::Node n(YAML::NodeType::Sequence);
+  for (double v : pose_to_tq(pose)) n.push_back(v);
+  n.SetStyle(YAML::EmitterStyle::Flow);
+  return n;
+}
+
+void save_yaml_file(const std::filesystem::path& path, const YAML::Node& node) {
+  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
+  YAML::Emitter emitter;
+  emitter.SetDoublePrecision(17);
+  emitter << node;
+  std::ofstream out(path);
+  if (!out) throw InputError(path, "cannot be written");
+  out << emitter.c_str() << '\n';
+}
+
+}  // namespace orslam

@@ -1,0 +1,29 @@
+#pragma once
+// Typed reads from yaml-cpp nodes with errors that name the file and key.
+#include <array>
+#include <filesystem>
+#include <string>
+
+#include <yaml-cpp/yaml.h>
+
+#include "geometry/se3.h"
+
+namespace orslam {
+
+// Loads a YAML file; InputError with the parser's line on a syntax error.
+YAML::Node load_yaml_file(const std::filesystem::path& path);
+
+// node[key] as T, or InputError(path, line, "missing/bad 'key'"). `where` prefixes the key
+// in messages (e.g. "cameras[1].").
+template <typename T>
+T yaml_required(const YAML::Node& node, const std::string& key, const std::filesystem::path& path,
+                const std::string& where = "");
+
+// A pose written as [tx, ty, tz, qx, qy, qz, qw].
+Pose yaml_pose(const YAML::Node& node, const std::filesystem::path& path, const std::string& key);
+YAML::Node pose_to_yaml(const Pose& pose);
+
+// Writes with a flow-style sequence for pose lists; creates parent folders.
+void save_yaml_file(const std::filesystem::path& path, const YAML::Node& node);
+
+}  // namespace orslam
