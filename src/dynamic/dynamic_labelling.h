@@ -1,0 +1,65 @@
+#pragma once
+// Dynamic landmark rejection (DESIGN.md "Dynamic landmarks"; issue 7):
+// the LC-CRF of Du et al. ("Accurate dynamic SLAM using CRF-based long-term
+// consistency", TVCG 2022) over the landmarks matched in the current frame, and
+// the semantic rule that features on "human" pixels are dynamic.
+// Plain data in, labels out: SLAM computes the cues and calls these functions.
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+namespace orslam::dynamic {
+
+// Cues of one landmark matched in the current frame.
+struct LandmarkCues {
+  double alpha = 0.0;     // mean reprojection error (px) over the keyframes that observe the landmark
+  int beta = 0;           // number of keyframe observations of the landmark
+  double gamma = -1.0;    // symmetric epipolar distance (px) against the reference frame; < 0 = unknown
+  Eigen::Vector2d pixel = Eigen::Vector2d::Zero();  // keypoint position in the current image
+};
+
+struct CrfOptions {
+  // Unary: Gaussian likelihoods of the cues (Du et al.'s defaults).
+  double mu_alpha = 1.7, sigma_alpha = 0.6;
+  double mu_beta = 5.4, sigma_beta = 1.5;
+  double mu_gamma = 0.3, sigma_gamma = 0.2;
+  double static_threshold = 0.8;  // a landmark is static when its static probability exceeds this
+  double confidence = 0.7;        // confidence of the unary evidence
+  // Pairwise Potts kernels: on (alpha, beta) and on image position.
+  double weight_cue_kernel = 10.0;
+  double weight_position_kernel = 30.0;
+  double sigma_position_px = 18.0;
+  double sigma_alpha_kernel = 0.6;
+  double sigma_beta_kernel = 1.5;
+  int iterations = 5;  // mean-field iterations
+
+  void validate() const;  // throws ConfigError
+};
+
+struct CrfResult {
+  std::vector<double> static_probability;  // per landmark, after inference
+  std::vector<std::uint8_t> is_dynamic;    // 1 = dynamic
+};
+
+// Mean-field inference over the given landmarks.
+CrfResult label_landmarks(std::span<const LandmarkCues> cues, const CrfOptions& options = {});
+
+// Epipolar cue gamma: fundamental matrix between the reference and current pixels of
+// the same features (robust estimation), then each pair's symmetric epipolar distance
+// in pixels. Returns an empty vector when fewer than 8 pairs are given or F fails.
+std::vector<double> epipolar_distances(std::span<const Eigen::Vector2d> reference,
+                                       std::span<const Eigen::Vector2d> current);
+
+// Semantic rule: true when labels (CV_8UC1) at pixel holds one of dynamic_classes.
+bool on_dynamic_class(const cv::Mat& labels, const Eigen::Vector2d& pixel, std::span<const int> dynamic_classes);
+
+enum class DynamicMode { none, semantic, crf, crf_semantic };
+// "none", "semantic", "crf", "crf+semantic"; throws ConfigError otherwise.
+DynamicMode parse_dynamic_mode(const std::string& text);
+std::string to_string(DynamicMode mode);
+
+}  // namespace orslam::dynamic
