@@ -58,15 +58,12 @@ void write_intrinsics_yaml(const std::filesystem::path& path, const CameraIntrin
   YAML::Node root;
   root["width"] = in.camera.width;
   root["height"] = in.camera.height;
-  root["fx"] = in.camera.fx;
-  root["fy"] = in.camera.fy;
-  root["cx"] = in.camera.cx;
-  root["cy"] = in.camera.cy;
-  YAML::Node d(YAML::NodeType::Sequence);
-  for (double v : in.camera.distortion) d.push_back(v);
-  d.SetStyle(YAML::EmitterStyle::Flow);
-  root["distortion"] = d;
-  root["depth_scale"] = in.depth_scale;
+  root["fx"] = yaml_number(in.camera.fx);
+  root["fy"] = yaml_number(in.camera.fy);
+  root["cx"] = yaml_number(in.camera.cx);
+  root["cy"] = yaml_number(in.camera.cy);
+  root["distortion"] = yaml_number_list(in.camera.distortion);
+  root["depth_scale"] = yaml_number(in.depth_scale);
   save_yaml_file(path, root);
 }
 

@@ -137,19 +137,18 @@ void write_rig_yaml(const std::filesystem::path& path, const RigConfig& config) 
     n["name"] = cam.name;
     n["width"] = c.width;
     n["height"] = c.height;
-    n["fx"] = c.fx;
-    n["fy"] = c.fy;
-    n["cx"] = c.cx;
-    n["cy"] = c.cy;
-    YAML::Node d(YAML::NodeType::Sequence);
-    for (double v : c.distortion) d.push_back(v);
-    d.SetStyle(YAML::EmitterStyle::Flow);
-    n["distortion"] = d;
-    n["depth_scale"] = cam.intrinsics.depth_scale;
+    n["fx"] = yaml_number(c.fx);
+    n["fy"] = yaml_number(c.fy);
+    n["cx"] = yaml_number(c.cx);
+    n["cy"] = yaml_number(c.cy);
+    n["distortion"] = yaml_number_list(c.distortion);
+    n["depth_scale"] = yaml_number(cam.intrinsics.depth_scale);
     n["mount"] = cam.mount == Mount::op ? "op" : "base";
     root["cameras"].push_back(n);
   }
-  for (const auto& [id, name] : config.classes) root["classes"][id] = name;
+  YAML::Node classes(YAML::NodeType::Map);
+  for (const auto& [id, name] : config.classes) classes[std::to_string(id)] = name;
+  root["classes"] = classes;
   if (config.calibration.X_cam_op_from_op || config.calibration.Y_cam_base_from_base) {
     YAML::Node calibration;
     put_pose(calibration, "X_cam_op_from_op", config.calibration.X_cam_op_from_op);
@@ -163,7 +162,7 @@ void write_rig_yaml(const std::filesystem::path& path, const RigConfig& config) 
     put_pose(gt, "Y_cam_base_from_base", g.Y_cam_base_from_base);
     put_pose(gt, "marker_from_base", g.marker_from_base);
     put_pose(gt, "board_from_base", g.board_from_base);
-    if (g.square_size) gt["square_size"] = *g.square_size;
+    if (g.square_size) gt["square_size"] = yaml_number(*g.square_size);
     if (g.board_rows) gt["board_rows"] = *g.board_rows;
     if (g.board_cols) gt["board_cols"] = *g.board_cols;
     root["ground_truth"] = gt;

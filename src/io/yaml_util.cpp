@@ -59,17 +59,23 @@ Pose yaml_pose(const YAML::Node& node, const std::filesystem::path& path, const 
   return pose_from_array(v);
 }
 
-YAML::Node pose_to_yaml(const Pose& pose) {
+YAML::Node yaml_number(double value) { return YAML::Node(fmt::format("{}", value)); }
+
+YAML::Node yaml_number_list(const std::vector<double>& values) {
   YAML::Node n(YAML::NodeType::Sequence);
-  for (double v : pose_to_tq(pose)) n.push_back(v);
+  for (double v : values) n.push_back(yaml_number(v));
   n.SetStyle(YAML::EmitterStyle::Flow);
   return n;
+}
+
+YAML::Node pose_to_yaml(const Pose& pose) {
+  const auto tq = pose_to_tq(pose);
+  return yaml_number_list(std::vector<double>(tq.begin(), tq.end()));
 }
 
 void save_yaml_file(const std::filesystem::path& path, const YAML::Node& node) {
   if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
   YAML::Emitter emitter;
-  emitter.SetDoublePrecision(17);
   emitter << node;
   std::ofstream out(path);
   if (!out) throw InputError(path, "cannot be written");

@@ -3,6 +3,7 @@
 #include <array>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <yaml-cpp/yaml.h>
 
@@ -22,6 +23,10 @@ T yaml_required(const YAML::Node& node, const std::string& key, const std::files
 // A pose written as [tx, ty, tz, qx, qy, qz, qw].
 Pose yaml_pose(const YAML::Node& node, const std::filesystem::path& path, const std::string& key);
 YAML::Node pose_to_yaml(const Pose& pose);
+// A number written with the shortest text that reads back exactly (e.g. 0.3, not 0.29999999999999999).
+YAML::Node yaml_number(double value);
+// A flow-style list of numbers.
+YAML::Node yaml_number_list(const std::vector<double>& values);
 
 // Writes with a flow-style sequence for pose lists; creates parent folders.
 void save_yaml_file(const std::filesystem::path& path, const YAML::Node& node);

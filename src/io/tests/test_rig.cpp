@@ -1,1 +1,97 @@
 #include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "io/frame_list.h"
+#include "io/rig.h"
+#include "test_util.h"
+
+namespace orslam {
+namespace {
+
+RigConfig two_camera_rig() {
+  RigConfig config;
+  for (const char* name : {"base", "op"}) {
+    RigCamera cam;
+    cam.name = name;
+    cam.intrinsics.camera = {640, 480, 500.0, 501.0, 319.5, 239.5, {0.1, -0.2, 0.001, 0.002, 0.05, 0.0, 0.0, 0.01}};
+    cam.mount = std::string(name) == "op" ? Mount::op : Mount::base;
+    config.cameras.push_back(cam);
+  }
+  RigGroundTruth gt;
+  gt.X_cam_op_from_op = make_pose(so3_exp(Eigen::Vector3d(0.1, 0.2, 0.3)), Eigen::Vector3d(0.01, 0.02, 0.3));
+  gt.Y_cam_base_from_base = make_pose(so3_exp(Eigen::Vector3d(-1.2, 0.1, 0.0)), Eigen::Vector3d(0.2, 0.5, 1.1));
+  gt.marker_from_base = Pose::Identity();
+  gt.square_size = 0.04;
+  gt.board_rows = 6;
+  gt.board_cols = 9;
+  config.ground_truth = gt;
+  config.calibration.X_cam_op_from_op = *gt.X_cam_op_from_op;
+  return config;
+}
+
+TEST(Rig, YamlRoundTrip) {
+  const auto dir = test::scratch_dir("rig_yaml");
+  const RigConfig config = two_camera_rig();
+  write_rig_yaml(dir / "rig.yaml", config);
+  const RigConfig back = read_rig_yaml(dir / "rig.yaml");
+  ASSERT_EQ(back.cameras.size(), 2u);
+  EXPECT_EQ(back.camera("op").mount, Mount::op);
+  EXPECT_EQ(back.camera("base").intrinsics.camera.distortion.size(), 8u);
+  EXPECT_DOUBLE_EQ(back.camera("base").intrinsics.camera.fy, 501.0);
+  EXPECT_EQ(back.class_id("human"), kHuman);
+  ASSERT_TRUE(back.ground_truth && back.ground_truth->Y_cam_base_from_base);
+  EXPECT_LT((back.ground_truth->Y_cam_base_from_base->matrix() - config.ground_truth->Y_cam_base_from_base->matrix()).norm(),
+            1e-14);
+  EXPECT_EQ(*back.ground_truth->board_cols, 9);
+  ASSERT_TRUE(back.calibration.X_cam_op_from_op);
+  EXPECT_FALSE(back.calibration.Y_cam_base_from_base);
+  EXPECT_THROW(back.camera("side"), ConfigError);
+}
+
+TEST(Rig, OpensSequenceAndAttachesIrAndLabels) {
+  const auto dir = test::scratch_dir("rig_seq");
+  write_rig_yaml(dir / "rig.yaml", two_camera_rig());
+  for (const char* name : {"base", "op"}) {
+    const auto cam = rig_camera_dir(dir, name);
+    std::vector<StampedFile> rgb, depth, ir, labels;
+    for (int i = 0; i < 3; ++i) {
+      const double t = 10.0 + i / 30.0;
+      const std::string file = timestamp_file_name(t);
+      rgb.push_back({t, cam / "rgb" / file});
+      depth.push_back({t, cam / "depth" / file});
+      ir.push_back({t, cam / "ir" / file});
+      if (i != 1) labels.push_back({t, cam / "labels" / file});
+    }
+    write_frame_list(cam / "rgb.txt", rgb, "rgb");
+    write_frame_list(cam / "depth.txt", depth, "depth");
+    write_frame_list(cam / "ir.txt", ir, "ir");
+    write_frame_list(cam / "labels.txt", labels, "labels");
+  }
+  const RigSequence seq = open_rig_sequence(dir);
+  ASSERT_EQ(seq.streams.size(), 2u);
+  const RigCameraStream& op = seq.stream("op");
+  ASSERT_EQ(op.frames.size(), 3u);
+  EXPECT_EQ(op.frames[2].ir.filename(), timestamp_file_name(10.0 + 2 / 30.0));
+  EXPECT_TRUE(op.frames[1].labels.empty());
+  EXPECT_EQ(op.frames[0].rgb.parent_path().filename(), "rgb");
+  EXPECT_TRUE(seq.kinematics.empty());
+}
+
+TEST(Rig, BadYamlIsReported) {
+  const auto dir = test::scratch_dir("rig_bad");
+  const auto no_cams = test::write_file(dir / "a.yaml", "classes: {0: background}\n");
+  EXPECT_NE(test::input_error_of([&] { read_rig_yaml(no_cams); }).find("'cameras' must be a non-empty list"),
+            std::string::npos);
+  const auto mount = test::write_file(
+      dir / "b.yaml", "cameras:\n  - {name: a, width: 640, height: 480, fx: 1, fy: 1, cx: 0, cy: 0, mount: arm}\n");
+  EXPECT_NE(test::input_error_of([&] { read_rig_yaml(mount); }).find("'cameras[0].mount' must be base or op"),
+            std::string::npos);
+  const auto pose = test::write_file(
+      dir / "c.yaml",
+      "cameras:\n  - {name: a, width: 640, height: 480, fx: 1, fy: 1, cx: 0, cy: 0}\nground_truth:\n  marker_from_base: [1, 2, 3]\n");
+  EXPECT_NE(test::input_error_of([&] { read_rig_yaml(pose); }).find("'marker_from_base' must be [tx, ty, tz, qx, qy, qz, qw]"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace orslam
