@@ -1,1 +1,4 @@
-# Google Benchmark executables (added per module).
+# Google Benchmark executables, one per module; run them from the repository root
+# (some read ../shared/data). Each prints medians over --benchmark_repetitions.
+add_executable(bench_eval bench_eval.cpp)
+target_link_libraries(bench_eval PRIVATE orslam_eval benchmark::benchmark orslam_warnings)

@@ -2,8 +2,8 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
-#include <sstream>
 
 #include <fmt/format.h>
 
@@ -11,8 +11,10 @@
 
 namespace orslam {
 
-std::vector<std::string_view> split_fields(std::string_view line) {
-  std::vector<std::string_view> fields;
+namespace {
+
+void split_fields_into(std::string_view line, std::vector<std::string_view>& fields) {
+  fields.clear();
   std::size_t i = 0;
   const auto is_sep = [](char c) { return c == ' ' || c == '\t' || c == ',' || c == '\r'; };
   while (i < line.size()) {
@@ -21,24 +23,75 @@ std::vector<std::string_view> split_fields(std::string_view line) {
     while (i < line.size() && !is_sep(line[i])) ++i;
     if (i > start) fields.push_back(line.substr(start, i - start));
   }
+}
+
+}  // namespace
+
+std::vector<std::string_view> split_fields(std::string_view line) {
+  std::vector<std::string_view> fields;
+  split_fields_into(line, fields);
   return fields;
 }
 
+namespace {
+
+// Clinger's fast path: a plain decimal "[-]digits[.digits]" with at most 15
+// significant digits and at most 22 fraction digits is an integer below 2^53
+// divided by an exact power of ten, so one IEEE division gives the correctly
+// rounded result (the same double std::from_chars returns). Returns false when the
+// text does not qualify; the caller then falls back to std::from_chars.
+bool parse_plain_decimal(std::string_view field, double& value) {
+  static constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                      1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+  std::size_t i = 0;
+  const bool negative = !field.empty() && field[0] == '-';
+  if (negative) ++i;
+  std::uint64_t mantissa = 0;
+  int digits = 0, fraction_digits = 0;
+  bool seen_point = false, any_digit = false;
+  for (; i < field.size(); ++i) {
+    const char c = field[i];
+    if (c >= '0' && c <= '9') {
+      any_digit = true;
+      if (mantissa == 0 && c == '0') {
+        if (seen_point) ++fraction_digits;
+        continue;  // leading zeros are not significant
+      }
+      if (++digits > 15) return false;
+      mantissa = mantissa * 10 + static_cast<std::uint64_t>(c - '0');
+      if (seen_point) ++fraction_digits;
+    } else if (c == '.' && !seen_point) {
+      seen_point = true;
+    } else {
+      return false;
+    }
+  }
+  if (!any_digit || fraction_digits > 22) return false;
+  value = static_cast<double>(mantissa) / kPow10[fraction_digits];
+  if (negative) value = -value;
+  return true;
+}
+
+}  // namespace
+
 bool parse_double(std::string_view field, double& value) {
   if (!field.empty() && field.front() == '+') field.remove_prefix(1);
+  if (parse_plain_decimal(field, value)) return true;
   const char* end = field.data() + field.size();
   auto [ptr, ec] = std::from_chars(field.data(), end, value);
   return ec == std::errc() && ptr == end && std::isfinite(value);
 }
 
 std::string read_text_file(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) {
     throw InputError(path, std::filesystem::exists(path) ? "cannot be read" : "file not found");
   }
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
+  std::string text(static_cast<std::size_t>(in.tellg()), '\0');
+  in.seekg(0);
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  if (!in) throw InputError(path, "cannot be read");
+  return text;
 }
 
 void for_each_data_line(const std::filesystem::path& path,
@@ -54,7 +107,7 @@ void for_each_data_line(const std::filesystem::path& path,
     ++line_number;
     const std::size_t first = line.find_first_not_of(" \t\r");
     if (first == std::string_view::npos || line[first] == '#') continue;
-    fields = split_fields(line);
+    split_fields_into(line, fields);
     visit(line_number, fields);
   }
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 namespace orslam {
@@ -10,10 +11,10 @@ std::vector<IndexPair> associate_timestamps(std::span<const double> a, std::span
                                             double max_difference, double offset) {
   struct Candidate {
     double difference;
-    std::size_t a, b;
+    std::uint32_t a, b;
   };
   std::vector<Candidate> candidates;
-  candidates.reserve(std::min(a.size(), b.size()) * 2);
+  candidates.reserve(std::min(a.size(), b.size()) * 4);
   // b + offset is increasing, so the window of b for each a slides forward.
   std::size_t window_start = 0;
   for (std::size_t i = 0; i < a.size(); ++i) {
@@ -22,7 +23,9 @@ std::vector<IndexPair> associate_timestamps(std::span<const double> a, std::span
       const double d = a[i] - (b[j] + offset);
       if (-d >= max_difference) break;
       const double difference = std::abs(d);
-      if (difference < max_difference) candidates.push_back({difference, i, j});
+      if (difference < max_difference) {
+        candidates.push_back({difference, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j)});
+      }
     }
   }
   // Same order as Python's sort of (difference, a, b) tuples.
@@ -33,6 +36,7 @@ std::vector<IndexPair> associate_timestamps(std::span<const double> a, std::span
   });
   std::vector<char> a_used(a.size(), 0), b_used(b.size(), 0);
   std::vector<IndexPair> matches;
+  matches.reserve(std::min(a.size(), b.size()));
   for (const Candidate& c : candidates) {
     if (a_used[c.a] || b_used[c.b]) continue;
     a_used[c.a] = b_used[c.b] = 1;

@@ -12,6 +12,11 @@ namespace orslam {
 
 Trajectory read_trajectory(const std::filesystem::path& path) {
   Trajectory trajectory;
+  // Typical TUM lines are 50-100 characters; reserving avoids regrowth (page faults
+  // dominate on million-pose files).
+  std::error_code ec;
+  const auto bytes = std::filesystem::file_size(path, ec);
+  if (!ec) trajectory.reserve(static_cast<std::size_t>(bytes / 48));
   for_each_data_line(path, [&](std::size_t line, const std::vector<std::string_view>& fields) {
     if (fields.size() != 8) {
       throw InputError(path, line,

@@ -1,4 +1,6 @@
+#include <charconv>
 #include <fstream>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -31,6 +33,29 @@ TEST(TextParse, ParsesDoublesStrictly) {
   EXPECT_FALSE(parse_double("1.2x", v));
   EXPECT_FALSE(parse_double("", v));
   EXPECT_FALSE(parse_double("nan", v));
+}
+
+TEST(TextParse, FastDecimalPathIsBitExactWithFromChars) {
+  // Random plain decimals of the shapes trajectory files hold, against std::from_chars.
+  std::mt19937_64 rng(3);
+  for (int i = 0; i < 200000; ++i) {
+    const int int_digits = static_cast<int>(rng() % 11), frac_digits = static_cast<int>(rng() % 12);
+    std::string text = (rng() % 2) ? "-" : "";
+    for (int d = 0; d < int_digits; ++d) text += static_cast<char>('0' + rng() % 10);
+    if (int_digits == 0) text += "0";
+    if (frac_digits > 0) text += ".";
+    for (int d = 0; d < frac_digits; ++d) text += static_cast<char>('0' + rng() % 10);
+    double fast = 0.0, reference = 0.0;
+    ASSERT_TRUE(parse_double(text, fast)) << text;
+    std::from_chars(text.data(), text.data() + text.size(), reference);
+    ASSERT_EQ(fast, reference) << text;
+  }
+  double v = 0;
+  EXPECT_TRUE(parse_double("0.000000000000000000000000001", v));  // falls back to from_chars
+  EXPECT_DOUBLE_EQ(v, 1e-27);
+  EXPECT_FALSE(parse_double("-", v));
+  EXPECT_FALSE(parse_double("1.2.3", v));
+  EXPECT_FALSE(parse_double(".", v));
 }
 
 TEST(TextParse, SkipsCommentsAndBlankLinesAndKeepsLineNumbers) {

@@ -1,0 +1,118 @@
+// `orslam eval ate|rpe|dice`: the evaluation library on files (issue 2).
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "command.h"
+#include "eval/ate.h"
+#include "eval/ate_plot.h"
+#include "eval/dice.h"
+#include "eval/eval_json.h"
+#include "eval/rpe.h"
+#include "io/trajectory.h"
+
+namespace orslam::cli {
+namespace {
+
+struct EvalArgs {
+  std::string gt, est, plot;
+  bool json = false;
+  AteOptions ate;
+  RpeOptions rpe;
+  std::string unit = "s";
+  std::string pred_dir, gt_dir;
+  int class_id = 1;
+};
+
+int run_ate(const EvalArgs& a) {
+  const AteResult ate = compute_ate(read_trajectory(a.gt), read_trajectory(a.est), a.ate);
+  if (!a.plot.empty()) write_ate_plot(a.plot, ate, std::filesystem::path(a.est).filename().string());
+  if (a.json) {
+    fmt::print("{}\n", nlohmann::json{{"ate", ate_to_json(ate, a.ate.estimate_scale)}}.dump(2));
+    return 0;
+  }
+  const ErrorStatistics& e = ate.error;
+  fmt::print("compared_pose_pairs {} pairs\n", e.count);
+  fmt::print("absolute_translational_error.rmse {:.6f} m\n", e.rmse);
+  fmt::print("absolute_translational_error.mean {:.6f} m\n", e.mean);
+  fmt::print("absolute_translational_error.median {:.6f} m\n", e.median);
+  fmt::print("absolute_translational_error.std {:.6f} m\n", e.std);
+  fmt::print("absolute_translational_error.min {:.6f} m\n", e.min);
+  fmt::print("absolute_translational_error.max {:.6f} m\n", e.max);
+  if (a.ate.estimate_scale) fmt::print("scale {:.6f}\n", ate.gt_from_est.scale);
+  return 0;
+}
+
+int run_rpe(EvalArgs a) {
+  a.rpe.unit = parse_rpe_unit(a.unit);
+  const RpeResult rpe = compute_rpe(read_trajectory(a.gt), read_trajectory(a.est), a.rpe);
+  if (a.json) {
+    fmt::print("{}\n", nlohmann::json{{"rpe", rpe_to_json(rpe, a.rpe)}}.dump(2));
+    return 0;
+  }
+  fmt::print("compared_pose_pairs {} pairs (delta {} {})\n", rpe.pairs, a.rpe.delta, a.unit);
+  fmt::print("translational_error.rmse {:.6f} m\n", rpe.trans_rmse);
+  fmt::print("translational_error.mean {:.6f} m\n", rpe.trans_mean);
+  fmt::print("rotational_error.rmse {:.6f} deg\n", rpe.rot_rmse_deg);
+  fmt::print("rotational_error.mean {:.6f} deg\n", rpe.rot_mean_deg);
+  return 0;
+}
+
+int run_dice(const EvalArgs& a) {
+  const DiceSummary dice = evaluate_dice_folders(a.pred_dir, a.gt_dir, a.class_id);
+  if (a.json) {
+    nlohmann::json frames = nlohmann::json::object();
+    for (const FrameDice& f : dice.per_frame) frames[f.frame] = f.dice ? nlohmann::json(*f.dice) : nlohmann::json();
+    nlohmann::json j = dice_to_json(dice);
+    j["class"] = a.class_id;
+    j["per_frame"] = frames;
+    fmt::print("{}\n", nlohmann::json{{"dice", j}}.dump(2));
+    return 0;
+  }
+  fmt::print("class {}: DICE mean {:.4f} std {:.4f} median {:.4f} over {} frames\n", a.class_id, dice.mean, dice.std,
+             dice.median, dice.frames);
+  fmt::print("frames left out: {} with the class in neither mask, {} without a prediction\n", dice.frames_both_empty,
+             dice.frames_missing_prediction);
+  return 0;
+}
+
+void add_trajectory_options(CLI::App& sub, EvalArgs& a) {
+  sub.add_option("--gt", a.gt, "ground-truth trajectory (TUM format)")->required()->check(CLI::ExistingFile);
+  sub.add_option("--est", a.est, "estimated trajectory (TUM format)")->required()->check(CLI::ExistingFile);
+  sub.add_flag("--json", a.json, "print JSON");
+}
+
+const CommandRegistration kEval{
+    "eval", "Evaluate trajectories (ATE, RPE) and segmentations (DICE)", [](CLI::App& app) -> CommandAction {
+      auto args = std::make_shared<EvalArgs>();
+      app.require_subcommand(1);
+      CLI::App* ate = app.add_subcommand("ate", "absolute trajectory error after rigid (or Sim(3)) alignment");
+      add_trajectory_options(*ate, *args);
+      ate->add_option("--max-diff", args->ate.max_difference, "max timestamp difference for association (s)")
+          ->capture_default_str();
+      ate->add_option("--offset", args->ate.offset, "time offset added to the estimate (s)")->capture_default_str();
+      ate->add_flag("--scale", args->ate.estimate_scale, "estimate a Sim(3) alignment (monocular)");
+      ate->add_option("--plot", args->plot, "write a plot (.svg or .png)");
+      CLI::App* rpe = app.add_subcommand("rpe", "relative pose error over a fixed delta");
+      add_trajectory_options(*rpe, *args);
+      rpe->add_option("--delta", args->rpe.delta, "delta between compared poses")->capture_default_str();
+      rpe->add_option("--unit", args->unit, "unit of delta: s (seconds), f (frames), m (metres travelled)")
+          ->check(CLI::IsMember({"s", "f", "m"}))
+          ->capture_default_str();
+      rpe->add_option("--max-diff", args->rpe.max_difference, "max timestamp difference for association (s)")
+          ->capture_default_str();
+      rpe->add_option("--offset", args->rpe.offset, "time offset added to the estimate (s)")->capture_default_str();
+      CLI::App* dice = app.add_subcommand("dice", "DICE of one class between folders of label PNGs");
+      dice->add_option("--pred", args->pred_dir, "predicted label PNGs")->required();
+      dice->add_option("--gt", args->gt_dir, "ground-truth label PNGs (same file names)")->required();
+      dice->add_option("--class", args->class_id, "class id (1 = or_table, 2 = human)")->required();
+      dice->add_flag("--json", args->json, "print JSON");
+      return [args, ate, rpe, dice] {
+        if (ate->parsed()) return run_ate(*args);
+        if (rpe->parsed()) return run_rpe(*args);
+        if (dice->parsed()) return run_dice(*args);
+        return 1;
+      };
+    }};
+
+}  // namespace
+}  // namespace orslam::cli

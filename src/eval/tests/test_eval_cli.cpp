@@ -1,0 +1,87 @@
+// The `orslam eval` command end to end: output format, JSON, exit codes, one-line errors.
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <sys/wait.h>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "eval_test_util.h"
+#include "../../io/tests/test_util.h"
+
+namespace orslam {
+namespace {
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr
+};
+
+CommandResult run(const std::string& args) {
+  CommandResult r;
+  std::FILE* pipe = popen((std::string(ORSLAM_BINARY) + " " + args + " 2>&1").c_str(), "r");
+  std::array<char, 4096> buffer{};
+  while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr) r.output += buffer.data();
+  r.exit_code = WEXITSTATUS(pclose(pipe));
+  return r;
+}
+
+class EvalCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!std::filesystem::exists(ORSLAM_BINARY)) GTEST_SKIP() << "orslam binary not built";
+    dir_ = test::scratch_dir("eval_cli");
+    const Trajectory gt = test::smooth_trajectory(120);
+    Trajectory est = gt;
+    for (std::size_t i = 0; i < est.size(); ++i) est[i].pose.translation().x() += (i % 2 ? 0.003 : -0.003);
+    write_trajectory(dir_ / "gt.txt", gt);
+    write_trajectory(dir_ / "est.txt", est);
+  }
+  std::filesystem::path dir_;
+};
+
+TEST_F(EvalCli, AteJson) {
+  const CommandResult r = run(fmt::format("eval ate --gt {} --est {} --json", (dir_ / "gt.txt").string(),
+                                          (dir_ / "est.txt").string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  EXPECT_EQ(j["ate"]["pairs"], 120);
+  EXPECT_NEAR(j["ate"]["rmse"].get<double>(), 0.003, 2e-4);
+  for (const char* key : {"rmse", "mean", "median", "std", "min", "max"}) EXPECT_TRUE(j["ate"].contains(key)) << key;
+}
+
+TEST_F(EvalCli, RpeJsonHasTheDocumentedKeys) {
+  const CommandResult r = run(fmt::format("eval rpe --gt {} --est {} --delta 10 --unit f --json",
+                                          (dir_ / "gt.txt").string(), (dir_ / "est.txt").string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output)["rpe"];
+  EXPECT_EQ(j["pairs"], 115);  // i + 10 within 5 frames of the last index 119
+  EXPECT_EQ(j["unit"], "f");
+  for (const char* key : {"trans_rmse", "trans_mean", "rot_rmse_deg", "rot_mean_deg", "delta"}) EXPECT_TRUE(j.contains(key));
+}
+
+TEST_F(EvalCli, MalformedInputGivesOneLineErrorAndExitCode2) {
+  test::write_file(dir_ / "bad.txt", "1 2 3\n");
+  const CommandResult r =
+      run(fmt::format("eval ate --gt {} --est {}", (dir_ / "gt.txt").string(), (dir_ / "bad.txt").string()));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+  EXPECT_NE(r.output.find("bad.txt:1: expected 8 columns"), std::string::npos) << r.output;
+}
+
+TEST_F(EvalCli, PlotWritesAnSvg) {
+  const auto plot = dir_ / "ate.svg";
+  const CommandResult r = run(fmt::format("eval ate --gt {} --est {} --plot {}", (dir_ / "gt.txt").string(),
+                                          (dir_ / "est.txt").string(), plot.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_TRUE(std::filesystem::exists(plot));
+  std::ifstream in(plot);
+  const std::string svg((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(svg.find("<svg"), std::string::npos);
+  EXPECT_NE(svg.find("ground truth"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace orslam
