@@ -2,7 +2,7 @@
 add_library(orslam_warnings INTERFACE)
 target_compile_options(orslam_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wcast-align
-  -Woverloaded-virtual -Wnull-dereference -Wimplicit-fallthrough
+  -Woverloaded-virtual -Wimplicit-fallthrough
   -Wno-maybe-uninitialized)
 add_library(orslam_optimize INTERFACE)
 target_compile_options(orslam_optimize INTERFACE $<$<CONFIG:Release>:-O3 -march=x86-64-v2>)
