@@ -1,0 +1,121 @@
+#include "calib/rig_calibration.h"
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+
+namespace orslam::calib {
+namespace {
+
+double rms(const std::vector<double>& errors) {
+  double sum = 0.0;
+  for (double e : errors) sum += e * e;
+  return errors.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(errors.size()));
+}
+
+const RigCamera* first_with_mount(const RigConfig& config, Mount mount) {
+  for (const RigCamera& c : config.cameras) {
+    if (c.mount == mount) return &c;
+  }
+  return nullptr;
+}
+
+std::vector<DetectedCapture> detect_camera(const std::filesystem::path& dir, const RigCamera& camera,
+                                           const std::vector<RigCapture>& captures, const DetectionOptions& options) {
+  std::vector<std::string> ids;
+  std::vector<std::filesystem::path> images;
+  for (const RigCapture& c : captures) {
+    ids.push_back(c.id);
+    images.push_back(dir / "calibration" / camera.name / (c.id + ".png"));
+  }
+  return detect_captures(ids, images, camera.intrinsics.camera, options);
+}
+
+}  // namespace
+
+void RigCalibrationOptions::validate() const {
+  detection.validate();
+  hand_eye.validate();
+}
+
+RigCalibrationResult calibrate_rig(const std::filesystem::path& dir, const RigConfig& config,
+                                   const RigCalibrationOptions& options) {
+  options.validate();
+  const RigCamera* op = first_with_mount(config, Mount::op);
+  if (!op) throw ConfigError("the rig has no camera with mount: op, so there is no hand-eye X to calibrate");
+  const RigCamera* base = first_with_mount(config, Mount::base);
+  RigCalibrationResult result;
+  result.op_camera = op->name;
+  result.captures = read_rig_captures(dir / "calibration" / "captures.txt");
+  std::vector<Pose> op_from_base;
+  for (const RigCapture& c : result.captures) op_from_base.push_back(c.op_from_base);
+
+  result.op_detections = detect_camera(dir, *op, result.captures, options.detection);
+  HandEyeOptions hand_eye = options.hand_eye;
+  hand_eye.refine = false;  // refined below jointly with Y
+  result.hand_eye = solve_hand_eye_captures(result.op_detections, op_from_base, op->intrinsics.camera,
+                                            options.detection.board, hand_eye);
+  const Pose& X = result.hand_eye.cam_from_hand;
+  if (base) {
+    result.base_camera = base->name;
+    result.base_detections = detect_camera(dir, *base, result.captures, options.detection);
+    // Y_i = K_i^-1 S_i X T_i over the captures both cameras saw, averaged on SE(3).
+    std::vector<Pose> y_samples;
+    std::vector<std::vector<Eigen::Vector2d>> base_corners;
+    for (std::size_t i = 0; i < result.captures.size(); ++i) {
+      if (!result.op_detections[i].board || !result.base_detections[i].board) continue;
+      const Pose S = result.op_detections[i].board->cam_from_board.inverse();
+      y_samples.push_back(result.base_detections[i].board->cam_from_board * S * X * op_from_base[i]);
+      base_corners.push_back(result.base_detections[i].board->corners);
+      result.y_capture_ids.push_back(result.captures[i].id);
+    }
+    if (y_samples.empty()) {
+      throw DegenerateInputError(fmt::format(
+          "robot-world Y needs a capture where both '{}' and '{}' see the board; there is none", op->name, base->name));
+    }
+    result.Y = pose_mean(y_samples);
+    if (options.hand_eye.refine) {
+      ReprojectionInput input;
+      input.board = options.detection.board;
+      input.hand_camera = op->intrinsics.camera;
+      for (std::size_t i : result.hand_eye.used) {
+        input.hand_corners.push_back(result.op_detections[i].board->corners);
+        input.hand_from_base.push_back(op_from_base[i]);
+      }
+      input.static_camera = base->intrinsics.camera;
+      input.static_corners = base_corners;
+      result.hand_eye.refinement =
+          refine_reprojection(input, X, result.hand_eye.Z, result.Y, options.hand_eye.refinement);
+      result.hand_eye.cam_from_hand = result.hand_eye.refinement->cam_from_hand;
+      result.hand_eye.Z = result.hand_eye.refinement->board_from_base;
+      result.Y = result.hand_eye.refinement->static_cam_from_base;
+    }
+  } else if (options.hand_eye.refine) {
+    ReprojectionInput input;
+    input.board = options.detection.board;
+    input.hand_camera = op->intrinsics.camera;
+    for (std::size_t i : result.hand_eye.used) {
+      input.hand_corners.push_back(result.op_detections[i].board->corners);
+      input.hand_from_base.push_back(op_from_base[i]);
+    }
+    result.hand_eye.refinement = refine_reprojection(input, X, result.hand_eye.Z, std::nullopt, options.hand_eye.refinement);
+    result.hand_eye.cam_from_hand = result.hand_eye.refinement->cam_from_hand;
+    result.hand_eye.Z = result.hand_eye.refinement->board_from_base;
+  }
+  update_residuals(result.hand_eye, result.op_detections, op_from_base, op->intrinsics.camera, options.detection.board);
+  if (result.Y) {
+    const Pose base_from_board = result.hand_eye.Z.inverse();
+    for (std::size_t i = 0; i < result.captures.size(); ++i) {
+      if (!result.op_detections[i].board || !result.base_detections[i].board) continue;
+      const BoardPose& k = *result.base_detections[i].board;
+      result.base_chain_rms_px.push_back(
+          rms(reprojection_errors(k.corners, options.detection.board, base->intrinsics.camera, *result.Y * base_from_board)));
+      const Pose S = result.op_detections[i].board->cam_from_board.inverse();
+      result.y_consistency.push_back(
+          pose_error(k.cam_from_board * S * result.hand_eye.cam_from_hand * op_from_base[i], *result.Y));
+    }
+  }
+  return result;
+}
+
+}  // namespace orslam::calib

@@ -1,0 +1,73 @@
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include "calib/rig_calibration.h"
+#include "core/error.h"
+#include "synthetic_rig.h"
+
+namespace orslam::calib {
+namespace {
+
+const std::filesystem::path kTmp = std::filesystem::path(ORSLAM_TEST_TMP) / "calib";
+
+RigCalibrationOptions options_for(const testing::SyntheticRigTruth& truth, bool refine) {
+  RigCalibrationOptions o;
+  o.detection.board = truth.board;
+  o.hand_eye.refine = refine;
+  return o;
+}
+
+TEST(RigCalibration, NoiseFreeRendersGiveXAndYWithin1mmAnd005deg) {
+  const auto dir = kTmp / "rig_clean";
+  const testing::SyntheticRigTruth truth = testing::write_synthetic_rig(dir, {});
+  const RigConfig config = read_rig_yaml(dir / "rig.yaml");
+  for (bool refine : {false, true}) {
+    const RigCalibrationResult r = calibrate_rig(dir, config, options_for(truth, refine));
+    EXPECT_EQ(r.hand_eye.used.size(), 12u);
+    ASSERT_TRUE(r.Y.has_value());
+    const PoseResidual ex = pose_error(r.hand_eye.cam_from_hand, truth.X_cam_op_from_op);
+    const PoseResidual ey = pose_error(*r.Y, truth.Y_cam_base_from_base);
+    EXPECT_LT(ex.translation_mm, 1.0) << "refine " << refine;
+    EXPECT_LT(ex.rotation_deg, 0.05) << "refine " << refine;
+    EXPECT_LT(ey.translation_mm, 1.0) << "refine " << refine;
+    EXPECT_LT(ey.rotation_deg, 0.05) << "refine " << refine;
+    EXPECT_LT(r.hand_eye.mean_chain_rms_px, 0.3);
+    std::printf("clean refine=%d: X %.3f mm %.4f deg, Y %.3f mm %.4f deg, chain %.3f px\n", refine, ex.translation_mm,
+                ex.rotation_deg, ey.translation_mm, ey.rotation_deg, r.hand_eye.mean_chain_rms_px);
+  }
+}
+
+TEST(RigCalibration, SensorNoiseGivesXAndYWithin3mmAnd02deg) {
+  const auto dir = kTmp / "rig_noisy";
+  testing::SyntheticRigOptions o;
+  o.pixel_noise = 6.0;
+  o.blur_sigma = 0.8;
+  o.seed = 4;
+  const testing::SyntheticRigTruth truth = testing::write_synthetic_rig(dir, o);
+  const RigCalibrationResult r = calibrate_rig(dir, read_rig_yaml(dir / "rig.yaml"), options_for(truth, true));
+  ASSERT_TRUE(r.Y.has_value());
+  const PoseResidual ex = pose_error(r.hand_eye.cam_from_hand, truth.X_cam_op_from_op);
+  const PoseResidual ey = pose_error(*r.Y, truth.Y_cam_base_from_base);
+  EXPECT_LT(ex.translation_mm, 3.0);
+  EXPECT_LT(ex.rotation_deg, 0.2);
+  EXPECT_LT(ey.translation_mm, 3.0);
+  EXPECT_LT(ey.rotation_deg, 0.2);
+  std::printf("noisy refined: X %.3f mm %.4f deg, Y %.3f mm %.4f deg\n", ex.translation_mm, ex.rotation_deg,
+              ey.translation_mm, ey.rotation_deg);
+}
+
+TEST(RigCalibration, ReportsAndSkipsBadCaptures) {
+  const auto dir = kTmp / "rig_bad";
+  const testing::SyntheticRigTruth truth = testing::write_synthetic_rig(dir, {.captures = 5});
+  cv::imwrite((dir / "calibration" / "op" / "001.png").string(), cv::Mat(480, 640, CV_8U, cv::Scalar(128)));
+  std::filesystem::remove(dir / "calibration" / "op" / "002.png");
+  const RigCalibrationResult r = calibrate_rig(dir, read_rig_yaml(dir / "rig.yaml"), options_for(truth, false));
+  EXPECT_EQ(r.hand_eye.used.size(), 3u);
+  EXPECT_NE(r.op_detections[1].rejected.find("board not found"), std::string::npos);
+  EXPECT_NE(r.op_detections[2].rejected.find("cannot read image"), std::string::npos);
+  std::filesystem::remove(dir / "calibration" / "op" / "003.png");
+  EXPECT_THROW(calibrate_rig(dir, read_rig_yaml(dir / "rig.yaml"), options_for(truth, false)), DegenerateInputError);
+}
+
+}  // namespace
+}  // namespace orslam::calib
