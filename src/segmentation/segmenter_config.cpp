@@ -1,0 +1,189 @@
+#include "segmentation/segmenter_config.h"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "core/error.h"
+#include "io/images.h"
+#include "io/yaml_util.h"
+#include "segmentation/label_segmenters.h"
+
+namespace orslam {
+namespace {
+
+std::filesystem::path resolve(const std::filesystem::path& path, const std::filesystem::path& file) {
+  if (path.empty() || path.is_absolute()) return path;
+  return file.parent_path() / path;
+}
+
+// node[key] as a list of T (io's yaml_required covers scalars only).
+template <typename T>
+std::vector<T> yaml_list(const YAML::Node& node, const std::string& key, const std::filesystem::path& file) {
+  const YAML::Node value = node[key];
+  try {
+    if (!value.IsSequence()) throw YAML::Exception(value.Mark(), "not a list");
+    return value.as<std::vector<T>>();
+  } catch (const YAML::Exception&) {
+    throw InputError(file, static_cast<std::size_t>(value.Mark().line + 1), fmt::format("bad list for 'onnx.{}'", key));
+  }
+}
+
+std::filesystem::path executable_dir() {
+  std::error_code error;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", error);
+  return error ? std::filesystem::path() : exe.parent_path();
+}
+
+}  // namespace
+
+SegmenterKind parse_segmenter_kind(const std::string& text) {
+  if (text == "onnx") return SegmenterKind::onnx;
+  if (text == "labels") return SegmenterKind::labels;
+  if (text == "ground-truth") return SegmenterKind::ground_truth;
+  throw ConfigError(fmt::format("segmenter must be onnx, labels or ground-truth, got '{}'", text));
+}
+
+std::string to_string(SegmenterKind kind) {
+  switch (kind) {
+    case SegmenterKind::onnx: return "onnx";
+    case SegmenterKind::labels: return "labels";
+    case SegmenterKind::ground_truth: return "ground-truth";
+  }
+  return "?";
+}
+
+void SegmenterConfig::validate() const {
+  refinement.validate();
+  switch (kind) {
+    case SegmenterKind::onnx: {
+      OnnxSegmenterOptions checked = onnx;
+      if (checked.model.empty()) checked.model = "default";  // looked up by make_segmenter()
+      checked.validate();
+      break;
+    }
+    case SegmenterKind::labels:
+      if (labels_dir.empty()) throw ConfigError("labels segmenter: no label folder given (labels.dir / --dir)");
+      if (!(labels_max_difference >= 0.0)) throw ConfigError("labels segmenter: max_difference must be >= 0");
+      break;
+    case SegmenterKind::ground_truth: break;
+  }
+}
+
+SegmenterConfig segmenter_config_from_yaml(const YAML::Node& root, const std::filesystem::path& file) {
+  const YAML::Node node = root["segmenter"] ? root["segmenter"] : root;
+  SegmenterConfig config;
+  if (node["kind"]) config.kind = parse_segmenter_kind(yaml_required<std::string>(node, "kind", file));
+  if (const YAML::Node onnx = node["onnx"]) {
+    auto& o = config.onnx;
+    if (onnx["model"]) o.model = resolve(yaml_required<std::string>(onnx, "model", file, "onnx."), file);
+    if (onnx["input_channel"]) {
+      o.input_channel = parse_input_channel(yaml_required<std::string>(onnx, "input_channel", file, "onnx."));
+    }
+    if (onnx["input_size"]) {
+      const auto size = yaml_list<int>(onnx, "input_size", file);
+      if (size.size() != 2) {
+        throw InputError(file, static_cast<std::size_t>(onnx["input_size"].Mark().line + 1),
+                         "onnx.input_size must be [width, height]");
+      }
+      o.input_width = size[0];
+      o.input_height = size[1];
+    }
+    if (onnx["scale"]) o.scale = yaml_required<double>(onnx, "scale", file, "onnx.");
+    if (onnx["mean"]) o.mean = yaml_list<double>(onnx, "mean", file);
+    if (onnx["std"]) o.std = yaml_list<double>(onnx, "std", file);
+    if (onnx["class_map"]) o.class_map = yaml_list<int>(onnx, "class_map", file);
+  }
+  if (const YAML::Node labels = node["labels"]) {
+    if (labels["dir"]) config.labels_dir = resolve(yaml_required<std::string>(labels, "dir", file, "labels."), file);
+    if (labels["max_difference"]) {
+      config.labels_max_difference = yaml_required<double>(labels, "max_difference", file, "labels.");
+    }
+  }
+  if (const YAML::Node refinement = node["refinement"]) {
+    if (refinement["disc_radius_px"]) {
+      config.refinement.disc_radius_px = yaml_required<int>(refinement, "disc_radius_px", file, "refinement.");
+    }
+  }
+  config.validate();
+  return config;
+}
+
+SegmenterConfig read_segmenter_config(const std::filesystem::path& file) {
+  return segmenter_config_from_yaml(load_yaml_file(file), file);
+}
+
+YAML::Node segmenter_config_to_yaml(const SegmenterConfig& config) {
+  YAML::Node node;
+  node["kind"] = to_string(config.kind);
+  YAML::Node onnx;
+  onnx["model"] = config.onnx.model.string();
+  onnx["input_channel"] = to_string(config.onnx.input_channel);
+  onnx["input_size"].push_back(config.onnx.input_width);
+  onnx["input_size"].push_back(config.onnx.input_height);
+  onnx["scale"] = config.onnx.scale;
+  onnx["mean"] = config.onnx.mean;
+  onnx["std"] = config.onnx.std;
+  onnx["class_map"] = config.onnx.class_map;
+  node["onnx"] = onnx;
+  node["labels"]["dir"] = config.labels_dir.string();
+  node["labels"]["max_difference"] = config.labels_max_difference;
+  node["refinement"]["disc_radius_px"] = config.refinement.disc_radius_px;
+  return node;
+}
+
+std::filesystem::path default_segmenter_model_path() {
+  std::vector<std::filesystem::path> candidates;
+  if (const auto exe_dir = executable_dir(); !exe_dir.empty()) {
+    candidates.push_back(exe_dir / ".." / "models" / "segmenter.onnx");
+    candidates.push_back(exe_dir / "models" / "segmenter.onnx");
+  }
+  candidates.push_back(std::filesystem::path(ORSLAM_SOURCE_MODELS_DIR) / "segmenter.onnx");
+  for (const auto& candidate : candidates) {
+    if (std::filesystem::is_regular_file(candidate)) return std::filesystem::weakly_canonical(candidate);
+  }
+  std::vector<std::string> names;
+  for (const auto& candidate : candidates) names.push_back(candidate.string());
+  throw ConfigError(fmt::format("default segmentation model not found; looked in {}", fmt::join(names, ", ")));
+}
+
+std::unique_ptr<Segmenter> make_segmenter(const SegmenterConfig& config) {
+  config.validate();
+  switch (config.kind) {
+    case SegmenterKind::onnx: {
+      OnnxSegmenterOptions options = config.onnx;
+      if (options.model.empty()) options.model = default_segmenter_model_path();
+      return std::make_unique<OnnxSegmenter>(std::move(options));
+    }
+    case SegmenterKind::labels:
+      return std::make_unique<LabelFileSegmenter>(config.labels_dir, config.labels_max_difference);
+    case SegmenterKind::ground_truth: return std::make_unique<GroundTruthSegmenter>();
+  }
+  throw ConfigError("unknown segmenter kind");
+}
+
+void check_segmenter_inputs(const Segmenter& segmenter, const RigCameraStream& stream) {
+  const SegmenterNeeds needs = segmenter.needs();
+  const auto lacking = [&](const char* what, const char* list, auto member) {
+    for (const auto& frame : stream.frames) {
+      if ((frame.*member).empty()) {
+        throw ConfigError(fmt::format("segmenter '{}' reads {} images but camera '{}' has none (cameras/{}/{})",
+                                      segmenter.name(), what, stream.camera.name, stream.camera.name, list));
+      }
+    }
+  };
+  if (needs.ir) lacking("IR", "ir.txt", &RgbdFrame::ir);
+  if (needs.rgb) lacking("colour", "rgb.txt", &RgbdFrame::rgb);
+  if (needs.labels) lacking("ground-truth label", "labels.txt", &RgbdFrame::labels);
+}
+
+SegmenterInput load_segmenter_input(const RgbdFrame& frame, const SegmenterNeeds& needs, cv::Size color_size) {
+  SegmenterInput input;
+  input.timestamp = frame.timestamp;
+  input.color_size = color_size;
+  if (needs.ir) input.ir = read_ir_image(frame.ir);
+  if (needs.rgb) input.rgb = read_color_image(frame.rgb, color_size.width, color_size.height);
+  if (needs.labels) input.labels = read_label_image(frame.labels, color_size.width, color_size.height);
+  return input;
+}
+
+}  // namespace orslam
