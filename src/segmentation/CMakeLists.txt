@@ -1,6 +1,7 @@
 orslam_add_module(segmentation
   SOURCES mask_refinement.cpp onnx_segmenter.cpp label_segmenters.cpp segmenter_config.cpp dice.cpp
-  DEPS orslam_io opencv_core opencv_imgproc opencv_dnn)
+          segment_sequence.cpp
+  DEPS orslam_io orslam_core opencv_core opencv_imgproc opencv_dnn)
 target_compile_definitions(orslam_segmentation PRIVATE ORSLAM_SOURCE_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 orslam_add_test(segmentation
   SOURCES tests/test_mask_refinement.cpp tests/test_onnx_segmenter.cpp tests/test_label_segmenters.cpp

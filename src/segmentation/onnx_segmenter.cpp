@@ -58,6 +58,14 @@ std::string to_string(InputChannel channel) {
   return "?";
 }
 
+InputTransform parse_input_transform(const std::string& text) {
+  if (text == "linear") return InputTransform::linear;
+  if (text == "log") return InputTransform::log;
+  throw ConfigError(fmt::format("input transform must be linear or log, got '{}'", text));
+}
+
+std::string to_string(InputTransform transform) { return transform == InputTransform::log ? "log" : "linear"; }
+
 void OnnxSegmenterOptions::validate() const {
   if (model.empty()) throw ConfigError("onnx segmenter: no model path given");
   if (input_width <= 0 || input_height <= 0) {
@@ -133,9 +141,15 @@ cv::Mat OnnxSegmenter::make_blob(const SegmenterInput& input) const {
   cv::split(image, planes);
   for (int c = 0; c < channels; ++c) {
     cv::Mat plane(size, CV_32F, blob.ptr<float>(0, c));
+    cv::Mat& value = planes[static_cast<std::size_t>(c)];
     const double std_c = per_channel(options_.std, c);
-    planes[static_cast<std::size_t>(c)].convertTo(plane, CV_32F, options_.scale / std_c,
-                                                  -per_channel(options_.mean, c) / std_c);
+    if (options_.transform == InputTransform::log) {
+      value.convertTo(value, CV_32F, options_.scale, 1.0);
+      cv::log(value, value);
+      value.convertTo(plane, CV_32F, 1.0 / std_c, -per_channel(options_.mean, c) / std_c);
+    } else {
+      value.convertTo(plane, CV_32F, options_.scale / std_c, -per_channel(options_.mean, c) / std_c);
+    }
   }
   return blob;
 }

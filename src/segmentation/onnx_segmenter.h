@@ -17,6 +17,11 @@ enum class InputChannel { ir, rgb, gray };
 InputChannel parse_input_channel(const std::string& text);  // ConfigError on anything else
 std::string to_string(InputChannel channel);
 
+// log compresses the IR image's 1/r^2 fall-off so near and far surfaces share a range.
+enum class InputTransform { linear, log };
+InputTransform parse_input_transform(const std::string& text);  // ConfigError on anything else
+std::string to_string(InputTransform transform);
+
 // The defaults are the preprocessing and classes of the shipped default model
 // (models/segmenter.onnx, trained by tools/train_segmenter.py; see models/segmenter.md).
 struct OnnxSegmenterOptions {
@@ -24,10 +29,12 @@ struct OnnxSegmenterOptions {
   InputChannel input_channel = InputChannel::ir;
   int input_width = 256;
   int input_height = 256;
-  // Network input per channel: (pixel * scale - mean[c]) / std[c]. One value of
-  // mean/std applies to every channel. rgb is fed in RGB order, gray/ir as 1 channel.
-  double scale = 1.0 / 65535.0;
-  std::vector<double> mean = {0.0};
+  // Network input per channel: (f(pixel * scale) - mean[c]) / std[c] with f the
+  // identity (linear) or log(1 + x) (log). One value of mean/std applies to every
+  // channel. rgb is fed in RGB order, gray/ir as 1 channel.
+  InputTransform transform = InputTransform::log;
+  double scale = 0.01;
+  std::vector<double> mean = {2.5};
   std::vector<double> std = {1.0};
   // class_map[i] = orslam label id of the network's output channel i.
   std::vector<int> class_map = {0, 1, 2};

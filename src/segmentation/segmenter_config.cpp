@@ -88,6 +88,9 @@ SegmenterConfig segmenter_config_from_yaml(const YAML::Node& root, const std::fi
       o.input_width = size[0];
       o.input_height = size[1];
     }
+    if (onnx["transform"]) {
+      o.transform = parse_input_transform(yaml_required<std::string>(onnx, "transform", file, "onnx."));
+    }
     if (onnx["scale"]) o.scale = yaml_required<double>(onnx, "scale", file, "onnx.");
     if (onnx["mean"]) o.mean = yaml_list<double>(onnx, "mean", file);
     if (onnx["std"]) o.std = yaml_list<double>(onnx, "std", file);
@@ -120,6 +123,7 @@ YAML::Node segmenter_config_to_yaml(const SegmenterConfig& config) {
   onnx["input_channel"] = to_string(config.onnx.input_channel);
   onnx["input_size"].push_back(config.onnx.input_width);
   onnx["input_size"].push_back(config.onnx.input_height);
+  onnx["transform"] = to_string(config.onnx.transform);
   onnx["scale"] = config.onnx.scale;
   onnx["mean"] = config.onnx.mean;
   onnx["std"] = config.onnx.std;

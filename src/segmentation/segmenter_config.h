@@ -6,8 +6,9 @@
 //     model: models/segmenter.onnx   # default: default_segmenter_model_path()
 //     input_channel: ir        # ir | rgb | gray
 //     input_size: [256, 256]   # width, height
-//     scale: 1.52590219e-05    # network input = (pixel * scale - mean) / std
-//     mean: [0.0]
+//     transform: log           # network input = (f(pixel * scale) - mean) / std,
+//     scale: 0.01              #   f = log(1 + x) (log) or x (linear)
+//     mean: [2.5]
 //     std: [1.0]
 //     class_map: [0, 1, 2]     # network output index -> orslam label id
 //   labels:

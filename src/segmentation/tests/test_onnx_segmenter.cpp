@@ -1,4 +1,5 @@
 #include <filesystem>
+#include <cmath>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -19,6 +20,7 @@ OnnxSegmenterOptions gray_options() {
   options.input_channel = InputChannel::ir;
   options.input_width = 8;
   options.input_height = 8;
+  options.transform = InputTransform::linear;
   options.scale = 1.0 / 1000.0;  // v = (ir / 1000 - 1) / 0.5
   options.mean = {1.0};
   options.std = {0.5};
@@ -50,6 +52,20 @@ TEST(OnnxSegmenter, KnownWeightsGiveKnownLabels) {
   EXPECT_EQ(labels.at<uchar>(5, 6), 2);
 }
 
+TEST(OnnxSegmenter, LogTransformCompressesIr) {
+  OnnxSegmenterOptions options = gray_options();
+  options.transform = InputTransform::log;
+  options.scale = 0.01;
+  options.mean = {2.0};
+  options.std = {0.5};
+  OnnxSegmenter segmenter(options);
+  SegmenterInput input;
+  input.ir = cv::Mat(8, 8, CV_16UC1, cv::Scalar(1000));
+  input.color_size = cv::Size(8, 8);
+  const cv::Mat blob = segmenter.make_blob(input);
+  EXPECT_NEAR(blob.ptr<float>(0, 0)[9], (std::log(1.0 + 10.0) - 2.0) / 0.5, 1e-5);
+}
+
 TEST(OnnxSegmenter, ClassMapRelabelsOutputsAndOutputIsResizedNearest) {
   OnnxSegmenterOptions options = gray_options();
   options.class_map = {7, 2, 1};  // index 0 -> other_equipment, 1 -> human, 2 -> or_table
@@ -72,6 +88,7 @@ TEST(OnnxSegmenter, RgbInputIsFedInRgbOrder) {
   options.input_channel = InputChannel::rgb;
   options.input_width = 8;
   options.input_height = 8;
+  options.transform = InputTransform::linear;
   options.scale = 1.0 / 255.0;
   options.mean = {0.0, 0.0, 0.0};
   options.std = {1.0, 1.0, 1.0};

@@ -37,6 +37,7 @@ TEST(SegmenterConfig, ReadsYamlUnderSegmenterKeyWithRelativePaths) {
                          "    model: net.onnx\n"
                          "    input_channel: rgb\n"
                          "    input_size: [128, 96]\n"
+                         "    transform: linear\n"
                          "    scale: 0.00392156862745098\n"
                          "    mean: [0.485, 0.456, 0.406]\n"
                          "    std: [0.229, 0.224, 0.225]\n"
@@ -46,6 +47,7 @@ TEST(SegmenterConfig, ReadsYamlUnderSegmenterKeyWithRelativePaths) {
   const SegmenterConfig config = read_segmenter_config(file);
   EXPECT_EQ(config.onnx.model, scratch() / "net.onnx");
   EXPECT_EQ(config.onnx.input_channel, InputChannel::rgb);
+  EXPECT_EQ(config.onnx.transform, InputTransform::linear);
   EXPECT_EQ(config.onnx.input_width, 128);
   EXPECT_EQ(config.onnx.input_height, 96);
   EXPECT_EQ(config.onnx.mean.size(), 3u);
