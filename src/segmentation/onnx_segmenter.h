@@ -37,7 +37,7 @@ struct OnnxSegmenterOptions {
   std::vector<double> mean = {2.5};
   std::vector<double> std = {1.0};
   // class_map[i] = orslam label id of the network's output channel i.
-  std::vector<int> class_map = {0, 1, 2};
+  std::vector<int> class_map = {0, 1, 2, 3, 4, 5, 6, 7};
 
   void validate() const;  // ConfigError naming the bad field
 };

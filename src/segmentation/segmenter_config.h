@@ -10,7 +10,7 @@
 //     scale: 0.01              #   f = log(1 + x) (log) or x (linear)
 //     mean: [2.5]
 //     std: [1.0]
-//     class_map: [0, 1, 2]     # network output index -> orslam label id
+//     class_map: [0, 1, 2, 3, 4, 5, 6, 7]  # network output index -> orslam label id
 //   labels:
 //     dir: /path/to/labels     # <timestamp>.png files
 //     max_difference: 0.02     # seconds
