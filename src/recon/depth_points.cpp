@@ -1,0 +1,59 @@
+#include "recon/depth_points.h"
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+
+namespace orslam::recon {
+
+void BackProjectionOptions::validate() const {
+  if (pixel_stride < 1) throw ConfigError(fmt::format("pixel_stride = {} must be at least 1", pixel_stride));
+  if (!(min_depth >= 0.0) || !(max_depth > min_depth)) {
+    throw ConfigError(fmt::format("depth range [{}, {}] is empty", min_depth, max_depth));
+  }
+}
+
+DepthBackProjector::DepthBackProjector(const PinholeCamera& camera, double depth_scale)
+    : camera_(camera), depth_scale_(depth_scale) {
+  camera_.validate();
+  if (!(depth_scale > 0.0)) throw ConfigError(fmt::format("depth_scale = {} must be positive", depth_scale));
+  rays_.resize(static_cast<std::size_t>(camera_.width) * static_cast<std::size_t>(camera_.height));
+  for (int v = 0; v < camera_.height; ++v) {
+    for (int u = 0; u < camera_.width; ++u) {
+      const Eigen::Vector3d ray = camera_.back_project(Eigen::Vector2d(u, v), 1.0);
+      rays_[static_cast<std::size_t>(v) * static_cast<std::size_t>(camera_.width) + static_cast<std::size_t>(u)] =
+          ray.head<2>().cast<float>();
+    }
+  }
+}
+
+Points DepthBackProjector::back_project(const cv::Mat& depth, const cv::Mat& mask,
+                                        const BackProjectionOptions& options) const {
+  options.validate();
+  if (depth.cols != camera_.width || depth.rows != camera_.height || (depth.type() != CV_16UC1 && depth.type() != CV_32FC1)) {
+    throw DegenerateInputError(fmt::format("depth image {}x{} type {}: expected {}x{} CV_16UC1 or CV_32FC1", depth.cols,
+                                           depth.rows, depth.type(), camera_.width, camera_.height));
+  }
+  if (!mask.empty() && (mask.size() != depth.size() || mask.type() != CV_8UC1)) {
+    throw DegenerateInputError(fmt::format("mask {}x{} type {}: expected {}x{} CV_8UC1", mask.cols, mask.rows,
+                                           mask.type(), depth.cols, depth.rows));
+  }
+  const bool millimetres = depth.type() == CV_16UC1;
+  const float scale = millimetres ? static_cast<float>(1.0 / depth_scale_) : 1.0f;
+  const auto min_depth = static_cast<float>(options.min_depth), max_depth = static_cast<float>(options.max_depth);
+  Points points;
+  points.reserve(static_cast<std::size_t>(depth.total()) / static_cast<std::size_t>(options.pixel_stride * options.pixel_stride) / 4);
+  for (int v = 0; v < depth.rows; v += options.pixel_stride) {
+    const std::uint8_t* mask_row = mask.empty() ? nullptr : mask.ptr<std::uint8_t>(v);
+    const Eigen::Vector2f* ray_row = rays_.data() + static_cast<std::size_t>(v) * static_cast<std::size_t>(depth.cols);
+    for (int u = 0; u < depth.cols; u += options.pixel_stride) {
+      if (mask_row != nullptr && mask_row[u] == 0) continue;
+      const float z = millimetres ? static_cast<float>(depth.ptr<std::uint16_t>(v)[u]) * scale : depth.ptr<float>(v)[u];
+      if (!(z >= min_depth && z <= max_depth)) continue;
+      points.emplace_back(ray_row[u].x() * z, ray_row[u].y() * z, z);
+    }
+  }
+  return points;
+}
+
+}  // namespace orslam::recon

@@ -1,0 +1,38 @@
+#pragma once
+// Back-projection of a depth image (under a mask) to points in the camera frame.
+// The undistorted ray of every pixel is computed once per camera, so a frame costs
+// one multiply per pixel even with lens distortion.
+#include <opencv2/core.hpp>
+
+#include "geometry/camera.h"
+#include "recon/point_cloud.h"
+
+namespace orslam::recon {
+
+struct BackProjectionOptions {
+  int pixel_stride = 1;     // use every n-th row and column
+  double min_depth = 0.1;   // metres; smaller depths (0 = no reading) are invalid
+  double max_depth = 8.0;   // metres
+  void validate() const;
+};
+
+class DepthBackProjector {
+ public:
+  // depth_scale: stored value / depth_scale = metres for CV_16UC1 depth (1000 for mm).
+  DepthBackProjector(const PinholeCamera& camera, double depth_scale);
+
+  // Points (camera frame) of the pixels where mask != 0 (an empty mask selects all)
+  // and the depth is valid. depth: CV_16UC1 (scaled) or CV_32FC1 (metres), camera size.
+  // Throws DegenerateInputError on a size or type mismatch.
+  Points back_project(const cv::Mat& depth, const cv::Mat& mask, const BackProjectionOptions& options = {}) const;
+
+  const PinholeCamera& camera() const { return camera_; }
+  double depth_scale() const { return depth_scale_; }
+
+ private:
+  PinholeCamera camera_;
+  double depth_scale_;
+  std::vector<Eigen::Vector2f> rays_;  // (x/z, y/z) per pixel, row-major
+};
+
+}  // namespace orslam::recon

@@ -1,0 +1,43 @@
+#pragma once
+// Point-to-plane ICP (Chen & Medioni; the paper caps it at 10 iterations):
+// Gauss-Newton on sum_i (n_i . (T p_i - q_i))^2 over nearest-neighbour pairs within
+// max_correspondence_distance, left-multiplicative updates T <- exp(delta) T.
+// Returns a result struct like small_gicp's RegistrationResult.
+#include <Eigen/Core>
+
+#include "recon/kdtree.h"
+#include "recon/point_cloud.h"
+
+namespace orslam::recon {
+
+struct IcpOptions {
+  int max_iterations = 10;                    // paper: at most 10
+  double max_correspondence_distance = 0.05;  // metres
+  double translation_tolerance = 1e-5;        // metres: converged when the update is smaller
+  double rotation_tolerance = 1e-5;           // radians
+  std::size_t min_inliers = 20;               // fewer pairs: stop, not converged
+  double max_normal_angle = 0.52;             // radians (30 deg): pairs with less parallel normals are
+                                              // rejected when source normals are given
+  double damping = 1e-3;                      // Levenberg-Marquardt lambda, relative to trace(J^T J) / 6
+  void validate() const;
+};
+
+struct IcpResult {
+  Pose target_from_source = Pose::Identity();
+  bool converged = false;
+  int iterations = 0;
+  std::size_t num_inliers = 0;  // pairs within max_correspondence_distance at the last linearization
+  double rmse = 0.0;            // point-to-plane RMS residual of those pairs, metres
+  Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();  // J^T J, [t; omega]
+};
+
+// target_tree must index target; target_normals are unit normals, one per target point.
+// source_normals (empty, or one per source point, any sign) enable the normal-angle
+// test, which keeps surfaces that only one cloud saw from pulling on the other's.
+IcpResult icp_point_to_plane(const Points& source, const Points& target, const Normals& target_normals,
+                             const KdTree& target_tree, const Pose& initial_target_from_source = Pose::Identity(),
+                             const IcpOptions& options = {}, const Normals& source_normals = {});
+IcpResult icp_point_to_plane(const Points& source, const Points& target, const Normals& target_normals,
+                             const Pose& initial_target_from_source = Pose::Identity(), const IcpOptions& options = {});
+
+}  // namespace orslam::recon

@@ -1,0 +1,178 @@
+#include "recon/knn_grid.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <mutex>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "recon/kdtree.h"
+#include "recon/voxel_hash.h"
+
+namespace orslam::recon {
+namespace {
+
+constexpr int kReach = 2;  // cells searched on each side of a point's cell
+
+// Median k-th neighbour distance of a few evenly spread samples, by brute force.
+float typical_kth_distance(const Points& points, std::size_t k) {
+  const std::size_t n = points.size();
+  const std::size_t samples = std::min<std::size_t>(n, 24);
+  std::vector<float> kth;
+  std::vector<float> d2(n);
+  for (std::size_t s = 0; s < samples; ++s) {
+    const std::size_t i = s * n / samples;
+    for (std::size_t j = 0; j < n; ++j) d2[j] = (points[j] - points[i]).squaredNorm();
+    d2[i] = std::numeric_limits<float>::infinity();
+    std::nth_element(d2.begin(), d2.begin() + static_cast<std::ptrdiff_t>(k - 1), d2.end());
+    kth.push_back(std::sqrt(d2[k - 1]));
+  }
+  std::nth_element(kth.begin(), kth.begin() + static_cast<std::ptrdiff_t>(kth.size() / 2), kth.end());
+  return kth[kth.size() / 2];
+}
+
+struct Grid {
+  float cell_size = 0.0f;
+  VoxelIndex index;
+  std::vector<Eigen::Vector3i> cells;       // cell coordinates per cell id
+  std::vector<std::uint32_t> begin;         // CSR offsets into order, size cells + 1
+  std::vector<std::uint32_t> order;         // point ids sorted by cell
+  std::vector<float> xs, ys, zs;            // coordinates in `order`
+};
+
+Grid build_grid(const Points& points, float cell_size) {
+  Grid grid;
+  grid.cell_size = cell_size;
+  const float inverse = 1.0f / cell_size;
+  const std::size_t n = points.size();
+  grid.index.reserve(n / 4);
+  std::vector<std::uint32_t> cell_of(n);
+  std::vector<std::uint32_t> counts;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3i c = voxel_coordinates(points[i], inverse);
+    const auto next = static_cast<std::uint32_t>(grid.cells.size());
+    const std::uint32_t id = grid.index.insert(pack_voxel(c), next);
+    if (id == next) {
+      grid.cells.push_back(c);
+      counts.push_back(0);
+    }
+    ++counts[id];
+    cell_of[i] = id;
+  }
+  grid.begin.assign(grid.cells.size() + 1, 0);
+  for (std::size_t c = 0; c < counts.size(); ++c) grid.begin[c + 1] = grid.begin[c] + counts[c];
+  std::vector<std::uint32_t> fill(grid.begin.begin(), grid.begin.end() - 1);
+  grid.order.resize(n);
+  for (std::size_t i = 0; i < n; ++i) grid.order[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
+  grid.xs.resize(n);
+  grid.ys.resize(n);
+  grid.zs.resize(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    const Eigen::Vector3f& p = points[grid.order[j]];
+    grid.xs[j] = p.x();
+    grid.ys[j] = p.y();
+    grid.zs[j] = p.z();
+  }
+  return grid;
+}
+
+}  // namespace
+
+void for_each_knn(const Points& points, std::size_t k, const KnnVisitor& visit, const std::vector<std::uint8_t>* only) {
+  const std::size_t n = points.size();
+  const auto wanted = [&](std::size_t i) { return only == nullptr || (*only)[i] != 0; };
+  const std::size_t k_eff = n == 0 ? 0 : std::min(k, n - 1);
+  if (k_eff == 0) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (wanted(i)) visit(static_cast<std::uint32_t>(i), {}, {});
+    }
+    return;
+  }
+  // Cell of about half the typical k-th distance: the 5x5x5 block then covers it.
+  float cell = 0.55f * typical_kth_distance(points, k_eff);
+  if (!(cell > 1e-6f)) cell = 1e-3f;  // duplicates everywhere: any cell works, the check below stays exact
+  const Grid grid = build_grid(points, cell);
+
+  std::once_flag tree_once;
+  std::unique_ptr<KdTree> tree;
+  const auto fallback_tree = [&]() -> const KdTree& {
+    std::call_once(tree_once, [&] { tree = std::make_unique<KdTree>(points); });
+    return *tree;
+  };
+
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, grid.cells.size(), 8), [&](const tbb::blocked_range<std::size_t>& range) {
+    std::vector<float> cx, cy, cz, d2, selection;
+    std::vector<std::uint32_t> cid, neighbours(k_eff + 1);
+    std::vector<float> neighbour_d2(k_eff + 1);
+    for (std::size_t c = range.begin(); c != range.end(); ++c) {
+      bool any = false;
+      for (std::uint32_t j = grid.begin[c]; j < grid.begin[c + 1]; ++j) any = any || wanted(grid.order[j]);
+      if (!any) continue;
+      cx.clear(), cy.clear(), cz.clear(), cid.clear();
+      const Eigen::Vector3i& home = grid.cells[c];
+      for (int dx = -kReach; dx <= kReach; ++dx) {
+        for (int dy = -kReach; dy <= kReach; ++dy) {
+          for (int dz = -kReach; dz <= kReach; ++dz) {
+            const std::uint32_t other = grid.index.find(pack_voxel(home + Eigen::Vector3i(dx, dy, dz)));
+            if (other == VoxelIndex::kNone) continue;
+            for (std::uint32_t j = grid.begin[other]; j < grid.begin[other + 1]; ++j) {
+              cx.push_back(grid.xs[j]), cy.push_back(grid.ys[j]), cz.push_back(grid.zs[j]);
+              cid.push_back(grid.order[j]);
+            }
+          }
+        }
+      }
+      const std::size_t m = cid.size();
+      d2.resize(m);
+      selection.resize(m);
+      const Eigen::Vector3f low = (home.array() - kReach).cast<float>() * grid.cell_size;
+      const Eigen::Vector3f high = (home.array() + kReach + 1).cast<float>() * grid.cell_size;
+      for (std::uint32_t j = grid.begin[c]; j < grid.begin[c + 1]; ++j) {
+        const std::uint32_t id = grid.order[j];
+        if (!wanted(id)) continue;
+        const float px = grid.xs[j], py = grid.ys[j], pz = grid.zs[j];
+        for (std::size_t q = 0; q < m; ++q) {
+          const float ex = cx[q] - px, ey = cy[q] - py, ez = cz[q] - pz;
+          d2[q] = ex * ex + ey * ey + ez * ez;
+        }
+        // Every point outside the block is at least `coverage` away from this point.
+        const Eigen::Vector3f p(px, py, pz);
+        const float coverage = std::min((p - low).minCoeff(), (high - p).minCoeff());
+        std::size_t count = 0;
+        bool exact = m >= k_eff + 1;
+        if (exact) {
+          std::size_t self = m;
+          for (std::size_t q = 0; q < m; ++q) {
+            if (cid[q] == id) self = q;
+          }
+          selection.assign(d2.begin(), d2.end());
+          selection[self] = std::numeric_limits<float>::infinity();
+          std::nth_element(selection.begin(), selection.begin() + static_cast<std::ptrdiff_t>(k_eff - 1), selection.end());
+          const float kth = selection[k_eff - 1];
+          exact = kth <= coverage * coverage;
+          if (exact) {
+            for (std::size_t q = 0; q < m && count < k_eff; ++q) {
+              if (q != self && d2[q] < kth) neighbours[count] = cid[q], neighbour_d2[count++] = d2[q];
+            }
+            for (std::size_t q = 0; q < m && count < k_eff; ++q) {
+              if (q != self && d2[q] == kth) neighbours[count] = cid[q], neighbour_d2[count++] = d2[q];
+            }
+          }
+        }
+        if (!exact) {
+          const std::size_t found = fallback_tree().knn(p, k_eff + 1, neighbours.data(), neighbour_d2.data());
+          count = 0;
+          for (std::size_t q = 0; q < found && count < k_eff; ++q) {
+            if (neighbours[q] != id) neighbours[count] = neighbours[q], neighbour_d2[count++] = neighbour_d2[q];
+          }
+        }
+        visit(id, std::span<const std::uint32_t>(neighbours.data(), count),
+              std::span<const float>(neighbour_d2.data(), count));
+      }
+    }
+  });
+}
+
+}  // namespace orslam::recon

@@ -1,0 +1,28 @@
+#pragma once
+// Exact k nearest neighbours of every point of a cloud (the point itself excluded),
+// in parallel. Points are bucketed in a hashed grid whose cell is about half the
+// typical k-th neighbour distance (estimated by brute force on a few samples); all
+// points of a cell share one candidate list (the 5x5x5 surrounding cells), and a
+// point's result is exact when its k-th distance lies inside the block it searched.
+// The few points where it does not (sparse outliers) go to a k-d tree. Several
+// times faster than one k-d tree query per point for the k = 100 of the paper.
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <vector>
+
+#include "recon/point_cloud.h"
+
+namespace orslam::recon {
+
+// neighbours: the k nearest other points (fewer only when the cloud has fewer),
+// in no particular order, with their squared distances. Called concurrently from
+// several threads, once per visited point.
+using KnnVisitor = std::function<void(std::uint32_t point, std::span<const std::uint32_t> neighbours,
+                                      std::span<const float> squared_distances)>;
+
+// Visits every point, or only those whose flag in `only` is non-zero.
+void for_each_knn(const Points& points, std::size_t k, const KnnVisitor& visit,
+                  const std::vector<std::uint8_t>* only = nullptr);
+
+}  // namespace orslam::recon

@@ -1,0 +1,43 @@
+#include "recon/normals.h"
+
+#include <Eigen/Eigenvalues>
+#include <fmt/format.h>
+
+#include "core/error.h"
+#include "recon/knn_grid.h"
+
+namespace orslam::recon {
+
+void NormalOptions::validate() const {
+  if (k < 2) throw ConfigError(fmt::format("normal estimation k = {} must be at least 2", k));
+}
+
+Eigen::Vector3f neighbourhood_normal(const Points& points, std::uint32_t centre, std::span<const std::uint32_t> neighbours) {
+  Eigen::Vector3d mean = points[centre].cast<double>();
+  for (std::uint32_t j : neighbours) mean += points[j].cast<double>();
+  mean /= static_cast<double>(neighbours.size() + 1);
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  const auto accumulate = [&](std::uint32_t j) {
+    const Eigen::Vector3d e = points[j].cast<double>() - mean;
+    covariance += e * e.transpose();
+  };
+  accumulate(centre);
+  for (std::uint32_t j : neighbours) accumulate(j);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
+  return solver.eigenvectors().col(0).cast<float>();  // eigenvalues ascending
+}
+
+Normals estimate_normals(const Points& points, const NormalOptions& options) {
+  options.validate();
+  Normals normals(points.size(), Eigen::Vector3f::UnitZ());
+  for_each_knn(points, static_cast<std::size_t>(options.k),
+               [&](std::uint32_t i, std::span<const std::uint32_t> neighbours, std::span<const float>) {
+                 if (neighbours.size() < 2) return;
+                 Eigen::Vector3f n = neighbourhood_normal(points, i, neighbours);
+                 if (options.viewpoint && n.dot(*options.viewpoint - points[i]) < 0.0f) n = -n;
+                 normals[i] = n;
+               });
+  return normals;
+}
+
+}  // namespace orslam::recon

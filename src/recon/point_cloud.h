@@ -1,0 +1,31 @@
+#pragma once
+// Plain point-cloud data shared by the reconstruction kernels: points as
+// std::vector<Eigen::Vector3f> (metres), normals in a parallel vector when present.
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "geometry/se3.h"
+
+namespace orslam::recon {
+
+using Points = std::vector<Eigen::Vector3f>;
+using Normals = std::vector<Eigen::Vector3f>;
+
+// Returns a_from_b * p for every p (points in frame b -> frame a).
+Points transform_points(const Pose& a_from_b, const Points& points_b);
+// Rotates normals with the rotation part of a_from_b.
+Normals transform_normals(const Pose& a_from_b, const Normals& normals_b);
+
+// Keeps the entries whose flag is non-zero (flags.size() == values.size()).
+template <typename T>
+std::vector<T> select(const std::vector<T>& values, const std::vector<std::uint8_t>& flags) {
+  std::vector<T> kept;
+  kept.reserve(values.size());
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (flags[i]) kept.push_back(values[i]);
+  }
+  return kept;
+}
+
+}  // namespace orslam::recon

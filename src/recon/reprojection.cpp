@@ -1,0 +1,90 @@
+#include "recon/reprojection.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+#include <opencv2/imgproc.hpp>
+
+#include "core/error.h"
+
+namespace orslam::recon {
+
+void ReprojectionOptions::validate() const {
+  if (!(point_spacing > 0.0)) throw ConfigError(fmt::format("point_spacing = {} must be positive", point_spacing));
+  if (!(min_splat_radius >= 0.0) || !(max_splat_radius >= min_splat_radius)) {
+    throw ConfigError(fmt::format("splat radius range [{}, {}] is invalid", min_splat_radius, max_splat_radius));
+  }
+  if (!(occlusion_tolerance >= 0.0)) throw ConfigError("occlusion_tolerance must be non-negative");
+  if (closing_radius < 0) throw ConfigError(fmt::format("closing_radius = {} must be non-negative", closing_radius));
+  if (label == 0) throw ConfigError("the mask label must be non-zero");
+}
+
+Reprojection reproject(const Points& points_world, const PinholeCamera& camera, const Pose& cam_from_world,
+                       const ReprojectionOptions& options, const cv::Mat& depth, double depth_scale) {
+  options.validate();
+  camera.validate();
+  if (!depth.empty() && (depth.cols != camera.width || depth.rows != camera.height ||
+                         (depth.type() != CV_16UC1 && depth.type() != CV_32FC1))) {
+    throw DegenerateInputError(fmt::format("reprojection depth {}x{} type {}: expected {}x{} CV_16UC1 or CV_32FC1",
+                                           depth.cols, depth.rows, depth.type(), camera.width, camera.height));
+  }
+  Reprojection out;
+  out.depth = cv::Mat::zeros(camera.height, camera.width, CV_32FC1);
+  const Eigen::Matrix3d rotation = cam_from_world.rotation();
+  const Eigen::Vector3d translation = cam_from_world.translation();
+  const double half_patch = 0.5 * options.point_spacing * std::max(camera.fx, camera.fy);
+  for (const Eigen::Vector3f& pw : points_world) {
+    const Eigen::Vector3d p = rotation * pw.cast<double>() + translation;
+    if (p.z() < options.min_depth) continue;
+    const Eigen::Vector2d pixel = camera.project(p);
+    const double radius = std::clamp(half_patch / p.z(), options.min_splat_radius, options.max_splat_radius);
+    if (pixel.x() < -radius || pixel.y() < -radius || pixel.x() > camera.width - 1 + radius ||
+        pixel.y() > camera.height - 1 + radius) {
+      continue;
+    }
+    const auto z = static_cast<float>(p.z());
+    const int u0 = std::max(0, static_cast<int>(std::ceil(pixel.x() - radius)));
+    const int u1 = std::min(camera.width - 1, static_cast<int>(std::floor(pixel.x() + radius)));
+    const int v0 = std::max(0, static_cast<int>(std::ceil(pixel.y() - radius)));
+    const int v1 = std::min(camera.height - 1, static_cast<int>(std::floor(pixel.y() + radius)));
+    const auto draw = [&](int u, int v) {
+      float& stored = out.depth.at<float>(v, u);
+      if (stored == 0.0f || z < stored) stored = z;
+    };
+    const int u_near = static_cast<int>(std::lround(pixel.x())), v_near = static_cast<int>(std::lround(pixel.y()));
+    if (u_near >= 0 && v_near >= 0 && u_near < camera.width && v_near < camera.height) draw(u_near, v_near);
+    const double r2 = radius * radius;
+    for (int v = v0; v <= v1; ++v) {
+      const double dv = v - pixel.y();
+      for (int u = u0; u <= u1; ++u) {
+        const double du = u - pixel.x();
+        if (du * du + dv * dv <= r2) draw(u, v);
+      }
+    }
+  }
+  out.mask = cv::Mat::zeros(camera.height, camera.width, CV_8UC1);
+  const bool millimetres = depth.type() == CV_16UC1;
+  const auto tolerance = static_cast<float>(options.occlusion_tolerance);
+  const auto scale = static_cast<float>(1.0 / depth_scale);
+  for (int v = 0; v < camera.height; ++v) {
+    const float* z_row = out.depth.ptr<float>(v);
+    std::uint8_t* mask_row = out.mask.ptr<std::uint8_t>(v);
+    for (int u = 0; u < camera.width; ++u) {
+      if (z_row[u] == 0.0f) continue;
+      if (!depth.empty()) {
+        const float measured = millimetres ? depth.ptr<std::uint16_t>(v)[u] * scale : depth.ptr<float>(v)[u];
+        if (measured > 0.0f && measured < z_row[u] - tolerance) continue;  // something in front of the cloud
+      }
+      mask_row[u] = options.label;
+    }
+  }
+  if (options.closing_radius > 0) {
+    const int size = 2 * options.closing_radius + 1;
+    const cv::Mat disc = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(size, size));
+    cv::morphologyEx(out.mask, out.mask, cv::MORPH_CLOSE, disc);
+  }
+  return out;
+}
+
+}  // namespace orslam::recon

@@ -1,0 +1,68 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "core/error.h"
+#include "recon/icp.h"
+#include "recon/normals.h"
+#include "synthetic.h"
+
+namespace orslam::recon {
+namespace {
+
+// Three faces of a box corner plus a bump: constrains all six degrees of freedom.
+Points corner_scene(float spacing) {
+  Points points;
+  const int n = static_cast<int>(0.4f / spacing);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      const float a = spacing * static_cast<float>(i), b = spacing * static_cast<float>(j);
+      points.emplace_back(a, b, 0.0f);
+      points.emplace_back(a, 0.0f, b + spacing);
+      points.emplace_back(0.0f, a + spacing, b + spacing);
+    }
+  }
+  return points;
+}
+
+TEST(Icp, RecoversKnownOffset) {
+  const Points target = corner_scene(0.01f);
+  const Normals normals = estimate_normals(target, {.k = 10, .viewpoint = Eigen::Vector3f(1.0f, 1.0f, 1.0f)});
+  // source = (target_from_source)^-1 * target with a 2 cm + 3 degree offset.
+  const Pose target_from_source = make_pose(so3_exp(Eigen::Vector3d(0.3, -0.5, 0.8).normalized() * (3.0 * M_PI / 180.0)),
+                                            Eigen::Vector3d(0.012, -0.01, 0.013));
+  ASSERT_NEAR(target_from_source.translation().norm(), 0.02, 0.001);
+  std::mt19937 rng(4);
+  std::normal_distribution<float> noise(0.0f, 0.0005f);
+  Points source = transform_points(target_from_source.inverse(), target);
+  for (auto& p : source) p += Eigen::Vector3f(noise(rng), noise(rng), noise(rng));
+  const IcpResult result = icp_point_to_plane(source, target, normals, Pose::Identity(),
+                                              {.max_iterations = 10, .max_correspondence_distance = 0.05});
+  const Pose error = result.target_from_source.inverse() * target_from_source;
+  EXPECT_LT(error.translation().norm(), 0.001);
+  EXPECT_LT(rotation_angle(error.rotation()), 0.1 * M_PI / 180.0);
+  EXPECT_LE(result.iterations, 10);
+  EXPECT_GT(result.num_inliers, source.size() * 9 / 10);
+  EXPECT_LT(result.rmse, 0.002);
+  EXPECT_GT(result.information.trace(), 0.0);
+}
+
+TEST(Icp, ReportsFailureWithoutCorrespondences) {
+  const Points target = corner_scene(0.02f);
+  const Normals normals = estimate_normals(target, NormalOptions{.k = 8, .viewpoint = std::nullopt});
+  const Points source = transform_points(make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(5.0, 0.0, 0.0)), target);
+  const IcpResult result = icp_point_to_plane(source, target, normals);
+  EXPECT_FALSE(result.converged);
+  EXPECT_EQ(result.num_inliers, 0u);
+  EXPECT_TRUE(result.target_from_source.isApprox(Pose::Identity()));
+}
+
+TEST(Icp, RejectsBadInput) {
+  const Points target = corner_scene(0.05f);
+  EXPECT_THROW(icp_point_to_plane(target, target, Normals(3), Pose::Identity()), DegenerateInputError);
+  EXPECT_THROW(icp_point_to_plane(target, target, estimate_normals(target), Pose::Identity(), {.max_iterations = 0}),
+               ConfigError);
+}
+
+}  // namespace
+}  // namespace orslam::recon

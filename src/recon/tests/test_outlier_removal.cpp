@@ -1,0 +1,126 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "core/error.h"
+#include "recon/knn_grid.h"
+#include "recon/normals.h"
+#include "recon/outlier_removal.h"
+#include "synthetic.h"
+
+namespace orslam::recon {
+namespace {
+
+// PCL's StatisticalOutlierRemoval written out by brute force.
+std::vector<std::uint8_t> brute_force_inliers(const Points& points, std::size_t k, double std_ratio) {
+  const std::size_t n = points.size();
+  std::vector<double> mean(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::vector<float> d2;
+    for (std::size_t j = 0; j < n; ++j) {
+      if (j != i) d2.push_back((points[j] - points[i]).squaredNorm());
+    }
+    std::partial_sort(d2.begin(), d2.begin() + static_cast<std::ptrdiff_t>(k), d2.end());
+    double sum = 0.0;
+    for (std::size_t q = 0; q < k; ++q) sum += std::sqrt(d2[q]);
+    mean[i] = sum / static_cast<double>(k);
+  }
+  double s = 0.0, s2 = 0.0;
+  for (double d : mean) s += d, s2 += d * d;
+  const double mu = s / static_cast<double>(n);
+  const double sigma = std::sqrt((s2 - s * s / static_cast<double>(n)) / static_cast<double>(n - 1));
+  std::vector<std::uint8_t> inlier(n);
+  for (std::size_t i = 0; i < n; ++i) inlier[i] = mean[i] <= mu + std_ratio * sigma;
+  return inlier;
+}
+
+// A noisy plane patch with a sprinkle of far outliers and a dense blob.
+Points plane_with_outliers(unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(0.0f, 0.6f);
+  std::normal_distribution<float> noise(0.0f, 0.002f);
+  Points points;
+  for (int i = 0; i < 3000; ++i) points.emplace_back(u(rng), u(rng), noise(rng));
+  std::uniform_real_distribution<float> wide(-0.5f, 1.2f);
+  for (int i = 0; i < 60; ++i) points.emplace_back(wide(rng), wide(rng), wide(rng));
+  for (int i = 0; i < 300; ++i) points.emplace_back(0.3f + noise(rng), 0.3f + noise(rng), 0.2f + noise(rng));
+  return points;
+}
+
+TEST(OutlierRemoval, IdenticalInlierSetsToBruteForce) {
+  for (unsigned seed : {1u, 2u}) {
+    const Points clouds[] = {testing::random_cloud(2500, seed), plane_with_outliers(seed)};
+    for (const Points& points : clouds) {
+      for (int k : {10, 100}) {
+        const OutlierRemovalResult result = statistical_outliers(points, {.k = k, .std_ratio = 3.0});
+        const auto expected = brute_force_inliers(points, static_cast<std::size_t>(k), 3.0);
+        ASSERT_EQ(result.inlier.size(), expected.size());
+        std::size_t expected_inliers = 0;
+        for (std::size_t i = 0; i < expected.size(); ++i) {
+          EXPECT_EQ(result.inlier[i], expected[i]) << "point " << i << " k " << k;
+          expected_inliers += expected[i];
+        }
+        EXPECT_EQ(result.num_inliers, expected_inliers);
+        EXPECT_LT(expected_inliers, points.size());  // the test removes something
+      }
+    }
+  }
+}
+
+TEST(OutlierRemoval, RemovesFarOutliersOfAPlane) {
+  const Points points = plane_with_outliers(5);
+  const Points kept = remove_statistical_outliers(points, {.k = 30, .std_ratio = 1.0});
+  std::size_t far = 0;
+  for (const auto& p : kept) far += std::abs(p.z()) > 0.15f && (p - Eigen::Vector3f(0.3f, 0.3f, 0.2f)).norm() > 0.15f;
+  EXPECT_EQ(far, 0u);
+  EXPECT_GT(kept.size(), 3000u);
+}
+
+TEST(KnnGrid, NeighboursMatchBruteForceWithDuplicatesAndSmallClouds) {
+  Points points = testing::random_cloud(400, 9, 0.1f);
+  for (int i = 0; i < 20; ++i) points.push_back(points[static_cast<std::size_t>(i)]);  // exact duplicates
+  points.emplace_back(5.0f, 5.0f, 5.0f);                                              // isolated far point
+  for (std::size_t k : {1u, 7u, 50u}) {
+    std::vector<float> kth(points.size(), -1.0f);
+    for_each_knn(points, k, [&](std::uint32_t i, std::span<const std::uint32_t> nb, std::span<const float> d2) {
+      ASSERT_EQ(nb.size(), k);
+      for (std::uint32_t j : nb) ASSERT_NE(j, i);
+      kth[i] = *std::max_element(d2.begin(), d2.end());
+    });
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      std::vector<float> d2;
+      for (std::size_t j = 0; j < points.size(); ++j) {
+        if (j != i) d2.push_back((points[j] - points[i]).squaredNorm());
+      }
+      std::nth_element(d2.begin(), d2.begin() + static_cast<std::ptrdiff_t>(k - 1), d2.end());
+      EXPECT_FLOAT_EQ(kth[i], d2[k - 1]);
+    }
+  }
+  const Points three = testing::random_cloud(3, 1);
+  std::size_t visited = 0;
+  for_each_knn(three, 100, [&](std::uint32_t, std::span<const std::uint32_t> nb, std::span<const float>) {
+    EXPECT_EQ(nb.size(), 2u);
+    ++visited;
+  });
+  EXPECT_EQ(visited, 3u);
+}
+
+TEST(Normals, PlaneNormalsFaceTheViewpoint) {
+  Points points;
+  for (int i = 0; i < 40; ++i) {
+    for (int j = 0; j < 40; ++j) points.emplace_back(0.01f * static_cast<float>(i), 0.01f * static_cast<float>(j), 0.5f);
+  }
+  const Normals normals = estimate_normals(points, {.k = 12, .viewpoint = Eigen::Vector3f(0.2f, 0.2f, 2.0f)});
+  for (const auto& n : normals) EXPECT_GT(n.z(), 0.999f);
+}
+
+TEST(OutlierRemoval, RejectsBadOptions) {
+  EXPECT_THROW(statistical_outliers({}, {.k = 0}), ConfigError);
+  EXPECT_THROW(statistical_outliers({}, {.k = 5, .std_ratio = -1.0}), ConfigError);
+  EXPECT_TRUE(statistical_outliers({}, {}).inlier.empty());
+}
+
+}  // namespace
+}  // namespace orslam::recon

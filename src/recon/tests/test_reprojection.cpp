@@ -1,0 +1,60 @@
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include "core/error.h"
+#include "recon/reprojection.h"
+#include "synthetic.h"
+
+namespace orslam::recon {
+namespace {
+
+// A 0.8 x 0.6 m plane at z = 2 m in front of the camera, 10 mm spacing.
+Points plane_points() {
+  Points points;
+  for (int i = 0; i <= 80; ++i) {
+    for (int j = 0; j <= 60; ++j) points.emplace_back(-0.4f + 0.01f * static_cast<float>(i), -0.3f + 0.01f * static_cast<float>(j), 2.0f);
+  }
+  return points;
+}
+
+TEST(Reprojection, KnownPlaneGivesItsRectangle) {
+  const PinholeCamera camera = testing::vga_camera();
+  const Reprojection r = reproject(plane_points(), camera, Pose::Identity());
+  // Projected rectangle: u in 319.5 +- 525*0.2 (= 105), v in 239.5 +- 78.75, plus the splat rim.
+  const cv::Rect box = cv::boundingRect(r.mask);
+  EXPECT_NEAR(box.x, 319.5 - 105.0, 3.0);
+  EXPECT_NEAR(box.x + box.width - 1, 319.5 + 105.0, 3.0);
+  EXPECT_NEAR(box.y, 239.5 - 78.75, 3.0);
+  EXPECT_NEAR(box.y + box.height - 1, 239.5 + 78.75, 3.0);
+  const double area = cv::countNonZero(r.mask);
+  EXPECT_NEAR(area, 210.0 * 157.5, 0.04 * 210.0 * 157.5);
+  // No holes inside: the splats (radius f * 5 mm / z = 1.3 px) plus closing cover the 2.6 px spacing.
+  EXPECT_EQ(cv::countNonZero(r.mask(cv::Rect(230, 170, 180, 140))), 180 * 140);
+  EXPECT_NEAR(r.depth.at<float>(240, 320), 2.0f, 1e-4f);
+}
+
+TEST(Reprojection, MeasuredDepthInFrontOccludes) {
+  const PinholeCamera camera = testing::vga_camera();
+  cv::Mat depth(camera.height, camera.width, CV_16UC1, cv::Scalar(2000));
+  depth(cv::Rect(0, 0, 320, 480)).setTo(1000);  // a person at 1 m covers the left half
+  depth(cv::Rect(300, 0, 20, 480)).setTo(0);    // no reading: does not occlude
+  const Reprojection r = reproject(plane_points(), camera, Pose::Identity(), {}, depth, 1000.0);
+  EXPECT_EQ(cv::countNonZero(r.mask(cv::Rect(220, 170, 70, 140))), 0);
+  EXPECT_EQ(cv::countNonZero(r.mask(cv::Rect(302, 170, 16, 140))), 16 * 140);
+  EXPECT_EQ(cv::countNonZero(r.mask(cv::Rect(330, 170, 90, 140))), 90 * 140);
+}
+
+TEST(Reprojection, CameraPoseMovesTheMask) {
+  const PinholeCamera camera = testing::vga_camera();
+  // Camera 0.2 m to the right: the plane shifts left by 525 * 0.2 / 2 = 52.5 px.
+  const Pose cam_from_world = make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(-0.2, 0.0, 0.0));
+  const cv::Rect box = cv::boundingRect(reproject(plane_points(), camera, cam_from_world).mask);
+  EXPECT_NEAR(box.x, 319.5 - 105.0 - 52.5, 3.0);
+  const Points behind = {Eigen::Vector3f(0.0f, 0.0f, -1.0f)};
+  EXPECT_EQ(cv::countNonZero(reproject(behind, camera, Pose::Identity()).mask), 0);
+  EXPECT_THROW(reproject(behind, camera, Pose::Identity(), {.point_spacing = 0.0}), ConfigError);
+}
+
+}  // namespace
+}  // namespace orslam::recon

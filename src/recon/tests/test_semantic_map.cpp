@@ -1,0 +1,88 @@
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "recon/depth_points.h"
+#include "recon/semantic_map.h"
+#include "synthetic.h"
+
+namespace orslam::recon {
+namespace {
+
+using testing::Box;
+
+// A 1.6 x 0.6 x 0.9 m table-like box, world z up.
+const Box kTable{{-0.8, -0.3, 0.0}, {0.8, 0.3, 0.9}};
+
+Pose camera_a() { return testing::look_at({1.2, -1.4, 1.9}, {0.0, 0.0, 0.8}, Eigen::Vector3d::UnitZ()); }
+Pose camera_b() { return testing::look_at({1.8, 0.7, 1.9}, {0.0, 0.0, 0.8}, Eigen::Vector3d::UnitZ()); }
+
+TEST(DepthBackProjector, PointsLieOnTheRenderedBox) {
+  const PinholeCamera camera = testing::vga_camera();
+  cv::Mat depth, mask;
+  render_box(kTable, camera, camera_a(), depth, mask);
+  const DepthBackProjector projector(camera, 1000.0);
+  const Points points = projector.back_project(depth, mask);
+  EXPECT_EQ(points.size(), static_cast<std::size_t>(cv::countNonZero(mask)));
+  for (const auto& p : transform_points(camera_a(), points)) EXPECT_LT(kTable.surface_distance(p.cast<double>()), 0.003);
+  cv::Mat half_mask = mask.clone();
+  half_mask.colRange(0, 320).setTo(0);
+  const Points half = projector.back_project(depth, half_mask, {.pixel_stride = 2});
+  EXPECT_LT(half.size(), points.size() / 4 + 1);
+  EXPECT_THROW(projector.back_project(cv::Mat::zeros(10, 10, CV_16UC1), cv::Mat()), DegenerateInputError);
+}
+
+TEST(SemanticMap, TwoViewsOfABoxLandOnItsSurfaces) {
+  const PinholeCamera camera = testing::vga_camera();
+  SemanticMap map(camera, 1000.0);
+  cv::Mat depth, mask;
+  render_box(kTable, camera, camera_a(), depth, mask);
+  const KeyframeUpdate first = map.integrate(depth, mask, camera_a());
+  EXPECT_FALSE(first.icp_applied);  // empty map: nothing to register against
+  const std::size_t after_first = map.size();
+  EXPECT_GT(after_first, 3000u);
+
+  // The second view comes with a SLAM pose that is off by 1.5 cm and 1 degree; ICP corrects it.
+  render_box(kTable, camera, camera_b(), depth, mask);
+  const Pose slam_error = make_pose(so3_exp(Eigen::Vector3d(0.0, 0.0, 1.0 * M_PI / 180.0)), Eigen::Vector3d(0.01, -0.008, 0.007));
+  const KeyframeUpdate second = map.integrate(depth, mask, slam_error * camera_b());
+  EXPECT_TRUE(second.icp_applied);
+  EXPECT_GT(second.icp.iterations, 0);
+  const Pose residual = second.world_from_cam_refined * camera_b().inverse();
+  EXPECT_LT(residual.translation().norm(), 0.004);
+  EXPECT_LT(rotation_angle(residual.rotation()), 0.3 * M_PI / 180.0);
+  EXPECT_GT(map.size(), after_first + 1000);  // the second view adds the far sides
+
+  std::size_t near = 0;
+  for (const auto& p : map.points()) near += kTable.surface_distance(p.cast<double>()) < 0.004;
+  EXPECT_GE(static_cast<double>(near), 0.99 * static_cast<double>(map.size()));
+  EXPECT_EQ(map.normals().size(), map.size());
+  EXPECT_GT(second.total_ms, 0.0);
+}
+
+TEST(SemanticMap, OutlierRemovalDropsSpeckles) {
+  const PinholeCamera camera = testing::vga_camera();
+  SemanticMap map(camera, 1000.0);
+  cv::Mat depth, mask;
+  render_box(kTable, camera, camera_a(), depth, mask);
+  // Flying pixels: some mask pixels get a depth far in front of the surface.
+  for (int v = 100; v < 380; v += 37) {
+    for (int u = 100; u < 540; u += 41) {
+      if (mask.at<std::uint8_t>(v, u)) depth.at<std::uint16_t>(v, u) = static_cast<std::uint16_t>(depth.at<std::uint16_t>(v, u) - 400);
+    }
+  }
+  const KeyframeUpdate update = map.integrate(depth, mask, camera_a());
+  EXPECT_GT(update.outliers_removed, 0u);
+  for (const auto& p : map.points()) EXPECT_LT(kTable.surface_distance(p.cast<double>()), 0.01);
+}
+
+TEST(SemanticMap, ValidatesOptions) {
+  SemanticMapOptions options;
+  options.normal_k = 200;
+  EXPECT_THROW(SemanticMap(testing::vga_camera(), 1000.0, options), ConfigError);
+  options = {};
+  options.back_projection.pixel_stride = 0;
+  EXPECT_THROW(options.validate(), ConfigError);
+}
+
+}  // namespace
+}  // namespace orslam::recon

@@ -1,0 +1,76 @@
+#include "recon/voxel_grid.h"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+
+namespace orslam::recon {
+
+void VoxelGridOptions::validate() const {
+  if (!(voxel_size > 0.0) || !std::isfinite(voxel_size)) {
+    throw ConfigError(fmt::format("voxel_size {} must be positive", voxel_size));
+  }
+}
+
+Points voxel_downsample(const Points& points, const VoxelGridOptions& options) {
+  VoxelAccumulator accumulator(options);
+  accumulator.add(points);
+  return accumulator.centroids();
+}
+
+VoxelAccumulator::VoxelAccumulator(const VoxelGridOptions& options)
+    : options_(options), inverse_size_(0.0f) {
+  options_.validate();
+  inverse_size_ = static_cast<float>(1.0 / options_.voxel_size);
+}
+
+std::uint32_t VoxelAccumulator::add(const Eigen::Vector3f& point, double weight) {
+  const VoxelKey key = pack_voxel(voxel_coordinates(point, inverse_size_));
+  const auto next = static_cast<std::uint32_t>(sums_.size());
+  const std::uint32_t voxel = index_.insert(key, next);
+  if (voxel == next) {
+    keys_.push_back(key);
+    sums_.push_back(point.cast<double>() * weight);
+    weights_.push_back(weight);
+  } else {
+    sums_[voxel] += point.cast<double>() * weight;
+    weights_[voxel] += weight;
+  }
+  return voxel;
+}
+
+void VoxelAccumulator::add(const Points& points) {
+  index_.reserve(index_.size() + points.size() / 4);
+  for (const Eigen::Vector3f& p : points) {
+    if (p.allFinite()) add(p);
+  }
+}
+
+Points VoxelAccumulator::centroids() const {
+  Points result(sums_.size());
+  for (std::size_t i = 0; i < sums_.size(); ++i) result[i] = centroid(i);
+  return result;
+}
+
+void VoxelAccumulator::keep(const std::vector<std::uint8_t>& flags) {
+  if (flags.size() != sums_.size()) {
+    throw DegenerateInputError(fmt::format("keep: {} flags for {} voxels", flags.size(), sums_.size()));
+  }
+  keys_ = select(keys_, flags);
+  sums_ = select(sums_, flags);
+  weights_ = select(weights_, flags);
+  index_.clear();
+  index_.reserve(keys_.size());
+  for (std::size_t i = 0; i < keys_.size(); ++i) index_.insert(keys_[i], static_cast<std::uint32_t>(i));
+}
+
+void VoxelAccumulator::clear() {
+  index_.clear();
+  keys_.clear();
+  sums_.clear();
+  weights_.clear();
+}
+
+}  // namespace orslam::recon
