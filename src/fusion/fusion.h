@@ -1,0 +1,53 @@
+#pragma once
+// Multi-camera fusion in the robot-base frame, the paper's Algorithm 2: every
+// camera's cloud P_c goes to the base frame (rig_frames.h), ICP aligns each onto
+// the clouds fused so far (the first camera is the reference), then merge, voxel
+// grid and statistical outlier removal give P_global. Reprojection into camera c
+// uses global_from_cam_c = correction_c * base_from_cam_c(t).
+#include <string>
+#include <vector>
+
+#include "recon/icp.h"
+#include "recon/outlier_removal.h"
+#include "recon/voxel_grid.h"
+
+namespace orslam::fusion {
+
+struct CameraCloud {
+  std::string name;
+  recon::Points points;     // in the frame given by base_from_points
+  Pose base_from_points;    // e.g. base_from_world_c(t) for a SLAM-world cloud
+};
+
+struct FusionOptions {
+  recon::VoxelGridOptions voxel_grid;           // paper: 10 mm
+  recon::OutlierRemovalOptions outlier_removal;  // paper: k = 100, 3 sigma
+  recon::IcpOptions icp;
+  bool use_icp = true;
+  std::size_t icp_min_points = 300;          // both clouds need this many points
+  std::size_t icp_max_source_points = 4000;  // evenly subsampled
+  int normal_k = 20;
+  double icp_min_inlier_fraction = 0.2;           // of the source points, to accept the correction
+  double icp_max_correction_translation = 0.10;  // metres
+  double icp_max_correction_rotation = 0.17;     // radians
+  void validate() const;
+};
+
+struct CameraAlignment {
+  std::string name;
+  recon::IcpResult icp;   // iterations = 0 when ICP did not run (reference camera, too few points)
+  bool icp_applied = false;
+  Pose correction = Pose::Identity();  // global_from_base as this camera's calibration put it
+  std::size_t points = 0;
+};
+
+struct FusionResult {
+  recon::Points points;  // P_global, robot-base frame
+  std::vector<CameraAlignment> cameras;
+  std::size_t outliers_removed = 0;
+  double total_ms = 0.0;
+};
+
+FusionResult fuse_clouds(const std::vector<CameraCloud>& clouds, const FusionOptions& options = {});
+
+}  // namespace orslam::fusion

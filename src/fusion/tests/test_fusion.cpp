@@ -1,0 +1,89 @@
+#include <gtest/gtest.h>
+
+#include "box_cloud.h"
+#include "fusion/fusion.h"
+#include "fusion/rig_frames.h"
+
+namespace orslam::fusion {
+namespace {
+
+constexpr double kL = 1.8, kW = 0.6, kH = 0.9;
+
+struct Scene {
+  RigExtrinsics calibration;
+  Pose room_from_table;
+  Pose room_from_base_t0, room_from_base_t;  // the robot base drives between t0 and t
+  Pose op_from_base_t0, op_from_base_t;      // and the arm moves
+};
+
+Scene make_scene() {
+  Scene s;
+  s.calibration.X_cam_op_from_op = make_pose(so3_exp(Eigen::Vector3d(0.1, -0.2, 0.05)), Eigen::Vector3d(0.05, 0.02, 0.1));
+  // BASE camera 1.6 m up looking forward/down at the table.
+  s.calibration.Y_cam_base_from_base =
+      make_pose(so3_exp(Eigen::Vector3d(-2.0, 0.0, 0.0)), Eigen::Vector3d(0.0, 0.3, 1.0)).inverse();
+  s.room_from_table = make_pose(so3_exp(Eigen::Vector3d(0.0, 0.0, 0.4)), Eigen::Vector3d(2.0, 1.0, 0.9));
+  s.room_from_base_t0 = make_pose(so3_exp(Eigen::Vector3d(0.0, 0.0, 0.1)), Eigen::Vector3d(0.5, 0.2, 0.0));
+  s.room_from_base_t = make_pose(so3_exp(Eigen::Vector3d(0.0, 0.0, 0.25)), Eigen::Vector3d(0.8, 0.1, 0.0));
+  s.op_from_base_t0 = make_pose(so3_exp(Eigen::Vector3d(0.0, 0.3, 0.2)), Eigen::Vector3d(-0.2, 0.1, -1.5));
+  s.op_from_base_t = make_pose(so3_exp(Eigen::Vector3d(0.1, 0.2, -0.3)), Eigen::Vector3d(-0.1, 0.2, -1.4));
+  return s;
+}
+
+// Camera c's cloud in its own SLAM world (= the camera at t0) and its SLAM pose at t.
+CameraCloud camera_cloud(const Scene& s, Mount mount, unsigned faces, const RigExtrinsics& used_calibration,
+                         const std::string& name) {
+  const auto room_from_cam = [&](const Pose& room_from_base, const Pose& op_from_base) {
+    return room_from_base * base_from_camera(mount, s.calibration, op_from_base);
+  };
+  const Pose room_from_cam_t0 = room_from_cam(s.room_from_base_t0, s.op_from_base_t0);
+  const Pose world_from_cam_t = room_from_cam_t0.inverse() * room_from_cam(s.room_from_base_t, s.op_from_base_t);
+  CameraCloud cloud;
+  cloud.name = name;
+  cloud.points = recon::transform_points(room_from_cam_t0.inverse() * s.room_from_table,
+                                         testing::box_faces(kL, kW, kH, faces, 0.01, 0.001f, faces));
+  cloud.base_from_points = base_from_world(mount, used_calibration, s.op_from_base_t, world_from_cam_t);
+  return cloud;
+}
+
+double fraction_near(const recon::Points& points_base, const Scene& s, double tolerance) {
+  const Pose table_from_base = s.room_from_table.inverse() * s.room_from_base_t;
+  std::size_t near = 0;
+  for (const auto& p : points_base) near += testing::box_distance(table_from_base * p.cast<double>(), kL, kW, kH) < tolerance;
+  return static_cast<double>(near) / static_cast<double>(points_base.size());
+}
+
+TEST(Fusion, TwoCamerasWithKnownCalibrationLandOnTheSameSurface) {
+  const Scene s = make_scene();
+  const std::vector<CameraCloud> clouds{
+      camera_cloud(s, Mount::base, testing::kTop | testing::kMinusY | testing::kPlusX, s.calibration, "base"),
+      camera_cloud(s, Mount::op, testing::kTop | testing::kPlusY | testing::kMinusX, s.calibration, "op")};
+  for (const CameraCloud& c : clouds) {
+    EXPECT_GT(fraction_near(recon::transform_points(c.base_from_points, c.points), s, 0.004), 0.999) << c.name;
+  }
+  const FusionResult fused = fuse_clouds(clouds);
+  ASSERT_EQ(fused.cameras.size(), 2u);
+  EXPECT_GT(fraction_near(fused.points, s, 0.004), 0.995);
+  EXPECT_GT(fused.points.size(), 30000u);  // all five faces
+  EXPECT_LT(fused.cameras[1].correction.translation().norm(), 0.002);
+}
+
+TEST(Fusion, IcpCorrectsAHandEyeError) {
+  const Scene s = make_scene();
+  RigExtrinsics wrong = s.calibration;
+  wrong.X_cam_op_from_op = make_pose(so3_exp(Eigen::Vector3d(0.01, 0.0, 0.0)), Eigen::Vector3d(0.012, -0.01, 0.0)) *
+                           *s.calibration.X_cam_op_from_op;
+  // Top, +x and -y faces seen by both constrain all six degrees of freedom.
+  const unsigned shared = testing::kTop | testing::kPlusX | testing::kMinusY;
+  const std::vector<CameraCloud> clouds{camera_cloud(s, Mount::base, shared, s.calibration, "base"),
+                                        camera_cloud(s, Mount::op, shared | testing::kPlusY, wrong, "op")};
+  FusionOptions no_icp;
+  no_icp.use_icp = false;
+  EXPECT_LT(fraction_near(fuse_clouds(clouds, no_icp).points, s, 0.004), 0.8);
+  const FusionResult fused = fuse_clouds(clouds);
+  EXPECT_TRUE(fused.cameras[1].icp_applied);
+  EXPECT_GT(fraction_near(fused.points, s, 0.004), 0.98);
+}
+
+}  // namespace
+}  // namespace orslam::fusion

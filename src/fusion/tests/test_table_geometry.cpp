@@ -1,0 +1,50 @@
+#include <gtest/gtest.h>
+
+#include "box_cloud.h"
+#include "core/error.h"
+#include "fusion/table_geometry.h"
+
+namespace orslam::fusion {
+namespace {
+
+TEST(TableGeometry, RecoversPlaneBoxAndPose) {
+  const Pose base_from_true = make_pose(so3_exp(Eigen::Vector3d(0.0, 0.0, 0.5)), Eigen::Vector3d(1.5, -0.4, 0.95));
+  const unsigned faces = testing::kTop | testing::kMinusX | testing::kPlusX | testing::kMinusY | testing::kPlusY;
+  const recon::Points points =
+      recon::transform_points(base_from_true, testing::box_faces(1.9, 0.55, 0.85, faces, 0.01, 0.002f));
+  for (const bool tilted_hint : {false, true}) {
+    TableGeometryOptions options;
+    if (tilted_hint) options.up = Eigen::Vector3d(0.1, 0.0, 1.0);
+    const TableGeometry table = estimate_table_geometry(points, options);
+    EXPECT_GT(table.normal.z(), std::cos(0.5 * M_PI / 180.0));
+    EXPECT_NEAR(-table.offset, 0.95, 0.003);  // top plane z = 0.95
+    EXPECT_LT(table.plane_rmse, 0.004);
+    EXPECT_NEAR(table.size.x(), 1.9, 0.02);
+    EXPECT_NEAR(table.size.y(), 0.55, 0.02);
+    EXPECT_NEAR(table.size.z(), 0.85, 0.02);
+    EXPECT_LT((table.base_from_table.translation() - base_from_true.translation()).norm(), 0.01);
+    // x along the long side (either direction).
+    EXPECT_GT(std::abs(table.base_from_table.rotation().col(0).dot(base_from_true.rotation().col(0))), 0.9995);
+    EXPECT_NEAR(table.box_centre_base.z(), 0.95 - 0.425, 0.01);
+  }
+}
+
+TEST(TableGeometry, WithoutUpTheLargestPlaneWinsAndFacesAwayFromTheBody) {
+  // Top larger than the sides: the top is found without a hint, its normal pointing up.
+  const recon::Points points = testing::box_faces(1.8, 0.7, 0.3, testing::kTop | testing::kMinusY | testing::kPlusX, 0.01);
+  TableGeometryOptions options;
+  options.up.reset();
+  const TableGeometry table = estimate_table_geometry(points, options);
+  EXPECT_GT(table.normal.z(), 0.9999);
+  EXPECT_NEAR(table.size.z(), 0.3, 0.02);
+}
+
+TEST(TableGeometry, RejectsTooFewPoints) {
+  EXPECT_THROW(estimate_table_geometry(recon::Points(10, Eigen::Vector3f::Zero())), DegenerateInputError);
+  TableGeometryOptions options;
+  options.ransac_iterations = 0;
+  EXPECT_THROW(options.validate(), ConfigError);
+}
+
+}  // namespace
+}  // namespace orslam::fusion
