@@ -32,7 +32,8 @@ class EvalCli : public ::testing::Test {
  protected:
   void SetUp() override {
     if (!std::filesystem::exists(ORSLAM_BINARY)) GTEST_SKIP() << "orslam binary not built";
-    dir_ = test::scratch_dir("eval_cli");
+    // One folder per test: CTest runs the tests of this fixture in parallel processes.
+    dir_ = test::scratch_dir(std::string("eval_cli_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
     const Trajectory gt = test::smooth_trajectory(120);
     Trajectory est = gt;
     for (std::size_t i = 0; i < est.size(); ++i) est[i].pose.translation().x() += (i % 2 ? 0.003 : -0.003);
