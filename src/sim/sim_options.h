@@ -1,0 +1,48 @@
+#pragma once
+// Options of `orslam simulate` (issue 3). Defaults in the struct, presets fill the
+// preset-dependent ones, a YAML file may override any field by its name.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include "geometry/camera.h"
+#include "sim/sensor.h"
+
+namespace orslam::sim {
+
+struct SimOptions {
+  std::string preset = "static";  // static | dynamic | lowlight | calibration
+  int frames = 300;
+  std::uint64_t seed = 1;
+  int width = 1280;
+  int height = 720;
+  int people = -1;  // -1: preset default (0 static/calibration, 3 dynamic/lowlight)
+  double fps = 30.0;
+  double start_time = 1000.0;         // timestamp of the BASE camera's first frame (s)
+  double camera_time_offset = 0.0043; // OP camera frames this much after BASE frames (s)
+  double hfov_deg = 75.0;             // horizontal field of view of both cameras
+  bool distortion = false;            // Azure Kinect-like radial/tangential distortion
+  std::filesystem::path texture_dir = "../shared/data/textures";
+  double dock_duration = 12.0;        // s, the base's approach to the table
+  double lowlight_scale = 0.02;       // room light in the lowlight preset (surgical light stays on)
+  SensorModel sensor;
+  // Calibration preset.
+  int calibration_captures = 20;
+  int calibration_supersample = 4;    // per axis; anti-aliases the board edges
+  bool calibration_noise = true;      // sensor noise on capture images
+  double square_size = 0.04;          // m
+  bool quiet = false;
+
+  // Throws ConfigError on an unknown preset or an out-of-range value.
+  void validate() const;
+  int effective_people() const;
+  double light_scale() const;
+  PinholeCamera camera() const;  // intrinsics of both cameras
+};
+
+// Overrides fields from a YAML mapping of field names (sensor fields under `sensor:`);
+// ConfigError naming the file and key on an unknown key or a bad value.
+void apply_options_yaml(SimOptions& options, const std::filesystem::path& path);
+void write_options_yaml(const std::filesystem::path& path, const SimOptions& options);
+
+}  // namespace orslam::sim

@@ -1,0 +1,36 @@
+#pragma once
+// Sequences simulated once per test binary run, shared by the tests.
+#include <filesystem>
+#include <map>
+#include <string>
+
+#include "sim/simulate.h"
+
+namespace orslam::sim::testing {
+
+inline std::filesystem::path test_dir(const std::string& name) { return std::filesystem::path(ORSLAM_TEST_TMP) / "sim" / name; }
+
+inline SimOptions small_options(const std::string& preset, int frames, int width, int height) {
+  SimOptions o;
+  o.preset = preset;
+  o.frames = frames;
+  o.width = width;
+  o.height = height;
+  o.seed = 7;
+  o.quiet = true;
+  o.texture_dir = std::filesystem::path(ORSLAM_SHARED_DATA) / "textures";
+  return o;
+}
+
+// Simulates into test_dir(name) the first time it is asked for in this process.
+inline const std::filesystem::path& simulated(const std::string& name, const SimOptions& options) {
+  static std::map<std::string, std::filesystem::path> done;
+  auto it = done.find(name);
+  if (it != done.end()) return it->second;
+  const auto dir = test_dir(name);
+  std::filesystem::remove_all(dir);
+  simulate(options, dir);
+  return done[name] = dir;
+}
+
+}  // namespace orslam::sim::testing
