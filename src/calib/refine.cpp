@@ -57,22 +57,40 @@ struct Intrinsics {
   }
 };
 
-// Hand camera: p = X * T_i * W * P with W = base_from_board = Z^-1.
+// Hand camera: p = X * exp(d) * T_i * W * P with W = base_from_board = Z^-1 and the robot
+// pose correction d = [rho; theta] (rotation vector): exp(d) q = R(theta) q + rho to first order.
 struct HandCornerCost {
   const Intrinsics* intrinsics;
   Eigen::Vector3d point_board;  // P_board
   Eigen::Vector2d observed;
   Pose hand_from_base;
+  double inv_sigma;
 
   template <typename T>
-  bool operator()(const T* qx, const T* tx, const T* qw, const T* tw, T* residual) const {
+  bool operator()(const T* qx, const T* tx, const T* qw, const T* tw, const T* d, T* residual) const {
     const Eigen::Matrix<T, 3, 1> p_base = transform(qw, tw, Eigen::Matrix<T, 3, 1>(point_board.cast<T>()));
-    const Eigen::Matrix<T, 3, 1> p_hand = hand_from_base.linear().cast<T>() * p_base + hand_from_base.translation().cast<T>();
+    const Eigen::Matrix<T, 3, 1> p_measured = hand_from_base.linear().cast<T>() * p_base + hand_from_base.translation().cast<T>();
+    Eigen::Matrix<T, 3, 1> p_hand;
+    ceres::AngleAxisRotatePoint(d + 3, p_measured.data(), p_hand.data());
+    p_hand += Eigen::Map<const Eigen::Matrix<T, 3, 1>>(d);
     const Eigen::Matrix<T, 3, 1> p_cam = transform(qx, tx, p_hand);
     T uv[2];
     intrinsics->project(p_cam, uv);
-    residual[0] = uv[0] - observed.x();
-    residual[1] = uv[1] - observed.y();
+    residual[0] = (uv[0] - observed.x()) * inv_sigma;
+    residual[1] = (uv[1] - observed.y()) * inv_sigma;
+    return true;
+  }
+};
+
+// Gaussian prior of a robot pose correction d = [rho; theta].
+struct RobotPriorCost {
+  double inv_translation_sigma;
+  double inv_rotation_sigma;
+
+  template <typename T>
+  bool operator()(const T* d, T* residual) const {
+    for (int i = 0; i < 3; ++i) residual[i] = d[i] * inv_translation_sigma;
+    for (int i = 3; i < 6; ++i) residual[i] = d[i] * inv_rotation_sigma;
     return true;
   }
 };
@@ -82,14 +100,15 @@ struct StaticCornerCost {
   const Intrinsics* intrinsics;
   Eigen::Vector3d point_board;
   Eigen::Vector2d observed;
+  double inv_sigma;
 
   template <typename T>
   bool operator()(const T* qy, const T* ty, const T* qw, const T* tw, T* residual) const {
     const Eigen::Matrix<T, 3, 1> p_cam = transform(qy, ty, transform(qw, tw, Eigen::Matrix<T, 3, 1>(point_board.cast<T>())));
     T uv[2];
     intrinsics->project(p_cam, uv);
-    residual[0] = uv[0] - observed.x();
-    residual[1] = uv[1] - observed.y();
+    residual[0] = (uv[0] - observed.x()) * inv_sigma;
+    residual[1] = (uv[1] - observed.y()) * inv_sigma;
     return true;
   }
 };
@@ -178,6 +197,8 @@ void solve(ceres::Problem& problem, int max_iterations, ceres::Solver::Summary& 
 void RefineOptions::validate() const {
   if (max_iterations < 1) throw ConfigError("refinement needs at least one iteration");
   if (huber_px < 0.0) throw ConfigError("huber_px must be >= 0");
+  if (!(pixel_sigma > 0.0)) throw ConfigError("pixel_sigma must be positive");
+  if (robot_rotation_sigma_rad < 0.0 || robot_translation_sigma_m < 0.0) throw ConfigError("robot sigmas must be >= 0");
 }
 
 void ReprojectionInput::validate() const {
@@ -217,18 +238,28 @@ ReprojectionRefinement refine_reprojection(const ReprojectionInput& input, const
   const auto loss = [&]() -> ceres::LossFunction* {
     return options.huber_px > 0.0 ? new ceres::HuberLoss(options.huber_px) : nullptr;
   };
+  const double inv_sigma = 1.0 / options.pixel_sigma;
+  const bool correct_robot = options.robot_rotation_sigma_rad > 0.0 && options.robot_translation_sigma_m > 0.0;
+  std::vector<std::array<double, 6>> corrections(input.hand_corners.size(), std::array<double, 6>{});
   for (std::size_t i = 0; i < input.hand_corners.size(); ++i) {
     for (std::size_t k = 0; k < object.size(); ++k) {
-      auto* cost = new ceres::AutoDiffCostFunction<HandCornerCost, 2, 4, 3, 4, 3>(
-          new HandCornerCost{&hand_intrinsics, object[k], input.hand_corners[i][k], input.hand_from_base[i]});
-      problem.AddResidualBlock(cost, loss(), x.q.data(), x.t.data(), w.q.data(), w.t.data());
+      auto* cost = new ceres::AutoDiffCostFunction<HandCornerCost, 2, 4, 3, 4, 3, 6>(
+          new HandCornerCost{&hand_intrinsics, object[k], input.hand_corners[i][k], input.hand_from_base[i], inv_sigma});
+      problem.AddResidualBlock(cost, loss(), x.q.data(), x.t.data(), w.q.data(), w.t.data(), corrections[i].data());
+    }
+    if (correct_robot) {
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<RobotPriorCost, 6, 6>(new RobotPriorCost{
+                                   1.0 / options.robot_translation_sigma_m, 1.0 / options.robot_rotation_sigma_rad}),
+                               nullptr, corrections[i].data());
+    } else {
+      problem.SetParameterBlockConstant(corrections[i].data());
     }
   }
   if (with_static) {
     for (const auto& corners : input.static_corners) {
       for (std::size_t k = 0; k < object.size(); ++k) {
         auto* cost = new ceres::AutoDiffCostFunction<StaticCornerCost, 2, 4, 3, 4, 3>(
-            new StaticCornerCost{&static_intrinsics, object[k], corners[k]});
+            new StaticCornerCost{&static_intrinsics, object[k], corners[k], inv_sigma});
         problem.AddResidualBlock(cost, loss(), y.q.data(), y.t.data(), w.q.data(), w.t.data());
       }
     }

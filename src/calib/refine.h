@@ -16,7 +16,12 @@ namespace orslam::calib {
 
 struct RefineOptions {
   int max_iterations = 200;
-  double huber_px = 2.0;  // robust loss on corner residuals; 0 = plain least squares
+  double huber_px = 2.0;      // robust loss on whitened corner residuals (in sigmas); 0 = plain least squares
+  double pixel_sigma = 0.3;   // corner detection noise, px
+  // The robot's poses are measurements too: each capture gets a small correction of its
+  // T_i with a Gaussian prior of these deviations (0 disables, trusting the kinematics exactly).
+  double robot_rotation_sigma_rad = 0.001;
+  double robot_translation_sigma_m = 0.001;
   void validate() const;
 };
 
@@ -44,8 +49,8 @@ struct ReprojectionRefinement {
 };
 
 // Minimizes the reprojection error of all corners in all captures over X, the board pose
-// Z and (with a static camera) Y:
-//   hand camera:   p = X * T_i * Z^-1 * P_board
+// Z, (with a static camera) Y and the per-capture robot pose corrections d_i:
+//   hand camera:   p = X * exp(d_i) * T_i * Z^-1 * P_board,  prior d_i ~ N(0, robot sigmas)
 //   static camera: p = Y * Z^-1 * P_board      (Y = cam_base_from_base, the paper's K_i^-1 Z)
 ReprojectionRefinement refine_reprojection(const ReprojectionInput& input, const Pose& cam_from_hand,
                                            const Pose& board_from_base, const std::optional<Pose>& static_cam_from_base,
