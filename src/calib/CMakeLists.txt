@@ -3,5 +3,6 @@ orslam_add_module(calib
   DEPS orslam_io orslam_geometry opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d Ceres::ceres)
 target_include_directories(orslam_calib PUBLIC ${OpenCV_INCLUDE_DIRS})
 orslam_add_test(calib
-  SOURCES tests/test_handeye.cpp tests/test_board.cpp tests/test_rig_calibration.cpp tests/synthetic_rig.cpp
-  DEPS orslam_calib)
+  SOURCES tests/test_handeye.cpp tests/test_board.cpp tests/test_rig_calibration.cpp tests/test_franka.cpp tests/test_cli.cpp
+          tests/synthetic_rig.cpp
+  DEPS orslam_calib nlohmann_json::nlohmann_json)
