@@ -1,0 +1,102 @@
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include "core/error.h"
+#include "features/descriptor_matching.h"
+#include "features/orb_extractor.h"
+#include "features/quadtree.h"
+
+namespace orslam::features {
+namespace {
+
+// A textured synthetic image: random grey rectangles and circles, smoothed.
+cv::Mat textured_image(int width, int height, unsigned seed) {
+  cv::Mat image(height, width, CV_8UC1, cv::Scalar(128));
+  cv::RNG rng(seed);
+  for (int i = 0; i < width * height / 400; ++i) {
+    const cv::Point p(rng.uniform(0, width), rng.uniform(0, height));
+    const int r = rng.uniform(2, 14);
+    if (i % 2 == 0) {
+      cv::rectangle(image, p, p + cv::Point(r, r), cv::Scalar(rng.uniform(0, 255)), cv::FILLED);
+    } else {
+      cv::circle(image, p, r, cv::Scalar(rng.uniform(0, 255)), cv::FILLED);
+    }
+  }
+  cv::GaussianBlur(image, image, cv::Size(3, 3), 0.8);
+  return image;
+}
+
+TEST(OrbExtractor, FeatureBudgetScalesWithResolution) {
+  OrbOptions options;
+  EXPECT_EQ(options.features_for(640, 480), 1000);
+  EXPECT_EQ(options.features_for(1280, 960), 4000);
+  EXPECT_EQ(options.features_for(320, 240), 250);
+}
+
+TEST(OrbExtractor, ExtractsAboutTheBudgetSpreadOverTheImage) {
+  const cv::Mat image = textured_image(640, 480, 1);
+  const OrbExtractor extractor;
+  const OrbFeatures f = extractor.extract(image);
+  EXPECT_GT(f.keypoints.size(), 900u);
+  EXPECT_LE(f.keypoints.size(), 1000u);
+  ASSERT_EQ(f.descriptors.rows, static_cast<int>(f.keypoints.size()));
+  EXPECT_EQ(f.descriptors.cols, 32);
+  // Even distribution: every cell of a 4 x 4 grid holds a fair share of level-0 features.
+  int cells[16] = {};
+  int levels_seen[8] = {};
+  for (const auto& kp : f.keypoints) {
+    cells[std::min(3, static_cast<int>(kp.pt.x / 160)) * 4 + std::min(3, static_cast<int>(kp.pt.y / 120))]++;
+    ASSERT_GE(kp.octave, 0);
+    ASSERT_LT(kp.octave, 8);
+    levels_seen[kp.octave]++;
+  }
+  for (int c : cells) EXPECT_GT(c, 1000 / 16 / 3);
+  for (int l : levels_seen) EXPECT_GT(l, 0);
+}
+
+TEST(OrbExtractor, DescriptorsMatchAcrossAShift) {
+  const cv::Mat image = textured_image(700, 520, 2);
+  const cv::Mat a = image(cv::Rect(0, 0, 640, 480)).clone();
+  const cv::Mat b = image(cv::Rect(25, 13, 640, 480)).clone();
+  const OrbExtractor extractor;
+  const OrbFeatures fa = extractor.extract(a), fb = extractor.extract(b);
+  const auto matches = match_brute_force(fa.descriptors, fb.descriptors, kMatchThresholdLow, 0.8);
+  ASSERT_GT(matches.size(), 200u);
+  int consistent = 0;
+  for (const auto& m : matches) {
+    const cv::Point2f d = fa.keypoints[static_cast<std::size_t>(m.query)].pt -
+                          fb.keypoints[static_cast<std::size_t>(m.train)].pt;
+    if (std::abs(d.x - 25.0f) < 3.0f && std::abs(d.y - 13.0f) < 3.0f) ++consistent;
+  }
+  EXPECT_GT(consistent, static_cast<int>(0.9 * static_cast<double>(matches.size())));
+}
+
+TEST(OrbExtractor, RejectsBadInputAndOptions) {
+  const OrbExtractor extractor;
+  EXPECT_THROW(extractor.extract(cv::Mat()), DegenerateInputError);
+  EXPECT_THROW(extractor.extract(cv::Mat(480, 640, CV_8UC3)), DegenerateInputError);
+  OrbOptions bad;
+  bad.scale_factor = 1.0;
+  EXPECT_THROW(bad.validate(), ConfigError);
+  // A black image has no features but does not fail.
+  EXPECT_TRUE(extractor.extract(cv::Mat::zeros(480, 640, CV_8UC1)).keypoints.empty());
+}
+
+TEST(Quadtree, KeepsStrongestPerNodeAndRespectsTheCount) {
+  std::vector<cv::KeyPoint> kps;
+  for (int i = 0; i < 100; ++i) {
+    kps.emplace_back(cv::Point2f(1.0f + 0.01f * static_cast<float>(i), 1.0f), 7.0f, -1.0f, static_cast<float>(i));
+  }
+  kps.emplace_back(cv::Point2f(90.0f, 90.0f), 7.0f, -1.0f, 5.0f);
+  const auto out = distribute_quadtree(kps, 0, 100, 0, 100, 2);
+  ASSERT_EQ(out.size(), 2u);
+  // The cluster in one corner yields one point, its strongest; the isolated point survives.
+  float responses[2] = {out[0].response, out[1].response};
+  std::sort(responses, responses + 2);
+  EXPECT_FLOAT_EQ(responses[0], 5.0f);
+  EXPECT_FLOAT_EQ(responses[1], 99.0f);
+}
+
+}  // namespace
+}  // namespace orslam::features
