@@ -1,0 +1,219 @@
+// orslam slam: ORB-feature RGB-D SLAM on a TUM sequence or one camera of a rig sequence.
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <fstream>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
+#include <spdlog/spdlog.h>
+
+#include "command.h"
+#include "core/error.h"
+#include "core/progress.h"
+#include "io/images.h"
+#include "io/ply.h"
+#include "io/rig.h"
+#include "io/trajectory.h"
+#include "io/tum_sequence.h"
+#include "io/yaml_util.h"
+#include "slam/system.h"
+
+namespace {
+
+using namespace orslam;
+
+struct SlamArgs {
+  std::string tum, intrinsics, rig, camera, out, config;
+  bool sequential = false, json = false, quiet = false;
+  std::string dynamic;
+};
+
+// Reads one frame; a missing or broken file becomes a reported problem, not an exception.
+slam::FrameInput load_frame(const RgbdFrame& f, std::uint64_t index, int width, int height) {
+  slam::FrameInput in;
+  in.index = index;
+  in.timestamp = f.timestamp;
+  try {
+    cv::Mat color = read_color_image(f.rgb, width, height);
+    cv::cvtColor(color, in.gray, cv::COLOR_BGR2GRAY);
+  } catch (const Error& e) {
+    in.problem = e.what();
+    return in;
+  }
+  try {
+    if (!f.depth.empty()) in.depth = read_depth_image(f.depth, width, height);
+  } catch (const Error& e) {
+    in.problem = e.what();
+  }
+  if (!in.depth.empty() && cv::countNonZero(in.depth) == 0) in.depth.release();
+  try {
+    if (!f.labels.empty()) in.labels = read_label_image(f.labels, width, height);
+  } catch (const Error& e) {
+    in.problem = e.what();
+  }
+  return in;
+}
+
+// A reader thread with a bounded queue so that decoding overlaps tracking (threaded mode).
+class FrameReader {
+ public:
+  FrameReader(const std::vector<RgbdFrame>& frames, int width, int height)
+      : thread_([this, &frames, width, height] {
+          for (std::size_t i = 0; i < frames.size(); ++i) {
+            slam::FrameInput in = load_frame(frames[i], i, width, height);
+            std::unique_lock lock(mutex_);
+            cv_.wait(lock, [this] { return queue_.size() < 4 || stop_; });
+            if (stop_) return;
+            queue_.push_back(std::move(in));
+            cv_.notify_all();
+          }
+        }) {}
+  ~FrameReader() {
+    {
+      std::lock_guard lock(mutex_);
+      stop_ = true;
+    }
+    cv_.notify_all();
+    thread_.join();
+  }
+  slam::FrameInput next() {
+    std::unique_lock lock(mutex_);
+    cv_.wait(lock, [this] { return !queue_.empty(); });
+    slam::FrameInput in = std::move(queue_.front());
+    queue_.pop_front();
+    cv_.notify_all();
+    return in;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::deque<slam::FrameInput> queue_;
+  bool stop_ = false;
+  std::thread thread_;
+};
+
+int run_slam(const SlamArgs& args) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  slam::SlamOptions options = args.config.empty() ? slam::SlamOptions{} : slam::read_slam_options(args.config);
+  if (args.sequential) options.sequential = true;
+  if (!args.dynamic.empty()) options.tracking.dynamic_mode = args.dynamic;
+  options.validate();
+
+  CameraIntrinsics intrinsics;
+  std::vector<RgbdFrame> frames;
+  if (!args.tum.empty()) {
+    if (args.intrinsics.empty()) throw ConfigError("--tum needs --intrinsics fr1|fr2|fr3|FILE");
+    intrinsics = intrinsics_from_argument(args.intrinsics);
+    TumSequence seq = open_tum_sequence(args.tum, intrinsics);
+    frames = std::move(seq.frames);
+  } else {
+    if (args.camera.empty()) throw ConfigError("--rig needs --camera NAME");
+    RigSequence seq = open_rig_sequence(args.rig);
+    const RigCameraStream& stream = seq.stream(args.camera);
+    intrinsics = stream.camera.intrinsics;
+    frames = stream.frames;
+  }
+  if (frames.empty()) throw InputError(args.tum.empty() ? args.rig : args.tum, "the sequence has no frames");
+  const std::filesystem::path out = args.out;
+  std::filesystem::create_directories(out);
+  save_yaml_file(out / "slam_config.yaml", slam::slam_options_to_yaml(options));
+
+  const int width = intrinsics.camera.width, height = intrinsics.camera.height;
+  slam::System system(options, intrinsics);
+  {
+    Progress progress("slam", frames.size(), args.quiet || args.json);
+    if (options.sequential) {
+      for (std::size_t i = 0; i < frames.size(); ++i) {
+        system.process(load_frame(frames[i], i, width, height));
+        progress.step();
+      }
+    } else {
+      FrameReader reader(frames, width, height);
+      for (std::size_t i = 0; i < frames.size(); ++i) {
+        system.process(reader.next());
+        progress.step();
+      }
+    }
+    system.finish();
+    progress.finish();
+  }
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+
+  write_trajectory(out / "trajectory.txt", system.trajectory(), "orslam slam: world_from_cam of every tracked frame");
+  write_trajectory(out / "keyframes.txt", system.keyframe_trajectory(), "orslam slam: world_from_cam of the keyframes");
+  write_ply(out / "map.ply", system.landmark_cloud());
+  const auto records = system.records();
+  {
+    std::ofstream lost(out / "lost.txt");
+    lost << "# timestamp frame_index reason\n";
+    for (const auto& r : records) {
+      if (!r.tracked) lost << fmt::format("{:.6f} {} {}\n", r.timestamp, r.index, r.note.empty() ? "lost" : r.note);
+    }
+  }
+  const slam::SlamStats s = system.stats();
+  const double duration = frames.back().timestamp - frames.front().timestamp;
+  nlohmann::json j;
+  j["frames"] = s.frames;
+  j["tracked"] = s.tracked;
+  j["lost"] = s.lost;
+  j["keyframes"] = s.keyframes;
+  j["landmarks"] = s.landmarks;
+  j["loops_closed"] = s.loops_closed;
+  j["relocalizations"] = s.relocalizations;
+  j["tracking_ms"] = {{"median", s.tracking_ms_median}, {"p95", s.tracking_ms_p95}, {"max", s.tracking_ms_max}};
+  j["wall_time_s"] = wall_s;
+  j["sequence_duration_s"] = duration;
+  j["real_time_factor"] = wall_s > 0 ? duration / wall_s : 0.0;
+  j["mode"] = options.sequential ? "sequential" : "threaded";
+  j["dynamic_mode"] = options.tracking.dynamic_mode;
+  j["mapping"] = {{"culled_landmarks", s.mapping.culled_landmarks}, {"triangulated", s.mapping.triangulated},
+                  {"fused", s.mapping.fused}, {"culled_keyframes", s.mapping.culled_keyframes}};
+  nlohmann::json per_frame = nlohmann::json::array();
+  for (const auto& r : records) {
+    per_frame.push_back({{"index", r.index}, {"timestamp", r.timestamp}, {"tracked", r.tracked}, {"inliers", r.inliers},
+                         {"dynamic_rejected", r.dynamic_rejected}, {"tracking_ms", r.tracking_ms}});
+  }
+  j["per_frame"] = per_frame;
+  std::ofstream(out / "stats.json") << j.dump(2) << "\n";
+  if (args.json) {
+    nlohmann::json summary = j;
+    summary.erase("per_frame");
+    fmt::print("{}\n", summary.dump(2));
+  } else if (!args.quiet) {
+    fmt::print("slam: {} frames, {} tracked, {} lost, {} keyframes, {} landmarks, {} loops, {} relocalizations\n",
+               s.frames, s.tracked, s.lost, s.keyframes, s.landmarks, s.loops_closed, s.relocalizations);
+    fmt::print("tracking per frame: median {:.1f} ms, p95 {:.1f} ms, max {:.1f} ms; wall {:.1f} s ({:.2f}x real time)\n",
+               s.tracking_ms_median, s.tracking_ms_p95, s.tracking_ms_max, wall_s, duration / wall_s);
+  }
+  return 0;
+}
+
+const cli::CommandRegistration kSlam{
+    "slam", "ORB-feature RGB-D SLAM on a TUM or rig sequence", [](CLI::App& sub) {
+      auto args = std::make_shared<SlamArgs>();
+      auto* tum = sub.add_option("--tum", args->tum, "TUM RGB-D sequence folder");
+      sub.add_option("--intrinsics", args->intrinsics, "fr1|fr2|fr3 or an intrinsics YAML file (with --tum)");
+      auto* rig = sub.add_option("--rig", args->rig, "rig sequence folder");
+      sub.add_option("--camera", args->camera, "camera name in the rig (with --rig)");
+      tum->excludes(rig);
+      rig->excludes(tum);
+      sub.add_option("--out", args->out, "output folder")->required();
+      sub.add_option("--config", args->config, "SLAM options YAML");
+      sub.add_option("--dynamic", args->dynamic, "dynamic landmark rejection: none|semantic|crf|crf+semantic");
+      sub.add_flag("--sequential", args->sequential, "run the stages in order (deterministic)");
+      sub.add_flag("--json", args->json, "print the statistics as JSON");
+      sub.add_flag("--quiet", args->quiet, "no progress output");
+      return [args]() {
+        if (args->tum.empty() == args->rig.empty()) throw ConfigError("give exactly one of --tum DIR or --rig DIR");
+        if (args->quiet || args->json) spdlog::set_level(spdlog::level::err);
+        return run_slam(*args);
+      };
+    }};
+
+}  // namespace

@@ -1,0 +1,63 @@
+#pragma once
+// Options of the SLAM system (defaults from ORB-SLAM2's RGB-D settings where they
+// exist). YAML fills them (keys = field names under the section names below).
+#include <filesystem>
+#include <string>
+
+#include <yaml-cpp/yaml.h>
+
+#include "features/orb_extractor.h"
+
+namespace orslam::slam {
+
+struct TrackingOptions {
+  double bf = 40.0;                 // virtual stereo baseline x fx (px m), ORB-SLAM2 TUM value
+  double close_depth_factor = 40.0; // close points: depth < factor * bf / fx (ORB-SLAM2 ThDepth)
+  int min_init_features = 500;      // features with depth needed to initialize
+  double motion_radius = 15.0;      // projection window (px at level 0) for the motion model
+  double local_radius = 3.0;        // window factor for the local map search
+  int max_local_keyframes = 80;
+  int min_inliers = 30;             // local map tracking success
+  int min_inliers_after_relocalization = 50;
+  int keyframe_max_frames = 30;     // a keyframe at least every this many frames (1 s at 30 Hz) if needed
+  double time_jump = 0.5;           // seconds between frames beyond which the motion model is dropped
+  std::string dynamic_mode = "none";  // none | semantic | crf | crf+semantic
+
+  void validate() const;
+};
+
+struct MappingOptions {
+  int triangulation_neighbours = 10;
+  int fuse_neighbours = 10;
+  int ba_iterations_first = 5;
+  int ba_iterations_second = 10;
+  double keyframe_redundancy = 0.9;  // keyframe culling: fraction of landmarks seen elsewhere
+  int max_new_depth_landmarks = 100;   // new close landmarks per keyframe (beyond the depth threshold)
+
+  void validate() const;
+};
+
+struct LoopOptions {
+  bool enabled = true;
+  std::filesystem::path vocabulary;  // empty: data/orb_vocabulary.bin beside the binary's source, if present
+  int min_keyframes = 10;            // no loop detection before this many keyframes
+  int min_inliers = 40;
+  bool global_ba = true;
+
+  void validate() const;
+};
+
+struct SlamOptions {
+  features::OrbOptions orb;
+  TrackingOptions tracking;
+  MappingOptions mapping;
+  LoopOptions loop;
+  bool sequential = false;
+
+  void validate() const;
+};
+
+SlamOptions read_slam_options(const std::filesystem::path& yaml_file);
+YAML::Node slam_options_to_yaml(const SlamOptions& options);
+
+}  // namespace orslam::slam

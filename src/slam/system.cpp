@@ -1,0 +1,197 @@
+#include "slam/system.h"
+
+#include <algorithm>
+#include <chrono>
+
+#include <spdlog/spdlog.h>
+
+namespace orslam::slam {
+namespace {
+
+FrameGeometry make_geometry(const SlamOptions& o, const CameraIntrinsics& intrinsics, const features::OrbExtractor& ex) {
+  const double bf = o.tracking.bf * intrinsics.camera.width / 640.0;  // the virtual baseline in metres stays fixed
+  const double close = o.tracking.close_depth_factor * bf / intrinsics.camera.fx;
+  return FrameGeometry::make(intrinsics.camera, intrinsics.depth_scale, bf, close, ex);
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const auto k = static_cast<std::size_t>(std::min<double>(static_cast<double>(v.size() - 1), std::floor(q * static_cast<double>(v.size() - 1) + 0.5)));
+  return v[k];
+}
+
+}  // namespace
+
+System::System(const SlamOptions& options, const CameraIntrinsics& intrinsics)
+    : options_(options),
+      extractor_(options.orb),
+      geometry_(make_geometry(options, intrinsics, extractor_)),
+      tracker_(options, geometry_),
+      mapper_(options, geometry_) {
+  options_.validate();
+  intrinsics.camera.validate();
+  if (!options_.sequential) mapping_thread_ = std::thread([this] { mapping_loop(); });
+}
+
+System::~System() { finish(); }
+
+const FrameRecord& System::process(const FrameInput& input) {
+  FrameRecord record;
+  record.index = input.index;
+  record.timestamp = input.timestamp;
+  if (input.gray.empty()) {
+    record.note = input.problem.empty() ? "no image" : input.problem;
+    records_.push_back(record);
+    spdlog::warn("frame {} ({:.6f}): {}", input.index, input.timestamp, record.note);
+    return records_.back();
+  }
+  const auto start = std::chrono::steady_clock::now();
+  Frame frame;
+  frame.index = input.index;
+  frame.timestamp = input.timestamp;
+  frame.labels = input.labels;
+  frame.features = make_frame_features(input.gray, input.depth, geometry_, extractor_);
+  std::size_t queued = 0;
+  if (!options_.sequential) {
+    std::lock_guard lock(queue_mutex_);
+    queued = mapping_queue_.size() + (mapping_busy_ ? 1 : 0);
+  }
+  TrackOutcome outcome;
+  {
+    std::lock_guard lock(map_mutex_);
+    outcome = tracker_.track(frame, map_, queued);
+    if (outcome.tracked) {
+      const KeyframeId ref = tracker_.reference_keyframe();
+      record.reference = ref;
+      record.reference_from_cam = map_.keyframe(ref).cam_from_world * frame.cam_from_world.inverse();
+    }
+  }
+  record.tracking_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  record.tracked = outcome.tracked;
+  record.inliers = outcome.inliers;
+  record.dynamic_rejected = outcome.dynamic_rejected;
+  record.note = outcome.note;
+  if (input.depth.empty()) record.note += record.note.empty() ? "no depth" : "; no depth";
+  if (!input.problem.empty()) record.note += (record.note.empty() ? "" : "; ") + input.problem;
+  if (outcome.relocalized) {
+    ++relocalizations_;
+    spdlog::info("frame {} ({:.6f}): relocalized", input.index, input.timestamp);
+  }
+  if (!outcome.tracked || !outcome.note.empty()) {
+    spdlog::warn("frame {} ({:.6f}): {}", input.index, input.timestamp, record.note);
+  }
+  records_.push_back(record);
+  if (outcome.new_keyframe != kNoId && !outcome.initialized_map) {
+    if (options_.sequential) {
+      map_keyframe(outcome.new_keyframe);
+    } else {
+      std::lock_guard lock(queue_mutex_);
+      mapping_queue_.push_back(outcome.new_keyframe);
+      queue_cv_.notify_all();
+    }
+  }
+  return records_.back();
+}
+
+void System::map_keyframe(KeyframeId id) {
+  BaJob job;
+  {
+    std::lock_guard lock(map_mutex_);
+    if (!map_.has_keyframe(id)) return;
+    mapper_.process_keyframe(map_, id);
+    job = prepare_local_ba(map_, id, geometry_, options_.mapping);
+  }
+  const BaResult result = solve_ba(job);
+  {
+    std::lock_guard lock(map_mutex_);
+    apply_ba(map_, job, result, geometry_);
+    if (map_.has_keyframe(id)) mapper_.cull_keyframes(map_, id);
+  }
+}
+
+void System::mapping_loop() {
+  while (true) {
+    KeyframeId id = kNoId;
+    {
+      std::unique_lock lock(queue_mutex_);
+      queue_cv_.wait(lock, [this] { return stopping_ || !mapping_queue_.empty(); });
+      if (mapping_queue_.empty()) return;  // stopping and drained
+      id = mapping_queue_.front();
+      mapping_queue_.pop_front();
+      mapping_busy_ = true;
+    }
+    map_keyframe(id);
+    {
+      std::lock_guard lock(queue_mutex_);
+      mapping_busy_ = false;
+    }
+    queue_cv_.notify_all();
+  }
+}
+
+void System::finish() {
+  if (finished_) return;
+  finished_ = true;
+  if (mapping_thread_.joinable()) {
+    {
+      std::lock_guard lock(queue_mutex_);
+      stopping_ = true;
+    }
+    queue_cv_.notify_all();
+    mapping_thread_.join();
+  }
+}
+
+Trajectory System::trajectory() const {
+  std::lock_guard lock(map_mutex_);
+  Trajectory out;
+  for (const auto& r : records_) {
+    if (!r.tracked) continue;
+    Pose live_from_ref;
+    const KeyframeId live = map_.resolve(r.reference, live_from_ref);
+    const Pose world_from_cam = map_.keyframe(live).world_from_cam() * live_from_ref * r.reference_from_cam;
+    out.push_back({r.timestamp, world_from_cam});
+  }
+  return out;
+}
+
+Trajectory System::keyframe_trajectory() const {
+  std::lock_guard lock(map_mutex_);
+  Trajectory out;
+  for (const auto& [id, kf] : map_.keyframes()) out.push_back({kf.timestamp, kf.world_from_cam()});
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.timestamp < b.timestamp; });
+  return out;
+}
+
+PointCloudData System::landmark_cloud() const {
+  std::lock_guard lock(map_mutex_);
+  PointCloudData cloud;
+  std::vector<LandmarkId> ids;
+  for (const auto& [id, lm] : map_.landmarks()) ids.push_back(id);
+  std::sort(ids.begin(), ids.end());
+  for (LandmarkId id : ids) cloud.points.push_back(map_.landmark(id).position.cast<float>());
+  return cloud;
+}
+
+SlamStats System::stats() const {
+  std::lock_guard lock(map_mutex_);
+  SlamStats s;
+  s.frames = records_.size();
+  std::vector<double> times;
+  for (const auto& r : records_) {
+    if (r.tracked) ++s.tracked;
+    if (r.tracking_ms > 0) times.push_back(r.tracking_ms);
+  }
+  s.lost = s.frames - s.tracked;
+  s.keyframes = map_.keyframe_count();
+  s.landmarks = map_.landmark_count();
+  s.relocalizations = relocalizations_;
+  s.tracking_ms_median = percentile(times, 0.5);
+  s.tracking_ms_p95 = percentile(times, 0.95);
+  s.tracking_ms_max = times.empty() ? 0.0 : *std::max_element(times.begin(), times.end());
+  s.mapping = mapper_.stats();
+  return s;
+}
+
+}  // namespace orslam::slam

@@ -1,0 +1,106 @@
+#pragma once
+// The SLAM system: owns the map and runs tracking, local mapping and loop closing
+// either in order on the caller's thread (sequential, deterministic) or as three
+// stages (tracking on the caller's thread | local mapping | loop closing) joined by
+// queues of keyframe ids.
+//
+// Ownership rules of the threaded mode: the Map belongs to the System and is only
+// touched while holding map_mutex_ (one mutex, no per-object locks). Tracking holds
+// it for one frame after feature extraction; local mapping for each step except the
+// BA solve, which works on a copy (BaJob) and writes back under the lock; loop
+// closing likewise for detection and correction. Stages exchange keyframe ids only.
+#include <condition_variable>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "io/intrinsics.h"
+#include "io/ply.h"
+#include "io/trajectory.h"
+#include "slam/frame.h"
+#include "slam/local_mapper.h"
+#include "slam/map.h"
+#include "slam/options.h"
+#include "slam/tracker.h"
+
+namespace orslam::slam {
+
+struct FrameInput {
+  std::uint64_t index = 0;
+  double timestamp = 0.0;
+  cv::Mat gray;    // CV_8UC1; empty when the image could not be read
+  cv::Mat depth;   // CV_16UC1; empty when missing
+  cv::Mat labels;  // optional CV_8UC1
+  std::string problem;  // why the input is bad (missing file, ...), empty when fine
+};
+
+struct FrameRecord {
+  std::uint64_t index = 0;
+  double timestamp = 0.0;
+  bool tracked = false;
+  KeyframeId reference = kNoId;
+  Pose reference_from_cam = Pose::Identity();
+  double tracking_ms = 0.0;
+  int inliers = 0;
+  int dynamic_rejected = 0;
+  std::string note;
+};
+
+struct SlamStats {
+  std::size_t frames = 0, tracked = 0, lost = 0;
+  std::size_t keyframes = 0, landmarks = 0;
+  int loops_closed = 0;
+  int relocalizations = 0;
+  double tracking_ms_median = 0, tracking_ms_p95 = 0, tracking_ms_max = 0;
+  MappingStats mapping;
+};
+
+class System {
+ public:
+  System(const SlamOptions& options, const CameraIntrinsics& intrinsics);
+  ~System();
+  System(const System&) = delete;
+  System& operator=(const System&) = delete;
+
+  // Tracks one frame (and, sequentially, maps and closes loops). Never throws for bad
+  // input: a bad frame is recorded as lost with the reason.
+  const FrameRecord& process(const FrameInput& input);
+  // Drains the queues and stops the threads; call before reading results.
+  void finish();
+
+  // world_from_cam of every tracked frame, corrected through its reference keyframe.
+  Trajectory trajectory() const;
+  std::vector<FrameRecord> records() const { return records_; }
+  Trajectory keyframe_trajectory() const;
+  PointCloudData landmark_cloud() const;
+  SlamStats stats() const;
+
+ private:
+  void map_keyframe(KeyframeId id);  // local mapping of one keyframe (takes the lock per step)
+  void mapping_loop();
+
+  SlamOptions options_;
+  features::OrbExtractor extractor_;
+  FrameGeometry geometry_;
+  Map map_;
+  mutable std::mutex map_mutex_;
+  Tracker tracker_;
+  LocalMapper mapper_;
+  std::vector<FrameRecord> records_;
+  int relocalizations_ = 0;
+
+  // Queues of the threaded mode.
+  std::mutex queue_mutex_;
+  std::condition_variable queue_cv_;
+  std::deque<KeyframeId> mapping_queue_;
+  bool mapping_busy_ = false, stopping_ = false;
+  std::thread mapping_thread_;
+  bool finished_ = false;
+};
+
+}  // namespace orslam::slam

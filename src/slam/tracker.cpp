@@ -1,0 +1,413 @@
+#include "slam/tracker.h"
+
+#include <algorithm>
+#include <unordered_set>
+
+#include <fmt/format.h>
+#include <opencv2/calib3d.hpp>
+
+#include "slam/matcher.h"
+
+namespace orslam::slam {
+
+Tracker::Tracker(const SlamOptions& options, const FrameGeometry& geometry) : options_(options), g_(geometry) {
+  intrinsics_ = {g_.camera.fx, g_.camera.fy, g_.camera.cx, g_.camera.cy, g_.bf};
+}
+
+TrackOutcome Tracker::track(Frame& frame, Map& map, std::size_t mapping_queue) {
+  TrackOutcome out;
+  frame.reset_matches();
+  if (state_ == TrackingState::not_initialized) {
+    if (!initialize(frame, map)) {
+      out.note = "not enough features with depth to initialize";
+      return out;
+    }
+    out.tracked = out.initialized_map = true;
+    out.new_keyframe = reference_;
+    out.inliers = frame.tracked_count();
+    return out;
+  }
+  if (last_ && frame.timestamp - last_->timestamp > options_.tracking.time_jump) {
+    out.note = fmt::format("time jump of {:.3f} s: motion model dropped", frame.timestamp - last_->timestamp);
+    velocity_.reset();
+  }
+  bool ok = false;
+  if (state_ == TrackingState::ok) {
+    const bool just_relocalized = relocalized_once_ && frame.index < last_relocalization_frame_ + 2;
+    if (velocity_ && !just_relocalized) ok = track_motion_model(frame, map);
+    if (!ok) ok = track_reference_keyframe(frame, map);
+  } else {
+    ok = relocalize(frame, map);
+    if (ok) {
+      out.relocalized = true;
+      last_relocalization_frame_ = frame.index;
+      relocalized_once_ = true;
+    }
+  }
+  if (ok) ok = track_local_map(frame, map);
+  out.dynamic_rejected = last_dynamic_rejected_;
+  if (!ok) {
+    state_ = TrackingState::lost;
+    velocity_.reset();
+    if (out.note.empty()) out.note = frame.features.size() < 50 ? "too few features (black or blank image?)" : "tracking lost";
+    frame.reset_matches();
+    last_.reset();
+    return out;
+  }
+  state_ = TrackingState::ok;
+  out.tracked = true;
+  out.inliers = matches_inliers_;
+  if (last_) velocity_ = frame.cam_from_world * last_->cam_from_world.inverse();
+  if (need_keyframe(frame, map, mapping_queue)) out.new_keyframe = create_keyframe(frame, map);
+  // Outliers leave the frame before it becomes the last frame.
+  for (std::size_t i = 0; i < frame.landmarks.size(); ++i) {
+    if (frame.outlier[i]) frame.landmarks[i] = kNoId;
+  }
+  last_ = frame;
+  last_reference_ = reference_;
+  last_reference_from_cam_ = map.keyframe(reference_).cam_from_world * frame.cam_from_world.inverse();
+  return out;
+}
+
+bool Tracker::initialize(Frame& frame, Map& map) {
+  int with_depth = 0;
+  for (float d : frame.features.depth) with_depth += d > 0 ? 1 : 0;
+  if (with_depth < options_.tracking.min_init_features) return false;
+  frame.cam_from_world = Pose::Identity();
+  Keyframe kf;
+  kf.frame_index = frame.index;
+  kf.timestamp = frame.timestamp;
+  kf.features = frame.features;
+  kf.cam_from_world = frame.cam_from_world;
+  kf.fixed = true;
+  const KeyframeId id = map.add_keyframe(std::move(kf));
+  create_depth_landmarks(map, id, g_, std::numeric_limits<int>::max(), frame.dynamic);
+  frame.landmarks = map.keyframe(id).landmarks;
+  reference_ = id;
+  last_keyframe_frame_ = frame.index;
+  state_ = TrackingState::ok;
+  local_keyframes_ = {id};
+  last_ = frame;
+  last_reference_ = id;
+  matches_inliers_ = frame.tracked_count();
+  return true;
+}
+
+int create_depth_landmarks(Map& map, KeyframeId keyframe_id, const FrameGeometry& g, int max_far,
+                           const std::vector<char>& skip) {
+  Keyframe& kf = map.keyframe(keyframe_id);
+  std::vector<std::pair<float, int>> by_depth;
+  for (std::size_t i = 0; i < kf.features.size(); ++i) {
+    if (kf.features.depth[i] > 0 && (skip.empty() || !skip[i])) by_depth.emplace_back(kf.features.depth[i], static_cast<int>(i));
+  }
+  std::sort(by_depth.begin(), by_depth.end());
+  const Pose world_from_cam = kf.world_from_cam();
+  int made = 0, considered = 0;
+  for (const auto& [depth, i] : by_depth) {
+    const auto ui = static_cast<std::size_t>(i);
+    const LandmarkId existing = map.keyframe(keyframe_id).landmarks[ui];
+    if (existing == kNoId || !map.has_landmark(existing)) {
+      const LandmarkId lm = map.add_landmark(world_from_cam * kf.features.back_project(g, ui), keyframe_id);
+      map.add_observation(lm, keyframe_id, i);
+      map.update_landmark(lm, g);
+      ++made;
+    }
+    ++considered;
+    if (depth > g.close_depth && considered > max_far) break;
+  }
+  return made;
+}
+
+int Tracker::classify_dynamic(Frame& frame, const Map& map) {
+  std::fill(frame.dynamic.begin(), frame.dynamic.end(), 0);
+  last_dynamic_rejected_ = dynamic_ ? dynamic_(frame, map) : 0;
+  return last_dynamic_rejected_;
+}
+
+int Tracker::optimize_frame(Frame& frame, const Map& map) {
+  std::vector<PoseObservation> obs;
+  std::vector<std::size_t> feature_of;
+  for (std::size_t i = 0; i < frame.landmarks.size(); ++i) {
+    frame.outlier[i] = 0;
+    if (frame.landmarks[i] == kNoId || frame.dynamic[i]) continue;
+    const Landmark* lm = map.find_landmark(frame.landmarks[i]);
+    if (lm == nullptr) {
+      frame.landmarks[i] = kNoId;
+      continue;
+    }
+    obs.push_back({lm->position, frame.features.points[i], frame.features.u_right[i],
+                   g_.inv_sigma2[static_cast<std::size_t>(frame.features.level(i))]});
+    feature_of.push_back(i);
+  }
+  if (obs.size() < 10) return 0;
+  const PoseOptimizerResult r = optimize_pose(intrinsics_, frame.cam_from_world, obs);
+  frame.cam_from_world = r.cam_from_world;
+  for (std::size_t k = 0; k < obs.size(); ++k) frame.outlier[feature_of[k]] = r.inlier[k] ? 0 : 1;
+  return r.inliers;
+}
+
+int Tracker::discard_outliers(Frame& frame, const Map& map) {
+  int kept = 0;
+  for (std::size_t i = 0; i < frame.landmarks.size(); ++i) {
+    if (frame.landmarks[i] == kNoId) continue;
+    if (frame.outlier[i]) {
+      frame.landmarks[i] = kNoId;
+      frame.outlier[i] = 0;
+    } else if (!frame.dynamic[i] && map.has_landmark(frame.landmarks[i])) {
+      ++kept;
+    }
+  }
+  return kept;
+}
+
+bool Tracker::track_motion_model(Frame& frame, Map& map) {
+  frame.cam_from_world = *velocity_ * last_->cam_from_world;
+  frame.reset_matches();
+  int matches = search_last_frame(frame, *last_, map, g_, options_.tracking.motion_radius);
+  if (matches < 20) {
+    frame.reset_matches();
+    matches = search_last_frame(frame, *last_, map, g_, 2.0 * options_.tracking.motion_radius);
+  }
+  if (matches < 20) return false;
+  classify_dynamic(frame, map);
+  optimize_frame(frame, map);
+  return discard_outliers(frame, map) >= 10;
+}
+
+bool Tracker::track_reference_keyframe(Frame& frame, Map& map) {
+  const Keyframe* ref = map.find_keyframe(reference_);
+  if (ref == nullptr || !last_) return false;
+  frame.reset_matches();
+  if (match_keyframe(frame, *ref, map, 0.7) < 15) return false;
+  frame.cam_from_world = last_->cam_from_world;
+  classify_dynamic(frame, map);
+  optimize_frame(frame, map);
+  return discard_outliers(frame, map) >= 10;
+}
+
+bool Tracker::relocalize(Frame& frame, Map& map) {
+  if (frame.features.size() < 50) return false;
+  std::vector<KeyframeId> candidates;
+  if (candidates_) {
+    candidates = candidates_(frame, map);
+  } else {
+    // Without place recognition: the most recent keyframes.
+    for (auto it = map.keyframes().rbegin(); it != map.keyframes().rend() && candidates.size() < 20; ++it) {
+      candidates.push_back(it->first);
+    }
+  }
+  const cv::Matx33d K(g_.camera.fx, 0, g_.camera.cx, 0, g_.camera.fy, g_.camera.cy, 0, 0, 1);
+  for (KeyframeId kf_id : candidates) {
+    const Keyframe* kf = map.find_keyframe(kf_id);
+    if (kf == nullptr) continue;
+    frame.reset_matches();
+    if (match_keyframe(frame, *kf, map, 0.75) < 15) continue;
+    std::vector<cv::Point3f> object;
+    std::vector<cv::Point2f> image;
+    std::vector<std::size_t> feature_of;
+    for (std::size_t i = 0; i < frame.landmarks.size(); ++i) {
+      if (frame.landmarks[i] == kNoId) continue;
+      const Eigen::Vector3d& p = map.landmark(frame.landmarks[i]).position;
+      object.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+      image.emplace_back(static_cast<float>(frame.features.points[i].x()), static_cast<float>(frame.features.points[i].y()));
+      feature_of.push_back(i);
+    }
+    cv::Mat rvec, tvec;
+    std::vector<int> inliers;
+    if (!cv::solvePnPRansac(object, image, K, cv::noArray(), rvec, tvec, false, 300, 4.0f, 0.99, inliers,
+                            cv::SOLVEPNP_EPNP) ||
+        inliers.size() < 10) {
+      continue;
+    }
+    cv::Mat r;
+    cv::Rodrigues(rvec, r);
+    Eigen::Matrix3d rotation;
+    for (int a = 0; a < 3; ++a) {
+      for (int b = 0; b < 3; ++b) rotation(a, b) = r.at<double>(a, b);
+    }
+    frame.cam_from_world = make_pose(rotation, Eigen::Vector3d(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2)));
+    std::vector<LandmarkId> kept(frame.landmarks.size(), kNoId);
+    for (int k : inliers) kept[feature_of[static_cast<std::size_t>(k)]] = frame.landmarks[feature_of[static_cast<std::size_t>(k)]];
+    frame.landmarks = kept;
+    classify_dynamic(frame, map);
+    optimize_frame(frame, map);
+    int good = discard_outliers(frame, map);
+    if (good < 10) continue;
+    if (good < options_.tracking.min_inliers_after_relocalization) {
+      // Guided search with the candidate's neighbourhood.
+      std::unordered_set<LandmarkId> have(frame.landmarks.begin(), frame.landmarks.end());
+      std::vector<ProjectedLandmark> projected;
+      std::vector<KeyframeId> neighbourhood = map.best_covisible(kf_id, 10);
+      neighbourhood.push_back(kf_id);
+      for (KeyframeId n : neighbourhood) {
+        for (LandmarkId lm_id : map.keyframe(n).landmarks) {
+          if (lm_id == kNoId || have.contains(lm_id)) continue;
+          have.insert(lm_id);
+          ProjectedLandmark p;
+          if (project_into_frame(map.landmark(lm_id), frame.cam_from_world, g_, p)) projected.push_back(p);
+        }
+      }
+      search_local_landmarks(frame, projected, map, g_, 10.0 / 3.0);
+      optimize_frame(frame, map);
+      good = discard_outliers(frame, map);
+    }
+    if (good >= options_.tracking.min_inliers_after_relocalization) {
+      reference_ = kf_id;
+      return true;
+    }
+  }
+  frame.reset_matches();
+  return false;
+}
+
+void Tracker::update_local_map(const Frame& frame, const Map& map) {
+  std::map<KeyframeId, int> counter;
+  for (LandmarkId lm_id : frame.landmarks) {
+    if (lm_id == kNoId) continue;
+    const Landmark* lm = map.find_landmark(lm_id);
+    if (lm == nullptr) continue;
+    for (const auto& [kf, feature] : lm->observations) counter[kf]++;
+  }
+  local_keyframes_.clear();
+  std::unordered_set<KeyframeId> in_local;
+  KeyframeId best = kNoId;
+  int best_count = 0;
+  for (const auto& [kf, count] : counter) {
+    if (count > best_count) {
+      best_count = count;
+      best = kf;
+    }
+    local_keyframes_.push_back(kf);
+    in_local.insert(kf);
+  }
+  // Neighbours, children and parent of the observing keyframes (ORB-SLAM's UpdateLocalKeyFrames).
+  const std::size_t direct = local_keyframes_.size();
+  for (std::size_t k = 0; k < direct; ++k) {
+    if (local_keyframes_.size() >= static_cast<std::size_t>(options_.tracking.max_local_keyframes)) break;
+    const Keyframe& kf = map.keyframe(local_keyframes_[k]);
+    for (KeyframeId n : map.best_covisible(kf.id, 10)) {
+      if (in_local.insert(n).second) {
+        local_keyframes_.push_back(n);
+        break;
+      }
+    }
+    for (KeyframeId c : kf.children) {
+      if (in_local.insert(c).second) {
+        local_keyframes_.push_back(c);
+        break;
+      }
+    }
+    if (kf.parent != kNoId && in_local.insert(kf.parent).second) local_keyframes_.push_back(kf.parent);
+  }
+  if (best != kNoId) reference_ = best;
+  local_landmarks_.clear();
+  std::unordered_set<LandmarkId> seen;
+  for (KeyframeId kf_id : local_keyframes_) {
+    for (LandmarkId lm_id : map.keyframe(kf_id).landmarks) {
+      if (lm_id != kNoId && seen.insert(lm_id).second) local_landmarks_.push_back(lm_id);
+    }
+  }
+}
+
+bool Tracker::track_local_map(Frame& frame, Map& map) {
+  update_local_map(frame, map);
+  std::unordered_set<LandmarkId> matched;
+  for (LandmarkId lm_id : frame.landmarks) {
+    if (lm_id == kNoId) continue;
+    if (Landmark* lm = map.find_landmark(lm_id)) {
+      lm->visible++;
+      matched.insert(lm_id);
+    }
+  }
+  std::vector<ProjectedLandmark> projected;
+  for (LandmarkId lm_id : local_landmarks_) {
+    if (matched.contains(lm_id)) continue;
+    Landmark* lm = map.find_landmark(lm_id);
+    if (lm == nullptr) continue;
+    ProjectedLandmark p;
+    if (project_into_frame(*lm, frame.cam_from_world, g_, p)) {
+      lm->visible++;
+      projected.push_back(p);
+    }
+  }
+  const bool recent_reloc = relocalized_once_ && frame.index < last_relocalization_frame_ + 2;
+  search_local_landmarks(frame, projected, map, g_, recent_reloc ? 5.0 : options_.tracking.local_radius);
+  classify_dynamic(frame, map);
+  optimize_frame(frame, map);
+  matches_inliers_ = 0;
+  for (std::size_t i = 0; i < frame.landmarks.size(); ++i) {
+    if (frame.landmarks[i] == kNoId || frame.outlier[i] || frame.dynamic[i]) continue;
+    if (Landmark* lm = map.find_landmark(frame.landmarks[i])) {
+      lm->found++;
+      ++matches_inliers_;
+    }
+  }
+  const bool recently_relocalized =
+      relocalized_once_ && frame.index < last_relocalization_frame_ + static_cast<std::uint64_t>(options_.tracking.keyframe_max_frames);
+  if (recently_relocalized && matches_inliers_ < options_.tracking.min_inliers_after_relocalization) return false;
+  return matches_inliers_ >= options_.tracking.min_inliers;
+}
+
+bool Tracker::need_keyframe(const Frame& frame, const Map& map, std::size_t mapping_queue) const {
+  const std::size_t n_kfs = map.keyframe_count();
+  const auto max_frames = static_cast<std::uint64_t>(options_.tracking.keyframe_max_frames);
+  if (relocalized_once_ && frame.index < last_relocalization_frame_ + max_frames && n_kfs > max_frames) return false;
+  if (!map.has_keyframe(reference_)) return true;
+  const int min_obs = n_kfs <= 2 ? 2 : 3;
+  const int ref_matches = map.tracked_landmarks(reference_, min_obs);
+  int tracked_close = 0, untracked_close = 0;
+  for (std::size_t i = 0; i < frame.features.size(); ++i) {
+    const float d = frame.features.depth[i];
+    if (d <= 0 || d >= g_.close_depth) continue;
+    if (frame.landmarks[i] != kNoId && !frame.outlier[i]) {
+      ++tracked_close;
+    } else {
+      ++untracked_close;
+    }
+  }
+  const bool need_close = tracked_close < 100 && untracked_close > 70;
+  const double ref_ratio = n_kfs < 2 ? 0.4 : 0.75;
+  const bool idle = mapping_queue == 0;
+  const bool c1a = frame.index >= last_keyframe_frame_ + max_frames;
+  const bool c1b = idle;
+  const bool c1c = matches_inliers_ < 0.25 * ref_matches || need_close;
+  const bool c2 = (matches_inliers_ < ref_ratio * ref_matches || need_close) && matches_inliers_ > 15;
+  if (!((c1a || c1b || c1c) && c2)) return false;
+  return idle || mapping_queue < 3;
+}
+
+KeyframeId Tracker::create_keyframe(Frame& frame, Map& map) {
+  Keyframe kf;
+  kf.frame_index = frame.index;
+  kf.timestamp = frame.timestamp;
+  kf.features = frame.features;
+  kf.cam_from_world = frame.cam_from_world;
+  const KeyframeId id = map.add_keyframe(std::move(kf));
+  for (std::size_t i = 0; i < frame.landmarks.size(); ++i) {
+    const LandmarkId lm = frame.landmarks[i];
+    if (lm == kNoId || frame.outlier[i] || frame.dynamic[i] || !map.has_landmark(lm)) continue;
+    map.add_observation(lm, id, static_cast<int>(i));
+    map.update_landmark(lm, g_);
+  }
+  std::vector<char> skip = frame.dynamic;
+  for (std::size_t i = 0; i < skip.size(); ++i) skip[i] = skip[i] || frame.outlier[i];
+  create_depth_landmarks(map, id, g_, options_.mapping.max_new_depth_landmarks, skip);
+  map.update_connections(id);
+  const Keyframe& made = map.keyframe(id);
+  for (std::size_t i = 0; i < frame.landmarks.size(); ++i) {
+    if (frame.landmarks[i] == kNoId && made.landmarks[i] != kNoId) frame.landmarks[i] = made.landmarks[i];
+  }
+  reference_ = id;
+  last_keyframe_frame_ = frame.index;
+  return id;
+}
+
+void Tracker::on_map_corrected(const Map& map) {
+  if (!last_) return;
+  // The last frame keeps its pose relative to its reference keyframe.
+  const Keyframe* ref = map.find_keyframe(last_reference_);
+  if (ref == nullptr) return;
+  last_->cam_from_world = (ref->world_from_cam() * last_reference_from_cam_).inverse();
+}
+
+}  // namespace orslam::slam

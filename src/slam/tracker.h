@@ -1,0 +1,89 @@
+#pragma once
+// Tracking (ORB-SLAM2's Tracking for RGB-D, restructured): initialization from the
+// first frame with enough depth, constant-velocity prediction + projection matching,
+// fallback to the reference keyframe, relocalization when lost, local map tracking,
+// and the keyframe decision. Works on a Map the caller lets it use (system.h).
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "slam/frame.h"
+#include "slam/map.h"
+#include "slam/options.h"
+#include "slam/pose_optimizer.h"
+
+namespace orslam::slam {
+
+enum class TrackingState { not_initialized, ok, lost };
+
+struct TrackOutcome {
+  bool tracked = false;
+  bool initialized_map = false;
+  bool relocalized = false;
+  KeyframeId new_keyframe = kNoId;
+  int inliers = 0;
+  int dynamic_rejected = 0;
+  std::string note;  // why tracking failed, or what happened (time jump, no depth)
+};
+
+// Keyframes worth trying for relocalization of a frame, best first.
+using CandidateSource = std::function<std::vector<KeyframeId>(const Frame&, const Map&)>;
+// Marks frame.dynamic for the matched features (dynamic landmark rejection hook).
+using DynamicClassifier = std::function<int(Frame&, const Map&)>;
+
+class Tracker {
+ public:
+  Tracker(const SlamOptions& options, const FrameGeometry& geometry);
+
+  // mapping_queue: keyframes waiting for local mapping (0 when it is idle).
+  TrackOutcome track(Frame& frame, Map& map, std::size_t mapping_queue);
+
+  TrackingState state() const { return state_; }
+  KeyframeId reference_keyframe() const { return reference_; }
+  void set_candidate_source(CandidateSource source) { candidates_ = std::move(source); }
+  void set_dynamic_classifier(DynamicClassifier classifier) { dynamic_ = std::move(classifier); }
+  // After a loop correction the last frame's pose is stale: predict from its reference keyframe.
+  void on_map_corrected(const Map& map);
+
+  const Intrinsics& intrinsics() const { return intrinsics_; }
+
+ private:
+  bool initialize(Frame& frame, Map& map);
+  bool track_motion_model(Frame& frame, Map& map);
+  bool track_reference_keyframe(Frame& frame, Map& map);
+  bool relocalize(Frame& frame, Map& map);
+  bool track_local_map(Frame& frame, Map& map);
+  // Pose-only optimization over the matched static features; marks outliers; returns inliers.
+  int optimize_frame(Frame& frame, const Map& map);
+  int discard_outliers(Frame& frame, const Map& map);
+  void update_local_map(const Frame& frame, const Map& map);
+  bool need_keyframe(const Frame& frame, const Map& map, std::size_t mapping_queue) const;
+  KeyframeId create_keyframe(Frame& frame, Map& map);
+  int classify_dynamic(Frame& frame, const Map& map);
+
+  SlamOptions options_;
+  FrameGeometry g_;
+  Intrinsics intrinsics_;
+  TrackingState state_ = TrackingState::not_initialized;
+  std::optional<Frame> last_;
+  std::optional<Pose> velocity_;  // cam_from_last_cam
+  KeyframeId reference_ = kNoId;
+  std::uint64_t last_keyframe_frame_ = 0;
+  std::uint64_t last_relocalization_frame_ = 0;
+  bool relocalized_once_ = false;
+  int matches_inliers_ = 0;
+  std::vector<KeyframeId> local_keyframes_;
+  std::vector<LandmarkId> local_landmarks_;
+  CandidateSource candidates_;
+  DynamicClassifier dynamic_;
+  int last_dynamic_rejected_ = 0;
+  KeyframeId last_reference_ = kNoId;
+  Pose last_reference_from_cam_ = Pose::Identity();
+};
+
+// New landmarks from the keyframe's depth (close points first; ORB-SLAM2's
+// CreateNewKeyFrame): returns how many were made.
+int create_depth_landmarks(Map& map, KeyframeId keyframe, const FrameGeometry& g, int max_far, const std::vector<char>& skip);
+
+}  // namespace orslam::slam
