@@ -70,6 +70,7 @@ SlamOptions read_slam_options(const std::filesystem::path& path) {
   read_field(tracking, "bf", o.tracking.bf, path);
   read_field(tracking, "close_depth_factor", o.tracking.close_depth_factor, path);
   read_field(tracking, "min_init_features", o.tracking.min_init_features, path);
+  read_field(tracking, "motion_model_matching", o.tracking.motion_model_matching, path);
   read_field(tracking, "motion_radius", o.tracking.motion_radius, path);
   read_field(tracking, "local_radius", o.tracking.local_radius, path);
   read_field(tracking, "max_local_keyframes", o.tracking.max_local_keyframes, path);
@@ -107,6 +108,7 @@ YAML::Node slam_options_to_yaml(const SlamOptions& o) {
   root["tracking"]["bf"] = o.tracking.bf;
   root["tracking"]["close_depth_factor"] = o.tracking.close_depth_factor;
   root["tracking"]["min_init_features"] = o.tracking.min_init_features;
+  root["tracking"]["motion_model_matching"] = o.tracking.motion_model_matching;
   root["tracking"]["motion_radius"] = o.tracking.motion_radius;
   root["tracking"]["local_radius"] = o.tracking.local_radius;
   root["tracking"]["max_local_keyframes"] = o.tracking.max_local_keyframes;

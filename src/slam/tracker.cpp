@@ -34,7 +34,7 @@ TrackOutcome Tracker::track(Frame& frame, Map& map, std::size_t mapping_queue) {
   bool ok = false;
   if (state_ == TrackingState::ok) {
     const bool just_relocalized = relocalized_once_ && frame.index < last_relocalization_frame_ + 2;
-    if (velocity_ && !just_relocalized) ok = track_motion_model(frame, map);
+    if (velocity_ && !just_relocalized && options_.tracking.motion_model_matching) ok = track_motion_model(frame, map);
     if (!ok) ok = track_reference_keyframe(frame, map);
   } else {
     ok = relocalize(frame, map);
