@@ -8,6 +8,7 @@
 #include <vector>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "bow/training_images.h"
 #include "bow/vocabulary.h"
@@ -95,7 +96,7 @@ int run_train(const TrainArgs& args) {
   return 0;
 }
 
-int run_info(const std::string& file) {
+int run_info(const std::string& file, bool json) {
   using namespace orslam::bow;
   const auto start = std::chrono::steady_clock::now();
   const Vocabulary vocabulary = Vocabulary::load(file);
@@ -104,7 +105,21 @@ int run_info(const std::string& file) {
   for (std::uint32_t w = 0; w < vocabulary.word_count(); ++w) weights.push_back(vocabulary.word_weight(w));
   std::sort(weights.begin(), weights.end());
   const auto zero = static_cast<std::size_t>(std::count(weights.begin(), weights.end(), 0.0));
-  fmt::print("file: {} ({} bytes, loaded in {:.1f} ms)\n", file, std::filesystem::file_size(file), load_ms);
+  const auto bytes = std::filesystem::file_size(file);
+  if (json) {
+    const nlohmann::json j{{"file", file},
+                           {"bytes", bytes},
+                           {"load_ms", load_ms},
+                           {"k", vocabulary.branching()},
+                           {"levels", vocabulary.levels()},
+                           {"nodes", vocabulary.node_count()},
+                           {"words", vocabulary.word_count()},
+                           {"idf", {{"min", weights.front()}, {"median", weights[weights.size() / 2]},
+                                    {"max", weights.back()}, {"zero_words", zero}}}};
+    fmt::print("{}\n", j.dump(2));
+    return 0;
+  }
+  fmt::print("file: {} ({} bytes, loaded in {:.1f} ms)\n", file, bytes, load_ms);
   fmt::print("tree: k {}, levels {}, {} nodes, {} words\n", vocabulary.branching(), vocabulary.levels(),
              vocabulary.node_count(), vocabulary.word_count());
   fmt::print("idf: min {:.3f}, median {:.3f}, max {:.3f}; {} words of weight 0\n", weights.front(),
@@ -136,10 +151,14 @@ const orslam::cli::CommandRegistration kVocab{
       train->add_flag("--quiet", args->quiet, "no progress output");
 
       auto info_file = std::make_shared<std::string>();
+      auto info_json = std::make_shared<bool>(false);
       CLI::App* info = sub.add_subcommand("info", "Describe a vocabulary file");
       info->add_option("file", *info_file, "vocabulary file")->required();
+      info->add_flag("--json", *info_json, "print JSON");
 
-      return [args, info_file, train]() { return train->parsed() ? run_train(*args) : run_info(*info_file); };
+      return [args, info_file, info_json, train]() {
+        return train->parsed() ? run_train(*args) : run_info(*info_file, *info_json);
+      };
     }};
 
 }  // namespace

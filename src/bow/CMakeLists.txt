@@ -5,6 +5,6 @@ orslam_add_module(bow
 target_include_directories(orslam_bow PUBLIC ${OpenCV_INCLUDE_DIRS})
 orslam_add_test(bow
   SOURCES tests/test_descriptor.cpp tests/test_vocabulary.cpp tests/test_keyframe_database.cpp
-          tests/test_training_images.cpp tests/test_place_recognition.cpp
+          tests/test_training_images.cpp tests/test_place_recognition.cpp tests/test_vocab_cli.cpp
   DEPS orslam_bow orslam_io)
 target_compile_definitions(test_bow PRIVATE ORSLAM_VOCABULARY_FILE="${PROJECT_SOURCE_DIR}/data/orb_vocabulary.bin")
