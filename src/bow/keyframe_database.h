@@ -3,6 +3,7 @@
 // relocalization), as DBoW2's Database / ORB-SLAM's KeyFrameDatabase. A query
 // visits only the keyframes that share a word with it and gets the exact L1
 // score, because s(a, b) = sum over common words of min(a_w, b_w).
+// Not synchronized: one owner (the map) adds and erases; concurrent const queries are safe.
 #include <cstddef>
 #include <cstdint>
 #include <unordered_map>

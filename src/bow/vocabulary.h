@@ -3,6 +3,7 @@
 // 2012): hierarchical k-means with k-means++ seeding, Hamming distance and
 // majority-bit centroids; the leaves are the words, weighted by their inverse
 // document frequency idf_w = log(N / n_w) over the N training images.
+// Immutable once built or loaded: const methods may be called from any thread.
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <random>
@@ -211,6 +212,52 @@ TEST(Vocabulary, BadFilesAreInputErrorsNamingTheFile) {
   flipped[bytes.size() / 2] = static_cast<char>(flipped[bytes.size() / 2] ^ 0x10);
   write_bytes(scratch("flipped.bin"), flipped);
   expect_input_error_naming(scratch("flipped.bin"), "checksum");
+}
+
+// The file's checksum (FNV-1a over 64-bit words, see vocabulary_file.cpp), to forge
+// files that pass it but are inconsistent.
+void rewrite_checksum(std::vector<char>& bytes) {
+  std::uint64_t hash = 0xcbf29ce484222325ull;
+  const std::size_t end = bytes.size() - 8;
+  for (std::size_t offset = 0; offset < end; offset += 8) {
+    std::uint64_t word = 0;
+    std::memcpy(&word, bytes.data() + offset, 8);
+    hash = (hash ^ word) * 0x100000001b3ull;
+  }
+  std::memcpy(bytes.data() + end, &hash, 8);
+}
+
+TEST(Vocabulary, ConsistentChecksumButBrokenTreeIsAnInputError) {
+  const auto good = scratch("good2.bin");
+  tiny_vocabulary().save(good);
+  const std::vector<char> bytes = file_bytes(good);
+  std::vector<char> forged = bytes;
+  rewrite_checksum(forged);
+  ASSERT_EQ(forged, bytes);  // the test's checksum is the file's
+
+  forged[32] = 0;  // root without children
+  rewrite_checksum(forged);
+  write_bytes(scratch("rootleaf.bin"), forged);
+  expect_input_error_naming(scratch("rootleaf.bin"), "do not describe a tree");
+
+  forged = bytes;
+  forged[33] = 9;  // first child of the root claims 9 children (k is 8)
+  rewrite_checksum(forged);
+  write_bytes(scratch("wide.bin"), forged);
+  expect_input_error_naming(scratch("wide.bin"), "do not describe a tree");
+
+  forged = bytes;
+  forged[12] = 1;  // k = 1
+  rewrite_checksum(forged);
+  write_bytes(scratch("k1.bin"), forged);
+  expect_input_error_naming(scratch("k1.bin"), "invalid vocabulary header");
+
+  forged = bytes;
+  const double negative = -1.0;
+  std::memcpy(forged.data() + forged.size() - 16, &negative, 8);  // last word's weight
+  rewrite_checksum(forged);
+  write_bytes(scratch("weight.bin"), forged);
+  expect_input_error_naming(scratch("weight.bin"), "invalid word weight");
 }
 
 TEST(Vocabulary, RejectsBadOptionsEmptyDataAndWrongDescriptors) {
