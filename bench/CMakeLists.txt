@@ -1,5 +1,7 @@
-# Google Benchmark executables (added per module).
-add_executable(bench_bow bench_bow.cpp)
-target_link_libraries(bench_bow PRIVATE orslam_bow orslam_io benchmark::benchmark orslam_warnings)
-target_compile_definitions(bench_bow PRIVATE ORSLAM_SHARED_DATA="${ORSLAM_SHARED_DATA}"
-                           ORSLAM_VOCABULARY_FILE="${PROJECT_SOURCE_DIR}/data/orb_vocabulary.bin")
+# Google Benchmark executables. Each module lists its own in bench/<module>.cmake
+# (so parallel work never edits one shared list); run them from the repository root
+# (some read ../shared/data). Each prints medians over --benchmark_repetitions.
+file(GLOB ORSLAM_BENCH_LISTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
+foreach(bench_list ${ORSLAM_BENCH_LISTS})
+  include(${bench_list})
+endforeach()
