@@ -39,10 +39,13 @@ double median(std::vector<double> values) {
   return values.size() % 2 ? values[mid] : 0.5 * (values[mid - 1] + values[mid]);
 }
 
-nlohmann::json dice_json(const std::map<int, DiceCounts>& dice, const std::map<int, std::string>& classes) {
+nlohmann::json dice_json(const std::map<int, std::vector<FrameDice>>& dice, const std::map<int, std::string>& classes) {
   nlohmann::json result = nlohmann::json::object();
-  for (const auto& [id, counts] : dice) {
-    if (const auto value = counts.dice()) result[classes.at(id)] = *value;
+  for (const auto& [id, per_frame] : dice) {
+    const DiceSummary summary = summarize_dice(per_frame);
+    if (summary.frames > 0) {
+      result[classes.at(id)] = {{"mean", summary.mean}, {"median", summary.median}, {"frames", summary.frames}};
+    }
   }
   return result;
 }
@@ -82,14 +85,15 @@ int run_segment(const SegmentArgs& args) {
                             {"segment_ms_median", median(result.segment_ms)},
                             {"segment_ms_mean", mean_ms}};
   if (result.frames_with_ground_truth > 0) {
-    fmt::print("DICE over {} frames with ground truth:\n", result.frames_with_ground_truth);
-    fmt::print("  {:<20} {:>8} {:>8}\n", "class", "raw", "refined");
+    // Mean over frames where the class is in the prediction or the truth (orslam eval dice).
+    fmt::print("DICE (mean over frames) of {} frames with ground truth:\n", result.frames_with_ground_truth);
+    fmt::print("  {:<20} {:>8} {:>8} {:>7}\n", "class", "raw", "refined", "frames");
     for (const auto& [id, name] : sequence.config.classes) {
       if (id == kBackground) continue;
-      const auto raw = result.dice_raw.at(id).dice();
-      const auto refined = result.dice_refined.at(id).dice();
-      if (!raw && !refined) continue;  // absent from prediction and truth
-      fmt::print("  {:<20} {:>8.4f} {:>8.4f}\n", name, raw.value_or(0.0), refined.value_or(0.0));
+      const DiceSummary raw = summarize_dice(result.dice_raw.at(id));
+      const DiceSummary refined = summarize_dice(result.dice_refined.at(id));
+      if (raw.frames == 0 && refined.frames == 0) continue;
+      fmt::print("  {:<20} {:>8.4f} {:>8.4f} {:>7}\n", name, raw.mean, refined.mean, raw.frames);
     }
     metrics["frames_with_ground_truth"] = result.frames_with_ground_truth;
     metrics["dice_raw"] = dice_json(result.dice_raw, sequence.config.classes);

@@ -40,8 +40,8 @@ SegmentSequenceResult segment_sequence(const RigCameraStream& stream, Segmenter&
         ++result.frames_with_ground_truth;
         for (const auto& [id, class_name] : classes) {
           if (id == kBackground) continue;
-          result.dice_raw[id].add(dice_counts(raw, input.labels, id));
-          result.dice_refined[id].add(dice_counts(refined, input.labels, id));
+          result.dice_raw[id].push_back({name, dice_coefficient(raw, input.labels, id)});
+          result.dice_refined[id].push_back({name, dice_coefficient(refined, input.labels, id)});
         }
       }
     } catch (const InputError& e) {

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "io/rig.h"
-#include "segmentation/dice.h"
+#include "eval/dice.h"
 #include "segmentation/mask_refinement.h"
 #include "segmentation/segmenter.h"
 
@@ -17,8 +17,9 @@ namespace orslam {
 struct SegmentSequenceResult {
   std::vector<double> segment_ms;  // per segmented frame, segment() only (no file I/O)
   std::vector<std::string> skipped;  // one message per frame that could not be read
-  std::map<int, DiceCounts> dice_raw;      // by label id, summed over frames with ground truth
-  std::map<int, DiceCounts> dice_refined;
+  // Per-frame DICE by label id (eval/dice.h; summarize_dice gives mean/median).
+  std::map<int, std::vector<FrameDice>> dice_raw;
+  std::map<int, std::vector<FrameDice>> dice_refined;
   std::size_t frames_with_ground_truth = 0;
 };
 

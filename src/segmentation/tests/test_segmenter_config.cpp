@@ -76,6 +76,7 @@ TEST(SegmenterConfig, MakesEachKind) {
   config.onnx.model = kData / "tiny_gray_3class.onnx";
   config.onnx.input_width = 8;
   config.onnx.input_height = 8;
+  config.onnx.class_map = {0, 1, 2};
   EXPECT_EQ(make_segmenter(config)->name(), "onnx");
   config.kind = SegmenterKind::ground_truth;
   EXPECT_EQ(make_segmenter(config)->name(), "ground-truth");
@@ -90,6 +91,7 @@ TEST(SegmenterConfig, SequenceWithoutTheInputChannelIsAConfigError) {
   config.onnx.model = kData / "tiny_gray_3class.onnx";
   config.onnx.input_width = 8;
   config.onnx.input_height = 8;
+  config.onnx.class_map = {0, 1, 2};
   const auto segmenter = make_segmenter(config);
   RigCameraStream stream;
   stream.camera.name = "cam_base";
