@@ -35,6 +35,9 @@ struct CrfOptions {
   double sigma_position_px = 18.0;
   double sigma_alpha_kernel = 0.6;
   double sigma_beta_kernel = 1.5;
+  // The (alpha, beta) kernel sees alpha and beta clamped to mean + this many unary sigmas
+  // (beyond, a cue is fully dynamic in the unary and more of it says nothing new).
+  double cue_kernel_saturation = 6.0;
   int iterations = 5;  // mean-field iterations
 
   void validate() const;  // throws ConfigError
@@ -45,14 +48,30 @@ struct CrfResult {
   std::vector<std::uint8_t> is_dynamic;    // 1 = dynamic
 };
 
-// Mean-field inference over the given landmarks.
+// Mean-field inference over the given landmarks (formulation in lc_crf.cpp).
+// Throws DegenerateInputError on a cue that is not finite or negative alpha/beta.
 CrfResult label_landmarks(std::span<const LandmarkCues> cues, const CrfOptions& options = {});
+
+// Robust estimation of the fundamental matrix for the epipolar cue.
+struct EpipolarOptions {
+  enum class Method { ransac, lmeds };
+  Method method = Method::ransac;
+  double ransac_threshold_px = 1.0;  // inlier distance to the epipolar line (RANSAC only)
+  double confidence = 0.99;          // probability that the estimate is outlier-free
+  int max_iterations = 500;          // RANSAC/LMedS iterations at most
+
+  void validate() const;  // throws ConfigError
+};
 
 // Epipolar cue gamma: fundamental matrix between the reference and current pixels of
 // the same features (robust estimation), then each pair's symmetric epipolar distance
 // in pixels. Returns an empty vector when fewer than 8 pairs are given or F fails.
+// The symmetric distance is the mean of the two point-to-epipolar-line distances,
+// (d(x_cur, F x_ref) + d(x_ref, F^T x_cur)) / 2, so it reads like one distance in px.
+// Throws DegenerateInputError when the two spans differ in length.
 std::vector<double> epipolar_distances(std::span<const Eigen::Vector2d> reference,
-                                       std::span<const Eigen::Vector2d> current);
+                                       std::span<const Eigen::Vector2d> current,
+                                       const EpipolarOptions& options = {});
 
 // Semantic rule: true when labels (CV_8UC1) at pixel holds one of dynamic_classes.
 bool on_dynamic_class(const cv::Mat& labels, const Eigen::Vector2d& pixel, std::span<const int> dynamic_classes);
@@ -61,5 +80,7 @@ enum class DynamicMode { none, semantic, crf, crf_semantic };
 // "none", "semantic", "crf", "crf+semantic"; throws ConfigError otherwise.
 DynamicMode parse_dynamic_mode(const std::string& text);
 std::string to_string(DynamicMode mode);
+bool uses_crf(DynamicMode mode);       // crf, crf+semantic
+bool uses_semantic(DynamicMode mode);  // semantic, crf+semantic
 
 }  // namespace orslam::dynamic
