@@ -6,5 +6,5 @@ orslam_add_module(dynamic
 target_include_directories(orslam_dynamic PUBLIC ${OpenCV_INCLUDE_DIRS})
 orslam_add_test(dynamic
   SOURCES tests/test_lc_crf.cpp tests/test_crf_kernels.cpp tests/test_epipolar.cpp
-          tests/test_semantic_rule.cpp
+          tests/test_semantic_rule.cpp tests/test_walking_person.cpp
   DEPS orslam_dynamic)

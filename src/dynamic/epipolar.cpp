@@ -1,5 +1,6 @@
 // Epipolar cue gamma of the LC-CRF (Du et al.): a feature that moves independently of the
 // camera leaves the epipolar line of its reference position.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -12,6 +13,36 @@
 #include "dynamic/dynamic_labelling.h"
 
 namespace orslam::dynamic {
+namespace {
+
+constexpr int kRefitRounds = 3;
+
+Eigen::Matrix3d to_eigen(const cv::Mat& f_cv) {
+  Eigen::Matrix3d f;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) f(r, c) = f_cv.at<double>(r, c);
+  }
+  return f;
+}
+
+// (d(x_cur, F x_ref) + d(x_ref, F^T x_cur)) / 2 per pair.
+std::vector<double> symmetric_distances(const Eigen::Matrix3d& f, std::span<const Eigen::Vector2d> reference,
+                                        std::span<const Eigen::Vector2d> current) {
+  std::vector<double> distances(reference.size());
+  for (std::size_t i = 0; i < reference.size(); ++i) {
+    const Eigen::Vector3d x_ref = reference[i].homogeneous();
+    const Eigen::Vector3d x_cur = current[i].homogeneous();
+    const Eigen::Vector3d line_cur = f * x_ref;              // epipolar line in the current image
+    const Eigen::Vector3d line_ref = f.transpose() * x_cur;  // and in the reference image
+    const double residual = std::abs(x_cur.dot(line_cur));   // = |x_ref . line_ref|
+    const double norm_cur = line_cur.head<2>().norm(), norm_ref = line_ref.head<2>().norm();
+    // On the epipole there is no line, and no direction to move off it.
+    distances[i] = norm_cur > 0.0 && norm_ref > 0.0 ? 0.5 * (residual / norm_cur + residual / norm_ref) : 0.0;
+  }
+  return distances;
+}
+
+}  // namespace
 
 void EpipolarOptions::validate() const {
   if (method != Method::ransac && method != Method::lmeds) throw ConfigError("EpipolarOptions: unknown method");
@@ -39,47 +70,41 @@ std::vector<double> epipolar_distances(std::span<const Eigen::Vector2d> referenc
   }
   // x_cur^T F x_ref = 0 (points1 = reference, points2 = current).
   const int method = options.method == EpipolarOptions::Method::ransac ? cv::FM_RANSAC : cv::FM_LMEDS;
-  cv::Mat f_cv;
   try {
     std::vector<std::uint8_t> inlier;
-    f_cv = cv::findFundamentalMat(ref, cur, method, options.ransac_threshold_px, options.confidence,
-                                  options.max_iterations, inlier);
-    if (f_cv.rows != 3 || f_cv.cols != 3) return {};
-    // The robust estimate comes from a minimal sample; refit on all its inliers (normalized
-    // 8-point), which brings the static points' distances down to their pixel noise.
+    const cv::Mat robust = cv::findFundamentalMat(ref, cur, method, options.ransac_threshold_px, options.confidence,
+                                                  options.max_iterations, inlier);
+    if (robust.rows != 3 || robust.cols != 3) return {};
+    std::vector<double> distances = symmetric_distances(to_eigen(robust), reference, current);
+    // The robust estimate comes from a minimal sample and may leave out inliers of the true F
+    // (off a dominant plane, say). Refit on all inliers (normalized 8-point) until the inlier set
+    // settles, which brings the static points' distances down to their pixel noise.
+    const double threshold = options.method == EpipolarOptions::Method::ransac ? options.ransac_threshold_px : 1.0;
     std::vector<cv::Point2f> ref_in, cur_in;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (inlier[i]) {
-        ref_in.push_back(ref[i]);
-        cur_in.push_back(cur[i]);
+    for (int round = 0; round < kRefitRounds; ++round) {
+      ref_in.clear();
+      cur_in.clear();
+      for (std::size_t i = 0; i < n; ++i) {
+        if (distances[i] < threshold) {
+          ref_in.push_back(ref[i]);
+          cur_in.push_back(cur[i]);
+        }
       }
-    }
-    if (ref_in.size() >= 8) {
+      if (ref_in.size() < 8) break;
       const cv::Mat refit = cv::findFundamentalMat(ref_in, cur_in, cv::FM_8POINT);
-      if (refit.rows == 3 && refit.cols == 3) f_cv = refit;
+      if (refit.rows != 3 || refit.cols != 3) break;
+      std::vector<double> refined = symmetric_distances(to_eigen(refit), reference, current);
+      const auto count_in = [&](const std::vector<double>& d) {
+        return std::count_if(d.begin(), d.end(), [&](double x) { return x < threshold; });
+      };
+      const bool settled = count_in(refined) <= static_cast<long>(ref_in.size());
+      distances = std::move(refined);
+      if (settled) break;
     }
+    return distances;
   } catch (const cv::Exception&) {
     return {};  // degenerate configuration: no F, no cue
   }
-  Eigen::Matrix3d f;
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) f(r, c) = f_cv.at<double>(r, c);
-  }
-  std::vector<double> distances(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3d x_ref = reference[i].homogeneous();
-    const Eigen::Vector3d x_cur = current[i].homogeneous();
-    const Eigen::Vector3d line_cur = f * x_ref;               // epipolar line in the current image
-    const Eigen::Vector3d line_ref = f.transpose() * x_cur;   // and in the reference image
-    const double residual = std::abs(x_cur.dot(line_cur));    // = |x_ref . line_ref|
-    const double norm_cur = line_cur.head<2>().norm(), norm_ref = line_ref.head<2>().norm();
-    if (norm_cur <= 0.0 || norm_ref <= 0.0) {
-      distances[i] = 0.0;  // the point sits on the epipole: no direction to move off its line
-      continue;
-    }
-    distances[i] = 0.5 * (residual / norm_cur + residual / norm_ref);
-  }
-  return distances;
 }
 
 }  // namespace orslam::dynamic
