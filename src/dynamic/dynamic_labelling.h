@@ -83,4 +83,19 @@ std::string to_string(DynamicMode mode);
 bool uses_crf(DynamicMode mode);       // crf, crf+semantic
 bool uses_semantic(DynamicMode mode);  // semantic, crf+semantic
 
+// Everything for one frame, by mode: the epipolar cue for the features that have a reference
+// pixel (non-finite = not matched there; fewer than 8 matched = gamma unknown for all), the LC-CRF
+// (crf modes), the semantic rule (semantic modes; labels may be empty: no segmentation).
+// cues[i].gamma is overwritten. reference_pixels is empty or has one entry per cue.
+struct FrameLabelling {
+  std::vector<std::uint8_t> is_dynamic;  // per landmark: 1 = leave out of pose, mapping and BA
+  std::vector<double> static_probability;  // CRF output (crf modes), else empty
+  int crf_rejected = 0;       // dynamic by the CRF
+  int semantic_rejected = 0;  // dynamic by the semantic rule (counted whether or not the CRF agrees)
+};
+FrameLabelling label_frame(DynamicMode mode, std::span<LandmarkCues> cues,
+                           std::span<const Eigen::Vector2d> reference_pixels, const cv::Mat& labels,
+                           std::span<const int> dynamic_classes, const CrfOptions& crf = {},
+                           const EpipolarOptions& epipolar = {});
+
 }  // namespace orslam::dynamic
