@@ -1,1 +1,29 @@
 # Google Benchmark executables (added per module).
+
+# Reconstruction kernels (recon); Open3D / PCL baselines when the packages are installed
+# (libopen3d-dev, libpcl-dev: benchmark only, never linked into the library).
+add_executable(bench_recon bench_recon.cpp)
+target_link_libraries(bench_recon PRIVATE orslam_recon benchmark::benchmark)
+target_include_directories(bench_recon PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+find_package(Open3D QUIET)
+if(Open3D_FOUND)
+  target_sources(bench_recon PRIVATE bench_recon_open3d.cpp)
+  target_link_libraries(bench_recon PRIVATE Open3D::Open3D)
+endif()
+# PCL located by hand: Debian's PCLConfig.cmake drags in VTK, whose config fails
+# without MPI, which would break the configure step for everyone.
+find_path(PCL_BENCH_INCLUDE pcl/point_types.h PATH_SUFFIXES pcl-1.13 pcl-1.14 pcl-1.12)
+find_library(PCL_BENCH_COMMON pcl_common)
+find_library(PCL_BENCH_FILTERS pcl_filters)
+find_library(PCL_BENCH_SEARCH pcl_search)
+find_library(PCL_BENCH_KDTREE pcl_kdtree)
+find_library(PCL_BENCH_FEATURES pcl_features)
+find_library(PCL_BENCH_REGISTRATION pcl_registration)
+find_package(OpenMP QUIET)
+if(PCL_BENCH_INCLUDE AND PCL_BENCH_COMMON AND PCL_BENCH_FILTERS AND PCL_BENCH_SEARCH AND PCL_BENCH_KDTREE
+   AND PCL_BENCH_FEATURES AND PCL_BENCH_REGISTRATION AND OpenMP_CXX_FOUND)
+  target_sources(bench_recon PRIVATE bench_recon_pcl.cpp)
+  target_include_directories(bench_recon SYSTEM PRIVATE ${PCL_BENCH_INCLUDE})
+  target_link_libraries(bench_recon PRIVATE ${PCL_BENCH_REGISTRATION} ${PCL_BENCH_FEATURES} ${PCL_BENCH_FILTERS}
+                        ${PCL_BENCH_SEARCH} ${PCL_BENCH_KDTREE} ${PCL_BENCH_COMMON} OpenMP::OpenMP_CXX)
+endif()

@@ -90,8 +90,9 @@ void for_each_knn(const Points& points, std::size_t k, const KnnVisitor& visit, 
     }
     return;
   }
-  // Cell of about half the typical k-th distance: the 5x5x5 block then covers it.
-  float cell = 0.55f * typical_kth_distance(points, k_eff);
+  // Cell of 0.7 times the typical k-th distance: the 5x5x5 block then covers at least 1.4 times
+  // it, so only sparse points (edges, outliers) fall back to the k-d tree.
+  float cell = 0.7f * typical_kth_distance(points, k_eff);
   if (!(cell > 1e-6f)) cell = 1e-3f;  // duplicates everywhere: any cell works, the check below stays exact
   const Grid grid = build_grid(points, cell);
 

@@ -1,6 +1,7 @@
 #include "recon/semantic_map.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 
@@ -26,6 +27,7 @@ void SemanticMapOptions::validate() const {
   if (normal_k < 2 || normal_k > outlier_removal.k) {
     throw ConfigError(fmt::format("normal_k = {} must lie in [2, outlier_removal.k = {}]", normal_k, outlier_removal.k));
   }
+  if (!(outlier_motion_tolerance >= 0.0)) throw ConfigError("outlier_motion_tolerance must be non-negative");
   if (icp_source_normal_k < 2) throw ConfigError(fmt::format("icp_source_normal_k = {} must be at least 2", icp_source_normal_k));
   if (icp_max_source_points < 1) throw ConfigError("icp_max_source_points must be at least 1");
   if (!(icp_min_inlier_fraction >= 0.0 && icp_min_inlier_fraction <= 1.0)) {
@@ -46,6 +48,50 @@ void SemanticMap::clear() {
   points_.clear();
   normals_.clear();
   tree_.reset();
+  mean_distance_.clear();
+  kth_distance_.clear();
+  reference_.clear();
+  changes_.clear();
+  change_radius_ = 0.0f;
+}
+
+std::vector<std::uint8_t> SemanticMap::dirty_voxels(const Points& merged, std::size_t old_size,
+                                                    const std::vector<std::uint32_t>& touched) {
+  std::vector<std::uint8_t> dirty(merged.size(), 0);
+  Points& changes = changes_;  // removed voxels of the last keyframe, then this keyframe's changes
+  for (std::size_t j = old_size; j < merged.size(); ++j) dirty[j] = 1, changes.push_back(merged[j]);
+  const auto tolerance = static_cast<float>(options_.outlier_motion_tolerance);
+  for (std::uint32_t j : touched) {
+    if (j >= old_size || dirty[j]) continue;
+    if ((merged[j] - reference_[j]).norm() > tolerance) {
+      dirty[j] = 1;
+      changes.push_back(reference_[j]);
+      changes.push_back(merged[j]);
+    }
+  }
+  if (options_.incremental_outlier_removal && change_radius_ > 0.0f) {
+    // Cells of size R / 2 holding a change, dilated by two cells: every voxel whose
+    // k-th distance is at most R and that has a change within it lies in one of them.
+    const float inverse = 2.0f / change_radius_;
+    VoxelIndex dilated(changes.size() * 16);
+    for (const auto& c : changes) {
+      const Eigen::Vector3i cell = voxel_coordinates(c, inverse);
+      for (int dx = -2; dx <= 2; ++dx) {
+        for (int dy = -2; dy <= 2; ++dy) {
+          for (int dz = -2; dz <= 2; ++dz) dilated.insert(pack_voxel(cell + Eigen::Vector3i(dx, dy, dz)), 0);
+        }
+      }
+    }
+    for (std::size_t j = 0; j < old_size; ++j) {
+      if (dirty[j]) continue;
+      dirty[j] = kth_distance_[j] > change_radius_ ||
+                 dilated.find(pack_voxel(voxel_coordinates(merged[j], inverse))) != VoxelIndex::kNone;
+    }
+  } else {
+    std::fill(dirty.begin(), dirty.end(), 1);
+  }
+  changes.clear();
+  return dirty;
 }
 
 KeyframeUpdate SemanticMap::integrate(const cv::Mat& depth, const cv::Mat& mask, const Pose& world_from_cam) {
@@ -101,39 +147,75 @@ KeyframeUpdate SemanticMap::integrate_voxels(const VoxelAccumulator& frame, cons
 
   // Merge + voxel grid: the voxel hash adds each frame voxel with its raw-point weight.
   const auto merge_start = Clock::now();
-  for (std::size_t i = 0; i < frame_world.size(); ++i) map_.add(frame_world[i], frame.weight(i));
-  Points merged = map_.centroids();
+  const std::size_t old_size = map_.size();
+  std::vector<std::uint32_t> touched(frame_world.size());
+  for (std::size_t i = 0; i < frame_world.size(); ++i) touched[i] = map_.add(frame_world[i], frame.weight(i));
+  const Points merged = map_.centroids();
   update.merge_ms = ms_since(merge_start);
 
-  // Statistical outlier removal; the same neighbourhoods give the normals.
+  // Statistical outlier removal, recomputed where neighbourhoods changed; the same
+  // neighbourhoods give the normals.
   const auto outlier_start = Clock::now();
-  std::vector<float> mean_distances(merged.size(), 0.0f);
-  Normals normals(merged.size(), Eigen::Vector3f::UnitZ());
+  const std::vector<std::uint8_t> dirty = dirty_voxels(merged, old_size, touched);
+  mean_distance_.resize(merged.size(), 0.0f);
+  kth_distance_.resize(merged.size(), 0.0f);
+  reference_.resize(merged.size());
+  normals_.resize(merged.size(), Eigen::Vector3f::UnitZ());
   const auto normal_k = static_cast<std::size_t>(options_.normal_k);
-  for_each_knn(merged, static_cast<std::size_t>(options_.outlier_removal.k),
-               [&](std::uint32_t i, std::span<const std::uint32_t> neighbours, std::span<const float> d2) {
-                 if (neighbours.empty()) return;
-                 double sum = 0.0;
-                 for (float v : d2) sum += std::sqrt(v);
-                 mean_distances[i] = static_cast<float>(sum / static_cast<double>(d2.size()));
-                 if (neighbours.size() < 2) return;
-                 std::vector<std::uint32_t> nearest;
-                 if (neighbours.size() > normal_k) {
-                   std::vector<std::uint32_t> order(neighbours.size());
-                   for (std::uint32_t q = 0; q < order.size(); ++q) order[q] = q;
-                   std::nth_element(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(normal_k - 1), order.end(),
-                                    [&](std::uint32_t a, std::uint32_t b) { return d2[a] < d2[b]; });
-                   nearest.reserve(normal_k);
-                   for (std::size_t q = 0; q < normal_k; ++q) nearest.push_back(neighbours[order[q]]);
-                 } else {
-                   nearest.assign(neighbours.begin(), neighbours.end());
-                 }
-                 normals[i] = neighbourhood_normal(merged, i, nearest);
-               });
-  const OutlierRemovalResult outliers = classify_outliers(std::move(mean_distances), options_.outlier_removal.std_ratio);
+  for_each_knn(
+      merged, static_cast<std::size_t>(options_.outlier_removal.k),
+      [&](std::uint32_t i, std::span<const std::uint32_t> neighbours, std::span<const float> d2) {
+        reference_[i] = merged[i];
+        if (neighbours.empty()) return;
+        double sum = 0.0;
+        float kth = 0.0f;
+        for (float v : d2) sum += std::sqrt(v), kth = std::max(kth, v);
+        mean_distance_[i] = static_cast<float>(sum / static_cast<double>(d2.size()));
+        kth_distance_[i] = std::sqrt(kth);
+        if (neighbours.size() < 2) return;
+        std::array<std::pair<float, std::uint32_t>, 128> buffer;
+        std::vector<std::pair<float, std::uint32_t>> heap_buffer;
+        std::span<std::pair<float, std::uint32_t>> pairs;
+        if (neighbours.size() <= buffer.size()) {
+          pairs = std::span(buffer.data(), neighbours.size());
+        } else {
+          heap_buffer.resize(neighbours.size());
+          pairs = heap_buffer;
+        }
+        for (std::size_t q = 0; q < neighbours.size(); ++q) pairs[q] = {d2[q], neighbours[q]};
+        const std::size_t count = std::min(normal_k, pairs.size());
+        std::nth_element(pairs.begin(), pairs.begin() + static_cast<std::ptrdiff_t>(count - 1), pairs.end());
+        std::array<std::uint32_t, 128> nearest_buffer;
+        std::vector<std::uint32_t> nearest_heap;
+        std::span<std::uint32_t> nearest;
+        if (count <= nearest_buffer.size()) {
+          nearest = std::span(nearest_buffer.data(), count);
+        } else {
+          nearest_heap.resize(count);
+          nearest = nearest_heap;
+        }
+        for (std::size_t q = 0; q < count; ++q) nearest[q] = pairs[q].second;
+        normals_[i] = neighbourhood_normal(merged, i, nearest);
+      },
+      &dirty);
+  for (std::uint8_t d : dirty) update.outlier_recomputed += d;
+  const OutlierRemovalResult outliers = classify_outliers(mean_distance_, options_.outlier_removal.std_ratio);
+  for (std::size_t i = 0; i < merged.size(); ++i) {
+    if (!outliers.inlier[i]) changes_.push_back(merged[i]);
+  }
   map_.keep(outliers.inlier);
   points_ = select(merged, outliers.inlier);
-  normals_ = select(normals, outliers.inlier);
+  normals_ = select(normals_, outliers.inlier);
+  mean_distance_ = select(mean_distance_, outliers.inlier);
+  kth_distance_ = select(kth_distance_, outliers.inlier);
+  reference_ = select(reference_, outliers.inlier);
+  // R: the 95th percentile of the k-th distances; the few larger ones are recomputed every time.
+  if (!kth_distance_.empty()) {
+    std::vector<float> sorted = kth_distance_;
+    const std::size_t at = sorted.size() * 95 / 100;
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(at), sorted.end());
+    change_radius_ = std::max(sorted[at], static_cast<float>(options_.voxel_grid.voxel_size));
+  }
   tree_ = std::make_unique<KdTree>(points_);
   update.outliers_removed = merged.size() - points_.size();
   update.map_points = points_.size();

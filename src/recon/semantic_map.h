@@ -10,6 +10,16 @@
 // it after) keeps the removal on one point per voxel instead of every raw point; it
 // yields the same kind of cloud at a fraction of the cost. Normals for the next ICP
 // come from the outlier-removal neighbourhoods (nearest normal_k of the k).
+//
+// The outlier removal is incremental: a voxel's mean neighbour distance d_i is
+// recomputed only when its neighbourhood changed, i.e. when a voxel within its k-th
+// neighbour distance was created, removed, or moved by more than
+// outlier_motion_tolerance since d_i was computed (changes are spread over a coarse
+// grid of cell R / 2 dilated by two cells, R >= the cached k-th distance of every voxel
+// not recomputed anyway, so no affected voxel is missed). The
+// cached d_i then differ from a full recomputation by at most 2 * tolerance; the
+// threshold mean + 3 sigma is recomputed over all d_i each keyframe. Tolerance 0
+// recomputes every neighbourhood that changed at all.
 #include <opencv2/core.hpp>
 
 #include "recon/depth_points.h"
@@ -33,6 +43,8 @@ struct SemanticMapOptions {
   double icp_max_correction_translation = 0.10;  // metres; larger corrections are rejected
   double icp_max_correction_rotation = 0.17;     // radians (~10 degrees)
   int normal_k = 20;                              // <= outlier_removal.k
+  bool incremental_outlier_removal = true;         // false: every voxel, every keyframe
+  double outlier_motion_tolerance = 0.001;         // metres, see above (0 = exact)
   void validate() const;
 };
 
@@ -44,6 +56,7 @@ struct KeyframeUpdate {
   Pose correction = Pose::Identity();  // world_from_slam_world: applied to the frame's points
   Pose world_from_cam_refined = Pose::Identity();
   std::size_t outliers_removed = 0;
+  std::size_t outlier_recomputed = 0;  // voxels whose neighbourhood statistics were recomputed
   std::size_t map_points = 0;
   double back_project_ms = 0.0, icp_ms = 0.0, merge_ms = 0.0, outlier_ms = 0.0, total_ms = 0.0;
 };
@@ -66,12 +79,21 @@ class SemanticMap {
  private:
   KeyframeUpdate integrate_voxels(const VoxelAccumulator& frame, const Pose& world_from_cam, KeyframeUpdate update);
 
+  // Marks the voxels whose neighbourhood may have changed (see the header comment).
+  std::vector<std::uint8_t> dirty_voxels(const Points& merged, std::size_t old_size,
+                                         const std::vector<std::uint32_t>& touched);
+
   SemanticMapOptions options_;
   DepthBackProjector projector_;
   VoxelAccumulator map_;
   Points points_;
   Normals normals_;
   std::unique_ptr<KdTree> tree_;  // over points_, for the next ICP
+  // Per voxel of map_ (same order): cached outlier statistics and the centroid they saw.
+  std::vector<float> mean_distance_, kth_distance_;
+  Points reference_;
+  Points changes_;           // removed voxels, to be spread at the next keyframe
+  float change_radius_ = 0.0f;  // R: coarse cell of the change grid
 };
 
 }  // namespace orslam::recon

@@ -75,6 +75,56 @@ TEST(SemanticMap, OutlierRemovalDropsSpeckles) {
   for (const auto& p : map.points()) EXPECT_LT(kTable.surface_distance(p.cast<double>()), 0.01);
 }
 
+// Keyframes of the box from a short arc of camera positions with 2 mm depth noise.
+std::vector<std::pair<cv::Mat, Pose>> arc_frames(int count) {
+  const PinholeCamera camera = testing::vga_camera();
+  std::vector<std::pair<cv::Mat, Pose>> frames;
+  cv::RNG rng(5);
+  for (int f = 0; f < count; ++f) {
+    const double angle = -0.9 + 0.15 * f;
+    const Pose pose = testing::look_at({2.0 * std::cos(angle), 2.0 * std::sin(angle), 1.9}, {0.0, 0.0, 0.6},
+                                       Eigen::Vector3d::UnitZ());
+    cv::Mat depth, mask;
+    render_box(kTable, camera, pose, depth, mask);
+    cv::Mat noise(depth.size(), CV_32FC1);
+    rng.fill(noise, cv::RNG::NORMAL, 0.0, 2.0);
+    cv::Mat noisy;
+    depth.convertTo(noisy, CV_32FC1);
+    noisy += noise;
+    noisy.setTo(0, mask == 0);
+    noisy.convertTo(depth, CV_16UC1);
+    frames.emplace_back(depth, pose);
+  }
+  return frames;
+}
+
+TEST(SemanticMap, IncrementalOutlierRemovalMatchesFullRecomputation) {
+  const auto frames = arc_frames(4);
+  SemanticMapOptions full_options, exact_options, default_options;
+  for (SemanticMapOptions* o : {&full_options, &exact_options, &default_options}) o->voxel_grid.voxel_size = 0.02;
+  full_options.incremental_outlier_removal = false;
+  exact_options.outlier_motion_tolerance = 0.0;
+  SemanticMap full(testing::vga_camera(), 1000.0, full_options);
+  SemanticMap exact(testing::vga_camera(), 1000.0, exact_options);
+  SemanticMap fast(testing::vga_camera(), 1000.0, default_options);
+  for (int pass = 0; pass < 2; ++pass) {
+    for (const auto& [depth, pose] : frames) {
+      const cv::Mat mask = depth > 0;
+      full.integrate(depth, mask, pose);
+      const KeyframeUpdate e = exact.integrate(depth, mask, pose);
+      const KeyframeUpdate u = fast.integrate(depth, mask, pose);
+      EXPECT_LE(u.outlier_recomputed, u.map_points + u.outliers_removed);
+      ASSERT_EQ(exact.size(), full.size());
+      for (std::size_t i = 0; i < full.size(); ++i) ASSERT_LT((exact.points()[i] - full.points()[i]).norm(), 1e-6f);
+    }
+  }
+  // The tolerant map differs from the exact one by a few voxels at most.
+  EXPECT_NEAR(static_cast<double>(fast.size()), static_cast<double>(full.size()), 0.01 * static_cast<double>(full.size()));
+  std::size_t near = 0;
+  for (const auto& p : fast.points()) near += kTable.surface_distance(p.cast<double>()) < 0.008;
+  EXPECT_GT(static_cast<double>(near), 0.99 * static_cast<double>(fast.size()));
+}
+
 TEST(SemanticMap, ValidatesOptions) {
   SemanticMapOptions options;
   options.normal_k = 200;

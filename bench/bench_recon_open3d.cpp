@@ -1,0 +1,108 @@
+// Open3D baselines of bench_recon: the same steps with Open3D 0.16 (libopen3d-dev).
+// The per-keyframe update follows the paper's order: back-project -> world ->
+// point-to-plane ICP (10 iterations) onto the map -> merge -> statistical outlier
+// removal (k = 100, 3 sigma) -> voxel grid (10 mm).
+#include <algorithm>
+#include <chrono>
+
+#include <benchmark/benchmark.h>
+#include <open3d/camera/PinholeCameraIntrinsic.h>
+#include <open3d/geometry/Image.h>
+#include <open3d/geometry/KDTreeSearchParam.h>
+#include <open3d/geometry/PointCloud.h>
+#include <open3d/pipelines/registration/Registration.h>
+#include <open3d/pipelines/registration/TransformationEstimation.h>
+
+#include "recon_scene.h"
+
+namespace orslam::bench {
+namespace {
+
+namespace o3d = open3d;
+namespace reg = open3d::pipelines::registration;
+
+o3d::geometry::PointCloud to_open3d(const recon::Points& points) {
+  o3d::geometry::PointCloud cloud;
+  cloud.points_.reserve(points.size());
+  for (const auto& p : points) cloud.points_.push_back(p.cast<double>());
+  return cloud;
+}
+
+void BM_Open3D_VoxelGrid(benchmark::State& state) {
+  const o3d::geometry::PointCloud cloud = to_open3d(table_cloud(static_cast<std::size_t>(state.range(0))));
+  std::size_t out = 0;
+  for (auto _ : state) out = cloud.VoxelDownSample(0.01)->points_.size();
+  state.counters["points_out"] = static_cast<double>(out);
+}
+BENCHMARK(BM_Open3D_VoxelGrid)->Arg(100000)->Unit(benchmark::kMillisecond);
+
+void BM_Open3D_OutlierRemoval(benchmark::State& state) {
+  const o3d::geometry::PointCloud cloud = to_open3d(table_cloud(static_cast<std::size_t>(state.range(0))));
+  std::size_t inliers = 0;
+  for (auto _ : state) inliers = std::get<1>(cloud.RemoveStatisticalOutliers(100, 3.0)).size();
+  state.counters["inliers"] = static_cast<double>(inliers);
+}
+BENCHMARK(BM_Open3D_OutlierRemoval)->Arg(100000)->Arg(20000)->Unit(benchmark::kMillisecond);
+
+void BM_Open3D_Icp(benchmark::State& state) {
+  o3d::geometry::PointCloud target = *to_open3d(table_cloud(100000)).VoxelDownSample(0.01);
+  target.EstimateNormals(o3d::geometry::KDTreeSearchParamKNN(20));
+  o3d::geometry::PointCloud source = target;
+  source.normals_.clear();
+  source.Transform(icp_offset().inverse().matrix());
+  double error = 0.0;
+  for (auto _ : state) {
+    const reg::RegistrationResult r = reg::RegistrationICP(source, target, 0.05, Eigen::Matrix4d::Identity(),
+                                                           reg::TransformationEstimationPointToPlane(),
+                                                           reg::ICPConvergenceCriteria(1e-6, 1e-6, 10));
+    error = (Pose(r.transformation_).inverse() * icp_offset()).translation().norm();
+  }
+  state.counters["points"] = static_cast<double>(source.points_.size());
+  state.counters["error_mm"] = error * 1000.0;
+}
+BENCHMARK(BM_Open3D_Icp)->Unit(benchmark::kMillisecond);
+
+std::shared_ptr<o3d::geometry::PointCloud> integrate(std::shared_ptr<o3d::geometry::PointCloud> map, const Keyframe& kf,
+                                                     const Pose& world_from_cam) {
+  const PinholeCamera camera = vga_camera();
+  o3d::geometry::Image depth;
+  depth.Prepare(camera.width, camera.height, 1, 2);
+  cv::Mat masked = cv::Mat::zeros(kf.depth.size(), CV_16UC1);
+  kf.depth.copyTo(masked, kf.mask);
+  std::memcpy(depth.data_.data(), masked.data, depth.data_.size());
+  const o3d::camera::PinholeCameraIntrinsic intrinsic(camera.width, camera.height, camera.fx, camera.fy, camera.cx, camera.cy);
+  auto frame = o3d::geometry::PointCloud::CreateFromDepthImage(depth, intrinsic, world_from_cam.inverse().matrix(), 1000.0,
+                                                               8.0, 2);
+  if (!map->IsEmpty()) {
+    map->EstimateNormals(o3d::geometry::KDTreeSearchParamKNN(20));
+    const reg::RegistrationResult r = reg::RegistrationICP(*frame, *map, 0.05, Eigen::Matrix4d::Identity(),
+                                                           reg::TransformationEstimationPointToPlane(),
+                                                           reg::ICPConvergenceCriteria(1e-6, 1e-6, 10));
+    frame->Transform(r.transformation_);
+  }
+  *map += *frame;
+  map = std::get<0>(map->RemoveStatisticalOutliers(100, 3.0));
+  return map->VoxelDownSample(0.01);
+}
+
+void BM_Open3D_KeyframeUpdate(benchmark::State& state) {
+  const std::vector<Keyframe> frames = table_keyframes(8);
+  auto map = std::make_shared<o3d::geometry::PointCloud>();
+  const Pose slam_error = make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.003, -0.003, 0.002));
+  for (int f = 0; f < 4; ++f) map = integrate(map, frames[static_cast<std::size_t>(f)], frames[static_cast<std::size_t>(f)].world_from_cam);
+  std::vector<double> ms;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const Keyframe& kf = frames[i++ % frames.size()];
+    const auto start = std::chrono::steady_clock::now();
+    map = integrate(map, kf, slam_error * kf.world_from_cam);
+    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+  }
+  std::nth_element(ms.begin(), ms.begin() + static_cast<std::ptrdiff_t>(ms.size() / 2), ms.end());
+  state.counters["median_ms"] = ms[ms.size() / 2];
+  state.counters["map_points"] = static_cast<double>(map->points_.size());
+}
+BENCHMARK(BM_Open3D_KeyframeUpdate)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace orslam::bench
