@@ -62,6 +62,27 @@ TEST(HandEye, NoisyDataStaysCloseAndRefinementHelps) {
   EXPECT_LT(refined_t, andreff_t);
 }
 
+TEST(HandEye, EverySolverDegradesGracefullyWithNoise) {
+  std::mt19937 rng(17);
+  const PoseNoise noise;
+  const int trials = 20;
+  std::vector<double> rot(all_hand_eye_methods().size(), 0.0), trans(rot.size(), 0.0);
+  for (int trial = 0; trial < trials; ++trial) {
+    const SyntheticHandEye s = simulate_hand_eye(rng, 10, &noise);
+    for (std::size_t m = 0; m < rot.size(); ++m) {
+      const PoseResidual e = pose_error(solve_hand_eye(s.data, all_hand_eye_methods()[m]).inverse(), s.cam_from_hand.inverse());
+      rot[m] += e.rotation_deg / trials;
+      trans[m] += e.translation_mm / trials;
+    }
+  }
+  for (std::size_t m = 0; m < rot.size(); ++m) {
+    const std::string name = method_name(all_hand_eye_methods()[m]);
+    EXPECT_GT(rot[m], 0.01) << name;  // the noise is seen
+    EXPECT_LT(rot[m], 0.5) << name;
+    EXPECT_LT(trans[m], 30.0) << name;
+  }
+}
+
 TEST(HandEye, RefusesTooFewCaptures) {
   std::mt19937 rng(5);
   SyntheticHandEye s = simulate_hand_eye(rng, 2, nullptr);
