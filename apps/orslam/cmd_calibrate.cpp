@@ -144,7 +144,7 @@ int run_rig(const RigArgs& a) {
     print_method_table(r.hand_eye.methods, r.hand_eye.methods.front().second, "op_from_cam_op", false);
   }
   if (r.hand_eye.refinement) {
-    fmt::print("\nrefinement (Ceres, all corners): rms {:.3f} px -> {:.3f} px{}\n", r.hand_eye.refinement->initial_rms_px,
+    fmt::print("\nrefinement (Ceres, all corners, robot poses as noisy measurements): rms through the measured kinematics {:.3f} px -> {:.3f} px{}\n", r.hand_eye.refinement->initial_rms_px,
                r.hand_eye.refinement->final_rms_px, r.hand_eye.refinement->converged ? "" : " (not converged)");
   }
   fmt::print("\n");
@@ -322,7 +322,7 @@ int run_handeye(const HandEyeArgs& a) {
                            {"final_rms_px", solution.refinement->final_rms_px},
                            {"converged", solution.refinement->converged}};
       if (!quiet) {
-        fmt::print("refinement (Ceres, all corners): rms {:.3f} px -> {:.3f} px\n", solution.refinement->initial_rms_px,
+        fmt::print("refinement (Ceres, all corners, robot poses as noisy measurements): rms through the measured kinematics {:.3f} px -> {:.3f} px\n", solution.refinement->initial_rms_px,
                    solution.refinement->final_rms_px);
       }
     }

@@ -43,8 +43,8 @@ struct ReprojectionRefinement {
   std::optional<Pose> static_cam_from_base;  // Y
   std::vector<double> hand_rms_px;         // per capture, after refinement
   std::vector<double> static_rms_px;
-  double initial_rms_px = 0.0;             // all corners, before
-  double final_rms_px = 0.0;               // all corners, after
+  double initial_rms_px = 0.0;             // all corners through the measured T_i, before
+  double final_rms_px = 0.0;               // all corners through the measured T_i, after
   bool converged = false;
 };
 
