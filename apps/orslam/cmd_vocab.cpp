@@ -13,13 +13,15 @@
 #include "bow/training_images.h"
 #include "bow/vocabulary.h"
 #include "command.h"
+#include "core/error.h"
 #include "core/progress.h"
 #include "io/images.h"
 
 namespace {
 
 struct TrainArgs {
-  std::vector<std::string> folders;
+  std::vector<std::string> folders;        // augmented
+  std::vector<std::string> frame_folders;  // used as they are
   std::string out;
   int k = 10;
   int levels = 5;
@@ -51,11 +53,20 @@ int run_train(const TrainArgs& args) {
   augment.views = args.augment;
   augment.validate();
 
-  std::vector<std::filesystem::path> images;
-  for (const auto& folder : args.folders) {
-    const auto chosen = evenly_spaced(list_images(folder), args.max_images);
-    images.insert(images.end(), chosen.begin(), chosen.end());
+  if (args.folders.empty() && args.frame_folders.empty()) {
+    throw orslam::ConfigError("vocab train: give --images and/or --frames folders");
   }
+  std::vector<std::filesystem::path> images;
+  std::vector<bool> augmented;
+  for (const auto* list : {&args.folders, &args.frame_folders}) {
+    for (const auto& folder : *list) {
+      const auto chosen = evenly_spaced(list_images(folder), args.max_images);
+      images.insert(images.end(), chosen.begin(), chosen.end());
+      augmented.insert(augmented.end(), chosen.size(), list == &args.folders);
+    }
+  }
+  AugmentOptions plain = augment;
+  plain.views = 0;
   std::vector<cv::Mat> descriptors;
   std::size_t total_descriptors = 0;
   {
@@ -64,7 +75,7 @@ int run_train(const TrainArgs& args) {
       const cv::Mat gray = orslam::read_gray_image(images[i]);
       // Each image has its own augmentation seed, so that a folder subset is reproducible.
       const std::uint64_t view_seed = args.seed * 0x9e3779b97f4a7c15ull + i;
-      for (const cv::Mat& view : augmented_views(gray, augment, view_seed)) {
+      for (const cv::Mat& view : augmented_views(gray, augmented[i] ? augment : plain, view_seed)) {
         descriptors.push_back(orb_descriptors(view, orb));
         total_descriptors += static_cast<std::size_t>(descriptors.back().rows);
       }
@@ -132,8 +143,11 @@ const orslam::cli::CommandRegistration kVocab{
       sub.require_subcommand(1);
       auto args = std::make_shared<TrainArgs>();
       CLI::App* train = sub.add_subcommand("train", "Train a vocabulary tree on ORB descriptors of images");
-      train->add_option("--images", args->folders, "folders of images (not searched recursively)")
-          ->required()
+      train->add_option("--images", args->folders,
+                        "folders of photographs, each also seen in --augment random views (not recursive)")
+          ->check(CLI::ExistingDirectory);
+      train->add_option("--frames", args->frame_folders,
+                        "folders of frames used as they are, e.g. a simulated sequence's cameras/<name>/rgb")
           ->check(CLI::ExistingDirectory);
       train->add_option("--out", args->out, "vocabulary file to write")->required();
       train->add_option("--k", args->k, "branching factor")->capture_default_str();

@@ -57,6 +57,16 @@ TEST_F(VocabCli, TrainWritesAVocabularyThatInfoDescribes) {
   EXPECT_NE(info.output.find("36 words"), std::string::npos) << info.output;
 }
 
+TEST_F(VocabCli, FramesAreUsedWithoutAugmentation) {
+  const auto out = dir_ / "frames.bin";
+  const CommandResult train = run(fmt::format("vocab train --frames {} --out {} --k 4 --levels 2 --features 200 "
+                                              "--augment 3 --max-images 5 --quiet",
+                                              testing::texture_folder().string(), out.string()));
+  ASSERT_EQ(train.exit_code, 0) << train.output;
+  EXPECT_NE(train.output.find("5 images (5 views"), std::string::npos) << train.output;
+  EXPECT_NE(run("vocab train --out " + out.string()).exit_code, 0);  // neither --images nor --frames
+}
+
 TEST_F(VocabCli, BadFileIsAOneLineErrorNamingIt) {
   const auto bad = dir_ / "not_a_vocabulary.bin";
   std::ofstream(bad) << "this is not a vocabulary file, but it is longer than the header\n";
