@@ -26,6 +26,9 @@ struct CrfOptions {
   // Unary: Gaussian likelihoods of the cues (Du et al.'s defaults).
   double mu_alpha = 1.7, sigma_alpha = 0.6;
   double mu_beta = 5.4, sigma_beta = 1.5;
+  // mu_beta no higher than the median beta of the frame's landmarks: a young map (few keyframes)
+  // cannot have long tracks, and without this every landmark of it would look dynamic.
+  bool beta_from_map_age = true;
   double mu_gamma = 0.3, sigma_gamma = 0.2;
   double static_threshold = 0.8;  // a landmark is static when its static probability exceeds this
   double confidence = 0.7;        // confidence of the unary evidence

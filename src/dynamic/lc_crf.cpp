@@ -17,6 +17,9 @@
 //   z_beta = max(0, (mu_beta - beta) / sigma_beta), z_gamma = max(0, (gamma - mu_gamma) / sigma_gamma),
 // and the cues, taken as independent, multiply: l = l_alpha * l_beta * l_gamma (gamma left out when
 // unknown). l = 1 is fully static-consistent, a cue several sigmas on the wrong side drives l to 0.
+// Du et al.'s mu_beta = 5.4 describes a mature map. Early on (or after a move into new space)
+// every track is short, and beta would call the whole frame dynamic; so, by default, mu_beta is
+// capped by the median beta of the frame's landmarks (a person is a minority of them).
 // The confidence c says how far the unary is trusted (the "ground-truth probability" of dense-CRF
 // unaries): P_u(static) = c l + (1 - c)(1 - l), in [1 - c, c]; psi_u(x) = -log P_u(x).
 // With c = 0.7 < static threshold 0.8 no landmark is static from its own cues alone: it takes
@@ -38,6 +41,7 @@
 // landmark without neighbours keeps its unary.
 #include "dynamic/lc_crf.h"
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <string>
@@ -70,8 +74,21 @@ double sigmoid(double x) { return 1.0 / (1.0 + std::exp(-x)); }
 // out_i = sum_{j != i} k(i, j) v_j; overwrites out.
 using Kernel = std::function<void(std::span<const double> v, std::span<double> out)>;
 
-CrfResult mean_field(std::span<const LandmarkCues> cues, const CrfOptions& options, const Kernel& position,
+// The options with mu_beta capped by the median beta (CrfOptions::beta_from_map_age).
+CrfOptions for_map_age(std::span<const LandmarkCues> cues, const CrfOptions& options) {
+  CrfOptions effective = options;
+  if (!options.beta_from_map_age || cues.empty()) return effective;
+  std::vector<int> beta(cues.size());
+  for (std::size_t i = 0; i < cues.size(); ++i) beta[i] = cues[i].beta;
+  const auto middle = beta.begin() + static_cast<std::ptrdiff_t>(beta.size() / 2);
+  std::nth_element(beta.begin(), middle, beta.end());
+  effective.mu_beta = std::min(options.mu_beta, static_cast<double>(*middle));
+  return effective;
+}
+
+CrfResult mean_field(std::span<const LandmarkCues> cues, const CrfOptions& crf_options, const Kernel& position,
                      const Kernel& cue) {
+  const CrfOptions options = for_map_age(cues, crf_options);
   const std::size_t n = cues.size();
   std::vector<double> unary_logit(n), q(n), v(n, 1.0), position_norm(n), cue_norm(n), position_message(n),
       cue_message(n);

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <random>
@@ -179,6 +180,24 @@ TEST(LcCrf, FastInferenceMatchesBruteForce) {
             << label_differences << "\n";
   EXPECT_LT(worst, 1e-3);
   EXPECT_EQ(label_differences, 0);
+}
+
+TEST(LcCrf, AYoungMapIsNotAllDynamic) {
+  // Right after initialization every track is short (beta 1..3); a walking person is still found.
+  SyntheticOptions scene;
+  scene.people = 1;
+  auto set = make_synthetic_landmarks(scene, 5);
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> young(1, 3);
+  for (LandmarkCues& c : set.cues) c.beta = young(rng);
+  const auto pr = precision_recall(set.is_dynamic, label_landmarks(set.cues).is_dynamic);
+  EXPECT_GE(pr.precision, 0.9);
+  EXPECT_GE(pr.recall, 0.9);
+  // Without the cap, Du et al.'s mu_beta calls everything dynamic.
+  CrfOptions fixed;
+  fixed.beta_from_map_age = false;
+  const CrfResult all = label_landmarks(set.cues, fixed);
+  EXPECT_EQ(std::count(all.is_dynamic.begin(), all.is_dynamic.end(), 1), static_cast<long>(set.cues.size()));
 }
 
 TEST(LcCrf, EmptyInputGivesEmptyResult) {
