@@ -2,7 +2,8 @@
 # Table I of the paper for orslam (issue 7): ATE (mm: mean ± std and median over seeds of each
 # run's ATE RMSE) and RPE (rotation RMSE over 1 s, deg/s) of `orslam slam --dynamic none` vs
 # `--dynamic crf+semantic` on the static, dynamic and lowlight presets, base camera, 640x480.
-# Sequences are generated afresh with the given seeds (never the shared data).
+# Sequences are generated afresh with the given seeds (never the shared data) and kept in the work
+# folder: a rerun with the same --work only reruns SLAM and the evaluation.
 #
 # usage: tools/bench_dynamic_table.sh [--orslam build/orslam] [--work DIR] [--seeds "101 102 103 104 105"]
 #                                     [--frames 300] [--people N] [--presets "static dynamic lowlight"]
@@ -41,8 +42,12 @@ for preset in $presets; do
     if [[ ! -f "$seq_dir/rig.yaml" ]]; then
       people_arg=()
       [[ -n "$people" && "$preset" == dynamic ]] && people_arg=(--people "$people")
+      # Written aside and moved into place, so an interrupted run never leaves a half sequence.
+      rm -rf "$seq_dir.partial"
       "$orslam" simulate --preset "$preset" --seed "$seed" --frames "$frames" --width 640 --height 480 \
-        "${people_arg[@]}" --out "$seq_dir" --quiet
+        "${people_arg[@]}" --out "$seq_dir.partial" --quiet
+      rm -rf "$seq_dir"
+      mv "$seq_dir.partial" "$seq_dir"
     fi
     gt="$seq_dir/cameras/base/groundtruth.txt"
     for mode in $modes; do
