@@ -76,7 +76,7 @@ awk -F'\t' -v presets="$presets" -v modes="$modes" '
     sd = count > 1 ? sqrt(ss / (count - 1)) : 0
     for (i = 1; i <= count; i++) for (j = i + 1; j <= count; j++) if (v[j] < v[i]) { t = v[i]; v[i] = v[j]; v[j] = t }
     med = count % 2 ? v[(count + 1) / 2] : (v[count / 2] + v[count / 2 + 1]) / 2
-    return sprintf("%.1f ± %.1f | %.1f", m, sd, med)
+    return sprintf("%.1f ± %.1f | %.1f", m, sd, med)  # two table cells
   }
   function rstats(arr, key, count,    i, s, ss, m) {
     s = 0; for (i = 1; i <= count; i++) s += arr[key, i]
@@ -85,11 +85,11 @@ awk -F'\t' -v presets="$presets" -v modes="$modes" '
   }
   END {
     np = split(presets, P, " "); nm = split(modes, M, " ")
-    print "| preset | --dynamic | runs | ATE mm (mean ± std \\| median) | RPE deg/s (mean ± std) |"
-    print "|---|---|---|---|---|"
+    print "| preset | --dynamic | runs | ATE mm mean ± std | ATE mm median | RPE deg/s mean ± std |"
+    print "|---|---|---|---|---|---|"
     for (p = 1; p <= np; p++) for (q = 1; q <= nm; q++) {
       key = P[p] SUBSEP M[q]
-      if (n[key] == 0) { printf "| %s | %s | 0 | failed | failed |\n", P[p], M[q]; continue }
+      if (n[key] == 0) { printf "| %s | %s | 0 | failed | failed | failed |\n", P[p], M[q]; continue }
       printf "| %s | %s | %d | %s | %s |\n", P[p], M[q], n[key], stats(ate, key, n[key]), rstats(rpe, key, n[key])
     }
   }' "$results"
