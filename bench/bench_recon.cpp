@@ -3,6 +3,7 @@
 // and bench_recon_pcl.cpp (compiled in when the packages are found).
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 
 #include <benchmark/benchmark.h>
 
@@ -67,16 +68,20 @@ void BM_Orslam_KeyframeUpdate(benchmark::State& state) {
     const Keyframe& kf = frames[f % frames.size()];
     map.integrate(kf.depth, kf.mask, slam_error * kf.world_from_cam);
   }
-  std::vector<double> ms;
+  std::vector<double> ms, cpu_ms;
   std::size_t i = 0;
   recon::KeyframeUpdate stages;
   for (auto _ : state) {
     const Keyframe& kf = frames[i++ % frames.size()];
     const auto start = std::chrono::steady_clock::now();
+    const std::clock_t cpu_start = std::clock();  // all threads: independent of the machine's load
     const recon::KeyframeUpdate u = map.integrate(kf.depth, kf.mask, slam_error * kf.world_from_cam);
+    cpu_ms.push_back(1000.0 * static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC);
     ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
     stages = u;
   }
+  std::nth_element(cpu_ms.begin(), cpu_ms.begin() + static_cast<std::ptrdiff_t>(cpu_ms.size() / 2), cpu_ms.end());
+  state.counters["median_cpu_ms"] = cpu_ms[cpu_ms.size() / 2];
   state.counters["last_backproject_ms"] = stages.back_project_ms;
   state.counters["last_icp_ms"] = stages.icp_ms;
   state.counters["last_merge_ms"] = stages.merge_ms;

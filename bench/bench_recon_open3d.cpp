@@ -4,6 +4,8 @@
 // removal (k = 100, 3 sigma) -> voxel grid (10 mm).
 #include <algorithm>
 #include <chrono>
+#include <cstring>
+#include <ctime>
 
 #include <benchmark/benchmark.h>
 #include <open3d/camera/PinholeCameraIntrinsic.h>
@@ -89,15 +91,19 @@ void BM_Open3D_KeyframeUpdate(benchmark::State& state) {
   const std::vector<Keyframe> frames = table_keyframes(8);
   auto map = std::make_shared<o3d::geometry::PointCloud>();
   const Pose slam_error = make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.003, -0.003, 0.002));
-  for (int f = 0; f < 4; ++f) map = integrate(map, frames[static_cast<std::size_t>(f)], frames[static_cast<std::size_t>(f)].world_from_cam);
-  std::vector<double> ms;
+  for (std::size_t f = 0; f < frames.size(); ++f) map = integrate(map, frames[f], slam_error * frames[f].world_from_cam);
+  std::vector<double> ms, cpu_ms;
   std::size_t i = 0;
   for (auto _ : state) {
     const Keyframe& kf = frames[i++ % frames.size()];
     const auto start = std::chrono::steady_clock::now();
+    const std::clock_t cpu_start = std::clock();
     map = integrate(map, kf, slam_error * kf.world_from_cam);
+    cpu_ms.push_back(1000.0 * static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC);
     ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
   }
+  std::nth_element(cpu_ms.begin(), cpu_ms.begin() + static_cast<std::ptrdiff_t>(cpu_ms.size() / 2), cpu_ms.end());
+  state.counters["median_cpu_ms"] = cpu_ms[cpu_ms.size() / 2];
   std::nth_element(ms.begin(), ms.begin() + static_cast<std::ptrdiff_t>(ms.size() / 2), ms.end());
   state.counters["median_ms"] = ms[ms.size() / 2];
   state.counters["map_points"] = static_cast<double>(map->points_.size());

@@ -1,6 +1,7 @@
 #include "recon/knn_grid.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <mutex>
@@ -15,11 +16,12 @@ namespace orslam::recon {
 namespace {
 
 constexpr int kReach = 2;  // cells searched on each side of a point's cell
+constexpr int kBins = 64;  // histogram bins of the distance selection
 
 // Median k-th neighbour distance of a few evenly spread samples, by brute force.
 float typical_kth_distance(const Points& points, std::size_t k) {
   const std::size_t n = points.size();
-  const std::size_t samples = std::min<std::size_t>(n, 24);
+  const std::size_t samples = std::min<std::size_t>(n, 12);
   std::vector<float> kth;
   std::vector<float> d2(n);
   for (std::size_t s = 0; s < samples; ++s) {
@@ -104,7 +106,9 @@ void for_each_knn(const Points& points, std::size_t k, const KnnVisitor& visit, 
   };
 
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, grid.cells.size(), 8), [&](const tbb::blocked_range<std::size_t>& range) {
-    std::vector<float> cx, cy, cz, d2, selection;
+    std::vector<float> cx, cy, cz, d2;
+    std::vector<std::uint8_t> bins;
+    std::vector<std::pair<float, std::uint32_t>> partial;
     std::vector<std::uint32_t> cid, neighbours(k_eff + 1);
     std::vector<float> neighbour_d2(k_eff + 1);
     for (std::size_t c = range.begin(); c != range.end(); ++c) {
@@ -112,12 +116,14 @@ void for_each_knn(const Points& points, std::size_t k, const KnnVisitor& visit, 
       for (std::uint32_t j = grid.begin[c]; j < grid.begin[c + 1]; ++j) any = any || wanted(grid.order[j]);
       if (!any) continue;
       cx.clear(), cy.clear(), cz.clear(), cid.clear();
+      std::size_t self_offset = 0;  // where this cell's own points start among the candidates
       const Eigen::Vector3i& home = grid.cells[c];
       for (int dx = -kReach; dx <= kReach; ++dx) {
         for (int dy = -kReach; dy <= kReach; ++dy) {
           for (int dz = -kReach; dz <= kReach; ++dz) {
             const std::uint32_t other = grid.index.find(pack_voxel(home + Eigen::Vector3i(dx, dy, dz)));
             if (other == VoxelIndex::kNone) continue;
+            if (other == c) self_offset = cid.size();
             for (std::uint32_t j = grid.begin[other]; j < grid.begin[other + 1]; ++j) {
               cx.push_back(grid.xs[j]), cy.push_back(grid.ys[j]), cz.push_back(grid.zs[j]);
               cid.push_back(grid.order[j]);
@@ -127,7 +133,7 @@ void for_each_knn(const Points& points, std::size_t k, const KnnVisitor& visit, 
       }
       const std::size_t m = cid.size();
       d2.resize(m);
-      selection.resize(m);
+      bins.resize(m);
       const Eigen::Vector3f low = (home.array() - kReach).cast<float>() * grid.cell_size;
       const Eigen::Vector3f high = (home.array() + kReach + 1).cast<float>() * grid.cell_size;
       for (std::uint32_t j = grid.begin[c]; j < grid.begin[c + 1]; ++j) {
@@ -144,22 +150,41 @@ void for_each_knn(const Points& points, std::size_t k, const KnnVisitor& visit, 
         std::size_t count = 0;
         bool exact = m >= k_eff + 1;
         if (exact) {
-          std::size_t self = m;
+          // Selection by a histogram of d2 over [0, coverage^2): the bin holding the
+          // k-th distance is found by counting, only its few entries are sorted. Much
+          // cheaper than nth_element over all candidates; exact when that bin exists.
+          d2[self_offset + (j - grid.begin[c])] = std::numeric_limits<float>::infinity();
+          const float limit = coverage * coverage;
+          const float scale = static_cast<float>(kBins) / limit;
+          std::array<std::uint32_t, kBins + 1> histogram{};
           for (std::size_t q = 0; q < m; ++q) {
-            if (cid[q] == id) self = q;
+            const float d = d2[q];
+            const int b = d < limit ? std::min(kBins - 1, static_cast<int>(d * scale)) : kBins;
+            bins[q] = static_cast<std::uint8_t>(b);
+            ++histogram[static_cast<std::size_t>(b)];
           }
-          selection.assign(d2.begin(), d2.end());
-          selection[self] = std::numeric_limits<float>::infinity();
-          std::nth_element(selection.begin(), selection.begin() + static_cast<std::ptrdiff_t>(k_eff - 1), selection.end());
-          const float kth = selection[k_eff - 1];
-          exact = kth <= coverage * coverage;
+          int kth_bin = -1;
+          std::size_t below = 0;
+          for (int b = 0; b < kBins; ++b) {
+            if (below + histogram[static_cast<std::size_t>(b)] >= k_eff) {
+              kth_bin = b;
+              break;
+            }
+            below += histogram[static_cast<std::size_t>(b)];
+          }
+          exact = kth_bin >= 0;
           if (exact) {
-            for (std::size_t q = 0; q < m && count < k_eff; ++q) {
-              if (q != self && d2[q] < kth) neighbours[count] = cid[q], neighbour_d2[count++] = d2[q];
+            partial.clear();
+            for (std::size_t q = 0; q < m; ++q) {
+              if (bins[q] < kth_bin) {
+                neighbours[count] = cid[q], neighbour_d2[count++] = d2[q];
+              } else if (bins[q] == kth_bin) {
+                partial.emplace_back(d2[q], cid[q]);
+              }
             }
-            for (std::size_t q = 0; q < m && count < k_eff; ++q) {
-              if (q != self && d2[q] == kth) neighbours[count] = cid[q], neighbour_d2[count++] = d2[q];
-            }
+            const std::size_t need = k_eff - count;
+            std::nth_element(partial.begin(), partial.begin() + static_cast<std::ptrdiff_t>(need - 1), partial.end());
+            for (std::size_t q = 0; q < need; ++q) neighbours[count] = partial[q].second, neighbour_d2[count++] = partial[q].first;
           }
         }
         if (!exact) {
