@@ -1,4 +1,7 @@
-# Google Benchmark executables (added per module).
+# Google Benchmark executables, one per module; run them from the repository root
+# (some read ../shared/data). Each prints medians over --benchmark_repetitions.
+add_executable(bench_eval bench_eval.cpp)
+target_link_libraries(bench_eval PRIVATE orslam_eval benchmark::benchmark orslam_warnings)
 
 # Reconstruction kernels (recon); Open3D / PCL baselines when the packages are installed
 # (libopen3d-dev, libpcl-dev: benchmark only, never linked into the library).
