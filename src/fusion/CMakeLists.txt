@@ -3,4 +3,5 @@ orslam_add_module(fusion
   DEPS orslam_recon orslam_io orslam_geometry)
 orslam_add_test(fusion
   SOURCES tests/test_rig_frames.cpp tests/test_fusion.cpp tests/test_table_geometry.cpp
-  DEPS orslam_fusion)
+          tests/test_sim_reconstruction.cpp
+  DEPS orslam_fusion orslam_sim)  # the simulator only generates test data

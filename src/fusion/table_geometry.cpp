@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <random>
 
 #include <Eigen/Eigenvalues>
@@ -62,32 +63,50 @@ TableGeometry estimate_table_geometry(const recon::Points& points, const TableGe
   const std::optional<Eigen::Vector3d> up = options.up ? std::optional(options.up->normalized()) : std::nullopt;
   const double min_up_cos = std::cos(options.max_up_angle);
 
-  // RANSAC on an even subsample.
-  const std::size_t stride = (points.size() + options.ransac_max_points - 1) / options.ransac_max_points;
-  recon::Points sample;
-  for (std::size_t i = 0; i < points.size(); i += stride) sample.push_back(points[i]);
-  std::mt19937 rng(options.seed);
-  std::uniform_int_distribution<std::size_t> pick(0, sample.size() - 1);
   Plane best;
   std::size_t best_count = 0;
-  for (int iteration = 0; iteration < options.ransac_iterations; ++iteration) {
-    const Eigen::Vector3d a = sample[pick(rng)].cast<double>(), b = sample[pick(rng)].cast<double>(),
-                          c = sample[pick(rng)].cast<double>();
-    const Eigen::Vector3d cross = (b - a).cross(c - a);
-    if (cross.norm() < 1e-9) continue;
-    Plane candidate{cross.normalized(), 0.0};
-    candidate.offset = -candidate.normal.dot(a);
-    if (up && std::abs(candidate.normal.dot(*up)) < min_up_cos) continue;
-    std::size_t count = 0;
-    for (const auto& p : sample) count += std::abs(candidate.distance(p)) <= options.plane_threshold;
-    if (count > best_count) best_count = count, best = candidate;
+  if (up) {
+    // Up known: the top is the most populated level, found by a histogram of heights
+    // along up (bins of plane_threshold); RANSAC's three-point planes tilt towards
+    // drape folds and a patient on the table.
+    const double bin = options.plane_threshold;
+    std::map<long, std::size_t> histogram;
+    for (const auto& p : points) ++histogram[std::lround(up->dot(p.cast<double>()) / bin)];
+    long mode = 0;
+    for (const auto& [key, count] : histogram) {
+      const std::size_t around = count + (histogram.count(key - 1) ? histogram.at(key - 1) : 0) +
+                                 (histogram.count(key + 1) ? histogram.at(key + 1) : 0);
+      if (around > best_count) best_count = around, mode = key;
+    }
+    best.normal = *up;
+    best.offset = -static_cast<double>(mode) * bin;
+  } else {
+    // RANSAC on an even subsample.
+    const std::size_t stride = (points.size() + options.ransac_max_points - 1) / options.ransac_max_points;
+    recon::Points sample;
+    for (std::size_t i = 0; i < points.size(); i += stride) sample.push_back(points[i]);
+    std::mt19937 rng(options.seed);
+    std::uniform_int_distribution<std::size_t> pick(0, sample.size() - 1);
+    for (int iteration = 0; iteration < options.ransac_iterations; ++iteration) {
+      const Eigen::Vector3d a = sample[pick(rng)].cast<double>(), b = sample[pick(rng)].cast<double>(),
+                            c = sample[pick(rng)].cast<double>();
+      const Eigen::Vector3d cross = (b - a).cross(c - a);
+      if (cross.norm() < 1e-9) continue;
+      Plane candidate{cross.normalized(), 0.0};
+      candidate.offset = -candidate.normal.dot(a);
+      std::size_t count = 0;
+      for (const auto& p : sample) count += std::abs(candidate.distance(p)) <= options.plane_threshold;
+      if (count > best_count) best_count = count, best = candidate;
+    }
   }
-  if (best_count < 3) throw DegenerateInputError("table geometry: RANSAC found no plane");
+  if (best_count < 3) throw DegenerateInputError("table geometry: found no plane");
 
   // Least-squares refit on all inliers, twice (the inlier set moves with the plane).
   std::vector<std::uint32_t> inliers = plane_inliers(points, best, options.plane_threshold);
   for (int round = 0; round < 2 && inliers.size() >= 3; ++round) {
-    best = fit_plane(points, inliers);
+    const Plane refit = fit_plane(points, inliers);
+    if (up && std::abs(refit.normal.dot(*up)) < min_up_cos) break;
+    best = refit;
     inliers = plane_inliers(points, best, options.plane_threshold);
   }
   if (inliers.size() < options.min_plane_points) {
@@ -114,17 +133,19 @@ TableGeometry estimate_table_geometry(const recon::Points& points, const TableGe
   for (std::uint32_t i : inliers) squared += best.distance(points[i]) * best.distance(points[i]);
   table.plane_rmse = std::sqrt(squared / static_cast<double>(inliers.size()));
 
-  // In-plane axes from the PCA of the top-plane points.
+  // In-plane axes from the PCA of all points projected onto the plane (the top may be
+  // partly covered, e.g. by a draped patient); extents along the normal and in the
+  // plane from all points.
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (std::uint32_t i : inliers) mean += points[i].cast<double>();
-  mean /= static_cast<double>(inliers.size());
-  mean -= best.normal * best.distance(mean.cast<float>());
+  for (const auto& p : points) mean += p.cast<double>();
+  mean /= static_cast<double>(points.size());
+  mean -= best.normal * best.distance(mean.cast<float>());  // onto the top plane
   const Eigen::Vector3d helper = std::abs(best.normal.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
   const Eigen::Vector3d e1 = best.normal.cross(helper).normalized();
   const Eigen::Vector3d e2 = best.normal.cross(e1);
   Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
-  for (std::uint32_t i : inliers) {
-    const Eigen::Vector3d d = points[i].cast<double>() - mean;
+  for (const auto& p : points) {
+    const Eigen::Vector3d d = p.cast<double>() - mean;
     const Eigen::Vector2d q(d.dot(e1), d.dot(e2));
     covariance += q * q.transpose();
   }
@@ -132,31 +153,21 @@ TableGeometry estimate_table_geometry(const recon::Points& points, const TableGe
   const Eigen::Vector2d major = solver2.eigenvectors().col(1);  // largest eigenvalue
   const Eigen::Vector3d x_axis = (major.x() * e1 + major.y() * e2).normalized();
   const Eigen::Vector3d y_axis = best.normal.cross(x_axis);
-  Eigen::Vector2d low = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
-  Eigen::Vector2d high = -low;
-  for (std::uint32_t i : inliers) {
-    const Eigen::Vector3d d = points[i].cast<double>() - mean;
-    const Eigen::Vector2d q(d.dot(x_axis), d.dot(y_axis));
+  Eigen::Vector3d low = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d high = -low;
+  for (const auto& p : points) {
+    const Eigen::Vector3d d = p.cast<double>() - mean;
+    const Eigen::Vector3d q(d.dot(x_axis), d.dot(y_axis), d.dot(best.normal));
     low = low.cwiseMin(q);
     high = high.cwiseMax(q);
   }
-  const Eigen::Vector2d centre_2d = 0.5 * (low + high);
-  const Eigen::Vector3d top_centre = mean + centre_2d.x() * x_axis + centre_2d.y() * y_axis;
-  // Height: lowest point under the top's footprint.
-  double depth = 0.0;
-  for (const auto& p : points) {
-    const Eigen::Vector3d d = p.cast<double>() - top_centre;
-    const double u = d.dot(x_axis), v = d.dot(y_axis);
-    if (std::abs(u) <= 0.5 * (high.x() - low.x()) + options.plane_threshold &&
-        std::abs(v) <= 0.5 * (high.y() - low.y()) + options.plane_threshold) {
-      depth = std::max(depth, -d.dot(best.normal));
-    }
-  }
+  const Eigen::Vector3d centre = 0.5 * (low + high);
+  const Eigen::Vector3d top_centre = mean + centre.x() * x_axis + centre.y() * y_axis;
   Eigen::Matrix3d rotation;
   rotation << x_axis, y_axis, best.normal;
   table.base_from_table = make_pose(rotation, top_centre);
-  table.size = Eigen::Vector3d(high.x() - low.x(), high.y() - low.y(), depth);
-  table.box_centre_base = top_centre - 0.5 * depth * best.normal;
+  table.size = high - low;
+  table.box_centre_base = top_centre + centre.z() * best.normal;
   return table;
 }
 

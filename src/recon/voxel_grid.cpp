@@ -42,7 +42,7 @@ std::uint32_t VoxelAccumulator::add(const Eigen::Vector3f& point, double weight)
 }
 
 void VoxelAccumulator::add(const Points& points) {
-  index_.reserve(index_.size() + points.size() / 4);
+  index_.reserve(index_.size() + points.size() / 2);
   for (const Eigen::Vector3f& p : points) {
     if (p.allFinite()) add(p);
   }

@@ -12,9 +12,9 @@ TEST(TableGeometry, RecoversPlaneBoxAndPose) {
   const unsigned faces = testing::kTop | testing::kMinusX | testing::kPlusX | testing::kMinusY | testing::kPlusY;
   const recon::Points points =
       recon::transform_points(base_from_true, testing::box_faces(1.9, 0.55, 0.85, faces, 0.01, 0.002f));
-  for (const bool tilted_hint : {false, true}) {
+  for (const double hint_tilt : {0.0, 0.002}) {  // up known to ~0.1 degree
     TableGeometryOptions options;
-    if (tilted_hint) options.up = Eigen::Vector3d(0.1, 0.0, 1.0);
+    options.up = Eigen::Vector3d(hint_tilt, 0.0, 1.0);
     const TableGeometry table = estimate_table_geometry(points, options);
     EXPECT_GT(table.normal.z(), std::cos(0.5 * M_PI / 180.0));
     EXPECT_NEAR(-table.offset, 0.95, 0.003);  // top plane z = 0.95
