@@ -3,5 +3,5 @@ orslam_add_module(slam
           tracker.cpp local_mapper.cpp options.cpp system.cpp
   DEPS orslam_features orslam_geometry orslam_io Ceres::ceres spdlog::spdlog opencv_calib3d)
 orslam_add_test(slam
-  SOURCES tests/test_pose_optimizer.cpp
+  SOURCES tests/test_pose_optimizer.cpp tests/test_optimization.cpp tests/test_tum_regression.cpp
   DEPS orslam_slam)

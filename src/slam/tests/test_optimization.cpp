@@ -1,0 +1,86 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "slam/bundle_adjustment.h"
+#include "slam/pose_graph.h"
+
+namespace orslam::slam {
+namespace {
+
+const Intrinsics kK{535.4, 539.2, 320.1, 247.6, 40.0};
+
+Pose pose_on_arc(int i) {
+  Vector6d xi;
+  xi << 0.1 * i, 0.02 * i, 0.0, 0.0, 0.05 * i, 0.0;
+  return se3_exp(xi);  // world_from_cam
+}
+
+TEST(BundleAdjustment, RecoversPerturbedPosesAndPoints) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::normal_distribution<double> n(0.0, 1.0);
+  BaProblem problem;
+  problem.intrinsics = kK;
+  std::vector<Pose> truth;
+  for (int i = 0; i < 5; ++i) {
+    truth.push_back(pose_on_arc(i).inverse());
+    problem.cam_from_world.push_back(truth.back());
+    problem.pose_fixed.push_back(i == 0 ? 1 : 0);
+  }
+  std::vector<Eigen::Vector3d> points;
+  for (int k = 0; k < 200; ++k) points.emplace_back(u(rng) * 1.5, u(rng), 2.5 + u(rng));
+  for (int k = 0; k < 200; ++k) {
+    problem.points.push_back(points[static_cast<std::size_t>(k)] + 0.03 * Eigen::Vector3d(n(rng), n(rng), n(rng)));
+    for (int i = 0; i < 5; ++i) {
+      const Eigen::Vector3d pc = truth[static_cast<std::size_t>(i)] * points[static_cast<std::size_t>(k)];
+      const Eigen::Vector3d pred = project_stereo(kK, pc);
+      problem.observations.push_back({i, k, pred.head<2>(), k % 2 == 0 ? pred.z() : -1.0, 1.0});
+    }
+  }
+  for (int i = 1; i < 5; ++i) {
+    Vector6d d;
+    d << 0.02 * n(rng), 0.02 * n(rng), 0.02 * n(rng), 0.01 * n(rng), 0.01 * n(rng), 0.01 * n(rng);
+    problem.cam_from_world[static_cast<std::size_t>(i)] = se3_exp(d) * truth[static_cast<std::size_t>(i)];
+  }
+  const BaResult r = bundle_adjust(problem, {.iterations_first = 20, .iterations_second = 10});
+  EXPECT_LT(r.final_cost, 1e-6 * r.initial_cost + 1e-6);
+  for (int i = 0; i < 5; ++i) {
+    const auto ui = static_cast<std::size_t>(i);
+    EXPECT_LT((problem.cam_from_world[ui].translation() - truth[ui].translation()).norm(), 1e-4);
+  }
+  for (std::size_t k = 0; k < points.size(); ++k) EXPECT_LT((problem.points[k] - points[k]).norm(), 1e-3);
+  for (char c : r.inlier) EXPECT_TRUE(c);
+}
+
+TEST(PoseGraph, ClosesAKnownLoop) {
+  // A square loop of 8 poses with a drifting odometry and one exact loop edge.
+  const int n = 8;
+  std::vector<Pose> truth;
+  for (int i = 0; i < n; ++i) {
+    Vector6d xi;
+    xi << std::cos(2 * M_PI * i / n), std::sin(2 * M_PI * i / n), 0.0, 0.0, 0.0, 2 * M_PI * i / n;
+    truth.push_back(se3_exp(xi));
+  }
+  std::vector<PoseGraphEdge> edges;
+  Vector6d drift;
+  drift << 0.02, -0.01, 0.0, 0.0, 0.0, 0.01;
+  for (int i = 0; i + 1 < n; ++i) {
+    edges.push_back({i, i + 1, truth[static_cast<std::size_t>(i)].inverse() * truth[static_cast<std::size_t>(i + 1)], 1.0});
+  }
+  edges.push_back({n - 1, 0, truth[n - 1].inverse() * truth[0], 1.0});
+  // Initial guess: odometry integrated with a drift.
+  std::vector<Pose> estimate{truth[0]};
+  for (int i = 1; i < n; ++i) estimate.push_back(estimate.back() * edges[static_cast<std::size_t>(i - 1)].from_from_to * se3_exp(drift));
+  std::vector<char> fixed(n, 0);
+  fixed[0] = 1;
+  const double before = (estimate[n - 1].translation() - truth[n - 1].translation()).norm();
+  optimize_pose_graph(estimate, fixed, edges);
+  for (int i = 0; i < n; ++i) {
+    EXPECT_LT((estimate[static_cast<std::size_t>(i)].translation() - truth[static_cast<std::size_t>(i)].translation()).norm(), 1e-3);
+  }
+  EXPECT_GT(before, 0.01);  // the drift was real
+}
+
+}  // namespace
+}  // namespace orslam::slam
