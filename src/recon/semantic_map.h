@@ -1,0 +1,99 @@
+#pragma once
+// Per-camera semantic map of one object class (the OR table), the paper's
+// Algorithm 1. Per keyframe:
+//   refined mask ∩ valid depth -> back-project (every pixel_stride-th pixel) ->
+//   pre-voxelize (weights kept) -> world frame with the SLAM pose world_from_cam ->
+//   point-to-plane ICP onto the existing map (<= 10 iterations) -> merge ->
+//   voxel grid (10 mm) -> statistical outlier removal (k = 100, 3 sigma) = P_c.
+// The map is a voxel hash of running centroid sums, so merge + voxel grid cost one
+// hash look-up per new point. Voxelizing before the outlier removal (the paper does
+// it after) keeps the removal on one point per voxel instead of every raw point; it
+// yields the same kind of cloud at a fraction of the cost. Normals for the next ICP
+// come from the outlier-removal neighbourhoods (nearest normal_k of the k).
+//
+// The outlier removal is incremental: a voxel's mean neighbour distance d_i is
+// recomputed only when its neighbourhood changed, i.e. when a voxel within its k-th
+// neighbour distance was created, removed, or moved by more than
+// outlier_motion_tolerance since d_i was computed (changes are spread over a coarse
+// grid of cell R / 2 dilated by two cells, R >= the cached k-th distance of every voxel
+// not recomputed anyway, so no affected voxel is missed). The
+// cached d_i then differ from a full recomputation by at most 2 * tolerance; the
+// threshold mean + 3 sigma is recomputed over all d_i each keyframe. Tolerance 0
+// recomputes every neighbourhood that changed at all.
+#include <opencv2/core.hpp>
+
+#include "recon/depth_points.h"
+#include "recon/icp.h"
+#include "recon/kdtree.h"
+#include "recon/outlier_removal.h"
+#include "recon/voxel_grid.h"
+
+namespace orslam::recon {
+
+struct SemanticMapOptions {
+  BackProjectionOptions back_projection{.pixel_stride = 2};
+  VoxelGridOptions voxel_grid;           // paper: 10 mm
+  OutlierRemovalOptions outlier_removal;  // paper: k = 100, 3 sigma
+  IcpOptions icp;                         // paper: <= 10 iterations
+  bool use_icp = true;
+  std::size_t icp_min_map_points = 300;      // smaller maps: the SLAM pose is used as is
+  std::size_t icp_max_source_points = 3000;  // evenly subsampled frame voxels for ICP
+  int icp_source_normal_k = 10;              // neighbours for the source normals (normal-angle test)
+  double icp_min_inlier_fraction = 0.3;      // of the ICP source points, to accept the correction
+  double icp_max_correction_translation = 0.10;  // metres; larger corrections are rejected
+  double icp_max_correction_rotation = 0.17;     // radians (~10 degrees)
+  int normal_k = 20;                              // <= outlier_removal.k
+  bool incremental_outlier_removal = true;         // false: every voxel, every keyframe
+  double outlier_motion_tolerance = 0.001;         // metres, see above (0 = exact)
+  void validate() const;
+};
+
+struct KeyframeUpdate {
+  std::size_t frame_points = 0;   // back-projected pixels
+  std::size_t frame_voxels = 0;   // after pre-voxelization
+  IcpResult icp;                  // iterations = 0 when ICP did not run
+  bool icp_applied = false;
+  Pose correction = Pose::Identity();  // world_from_slam_world: applied to the frame's points
+  Pose world_from_cam_refined = Pose::Identity();
+  std::size_t outliers_removed = 0;
+  std::size_t outlier_recomputed = 0;  // voxels whose neighbourhood statistics were recomputed
+  std::size_t map_points = 0;
+  double back_project_ms = 0.0, icp_ms = 0.0, merge_ms = 0.0, outlier_ms = 0.0, total_ms = 0.0;
+};
+
+class SemanticMap {
+ public:
+  SemanticMap(const PinholeCamera& camera, double depth_scale, const SemanticMapOptions& options = {});
+
+  // depth: CV_16UC1 (depth_scale) or CV_32FC1 metres; mask: CV_8UC1, non-zero = table.
+  KeyframeUpdate integrate(const cv::Mat& depth, const cv::Mat& mask, const Pose& world_from_cam);
+  // Adds points already in the world frame (same steps after back-projection).
+  KeyframeUpdate integrate_points(const Points& points_world, const Pose& world_from_cam);
+
+  const Points& points() const { return points_; }    // P_c, world frame
+  const Normals& normals() const { return normals_; }
+  std::size_t size() const { return points_.size(); }
+  const SemanticMapOptions& options() const { return options_; }
+  void clear();
+
+ private:
+  KeyframeUpdate integrate_voxels(const VoxelAccumulator& frame, const Pose& world_from_cam, KeyframeUpdate update);
+
+  // Marks the voxels whose neighbourhood may have changed (see the header comment).
+  std::vector<std::uint8_t> dirty_voxels(const Points& merged, std::size_t old_size,
+                                         const std::vector<std::uint32_t>& touched);
+
+  SemanticMapOptions options_;
+  DepthBackProjector projector_;
+  VoxelAccumulator map_;
+  Points points_;
+  Normals normals_;
+  std::unique_ptr<KdTree> tree_;  // over points_, for the next ICP
+  // Per voxel of map_ (same order): cached outlier statistics and the centroid they saw.
+  std::vector<float> mean_distance_, kth_distance_;
+  Points reference_;
+  Points changes_;           // removed voxels, to be spread at the next keyframe
+  float change_radius_ = 0.0f;  // R: coarse cell of the change grid
+};
+
+}  // namespace orslam::recon
