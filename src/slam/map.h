@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
+#include "bow/bow_vector.h"
 #include "slam/frame.h"
 
 namespace orslam::slam {
@@ -25,8 +26,8 @@ struct Keyframe {
   KeyframeId parent = kNoId;               // spanning tree
   std::set<KeyframeId> children;
   std::set<KeyframeId> loop_edges;
-  std::vector<std::pair<std::uint32_t, double>> bow;  // bag-of-words vector (sorted word ids), when a vocabulary is used
-  std::map<std::uint32_t, std::vector<int>> bow_features;  // vocabulary node -> feature indices
+  bow::BowVector bow;             // bag-of-words vector, when a vocabulary is used
+  bow::FeatureVector bow_features;  // vocabulary node -> feature indices
   bool fixed = false;                      // the first keyframe anchors the world
 
   Pose world_from_cam() const { return cam_from_world.inverse(); }

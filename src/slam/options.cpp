@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "dynamic/dynamic_labelling.h"
 #include "io/yaml_util.h"
 
 namespace orslam::slam {
@@ -34,8 +35,7 @@ void TrackingOptions::validate() const {
   require(min_inliers_after_relocalization >= min_inliers, "tracking.min_inliers_after_relocalization < min_inliers");
   require(keyframe_max_frames >= 1, "tracking.keyframe_max_frames must be >= 1");
   require(time_jump > 0, "tracking.time_jump must be > 0");
-  require(dynamic_mode == "none" || dynamic_mode == "semantic" || dynamic_mode == "crf" || dynamic_mode == "crf+semantic",
-          fmt::format("tracking.dynamic_mode '{}' is not none|semantic|crf|crf+semantic", dynamic_mode));
+  dynamic::parse_dynamic_mode(dynamic_mode);  // throws ConfigError for an unknown mode
 }
 
 void MappingOptions::validate() const {

@@ -2,8 +2,12 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 
 #include <spdlog/spdlog.h>
+
+#include "core/error.h"
+#include "slam/loop_closer.h"
 
 namespace orslam::slam {
 namespace {
@@ -12,6 +16,12 @@ FrameGeometry make_geometry(const SlamOptions& o, const CameraIntrinsics& intrin
   const double bf = o.tracking.bf * intrinsics.camera.width / 640.0;  // the virtual baseline in metres stays fixed
   const double close = o.tracking.close_depth_factor * bf / intrinsics.camera.fx;
   return FrameGeometry::make(intrinsics.camera, intrinsics.depth_scale, bf, close, ex);
+}
+
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
 }
 
 double percentile(std::vector<double> v, double q) {
@@ -31,6 +41,23 @@ System::System(const SlamOptions& options, const CameraIntrinsics& intrinsics)
       mapper_(options, geometry_) {
   options_.validate();
   intrinsics.camera.validate();
+  const dynamic::DynamicMode mode = dynamic::parse_dynamic_mode(options_.tracking.dynamic_mode);
+  if (mode != dynamic::DynamicMode::none) {
+    dynamic_ = std::make_unique<DynamicRejector>(mode, geometry_);
+    tracker_.set_dynamic_classifier([this](Frame& frame, const Map& map) { return dynamic_->classify(frame, map); });
+  }
+  const std::filesystem::path vocabulary =
+      options_.loop.vocabulary.empty() ? default_vocabulary_path() : options_.loop.vocabulary;
+  if (std::filesystem::exists(vocabulary)) {
+    places_ = std::make_unique<PlaceRecognition>(bow::Vocabulary::load(vocabulary));
+    tracker_.set_candidate_source([this](const Frame& frame, const Map& map) {
+      return places_->relocalization_candidates(frame, map);
+    });
+  } else if (!options_.loop.vocabulary.empty()) {
+    throw ConfigError("loop.vocabulary: no file " + vocabulary.string());
+  } else {
+    spdlog::warn("no vocabulary at {}: no loop closing, relocalization by brute force", vocabulary.string());
+  }
   if (!options_.sequential) mapping_thread_ = std::thread([this] { mapping_loop(); });
 }
 
@@ -47,6 +74,7 @@ const FrameRecord& System::process(const FrameInput& input) {
     return records_.back();
   }
   const auto start = std::chrono::steady_clock::now();
+  const double cpu_start = thread_cpu_ms();
   Frame frame;
   frame.index = input.index;
   frame.timestamp = input.timestamp;
@@ -61,6 +89,7 @@ const FrameRecord& System::process(const FrameInput& input) {
   {
     std::lock_guard lock(map_mutex_);
     outcome = tracker_.track(frame, map_, queued);
+    if (outcome.new_keyframe != kNoId && places_) places_->add(map_.keyframe(outcome.new_keyframe));
     if (outcome.tracked) {
       const KeyframeId ref = tracker_.reference_keyframe();
       record.reference = ref;
@@ -68,6 +97,7 @@ const FrameRecord& System::process(const FrameInput& input) {
     }
   }
   record.tracking_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  record.tracking_ms_cpu = thread_cpu_ms() - cpu_start;
   record.tracked = outcome.tracked;
   record.inliers = outcome.inliers;
   record.dynamic_rejected = outcome.dynamic_rejected;
@@ -108,6 +138,36 @@ void System::map_keyframe(KeyframeId id) {
     apply_ba(map_, job, result, geometry_);
     if (map_.has_keyframe(id)) mapper_.cull_keyframes(map_, id);
   }
+  if (places_ && options_.loop.enabled) close_loops(id);
+}
+
+void System::close_loops(KeyframeId id) {
+  BaJob job;
+  {
+    std::lock_guard lock(map_mutex_);
+    if (!map_.has_keyframe(id) || map_.keyframe_count() < static_cast<std::size_t>(options_.loop.min_keyframes)) return;
+    if (last_loop_keyframe_ != kNoId && id < last_loop_keyframe_ + 10) return;
+    bool closed = false;
+    for (KeyframeId candidate : places_->loop_candidates(map_, id, 10)) {
+      const LoopClosure loop = close_loop(map_, id, candidate, geometry_, options_.loop);
+      if (loop.closed) {
+        spdlog::info("loop closed: keyframe {} with keyframe {} ({} landmark pairs)", id, candidate, loop.inliers);
+        closed = true;
+        break;
+      }
+    }
+    if (!closed) return;
+    ++loops_closed_;
+    last_loop_keyframe_ = id;
+    tracker_.on_map_corrected(map_);
+    if (!options_.loop.global_ba) return;
+    job = prepare_global_ba(map_, geometry_, 10);
+  }
+  // Global BA on a copy; keyframes added meanwhile keep their pose relative to the map.
+  const BaResult result = solve_ba(job);
+  std::lock_guard lock(map_mutex_);
+  apply_ba(map_, job, result, geometry_);
+  tracker_.on_map_corrected(map_);
 }
 
 void System::mapping_loop() {
@@ -187,6 +247,7 @@ SlamStats System::stats() const {
   s.keyframes = map_.keyframe_count();
   s.landmarks = map_.landmark_count();
   s.relocalizations = relocalizations_;
+  s.loops_closed = loops_closed_;
   s.tracking_ms_median = percentile(times, 0.5);
   s.tracking_ms_p95 = percentile(times, 0.95);
   s.tracking_ms_max = times.empty() ? 0.0 : *std::max_element(times.begin(), times.end());

@@ -2,7 +2,7 @@
 // The SLAM system: owns the map and runs tracking, local mapping and loop closing
 // either in order on the caller's thread (sequential, deterministic) or as three
 // stages (tracking on the caller's thread | local mapping | loop closing) joined by
-// queues of keyframe ids.
+// queues of keyframe ids. Loop closing runs after local mapping on the mapping thread.
 //
 // Ownership rules of the threaded mode: the Map belongs to the System and is only
 // touched while holding map_mutex_ (one mutex, no per-object locks). Tracking holds
@@ -25,7 +25,9 @@
 #include "slam/frame.h"
 #include "slam/local_mapper.h"
 #include "slam/map.h"
+#include "slam/dynamic_hook.h"
 #include "slam/options.h"
+#include "slam/place_recognition.h"
 #include "slam/tracker.h"
 
 namespace orslam::slam {
@@ -45,7 +47,8 @@ struct FrameRecord {
   bool tracked = false;
   KeyframeId reference = kNoId;
   Pose reference_from_cam = Pose::Identity();
-  double tracking_ms = 0.0;
+  double tracking_ms = 0.0;      // wall clock: feature extraction + tracking
+  double tracking_ms_cpu = 0.0;  // CPU time of the tracking thread for the same work
   int inliers = 0;
   int dynamic_rejected = 0;
   std::string note;
@@ -79,10 +82,13 @@ class System {
   Trajectory keyframe_trajectory() const;
   PointCloudData landmark_cloud() const;
   SlamStats stats() const;
+  bool has_vocabulary() const { return places_ != nullptr; }
 
  private:
   void map_keyframe(KeyframeId id);  // local mapping of one keyframe (takes the lock per step)
   void mapping_loop();
+  // Loop detection and correction for a mapped keyframe, then global BA (lock taken inside).
+  void close_loops(KeyframeId id);
 
   SlamOptions options_;
   features::OrbExtractor extractor_;
@@ -91,6 +97,10 @@ class System {
   mutable std::mutex map_mutex_;
   Tracker tracker_;
   LocalMapper mapper_;
+  std::unique_ptr<PlaceRecognition> places_;  // null without a vocabulary
+  std::unique_ptr<DynamicRejector> dynamic_;  // null in dynamic mode none
+  int loops_closed_ = 0;
+  KeyframeId last_loop_keyframe_ = kNoId;
   std::vector<FrameRecord> records_;
   int relocalizations_ = 0;
 

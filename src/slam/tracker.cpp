@@ -17,6 +17,7 @@ Tracker::Tracker(const SlamOptions& options, const FrameGeometry& geometry) : op
 TrackOutcome Tracker::track(Frame& frame, Map& map, std::size_t mapping_queue) {
   TrackOutcome out;
   frame.reset_matches();
+  last_dynamic_rejected_ = 0;
   if (state_ == TrackingState::not_initialized) {
     if (!initialize(frame, map)) {
       out.note = "not enough features with depth to initialize";
@@ -169,7 +170,6 @@ bool Tracker::track_motion_model(Frame& frame, Map& map) {
     matches = search_last_frame(frame, *last_, map, g_, 2.0 * options_.tracking.motion_radius);
   }
   if (matches < 20) return false;
-  classify_dynamic(frame, map);
   optimize_frame(frame, map);
   return discard_outliers(frame, map) >= 10;
 }
@@ -180,7 +180,6 @@ bool Tracker::track_reference_keyframe(Frame& frame, Map& map) {
   frame.reset_matches();
   if (match_keyframe(frame, *ref, map, 0.7) < 15) return false;
   frame.cam_from_world = last_->cam_from_world;
-  classify_dynamic(frame, map);
   optimize_frame(frame, map);
   return discard_outliers(frame, map) >= 10;
 }
@@ -229,7 +228,6 @@ bool Tracker::relocalize(Frame& frame, Map& map) {
     std::vector<LandmarkId> kept(frame.landmarks.size(), kNoId);
     for (int k : inliers) kept[feature_of[static_cast<std::size_t>(k)]] = frame.landmarks[feature_of[static_cast<std::size_t>(k)]];
     frame.landmarks = kept;
-    classify_dynamic(frame, map);
     optimize_frame(frame, map);
     int good = discard_outliers(frame, map);
     if (good < 10) continue;
@@ -332,8 +330,9 @@ bool Tracker::track_local_map(Frame& frame, Map& map) {
   }
   const bool recent_reloc = relocalized_once_ && frame.index < last_relocalization_frame_ + 2;
   search_local_landmarks(frame, projected, map, g_, recent_reloc ? 5.0 : options_.tracking.local_radius);
-  classify_dynamic(frame, map);
   optimize_frame(frame, map);
+  // Dynamic landmarks leave the optimization: the pose is re-estimated from the static ones.
+  if (classify_dynamic(frame, map) > 0) optimize_frame(frame, map);
   matches_inliers_ = 0;
   for (std::size_t i = 0; i < frame.landmarks.size(); ++i) {
     if (frame.landmarks[i] == kNoId || frame.outlier[i] || frame.dynamic[i]) continue;

@@ -1,0 +1,62 @@
+#include "slam/dynamic_hook.h"
+
+#include <limits>
+
+#include "io/rig.h"
+
+namespace orslam::slam {
+
+DynamicRejector::DynamicRejector(dynamic::DynamicMode mode, const FrameGeometry& geometry, int reference_gap)
+    : mode_(mode), g_(geometry), reference_gap_(reference_gap) {}
+
+int DynamicRejector::classify(Frame& frame, const Map& map) {
+  std::vector<std::size_t> features;
+  std::vector<dynamic::LandmarkCues> cues;
+  std::vector<Eigen::Vector2d> reference;
+  // The reference frame: the newest one at least reference_gap frames back, else the oldest.
+  const std::unordered_map<LandmarkId, Eigen::Vector2d>* ref = nullptr;
+  for (const auto& [index, pixels] : history_) {
+    if (index + static_cast<std::uint64_t>(reference_gap_) <= frame.index || ref == nullptr) ref = &pixels;
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::unordered_map<LandmarkId, Eigen::Vector2d> current;
+  for (std::size_t i = 0; i < frame.landmarks.size(); ++i) {
+    const Landmark* lm = frame.landmarks[i] == kNoId ? nullptr : map.find_landmark(frame.landmarks[i]);
+    if (lm == nullptr) continue;
+    dynamic::LandmarkCues c;
+    double error = 0.0;
+    for (const auto& [kf_id, f] : lm->observations) {
+      const Keyframe& kf = map.keyframe(kf_id);
+      const Eigen::Vector3d pc = kf.cam_from_world * lm->position;
+      if (pc.z() <= 0) continue;
+      const Eigen::Vector2d pred(g_.camera.fx * pc.x() / pc.z() + g_.camera.cx, g_.camera.fy * pc.y() / pc.z() + g_.camera.cy);
+      error += (pred - kf.features.points[static_cast<std::size_t>(f)]).norm();
+    }
+    c.alpha = lm->observations.empty() ? 0.0 : error / static_cast<double>(lm->observations.size());
+    c.beta = static_cast<int>(lm->observations.size());
+    c.pixel = frame.features.points[i];
+    current[lm->id] = c.pixel;
+    Eigen::Vector2d reference_pixel(nan, nan);
+    if (ref != nullptr) {
+      if (auto it = ref->find(lm->id); it != ref->end()) reference_pixel = it->second;
+    }
+    reference.push_back(reference_pixel);
+    cues.push_back(c);
+    features.push_back(i);
+  }
+  // Keep one entry per frame (classify may run more than once on a frame).
+  if (!history_.empty() && history_.back().first == frame.index) history_.pop_back();
+  history_.emplace_back(frame.index, std::move(current));
+  while (history_.size() > static_cast<std::size_t>(reference_gap_ + 1)) history_.pop_front();
+
+  const int dynamic_classes[] = {kHuman};
+  const dynamic::FrameLabelling labelling = dynamic::label_frame(mode_, cues, reference, frame.labels, dynamic_classes);
+  int rejected = 0;
+  for (std::size_t k = 0; k < features.size(); ++k) {
+    frame.dynamic[features[k]] = labelling.is_dynamic[k];
+    rejected += labelling.is_dynamic[k] ? 1 : 0;
+  }
+  return rejected;
+}
+
+}  // namespace orslam::slam

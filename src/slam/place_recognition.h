@@ -1,0 +1,34 @@
+#pragma once
+// Place recognition with the bag-of-words vocabulary (src/bow): keyframe BoW vectors,
+// the keyframe database, and candidate keyframes for relocalization and loop detection.
+#include <filesystem>
+#include <vector>
+
+#include "bow/keyframe_database.h"
+#include "bow/vocabulary.h"
+#include "slam/map.h"
+
+namespace orslam::slam {
+
+class PlaceRecognition {
+ public:
+  explicit PlaceRecognition(bow::Vocabulary vocabulary);
+
+  // Fills keyframe.bow / bow_features and adds it to the database.
+  void add(Keyframe& keyframe);
+  // Relocalization: best-scoring live keyframes for the frame's descriptors.
+  std::vector<KeyframeId> relocalization_candidates(const Frame& frame, const Map& map, std::size_t max = 10) const;
+  // Loop detection (ORB-SLAM's DetectLoop without the consistency groups): keyframes
+  // that score at least the weakest covisible neighbour, are not connected to the
+  // keyframe and are at least min_age keyframes older.
+  std::vector<KeyframeId> loop_candidates(const Map& map, KeyframeId keyframe, KeyframeId min_age) const;
+
+ private:
+  bow::Vocabulary vocabulary_;
+  bow::KeyframeDatabase database_;
+};
+
+// Default vocabulary file of the repository (data/orb_vocabulary.bin).
+std::filesystem::path default_vocabulary_path();
+
+}  // namespace orslam::slam

@@ -1,0 +1,54 @@
+// Bad input in the middle of a sequence (black image, missing image, no depth, a jump
+// in time): reported per frame, nothing crashes, tracking recovers by relocalization.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include <opencv2/imgproc.hpp>
+
+#include "io/images.h"
+#include "io/tum_sequence.h"
+#include "slam/system.h"
+
+namespace orslam::slam {
+namespace {
+
+TEST(BadInput, IsReportedAndTrackingRecovers) {
+  const std::filesystem::path dir = std::filesystem::path(ORSLAM_SHARED_DATA) / "tum_fr1_xyz_head";
+  const CameraIntrinsics intrinsics = tum_intrinsics_preset("fr1");
+  const TumSequence seq = open_tum_sequence(dir, intrinsics);
+  ASSERT_GE(seq.frames.size(), 30u);
+  SlamOptions options;
+  options.sequential = true;
+  System system(options, intrinsics);
+  for (std::size_t i = 0; i < 30; ++i) {
+    FrameInput in;
+    in.index = i;
+    in.timestamp = seq.frames[i].timestamp + (i >= 20 ? 5.0 : 0.0);  // time jump before frame 20
+    cv::cvtColor(read_color_image(seq.frames[i].rgb), in.gray, cv::COLOR_BGR2GRAY);
+    in.depth = read_depth_image(seq.frames[i].depth);
+    if (i == 10) in.gray.setTo(0);  // black image
+    if (i == 11) {                  // missing image
+      in.gray.release();
+      in.problem = "missing rgb file";
+    }
+    if (i == 12) in.depth.release();  // no depth
+    EXPECT_NO_THROW(system.process(in));
+  }
+  system.finish();
+  const auto records = system.records();
+  ASSERT_EQ(records.size(), 30u);
+  EXPECT_FALSE(records[10].tracked);
+  EXPECT_FALSE(records[11].tracked);
+  EXPECT_NE(records[11].note.find("missing"), std::string::npos);
+  EXPECT_NE(records[12].note.find("no depth"), std::string::npos);
+  EXPECT_NE(records[20].note.find("time jump"), std::string::npos);
+  // Recovered: the last frames are tracked, and what came before is kept.
+  for (std::size_t i = 24; i < 30; ++i) EXPECT_TRUE(records[i].tracked) << i;
+  for (std::size_t i = 0; i < 10; ++i) EXPECT_TRUE(records[i].tracked) << i;
+  EXPECT_GE(system.stats().relocalizations, 1);
+  EXPECT_EQ(system.trajectory().size(), system.stats().tracked);
+}
+
+}  // namespace
+}  // namespace orslam::slam
