@@ -167,6 +167,7 @@ int run_slam(const SlamArgs& args) {
   j["loops_closed"] = s.loops_closed;
   j["relocalizations"] = s.relocalizations;
   j["tracking_ms"] = {{"median", s.tracking_ms_median}, {"p95", s.tracking_ms_p95}, {"max", s.tracking_ms_max}};
+  j["tracking_cpu_ms"] = {{"median", s.tracking_cpu_ms_median}, {"p95", s.tracking_cpu_ms_p95}};
   j["wall_time_s"] = wall_s;
   j["sequence_duration_s"] = duration;
   j["real_time_factor"] = wall_s > 0 ? duration / wall_s : 0.0;

@@ -238,11 +238,16 @@ SlamStats System::stats() const {
   std::lock_guard lock(map_mutex_);
   SlamStats s;
   s.frames = records_.size();
-  std::vector<double> times;
+  std::vector<double> times, cpu;
   for (const auto& r : records_) {
     if (r.tracked) ++s.tracked;
-    if (r.tracking_ms > 0) times.push_back(r.tracking_ms);
+    if (r.tracking_ms > 0) {
+      times.push_back(r.tracking_ms);
+      cpu.push_back(r.tracking_ms_cpu);
+    }
   }
+  s.tracking_cpu_ms_median = percentile(cpu, 0.5);
+  s.tracking_cpu_ms_p95 = percentile(cpu, 0.95);
   s.lost = s.frames - s.tracked;
   s.keyframes = map_.keyframe_count();
   s.landmarks = map_.landmark_count();

@@ -60,6 +60,7 @@ struct SlamStats {
   int loops_closed = 0;
   int relocalizations = 0;
   double tracking_ms_median = 0, tracking_ms_p95 = 0, tracking_ms_max = 0;
+  double tracking_cpu_ms_median = 0, tracking_cpu_ms_p95 = 0;  // CPU time of the tracking thread
   MappingStats mapping;
 };
 
