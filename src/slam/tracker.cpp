@@ -332,7 +332,20 @@ bool Tracker::track_local_map(Frame& frame, Map& map) {
   search_local_landmarks(frame, projected, map, g_, recent_reloc ? 5.0 : options_.tracking.local_radius);
   optimize_frame(frame, map);
   // Dynamic landmarks leave the optimization: the pose is re-estimated from the static ones.
-  if (classify_dynamic(frame, map) > 0) optimize_frame(frame, map);
+  // A young map (landmarks seen by one or two keyframes) can look dynamic as a whole to the
+  // CRF; when too few static matches would remain the frame keeps all of them.
+  if (classify_dynamic(frame, map) > 0) {
+    int static_matches = 0;
+    for (std::size_t i = 0; i < frame.landmarks.size(); ++i) {
+      if (frame.landmarks[i] != kNoId && !frame.outlier[i] && !frame.dynamic[i]) ++static_matches;
+    }
+    if (static_matches < 2 * options_.tracking.min_inliers) {
+      std::fill(frame.dynamic.begin(), frame.dynamic.end(), 0);
+      last_dynamic_rejected_ = 0;
+    } else {
+      optimize_frame(frame, map);
+    }
+  }
   matches_inliers_ = 0;
   for (std::size_t i = 0; i < frame.landmarks.size(); ++i) {
     if (frame.landmarks[i] == kNoId || frame.outlier[i] || frame.dynamic[i]) continue;
