@@ -9,12 +9,13 @@ CPU only (python3-torch from Debian), two threads. Three steps:
   # 2. train for a fixed time budget, export ONNX and the C++ reference check files
   tools/train_segmenter.py train --train /tmp/segdata/train --heldout /tmp/segdata/heldout \
       --minutes 15 --out models/segmenter.onnx --reference src/segmentation/tests/data
+  # (re-writes the reference files of an exported model: ... reference --frames DIR --out DIR)
   # 3. held-out DICE through the C++ path: orslam segment --rig SEQ --camera NAME --out DIR
 
 Input convention (must match OnnxSegmenterOptions' defaults in
 src/segmentation/onnx_segmenter.h): the uint16 IR image is downsampled to 256x256 by
 area averaging (OpenCV INTER_AREA, replicated exactly below), then
-x = log(1 + 0.01 * ir) - 2.5. Output: logits (1, 8, 256, 256), index = orslam label id.
+x = (log(1 + 0.01 * ir) - 1.3) / 0.6. Output: logits (1, 8, 256, 256), index = orslam label id.
 """
 import argparse
 import json
@@ -35,8 +36,8 @@ from segmenter_net import SegmenterNet, export_onnx  # noqa: E402
 
 SIZE = 256
 IR_SCALE = 0.01
-IR_MEAN = 2.5
-IR_STD = 1.0
+IR_MEAN = 1.3
+IR_STD = 0.6
 CLASSES = ["background", "or_table", "human", "ceiling_light", "mayo_stand", "sterile_table",
            "patient_side_cart", "other_equipment"]
 PRESETS = ["static", "dynamic", "lowlight"]
@@ -269,6 +270,7 @@ def write_reference(model, ir, folder):
     """An IR image at network resolution with PyTorch's labels and some logits, for the
     C++ test that checks OpenCV DNN reproduces PyTorch on the exported model."""
     folder.mkdir(parents=True, exist_ok=True)
+    model.eval()
     ir16 = ir[0, 0].round().clamp(0, 65535).numpy().astype(np.uint16)
     Image.fromarray(ir16).save(folder / "segmenter_reference_ir.png")
     with torch.no_grad():
@@ -281,6 +283,42 @@ def write_reference(model, ir, folder):
         for _ in range(64):
             r, c = rng.integers(0, SIZE, 2)
             f.write(f"{r} {c} " + " ".join(f"{v:.6f}" for v in logits[:, r, c].tolist()) + "\n")
+
+
+def load_exported(path):
+    """SegmenterNet with the weights of an exported ONNX file. The export folds each
+    BatchNorm into its convolution, so the BatchNorms become identities carrying the
+    folded bias. Needs python3-onnx."""
+    import onnx
+    from onnx import numpy_helper
+    graph = onnx.load(str(path)).graph
+    init = {t.name: torch.from_numpy(numpy_helper.to_array(t).copy()) for t in graph.initializer}
+    convs = [n for n in graph.node if n.op_type == "Conv"]
+    model = SegmenterNet(len(CLASSES))
+    layers = [m for m in model.modules() if isinstance(m, torch.nn.Conv2d)]
+    norms = {id(seq[0]): seq[1] for seq in model.modules()
+             if isinstance(seq, torch.nn.Sequential) and len(seq) == 3 and isinstance(seq[1], torch.nn.BatchNorm2d)}
+    if len(convs) != len(layers):
+        raise SystemExit(f"{path}: {len(convs)} Conv nodes, the network has {len(layers)}")
+    with torch.no_grad():
+        for node, conv in zip(convs, layers):
+            weight, bias = init[node.input[1]], init[node.input[2]]
+            conv.weight.copy_(weight)
+            if conv.bias is not None:
+                conv.bias.copy_(bias)
+            else:
+                bn = norms[id(conv)]
+                bn.weight.fill_(1.0)
+                bn.bias.copy_(bias)
+                bn.running_mean.zero_()
+                bn.running_var.fill_(1.0 - bn.eps)
+    return model.eval()
+
+
+def reference(args):
+    """Re-writes the reference check files for an exported model (PyTorch side)."""
+    ir, _, _ = load_frames(args.frames)
+    write_reference(load_exported(args.model), ir, pathlib.Path(args.out))
 
 
 def main():
@@ -307,8 +345,12 @@ def main():
     t.add_argument("--threads", type=int, default=2)
     t.add_argument("--stride", type=int, default=1, help="use every n-th frame")
     t.add_argument("--seed", type=int, default=0)
+    r = sub.add_parser("reference", help="write the reference check files of an exported model")
+    r.add_argument("--model", default="models/segmenter.onnx")
+    r.add_argument("--frames", required=True, help="rig sequences; the first IR frame is the reference input")
+    r.add_argument("--out", required=True)
     args = parser.parse_args()
-    generate(args) if args.command == "generate" else train(args)
+    {"generate": generate, "train": train, "reference": reference}[args.command](args)
 
 
 if __name__ == "__main__":

@@ -77,13 +77,15 @@ int run_segment(const SegmentArgs& args) {
   const double mean_ms = result.segment_ms.empty() ? 0.0 : total_ms / static_cast<double>(result.segment_ms.size());
   fmt::print("segmenter {} on {} / {}: {} frames, {} skipped\n", segmenter->name(), args.rig, args.camera,
              result.segment_ms.size(), result.skipped.size());
-  fmt::print("time per frame: median {:.2f} ms, mean {:.2f} ms\n", median(result.segment_ms), mean_ms);
+  fmt::print("time per frame: median {:.2f} ms, mean {:.2f} ms (wall); median {:.2f} ms CPU\n",
+             median(result.segment_ms), mean_ms, median(result.segment_cpu_ms));
   nlohmann::json metrics = {{"segmenter", segmenter->name()},
                             {"camera", args.camera},
                             {"frames", result.segment_ms.size()},
                             {"skipped", result.skipped.size()},
                             {"segment_ms_median", median(result.segment_ms)},
-                            {"segment_ms_mean", mean_ms}};
+                            {"segment_ms_mean", mean_ms},
+                            {"segment_cpu_ms_median", median(result.segment_cpu_ms)}};
   if (result.frames_with_ground_truth > 0) {
     // Mean over frames where the class is in the prediction or the truth (orslam eval dice).
     fmt::print("DICE (mean over frames) of {} frames with ground truth:\n", result.frames_with_ground_truth);

@@ -5,7 +5,7 @@ orslam_add_module(segmentation
 target_compile_definitions(orslam_segmentation PRIVATE ORSLAM_SOURCE_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 orslam_add_test(segmentation
   SOURCES tests/test_mask_refinement.cpp tests/test_onnx_segmenter.cpp tests/test_label_segmenters.cpp
-          tests/test_segmenter_config.cpp
+          tests/test_segmenter_config.cpp tests/test_segment_sequence.cpp tests/test_default_model.cpp
   DEPS orslam_segmentation)
 target_compile_definitions(test_segmentation PRIVATE
   ORSLAM_SEGMENTATION_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/tests/data"

@@ -34,8 +34,8 @@ struct OnnxSegmenterOptions {
   // channel. rgb is fed in RGB order, gray/ir as 1 channel.
   InputTransform transform = InputTransform::log;
   double scale = 0.01;
-  std::vector<double> mean = {2.5};
-  std::vector<double> std = {1.0};
+  std::vector<double> mean = {1.3};
+  std::vector<double> std = {0.6};
   // class_map[i] = orslam label id of the network's output channel i.
   std::vector<int> class_map = {0, 1, 2, 3, 4, 5, 6, 7};
 

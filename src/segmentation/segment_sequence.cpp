@@ -1,6 +1,7 @@
 #include "segmentation/segment_sequence.h"
 
 #include <chrono>
+#include <ctime>
 
 #include <fmt/format.h>
 
@@ -29,7 +30,9 @@ SegmentSequenceResult segment_sequence(const RigCameraStream& stream, Segmenter&
     try {
       const SegmenterInput input = load_segmenter_input(frame, frame_needs, color_size);
       const auto start = std::chrono::steady_clock::now();
+      const std::clock_t cpu_start = std::clock();
       const cv::Mat raw = segmenter.segment(input);
+      result.segment_cpu_ms.push_back(1000.0 * static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC);
       result.segment_ms.push_back(
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
       const cv::Mat refined = refine_mask(raw, refinement);

@@ -15,7 +15,9 @@
 namespace orslam {
 
 struct SegmentSequenceResult {
-  std::vector<double> segment_ms;  // per segmented frame, segment() only (no file I/O)
+  std::vector<double> segment_ms;      // per segmented frame, segment() only (no file I/O), wall clock
+  std::vector<double> segment_cpu_ms;  // the same in process CPU time (all threads): on a shared
+                                       // machine the wall clock also counts other processes' turns
   std::vector<std::string> skipped;  // one message per frame that could not be read
   // Per-frame DICE by label id (eval/dice.h; summarize_dice gives mean/median).
   std::map<int, std::vector<FrameDice>> dice_raw;

@@ -8,8 +8,8 @@
 //     input_size: [256, 256]   # width, height
 //     transform: log           # network input = (f(pixel * scale) - mean) / std,
 //     scale: 0.01              #   f = log(1 + x) (log) or x (linear)
-//     mean: [2.5]
-//     std: [1.0]
+//     mean: [1.3]
+//     std: [0.6]
 //     class_map: [0, 1, 2, 3, 4, 5, 6, 7]  # network output index -> orslam label id
 //   labels:
 //     dir: /path/to/labels     # <timestamp>.png files
