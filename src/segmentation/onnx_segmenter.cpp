@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
@@ -105,9 +106,13 @@ OnnxSegmenter::OnnxSegmenter(OnnxSegmenterOptions options) : options_(std::move(
   const int blob_size[] = {1, channels, options_.input_height, options_.input_width};
   const cv::Mat blank(4, blob_size, CV_32F, cv::Scalar(0));
   cv::Mat logits;
+  // The probe's failure becomes one InputError; OpenCV's own multi-line log of it is muted.
+  const auto log_level = cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
   try {
     logits = forward(blank);
+    cv::utils::logging::setLogLevel(log_level);
   } catch (const cv::Exception& e) {
+    cv::utils::logging::setLogLevel(log_level);
     throw InputError(options_.model, fmt::format("network does not run on a 1x{}x{}x{} input ({})", channels,
                                                  options_.input_height, options_.input_width, e.err));
   }
