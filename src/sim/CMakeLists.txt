@@ -3,5 +3,5 @@ orslam_add_module(sim
           sim_options.cpp simulate.cpp
   DEPS orslam_io orslam_geometry orslam_core opencv_core opencv_imgproc opencv_imgcodecs spdlog::spdlog fmt::fmt)
 orslam_add_test(sim
-  SOURCES tests/test_renderer.cpp tests/test_simulate.cpp
+  SOURCES tests/test_renderer.cpp tests/test_simulate.cpp tests/test_calibration.cpp
   DEPS orslam_sim opencv_features2d opencv_calib3d)

@@ -189,6 +189,16 @@ void Renderer::emit_triangle(const ClipVertex& a, const ClipVertex& b, const Cli
     const double lambda = 0.5 * std::log2(std::max(uv_area / area2, 1e-12));
     rec.mip = static_cast<std::uint8_t>(std::clamp(static_cast<int>(std::floor(lambda + 0.25)), 0, texture->levels() - 1));
   }
+  if (material.checker_square > 0) {
+    Eigen::Matrix3d E;
+    E << (v[1]->p - v[0]->p).cast<double>(), (v[2]->p - v[0]->p).cast<double>(), normal.cast<double>();
+    Eigen::Matrix<double, 2, 3> D;
+    D << (rec.uv[1] - rec.uv[0]).cast<double>(), (rec.uv[2] - rec.uv[0]).cast<double>(), Eigen::Vector2d::Zero();
+    const Eigen::Matrix<double, 2, 3> M = D * E.inverse();
+    rec.uv_from_point = M.cast<float>();
+    rec.uv_offset = (rec.uv[0].cast<double>() - M * v[0]->p.cast<double>()).cast<float>();
+    rec.plane_d = normal.dot(v[0]->p);
+  }
   const auto id = static_cast<std::int32_t>(records_.size());
   records_.push_back(rec);
 
@@ -284,7 +294,21 @@ void Renderer::resolve(const MaterialLibrary& materials, const Lighting& lightin
       float albedo[3] = {1.0f, 1.0f, 1.0f};
       float texture_luminance = 1.0f;
       if (m.checker_square > 0) {
-        albedo[0] = albedo[1] = albedo[2] = texture_luminance = checker_albedo(m, uv.x(), uv.y());
+        // Exact pixel coverage of the squares: 64 n-rooks samples over the pixel, each
+        // ray intersected with the board plane (sharp, unbiased corners for calibration).
+        constexpr int k = 8, n = k * k;
+        float sum = 0.0f;
+        for (int i = 0; i < k; ++i) {
+          for (int j = 0; j < k; ++j) {
+            const float du = (static_cast<float>(i * k + j) + 0.5f) / n - 0.5f;
+            const float dv = (static_cast<float>(j * k + i) + 0.5f) / n - 0.5f;
+            const Eigen::Vector3f dir(ray.x() + du / fx, ray.y() + dv / fy, 1.0f);
+            const Eigen::Vector3f q = dir * (rec.plane_d / rec.normal_cam.dot(dir));
+            const Eigen::Vector2f b = rec.uv_from_point * q + rec.uv_offset;
+            sum += checker_albedo(m, b.x(), b.y());
+          }
+        }
+        albedo[0] = albedo[1] = albedo[2] = texture_luminance = sum / n;
       } else if (m.texture >= 0) {
         materials.textures[static_cast<std::size_t>(m.texture)].sample(uv.x(), uv.y(), rec.mip, albedo);
         texture_luminance = luminance(albedo);

@@ -85,6 +85,11 @@ class Renderer {
     std::uint16_t material = 0;
     std::uint8_t label = 0;
     std::uint8_t mip = 0;
+    // Checkerboards only: texture coordinates as an affine function of the camera-frame
+    // point on the triangle's plane n . p = plane_d, for exact per-pixel coverage.
+    Eigen::Matrix<float, 2, 3> uv_from_point = Eigen::Matrix<float, 2, 3>::Zero();
+    Eigen::Vector2f uv_offset = Eigen::Vector2f::Zero();
+    float plane_d = 0.0f;
   };
   struct ClipVertex {
     Eigen::Vector3f p;

@@ -28,9 +28,9 @@ struct SimOptions {
   SensorModel sensor;
   // Calibration preset.
   int calibration_captures = 20;
-  int calibration_supersample = 4;    // per axis; anti-aliases the board edges
+  int calibration_supersample = 2;    // per axis; anti-aliases edges (board squares have exact coverage)
   bool calibration_noise = true;      // sensor noise on capture images
-  double square_size = 0.04;          // m
+  double square_size = 0.05;          // m
   bool quiet = false;
 
   // Throws ConfigError on an unknown preset or an out-of-range value.

@@ -88,13 +88,21 @@ CalibrationPlan plan_calibration(const SimOptions& options) {
   plan.world_from_base = planar_pose(3.8, 1.0, M_PI / 2);
   const PinholeCamera camera = options.camera();
   const double s = options.square_size;
-  // Board where the OP camera looks in its nominal configuration, turned toward both cameras.
+  // Board 1 m in front of the BASE camera, turned toward both cameras; the OP
+  // camera's nominal configuration looks at its centre.
+  const Pose base_from_cam_base = cam_base_from_base().inverse();
+  const Eigen::Vector3d centre = base_from_cam_base * Eigen::Vector3d(0, 0, 1.0);
   RobotJoints nominal;
   nominal.column_height = 1.55;
-  nominal.platform_pitch = -0.25;
+  double best = 1e9;
+  for (double pitch = -0.6; pitch <= 0.6; pitch += 0.005) {
+    RobotJoints j = nominal;
+    j.platform_pitch = pitch;
+    const Eigen::Vector3d p = cam_op_from_op() * op_from_base(j) * centre;
+    const double off_axis = std::hypot(p.x(), p.y()) / p.z();
+    if (p.z() > 0 && off_axis < best) best = off_axis, nominal.platform_pitch = pitch;
+  }
   const Pose base_from_cam_op = op_from_base(nominal).inverse() * cam_op_from_op().inverse();
-  const Pose base_from_cam_base = cam_base_from_base().inverse();
-  const Eigen::Vector3d centre = base_from_cam_op * Eigen::Vector3d(0, 0, 0.75);
   const Eigen::Vector3d viewers = 0.5 * (base_from_cam_op.translation() + base_from_cam_base.translation());
   const Eigen::Vector3d z = (centre - viewers).normalized();
   const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
@@ -105,7 +113,6 @@ CalibrationPlan plan_calibration(const SimOptions& options) {
                  Eigen::AngleAxisd(-0.09, Eigen::Vector3d::UnitY()).toRotationMatrix();
   const Pose base_from_board = make_pose(base_R_board, centre - base_R_board * Eigen::Vector3d(4 * s, 2.5 * s, 0));
   plan.world_from_board = plan.world_from_base * base_from_board;
-
   // Rejection sampling of joint configurations around the nominal one.
   Rng rng(options.seed * 7919 + 17);
   std::vector<Eigen::Matrix3d> accepted;
@@ -113,11 +120,11 @@ CalibrationPlan plan_calibration(const SimOptions& options) {
        ++attempt) {
     RobotJoints j = nominal;
     if (attempt > 0) {
-      j.column_height += rng.uniform(-0.12, 0.12);
-      j.boom_yaw = rng.uniform(-0.3, 0.3);
-      j.platform_yaw = rng.uniform(-0.45, 0.45);
-      j.platform_pitch += rng.uniform(-0.35, 0.3);
-      j.platform_roll = rng.uniform(-0.45, 0.45);
+      j.column_height += rng.uniform(-0.1, 0.1);
+      j.boom_yaw = rng.uniform(-0.25, 0.25);
+      j.platform_yaw = rng.uniform(-0.35, 0.35);
+      j.platform_pitch += rng.uniform(-0.3, 0.3);
+      j.platform_roll = rng.uniform(-0.4, 0.4);
     }
     const Pose cam_from_base = cam_op_from_op() * op_from_base(j);
     if (!board_in_view(camera, cam_from_base * base_from_board, s, 12.0)) continue;

@@ -228,3 +228,54 @@ TEST(Simulate, SameSeedGivesByteIdenticalFiles) {
 
 }  // namespace
 }  // namespace orslam::sim
+
+namespace orslam::sim {
+namespace {
+
+// With --people 8 people cover at least a quarter of many BASE frames (sampled at 3 Hz over 10 s).
+TEST(Simulate, EightPeopleCoverAQuarterOfManyBaseFrames) {
+  SimOptions o = small_options("dynamic", 30, 160, 120);
+  o.people = 8;
+  o.fps = 3.0;
+  o.camera_time_offset = 0.004;
+  const RigSequence seq = open_rig_sequence(simulated("people8", o));
+  int covered = 0;
+  cv::Mat previous;
+  int changed = 0;
+  for (const RgbdFrame& f : seq.streams[0].frames) {
+    const cv::Mat labels = read_label_image(f.labels);
+    const cv::Mat human = labels == kHuman;
+    if (cv::countNonZero(human) >= 0.25 * static_cast<double>(labels.total())) ++covered;
+    if (!previous.empty() && cv::countNonZero(human != previous) > 100) ++changed;
+    previous = human;
+  }
+  EXPECT_GE(covered, 9) << "frames with >= 25% people";
+  EXPECT_GE(changed, 25) << "people must move";
+}
+
+// The static preset's cameras move smoothly enough for SLAM: < 0.3 m/s and < 20 deg/s.
+TEST(Motion, StaticPresetCameraSpeedsAreModerate) {
+  const RobotMotion motion = RobotMotion::docking(SimOptions{}.dock_duration);
+  const double dt = 1.0 / 30;
+  double max_speed = 0, max_rate = 0, travelled = 0;
+  Pose previous[2];
+  for (int k = 0; k <= 300; ++k) {
+    const double t = k * dt;
+    const Pose world_from_base = motion.world_from_base(t);
+    const Pose cams[2] = {world_from_base * cam_base_from_base().inverse(),
+                          world_from_base * op_from_base(motion.joints(t)).inverse() * cam_op_from_op().inverse()};
+    for (int c = 0; c < 2 && k > 0; ++c) {
+      const double d = (cams[c].translation() - previous[c].translation()).norm();
+      max_speed = std::max(max_speed, d / dt);
+      max_rate = std::max(max_rate, rotation_angle(previous[c].linear().transpose() * cams[c].linear()) / dt);
+      travelled += c == 0 ? d : 0.0;
+    }
+    previous[0] = cams[0], previous[1] = cams[1];
+  }
+  EXPECT_LT(max_speed, 0.3);
+  EXPECT_LT(max_rate * 180 / M_PI, 20.0);
+  EXPECT_GT(travelled, 1.0) << "the base must really move toward the table";
+}
+
+}  // namespace
+}  // namespace orslam::sim
