@@ -1,7 +1,7 @@
 orslam_add_module(sim
   SOURCES random.cpp texture.cpp mesh.cpp renderer.cpp sensor.cpp robot.cpp people.cpp scene.cpp motion.cpp
           sim_options.cpp simulate.cpp
-  DEPS orslam_io orslam_geometry orslam_core opencv_core opencv_imgproc opencv_imgcodecs spdlog::spdlog fmt::fmt)
+  DEPS orslam_io orslam_geometry orslam_core opencv_core opencv_imgproc opencv_imgcodecs spdlog::spdlog fmt::fmt TBB::tbb)
 orslam_add_test(sim
   SOURCES tests/test_renderer.cpp tests/test_simulate.cpp tests/test_calibration.cpp
   DEPS orslam_sim opencv_features2d opencv_calib3d)

@@ -34,6 +34,7 @@ void visit_fields(SimOptions& o, Visitor&& v) {
   v("calibration_supersample", o.calibration_supersample);
   v("calibration_noise", o.calibration_noise);
   v("square_size", o.square_size);
+  v("threads", o.threads);
   v("quiet", o.quiet);
 }
 
@@ -90,6 +91,7 @@ void SimOptions::validate() const {
   if (calibration_captures < 15 || calibration_captures > 100) throw ConfigError("calibration_captures must be in [15, 100]");
   if (calibration_supersample < 1 || calibration_supersample > 8) throw ConfigError("calibration_supersample must be in [1, 8]");
   if (!(square_size >= 0.01 && square_size <= 0.1)) throw ConfigError("square_size must be in [0.01, 0.1] m");
+  if (threads < 0 || threads > 256) throw ConfigError("threads must be in [0, 256]");
   sensor.validate();
 }
 

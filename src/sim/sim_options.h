@@ -31,6 +31,7 @@ struct SimOptions {
   int calibration_supersample = 2;    // per axis; anti-aliases edges (board squares have exact coverage)
   bool calibration_noise = true;      // sensor noise on capture images
   double square_size = 0.05;          // m
+  int threads = 0;                    // frames rendered in parallel; 0 = all cores (output is identical)
   bool quiet = false;
 
   // Throws ConfigError on an unknown preset or an out-of-range value.

@@ -4,9 +4,13 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <mutex>
 
 #include <fmt/format.h>
 #include <opencv2/imgproc.hpp>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include "core/error.h"
 #include "core/progress.h"
@@ -193,42 +197,53 @@ SimSummary simulate(const SimOptions& options, const std::filesystem::path& out_
   summary.photos_loaded = scene.photos_loaded();
   Progress progress("simulate", static_cast<std::size_t>(options.frames) * cams.size() +
                                     (calibration ? plan.configurations.size() : 0), options.quiet);
-  Renderer renderer(camera);
-  RenderBuffers buffers;
   struct Stamped {
     double timestamp, t;
   };
   std::vector<Stamped> all_times;
+  // Frames render and encode in parallel (one renderer per thread); every file is a
+  // function of (seed, camera, frame) only, so the output does not depend on threads.
+  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
+  tbb::enumerable_thread_specific<Renderer> renderers([&] { return Renderer(camera); });
+  std::mutex progress_mutex;
   for (std::size_t ci = 0; ci < cams.size(); ++ci) {
     const CameraRig& cam = cams[ci];
     const auto cam_dir = rig_camera_dir(out_dir, cam.name);
-    std::vector<StampedFile> rgb, depth, ir, labels;
-    Trajectory ground_truth;
-    for (int k = 0; k < options.frames; ++k) {
-      const double t = k / options.fps + cam.time_offset;
+    const auto n = static_cast<std::size_t>(options.frames);
+    std::vector<StampedFile> rgb(n), depth(n), ir(n), labels(n);
+    Trajectory ground_truth(n);
+    for (std::size_t k = 0; k < n; ++k) {
       // Round to the microsecond written in file names, so every file agrees on the time.
-      const double timestamp = std::round((options.start_time + t) * 1e6) / 1e6;
-      const double t_exact = timestamp - options.start_time;
-      all_times.push_back({timestamp, t_exact});
-      const Pose world_from_base = motion.world_from_base(t_exact);
-      const RobotJoints joints = motion.joints(t_exact);
-      const Pose world_from_cam = world_from_base * base_from_camera(cam, joints);
-      renderer.render(scene.draw_items(t_exact, world_from_base, joints), scene.materials(), scene.lighting(),
-                      world_from_cam, buffers);
-      const std::string name = timestamp_file_name(timestamp);
-      const std::uint64_t frame_key = noise_key(options.seed, ci, static_cast<std::uint64_t>(k));
-      write_png(cam_dir / "rgb" / name, make_color_image(buffers.radiance, options.sensor, noise_key(frame_key, 1)));
-      write_png(cam_dir / "depth" / name,
-                make_depth_image(buffers.depth, buffers.cos_incidence, options.sensor, noise_key(frame_key, 2)));
-      write_png(cam_dir / "ir" / name, make_ir_image(buffers.ir, options.sensor, noise_key(frame_key, 3)));
-      write_png(cam_dir / "labels" / name, buffers.labels);
-      rgb.push_back({timestamp, cam_dir / "rgb" / name});
-      depth.push_back({timestamp, cam_dir / "depth" / name});
-      ir.push_back({timestamp, cam_dir / "ir" / name});
-      labels.push_back({timestamp, cam_dir / "labels" / name});
-      ground_truth.push_back({timestamp, world_from_cam});
-      progress.step();
+      const double t = static_cast<double>(k) / options.fps + cam.time_offset;
+      ground_truth[k].timestamp = std::round((options.start_time + t) * 1e6) / 1e6;
+      all_times.push_back({ground_truth[k].timestamp, ground_truth[k].timestamp - options.start_time});
     }
+    arena.execute([&] {
+      tbb::parallel_for(std::size_t{0}, n, [&](std::size_t k) {
+        const double timestamp = ground_truth[k].timestamp;
+        const double t = timestamp - options.start_time;
+        const Pose world_from_base = motion.world_from_base(t);
+        const RobotJoints joints = motion.joints(t);
+        const Pose world_from_cam = world_from_base * base_from_camera(cam, joints);
+        RenderBuffers buffers;
+        renderers.local().render(scene.draw_items(t, world_from_base, joints), scene.materials(), scene.lighting(),
+                                 world_from_cam, buffers);
+        const std::string name = timestamp_file_name(timestamp);
+        const std::uint64_t frame_key = noise_key(options.seed, ci, k);
+        write_png(cam_dir / "rgb" / name, make_color_image(buffers.radiance, options.sensor, noise_key(frame_key, 1)));
+        write_png(cam_dir / "depth" / name,
+                  make_depth_image(buffers.depth, buffers.cos_incidence, options.sensor, noise_key(frame_key, 2)));
+        write_png(cam_dir / "ir" / name, make_ir_image(buffers.ir, options.sensor, noise_key(frame_key, 3)));
+        write_png(cam_dir / "labels" / name, buffers.labels);
+        rgb[k] = {timestamp, cam_dir / "rgb" / name};
+        depth[k] = {timestamp, cam_dir / "depth" / name};
+        ir[k] = {timestamp, cam_dir / "ir" / name};
+        labels[k] = {timestamp, cam_dir / "labels" / name};
+        ground_truth[k].pose = world_from_cam;
+        const std::lock_guard<std::mutex> lock(progress_mutex);
+        progress.step();
+      });
+    });
     write_frame_list(cam_dir / "rgb.txt", rgb, "color images (orslam simulate)");
     write_frame_list(cam_dir / "depth.txt", depth, "depth images, uint16 mm, registered to color (orslam simulate)");
     write_frame_list(cam_dir / "ir.txt", ir, "active IR images, uint16 (orslam simulate)");
@@ -251,32 +266,40 @@ SimSummary simulate(const SimOptions& options, const std::filesystem::path& out_
     // Captures at t = k s (the motion holds each configuration there), supersampled.
     const int ss = options.calibration_supersample;
     const PinholeCamera big = camera.scaled(camera.width * ss, camera.height * ss);
-    Renderer big_renderer(big);
+    tbb::enumerable_thread_specific<Renderer> big_renderers([&] { return Renderer(big); });
     const auto calib_dir = out_dir / "calibration";
     std::filesystem::create_directories(calib_dir);
     std::ofstream captures(calib_dir / "captures.txt");
     if (!captures) throw InputError(calib_dir / "captures.txt", "cannot be written");
     captures << "# capture_id tx ty tz qx qy qz qw (op_from_base at the capture), orslam simulate\n";
-    for (std::size_t k = 0; k < plan.configurations.size(); ++k) {
-      const RobotJoints& joints = plan.configurations[k];
-      const std::string id = fmt::format("{:03d}", k);
-      const auto items = scene.draw_items(static_cast<double>(k), plan.world_from_base, joints);
-      const auto tq = pose_to_tq(op_from_base(joints));
-      captures << fmt::format("{} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", id, tq[0], tq[1], tq[2], tq[3],
-                              tq[4], tq[5], tq[6]);
-      for (std::size_t ci = 0; ci < cams.size(); ++ci) {
-        const Pose world_from_cam = plan.world_from_base * base_from_camera(cams[ci], joints);
-        const Pose cam_from_board = world_from_cam.inverse() * plan.world_from_board;
-        if (!board_in_view(camera, cam_from_board, options.square_size, 4.0)) continue;
-        const cv::Mat image = render_capture(big_renderer, scene, items, world_from_cam, options, camera,
-                                             noise_key(options.seed, 100 + ci, k), buffers);
-        if (!corners_unoccluded(buffers, big, cam_from_board, options.square_size)) continue;
-        write_png(calib_dir / cams[ci].name / (id + ".png"), image);
-        if (cams[ci].mount == Mount::base) ++summary.base_captures;
-      }
-      ++summary.captures;
-      progress.step();
+    const std::size_t n = plan.configurations.size();
+    std::vector<int> base_seen(n, 0);
+    arena.execute([&] {
+      tbb::parallel_for(std::size_t{0}, n, [&](std::size_t k) {
+        const RobotJoints& joints = plan.configurations[k];
+        const auto items = scene.draw_items(static_cast<double>(k), plan.world_from_base, joints);
+        RenderBuffers buffers;
+        for (std::size_t ci = 0; ci < cams.size(); ++ci) {
+          const Pose world_from_cam = plan.world_from_base * base_from_camera(cams[ci], joints);
+          const Pose cam_from_board = world_from_cam.inverse() * plan.world_from_board;
+          if (!board_in_view(camera, cam_from_board, options.square_size, 4.0)) continue;
+          const cv::Mat image = render_capture(big_renderers.local(), scene, items, world_from_cam, options, camera,
+                                               noise_key(options.seed, 100 + ci, k), buffers);
+          if (!corners_unoccluded(buffers, big, cam_from_board, options.square_size)) continue;
+          write_png(calib_dir / cams[ci].name / fmt::format("{:03d}.png", k), image);
+          if (cams[ci].mount == Mount::base) base_seen[k] = 1;
+        }
+        const std::lock_guard<std::mutex> lock(progress_mutex);
+        progress.step();
+      });
+    });
+    for (std::size_t k = 0; k < n; ++k) {
+      const auto tq = pose_to_tq(op_from_base(plan.configurations[k]));
+      captures << fmt::format("{:03d} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", k, tq[0], tq[1], tq[2],
+                              tq[3], tq[4], tq[5], tq[6]);
+      summary.base_captures += base_seen[k];
     }
+    summary.captures = static_cast<int>(n);
   }
   progress.finish();
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

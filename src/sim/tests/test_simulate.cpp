@@ -205,7 +205,9 @@ TEST(Simulate, LowlightColourIsNoisy) {
 
 TEST(Simulate, SameSeedGivesByteIdenticalFiles) {
   SimOptions o = small_options("dynamic", 3, 160, 120);
+  o.threads = 0;
   const auto& a = simulated("det_a", o);
+  o.threads = 1;  // same files whatever the number of threads
   const auto& b = simulated("det_b", o);
   int files = 0;
   for (const auto& entry : std::filesystem::recursive_directory_iterator(a)) {
