@@ -213,6 +213,7 @@ TEST(Simulate, SameSeedGivesByteIdenticalFiles) {
   for (const auto& entry : std::filesystem::recursive_directory_iterator(a)) {
     if (!entry.is_regular_file()) continue;
     const auto rel = std::filesystem::relative(entry.path(), a);
+    if (rel == "sim_config.yaml") continue;  // records the thread count
     std::ifstream fa(entry.path(), std::ios::binary), fb(b / rel, std::ios::binary);
     ASSERT_TRUE(fb) << rel;
     const std::string ca((std::istreambuf_iterator<char>(fa)), {}), cb((std::istreambuf_iterator<char>(fb)), {});
