@@ -90,3 +90,24 @@ TEST(Sensor, DepthNoiseGrowsWithRangeAndHolesAppearOutOfRange) {
 
 }  // namespace
 }  // namespace orslam::sim
+
+namespace orslam::sim {
+namespace {
+
+TEST(Renderer, DistortedCameraSeesThePlaneEverywhereAtItsDepth) {
+  PinholeCamera cam = test_camera();
+  cam.distortion = {-0.2, 0.05, 0.001, -0.001, 0.0};  // barrel: the image sees more than the ideal pinhole
+  Mesh wall;
+  add_quad(wall, {-5, 5, 2}, {5, 5, 2}, {5, -5, 2}, {-5, -5, 2}, {0, 0}, {1, 1}, 0, kOrTable, 4, 4);
+  Renderer renderer(cam);
+  RenderBuffers out;
+  renderer.render({{&wall, Pose::Identity()}}, plain_materials(), Lighting{}, Pose::Identity(), out);
+  EXPECT_EQ(cv::countNonZero(out.labels == kOrTable), cam.width * cam.height);
+  double lo, hi;
+  cv::minMaxLoc(out.depth, &lo, &hi);
+  EXPECT_NEAR(lo, 2.0, 1e-5);
+  EXPECT_NEAR(hi, 2.0, 1e-5);
+}
+
+}  // namespace
+}  // namespace orslam::sim

@@ -7,6 +7,7 @@
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "core/error.h"
 #include "io/images.h"
 #include "io/rig.h"
 #include "sim/tests/sim_test_data.h"
@@ -278,6 +279,40 @@ TEST(Motion, StaticPresetCameraSpeedsAreModerate) {
   EXPECT_LT(max_speed, 0.3);
   EXPECT_LT(max_rate * 180 / M_PI, 20.0);
   EXPECT_GT(travelled, 1.0) << "the base must really move toward the table";
+}
+
+}  // namespace
+}  // namespace orslam::sim
+
+namespace orslam::sim {
+namespace {
+
+TEST(Options, YamlOverridesFieldsAndRejectsUnknownKeys) {
+  const auto dir = testing::test_dir("options");
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream(dir / "good.yaml") << "preset: lowlight\nframes: 12\npeople: 5\nsensor:\n  depth_sigma_k: 0.002\n";
+    std::ofstream(dir / "bad.yaml") << "frames: 12\nframez: 3\n";
+    std::ofstream(dir / "bad_value.yaml") << "frames: many\n";
+  }
+  SimOptions o;
+  apply_options_yaml(o, dir / "good.yaml");
+  EXPECT_EQ(o.preset, "lowlight");
+  EXPECT_EQ(o.frames, 12);
+  EXPECT_EQ(o.effective_people(), 5);
+  EXPECT_DOUBLE_EQ(o.sensor.depth_sigma_k, 0.002);
+  EXPECT_LT(o.light_scale(), 0.1);
+  EXPECT_THROW(apply_options_yaml(o, dir / "bad.yaml"), ConfigError);
+  EXPECT_THROW(apply_options_yaml(o, dir / "bad_value.yaml"), ConfigError);
+  o.preset = "sunny";
+  EXPECT_THROW(o.validate(), ConfigError);
+  // The effective configuration written next to a sequence reads back.
+  SimOptions written;
+  written.frames = 42;
+  write_options_yaml(dir / "written.yaml", written);
+  SimOptions back;
+  apply_options_yaml(back, dir / "written.yaml");
+  EXPECT_EQ(back.frames, 42);
 }
 
 }  // namespace
