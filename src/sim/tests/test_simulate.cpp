@@ -7,6 +7,7 @@
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "core/error.h"
 #include "io/images.h"
 #include "io/rig.h"
 #include "sim/tests/sim_test_data.h"
@@ -205,12 +206,15 @@ TEST(Simulate, LowlightColourIsNoisy) {
 
 TEST(Simulate, SameSeedGivesByteIdenticalFiles) {
   SimOptions o = small_options("dynamic", 3, 160, 120);
+  o.threads = 0;
   const auto& a = simulated("det_a", o);
+  o.threads = 1;  // same files whatever the number of threads
   const auto& b = simulated("det_b", o);
   int files = 0;
   for (const auto& entry : std::filesystem::recursive_directory_iterator(a)) {
     if (!entry.is_regular_file()) continue;
     const auto rel = std::filesystem::relative(entry.path(), a);
+    if (rel == "sim_config.yaml") continue;  // records the thread count
     std::ifstream fa(entry.path(), std::ios::binary), fb(b / rel, std::ios::binary);
     ASSERT_TRUE(fb) << rel;
     const std::string ca((std::istreambuf_iterator<char>(fa)), {}), cb((std::istreambuf_iterator<char>(fb)), {});
@@ -224,6 +228,91 @@ TEST(Simulate, SameSeedGivesByteIdenticalFiles) {
     return read_color_image(open_rig_sequence(dir).streams[0].frames[2].rgb);
   };
   EXPECT_GT(cv::norm(first(a), first(c), cv::NORM_L1), 0.0);
+}
+
+}  // namespace
+}  // namespace orslam::sim
+
+namespace orslam::sim {
+namespace {
+
+// With --people 8 people cover at least a quarter of many BASE frames (sampled at 3 Hz over 10 s).
+TEST(Simulate, EightPeopleCoverAQuarterOfManyBaseFrames) {
+  SimOptions o = small_options("dynamic", 30, 160, 120);
+  o.people = 8;
+  o.fps = 3.0;
+  o.camera_time_offset = 0.004;
+  const RigSequence seq = open_rig_sequence(simulated("people8", o));
+  int covered = 0;
+  cv::Mat previous;
+  int changed = 0;
+  for (const RgbdFrame& f : seq.streams[0].frames) {
+    const cv::Mat labels = read_label_image(f.labels);
+    const cv::Mat human = labels == kHuman;
+    if (cv::countNonZero(human) >= 0.25 * static_cast<double>(labels.total())) ++covered;
+    if (!previous.empty() && cv::countNonZero(human != previous) > 100) ++changed;
+    previous = human;
+  }
+  EXPECT_GE(covered, 9) << "frames with >= 25% people";
+  EXPECT_GE(changed, 25) << "people must move";
+}
+
+// The static preset's cameras move smoothly enough for SLAM: < 0.3 m/s and < 20 deg/s.
+TEST(Motion, StaticPresetCameraSpeedsAreModerate) {
+  const RobotMotion motion = RobotMotion::docking(SimOptions{}.dock_duration);
+  const double dt = 1.0 / 30;
+  double max_speed = 0, max_rate = 0, travelled = 0;
+  Pose previous[2];
+  for (int k = 0; k <= 300; ++k) {
+    const double t = k * dt;
+    const Pose world_from_base = motion.world_from_base(t);
+    const Pose cams[2] = {world_from_base * cam_base_from_base().inverse(),
+                          world_from_base * op_from_base(motion.joints(t)).inverse() * cam_op_from_op().inverse()};
+    for (int c = 0; c < 2 && k > 0; ++c) {
+      const double d = (cams[c].translation() - previous[c].translation()).norm();
+      max_speed = std::max(max_speed, d / dt);
+      max_rate = std::max(max_rate, rotation_angle(previous[c].linear().transpose() * cams[c].linear()) / dt);
+      travelled += c == 0 ? d : 0.0;
+    }
+    previous[0] = cams[0], previous[1] = cams[1];
+  }
+  EXPECT_LT(max_speed, 0.3);
+  EXPECT_LT(max_rate * 180 / M_PI, 20.0);
+  EXPECT_GT(travelled, 1.0) << "the base must really move toward the table";
+}
+
+}  // namespace
+}  // namespace orslam::sim
+
+namespace orslam::sim {
+namespace {
+
+TEST(Options, YamlOverridesFieldsAndRejectsUnknownKeys) {
+  const auto dir = testing::test_dir("options");
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream(dir / "good.yaml") << "preset: lowlight\nframes: 12\npeople: 5\nsensor:\n  depth_sigma_k: 0.002\n";
+    std::ofstream(dir / "bad.yaml") << "frames: 12\nframez: 3\n";
+    std::ofstream(dir / "bad_value.yaml") << "frames: many\n";
+  }
+  SimOptions o;
+  apply_options_yaml(o, dir / "good.yaml");
+  EXPECT_EQ(o.preset, "lowlight");
+  EXPECT_EQ(o.frames, 12);
+  EXPECT_EQ(o.effective_people(), 5);
+  EXPECT_DOUBLE_EQ(o.sensor.depth_sigma_k, 0.002);
+  EXPECT_LT(o.light_scale(), 0.1);
+  EXPECT_THROW(apply_options_yaml(o, dir / "bad.yaml"), ConfigError);
+  EXPECT_THROW(apply_options_yaml(o, dir / "bad_value.yaml"), ConfigError);
+  o.preset = "sunny";
+  EXPECT_THROW(o.validate(), ConfigError);
+  // The effective configuration written next to a sequence reads back.
+  SimOptions written;
+  written.frames = 42;
+  write_options_yaml(dir / "written.yaml", written);
+  SimOptions back;
+  apply_options_yaml(back, dir / "written.yaml");
+  EXPECT_EQ(back.frames, 42);
 }
 
 }  // namespace
