@@ -1,0 +1,131 @@
+// orslam demo: simulates a dynamic two-camera 640x480 OR sequence, runs the whole
+// pipeline on it and prints the paper's Tables I (trajectory) and II (table DICE)
+// beside our numbers. Idempotent: an existing complete sequence is reused.
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include "command.h"
+#include "pipeline/pipeline.h"
+#include "pipeline/run_summary.h"
+#include "sim/simulate.h"
+
+namespace orslam::cli {
+namespace {
+
+// The paper's figures (Gao, Rabindran, Mohareri): Table I (ATE, RPE) and Table II (table DICE).
+constexpr double kPaperAteMm = 11.4, kPaperAteStdMm = 1.9;
+constexpr double kPaperRpeDegS = 1.53, kPaperRpeStdDegS = 0.48;
+constexpr double kPaperDiceNetwork = 0.814, kPaperDiceSlam = 0.858, kPaperDiceFused = 0.902;
+
+struct DemoArgs {
+  std::string out = "out/demo";
+  int frames = 300;
+  std::uint64_t seed = 7;
+  std::string preset = "dynamic";
+  bool quiet = false;
+};
+
+// A sequence is reused when it was completed with the same settings.
+void ensure_sequence(const DemoArgs& args, const std::filesystem::path& dir) {
+  const std::string stamp = fmt::format("preset {} frames {} seed {} size 640x480\n", args.preset, args.frames, args.seed);
+  const std::filesystem::path marker = dir / "demo_complete.txt";
+  if (std::filesystem::exists(marker)) {
+    std::ifstream in(marker);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (text == stamp) {
+      if (!args.quiet) fmt::print(stderr, "demo: reusing the sequence in {}\n", dir.string());
+      return;
+    }
+  }
+  std::filesystem::remove_all(dir);
+  sim::SimOptions options;
+  options.preset = args.preset;
+  options.frames = args.frames;
+  options.seed = args.seed;
+  options.width = 640;
+  options.height = 480;
+  options.quiet = args.quiet;
+  const sim::SimSummary s = sim::simulate(options, dir);
+  if (!args.quiet) fmt::print(stderr, "demo: simulated {} frames x {} cameras in {:.1f} s\n", s.frames, s.cameras, s.seconds);
+  std::ofstream(marker) << stamp;
+}
+
+// Mean over cameras of a metric (nullopt when no camera has it).
+std::optional<double> camera_mean(const nlohmann::json& metrics, const std::vector<std::string>& path) {
+  double sum = 0.0;
+  int n = 0;
+  for (const auto& [name, c] : metrics["cameras"].items()) {
+    const nlohmann::json* j = &c;
+    for (const std::string& key : path) {
+      if (!j->contains(key)) {
+        j = nullptr;
+        break;
+      }
+      j = &(*j)[key];
+    }
+    if (j && j->is_number()) {
+      sum += j->get<double>();
+      ++n;
+    }
+  }
+  if (n == 0) return std::nullopt;
+  return sum / n;
+}
+
+std::string cell(const std::optional<double>& v, double scale, const char* format) {
+  return v ? fmt::format(fmt::runtime(format), *v * scale) : std::string("-");
+}
+
+void print_tables(const nlohmann::json& metrics) {
+  fmt::print("\nTable I: camera trajectory (mean over cameras)\n");
+  fmt::print("  {:<22} {:>18} {:>18}\n", "", "paper", "orslam");
+  fmt::print("  {:<22} {:>18} {:>18}\n", "ATE (mm)", fmt::format("{:.1f} ± {:.1f}", kPaperAteMm, kPaperAteStdMm),
+             cell(camera_mean(metrics, {"ate", "rmse"}), 1000.0, "{:.1f}") + " ± " +
+                 cell(camera_mean(metrics, {"ate", "std"}), 1000.0, "{:.1f}"));
+  fmt::print("  {:<22} {:>18} {:>18}\n", "RPE (deg/s)",
+             fmt::format("{:.2f} ± {:.2f}", kPaperRpeDegS, kPaperRpeStdDegS),
+             cell(camera_mean(metrics, {"rpe", "rot_rmse_deg"}), 1.0, "{:.2f}") + " (rmse)");
+  fmt::print("\nTable II: OR table DICE (mean over cameras and evaluated frames)\n");
+  fmt::print("  {:<22} {:>18} {:>18}\n", "", "paper", "orslam");
+  fmt::print("  {:<22} {:>18.3f} {:>18}\n", "single frame (network)", kPaperDiceNetwork,
+             cell(camera_mean(metrics, {"dice", "network", "mean"}), 1.0, "{:.3f}"));
+  fmt::print("  {:<22} {:>18.3f} {:>18}\n", "one camera's SLAM", kPaperDiceSlam,
+             cell(camera_mean(metrics, {"dice", "slam", "mean"}), 1.0, "{:.3f}"));
+  fmt::print("  {:<22} {:>18.3f} {:>18}\n", "fused cameras", kPaperDiceFused,
+             cell(camera_mean(metrics, {"dice", "fused", "mean"}), 1.0, "{:.3f}"));
+  fmt::print("  segmenter: {}\n\n", metrics["segmenter"].get<std::string>());
+}
+
+const CommandRegistration kDemo{
+    "demo", "Simulate a dynamic two-camera sequence, run orslam on it, compare with the paper's tables",
+    [](CLI::App& sub) {
+      auto args = std::make_shared<DemoArgs>();
+      sub.add_option("--out", args->out, "output folder (sequence/ and run/ inside; default out/demo)");
+      sub.add_option("--frames", args->frames, "frames per camera (default 300: 10 s at 30 Hz)")
+          ->check(CLI::PositiveNumber);
+      sub.add_option("--seed", args->seed, "simulation seed (default 7)");
+      sub.add_option("--preset", args->preset, "simulation preset (default dynamic)")
+          ->check(CLI::IsMember({"static", "dynamic", "lowlight"}));
+      sub.add_flag("--quiet", args->quiet, "no progress output");
+      return [args]() {
+        if (args->quiet) spdlog::set_level(spdlog::level::err);
+        const std::filesystem::path out = args->out;
+        ensure_sequence(*args, out / "sequence");
+        pipeline::RunRequest request;
+        request.rig = out / "sequence";
+        request.out = out / "run";
+        request.quiet = args->quiet;
+        const nlohmann::json metrics = pipeline::run_pipeline(request);
+        fmt::print("demo: {} -> {}\n{}", request.rig.string(), request.out.string(),
+                   pipeline::format_run_summary(metrics));
+        print_tables(metrics);
+        return 0;
+      };
+    }};
+
+}  // namespace
+}  // namespace orslam::cli

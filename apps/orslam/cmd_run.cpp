@@ -1,0 +1,64 @@
+// orslam run: the whole system on a rig sequence (issue 8) — SLAM, segmentation,
+// semantic reconstruction per camera, fusion in the robot-base frame, reprojection,
+// and the metrics where ground truth exists.
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include "command.h"
+#include "pipeline/pipeline.h"
+#include "pipeline/run_summary.h"
+#include "segmentation/segmenter_config.h"
+
+namespace orslam::cli {
+namespace {
+
+struct RunArgs {
+  std::string rig, out, config, segmenter, model, labels_dir, dynamic;
+  bool sequential = false, quiet = false, json = false;
+};
+
+pipeline::PipelineOptions options_from(const RunArgs& args) {
+  pipeline::PipelineOptions options = args.config.empty() ? pipeline::PipelineOptions{}
+                                                          : pipeline::read_pipeline_options(args.config);
+  if (!args.segmenter.empty()) options.segmenter.kind = parse_segmenter_kind(args.segmenter);
+  if (!args.model.empty()) options.segmenter.onnx.model = args.model;
+  if (!args.labels_dir.empty()) options.segmenter.labels_dir = args.labels_dir;
+  if (!args.dynamic.empty()) options.slam.tracking.dynamic_mode = args.dynamic;
+  if (args.sequential) options.sequential = true;
+  // An explicitly chosen network must exist; only the implicit default falls back.
+  if (!args.segmenter.empty() || !args.model.empty()) options.segmenter_fallback = false;
+  options.validate();
+  return options;
+}
+
+const CommandRegistration kRun{
+    "run", "Semantic SLAM of every camera of a rig sequence, table reconstruction and fusion", [](CLI::App& sub) {
+      auto args = std::make_shared<RunArgs>();
+      sub.add_option("--rig", args->rig, "rig sequence folder")->required();
+      sub.add_option("--out", args->out, "output folder")->required();
+      sub.add_option("--config", args->config, "pipeline YAML (see pipeline/pipeline_options.h)");
+      sub.add_option("--segmenter", args->segmenter,
+                     "onnx (default; ground-truth labels with a warning when the default model is absent), labels "
+                     "or ground-truth")
+          ->check(CLI::IsMember({"onnx", "labels", "ground-truth"}));
+      sub.add_option("--model", args->model, "ONNX model (default: the shipped models/segmenter.onnx)");
+      sub.add_option("--labels-dir", args->labels_dir, "label folder of the labels segmenter");
+      sub.add_option("--dynamic", args->dynamic, "dynamic landmark rejection: none|semantic|crf|crf+semantic");
+      sub.add_flag("--sequential", args->sequential, "cameras and stages in order on one thread (deterministic)");
+      sub.add_flag("--json", args->json, "print metrics.json instead of the summary");
+      sub.add_flag("--quiet", args->quiet, "no progress output");
+      return [args]() {
+        if (args->quiet || args->json) spdlog::set_level(spdlog::level::err);
+        const pipeline::RunRequest request{args->rig, args->out, options_from(*args), args->quiet || args->json};
+        const nlohmann::json metrics = pipeline::run_pipeline(request);
+        if (args->json) {
+          fmt::print("{}\n", metrics.dump(2));
+        } else if (!args->quiet) {
+          fmt::print("run: {} -> {}\n{}", args->rig, args->out, pipeline::format_run_summary(metrics));
+        }
+        return 0;
+      };
+    }};
+
+}  // namespace
+}  // namespace orslam::cli

@@ -1,0 +1,53 @@
+#pragma once
+// One camera's share of `orslam run` (issue 8, DESIGN.md data flow): SLAM over
+// every frame (a reader thread decodes ahead of tracking), then, at the keyframes,
+// segmentation -> mask refinement (opening) -> the camera's semantic map (Algorithm 1)
+// with the SLAM pose. Runs on the caller's thread; the pipeline runs one per camera.
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "io/rig.h"
+#include "pipeline/pipeline_options.h"
+#include "recon/semantic_map.h"
+#include "segmentation/segmenter.h"
+#include "slam/system.h"
+
+namespace orslam::pipeline {
+
+// The semantic map after one keyframe.
+struct KeyframeStep {
+  std::size_t frame_index = 0;
+  double timestamp = 0.0;
+  Pose world_from_cam = Pose::Identity();
+  std::shared_ptr<const recon::Points> cloud;  // P_c after this keyframe, camera's SLAM world
+  recon::KeyframeUpdate update;
+  double segment_ms = 0.0;  // network + refinement
+};
+
+struct CameraResult {
+  std::string name;
+  Trajectory trajectory;  // world_from_cam, every tracked frame
+  Trajectory keyframes;
+  slam::SlamStats slam_stats;
+  std::vector<KeyframeStep> steps;
+  std::map<std::size_t, cv::Mat> network_labels;  // frame index -> raw segmenter output, at keyframes
+  std::vector<double> read_ms;  // per frame, image decoding
+  double slam_s = 0.0, recon_s = 0.0;
+
+  const recon::Points& cloud() const;  // final P_c (empty when no keyframe had a table)
+};
+
+// Reads the images SLAM needs; a missing or broken file becomes the frame's problem.
+slam::FrameInput load_slam_frame(const RgbdFrame& frame, std::uint64_t index, int width, int height,
+                                 bool with_labels);
+
+// step(): called once per frame tracked (for progress; may be called from this thread only).
+CameraResult run_camera(const RigCameraStream& stream, const PipelineOptions& options, Segmenter& segmenter,
+                        const std::function<void()>& step);
+
+}  // namespace orslam::pipeline

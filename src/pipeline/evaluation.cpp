@@ -1,0 +1,161 @@
+#include "pipeline/evaluation.h"
+
+#include <chrono>
+#include <map>
+
+#include <opencv2/imgproc.hpp>
+
+#include "core/error.h"
+#include "io/images.h"
+#include "recon/depth_points.h"
+#include "recon/kdtree.h"
+#include "recon/reprojection.h"
+#include "recon/voxel_grid.h"
+#include "segmentation/segmenter_config.h"
+
+namespace orslam::pipeline {
+
+namespace {
+
+double ms_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+// world_from_cam of the tracked frame with exactly this timestamp.
+const Pose* pose_at(const Trajectory& trajectory, double t) {
+  auto it = std::lower_bound(trajectory.begin(), trajectory.end(), t - 1e-6,
+                             [](const StampedPose& p, double v) { return p.timestamp < v; });
+  if (it == trajectory.end() || std::abs(it->timestamp - t) > 1e-4) return nullptr;
+  return &it->pose;
+}
+
+}  // namespace
+
+std::vector<FrameMasks> reproject_camera(const RigCameraStream& stream, const CameraResult& camera,
+                                         const recon::Points& fused_world, const PipelineOptions& options) {
+  const CameraIntrinsics& intrinsics = stream.camera.intrinsics;
+  const int width = intrinsics.camera.width, height = intrinsics.camera.height;
+  recon::ReprojectionOptions ro = options.reprojection;
+  ro.label = static_cast<std::uint8_t>(kOrTable);
+  std::vector<FrameMasks> out;
+  for (std::size_t i = 0; i < stream.frames.size(); i += static_cast<std::size_t>(options.evaluation.dice_stride)) {
+    const RgbdFrame& frame = stream.frames[i];
+    FrameMasks m;
+    m.frame_index = i;
+    m.timestamp = frame.timestamp;
+    const cv::Mat empty = cv::Mat::zeros(height, width, CV_8UC1);
+    m.slam = empty;
+    m.fused = empty;
+    const Pose* world_from_cam = pose_at(camera.trajectory, frame.timestamp);
+    if (world_from_cam) {
+      const auto start = std::chrono::steady_clock::now();
+      m.tracked = true;
+      cv::Mat depth;
+      try {
+        depth = read_depth_image(frame.depth, width, height);
+      } catch (const Error&) {
+        depth.release();  // no occlusion test without depth
+      }
+      const Pose cam_from_world = world_from_cam->inverse();
+      if (!camera.cloud().empty()) {
+        m.slam = recon::reproject(camera.cloud(), intrinsics.camera, cam_from_world, ro, depth, intrinsics.depth_scale).mask;
+      }
+      if (!fused_world.empty()) {
+        m.fused = recon::reproject(fused_world, intrinsics.camera, cam_from_world, ro, depth, intrinsics.depth_scale).mask;
+      }
+      m.reproject_ms = ms_since(start);
+    }
+    out.push_back(std::move(m));
+  }
+  return out;
+}
+
+CameraDice evaluate_camera_masks(const RigCameraStream& stream, const CameraResult& camera,
+                                 const std::vector<FrameMasks>& masks, Segmenter& segmenter,
+                                 const std::filesystem::path& camera_out_dir) {
+  const CameraIntrinsics& intrinsics = stream.camera.intrinsics;
+  const int width = intrinsics.camera.width, height = intrinsics.camera.height;
+  const cv::Size size(width, height);
+  for (const char* kind : {"network", "slam", "fused"}) std::filesystem::create_directories(camera_out_dir / "masks" / kind);
+  CameraDice result;
+  std::vector<FrameDice> network, slam, fused;
+  bool any_labels = false;
+  for (const FrameMasks& m : masks) {
+    const RgbdFrame& frame = stream.frames[m.frame_index];
+    cv::Mat labels;
+    if (const auto it = camera.network_labels.find(m.frame_index); it != camera.network_labels.end()) {
+      labels = it->second;
+    } else {
+      const auto start = std::chrono::steady_clock::now();
+      labels = segmenter.segment(load_segmenter_input(frame, segmenter.needs(), size));
+      result.network_eval_ms.push_back(ms_since(start));
+    }
+    const std::string name = timestamp_file_name(frame.timestamp);
+    write_png(camera_out_dir / "masks" / "network" / name, labels);
+    write_png(camera_out_dir / "masks" / "slam" / name, m.slam);
+    write_png(camera_out_dir / "masks" / "fused" / name, m.fused);
+    if (frame.labels.empty()) continue;
+    const cv::Mat truth = read_label_image(frame.labels, width, height);
+    any_labels = true;
+    network.push_back({name, dice_coefficient(labels, truth, kOrTable)});
+    slam.push_back({name, dice_coefficient(m.slam, truth, kOrTable)});
+    fused.push_back({name, dice_coefficient(m.fused, truth, kOrTable)});
+  }
+  if (any_labels) {
+    result.network = summarize_dice(network);
+    result.slam = summarize_dice(slam);
+    result.fused = summarize_dice(fused);
+  }
+  return result;
+}
+
+std::optional<recon::Points> true_table_surface(const RigSequence& sequence, const EvaluationOptions& options) {
+  recon::VoxelAccumulator truth(recon::VoxelGridOptions{.voxel_size = options.truth_voxel_size});
+  const cv::Mat kernel = cv::getStructuringElement(
+      cv::MORPH_ELLIPSE, cv::Size(2 * options.truth_erode_px + 1, 2 * options.truth_erode_px + 1));
+  bool any = false;
+  for (const RigCameraStream& stream : sequence.streams) {
+    if (stream.ground_truth.empty()) continue;
+    const CameraIntrinsics& intrinsics = stream.camera.intrinsics;
+    const int width = intrinsics.camera.width, height = intrinsics.camera.height;
+    const recon::DepthBackProjector projector(intrinsics.camera, intrinsics.depth_scale);
+    for (std::size_t i = 0; i < stream.frames.size(); i += static_cast<std::size_t>(options.truth_frame_stride)) {
+      const RgbdFrame& frame = stream.frames[i];
+      if (frame.labels.empty() || frame.depth.empty()) continue;
+      Pose world_from_cam;
+      if (!interpolate_pose(stream.ground_truth, frame.timestamp, world_from_cam, 0.0)) continue;
+      cv::Mat table = read_label_image(frame.labels, width, height) == kOrTable;
+      if (options.truth_erode_px > 0) cv::erode(table, table, kernel);
+      const recon::Points points = projector.back_project(read_depth_image(frame.depth, width, height), table);
+      truth.add(recon::transform_points(world_from_cam, points));
+      any = true;
+    }
+  }
+  if (!any || truth.size() == 0) return std::nullopt;
+  return truth.centroids();
+}
+
+std::optional<Pose> room_from_base_at(const RigSequence& sequence, double t) {
+  if (sequence.base_ground_truth.empty() || !sequence.config.ground_truth ||
+      !sequence.config.ground_truth->marker_from_base) {
+    return std::nullopt;
+  }
+  Pose world_from_marker;
+  if (!interpolate_pose(sequence.base_ground_truth, t, world_from_marker, 0.05)) return std::nullopt;
+  return world_from_marker * *sequence.config.ground_truth->marker_from_base;
+}
+
+double fraction_within(const recon::Points& points, const recon::Points& truth, double tolerance) {
+  if (points.empty() || truth.empty()) return 0.0;
+  const recon::KdTree tree(truth);
+  const float limit = static_cast<float>(tolerance * tolerance);
+  std::size_t within = 0;
+  for (const Eigen::Vector3f& p : points) {
+    std::uint32_t index = 0;
+    float d2 = 0.0f;
+    if (tree.nearest(p, index, d2) && d2 <= limit) ++within;
+  }
+  return static_cast<double>(within) / static_cast<double>(points.size());
+}
+
+}  // namespace orslam::pipeline

@@ -1,0 +1,55 @@
+#pragma once
+// Reprojection of the final clouds into the evaluated frames (the refined masks the
+// pipeline hands on) and the evaluation-only work of `orslam run`: the network on
+// evaluated frames that were no keyframes, DICE against the sequence's labels, and the
+// true table surface from the rig's ground truth.
+#include <filesystem>
+#include <optional>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "eval/dice.h"
+#include "io/rig.h"
+#include "pipeline/camera_stage.h"
+#include "pipeline/pipeline_options.h"
+#include "recon/point_cloud.h"
+#include "segmentation/segmenter.h"
+
+namespace orslam::pipeline {
+
+struct FrameMasks {
+  std::size_t frame_index = 0;
+  double timestamp = 0.0;
+  bool tracked = false;  // false: no SLAM pose, both masks empty
+  cv::Mat slam, fused;   // CV_8UC1, kOrTable where the cloud is visible
+  double reproject_ms = 0.0;
+};
+
+// Every options.evaluation.dice_stride-th frame. fused_world: the fused cloud in the
+// camera's SLAM world (empty when the camera took no part in the fusion).
+std::vector<FrameMasks> reproject_camera(const RigCameraStream& stream, const CameraResult& camera,
+                                         const recon::Points& fused_world, const PipelineOptions& options);
+
+struct CameraDice {
+  std::optional<DiceSummary> network, slam, fused;  // nullopt without ground-truth labels
+  std::vector<double> network_eval_ms;               // network runs for scoring only
+};
+
+// Writes DIR/masks/{network,slam,fused}/<timestamp>.png and scores them (table class).
+CameraDice evaluate_camera_masks(const RigCameraStream& stream, const CameraResult& camera,
+                                 const std::vector<FrameMasks>& masks, Segmenter& segmenter,
+                                 const std::filesystem::path& camera_out_dir);
+
+// The true table surface in the ground-truth world (room) frame: ground-truth table
+// labels (eroded) with the measured depth and the ground-truth camera poses, voxelized.
+// nullopt when no camera has labels and ground-truth poses.
+std::optional<recon::Points> true_table_surface(const RigSequence& sequence, const EvaluationOptions& options);
+
+// room_from_base(t) from base_groundtruth.txt (world_from_marker) and the rig's marker_from_base.
+std::optional<Pose> room_from_base_at(const RigSequence& sequence, double t);
+
+// Fraction of points within tolerance of their nearest truth point.
+double fraction_within(const recon::Points& points, const recon::Points& truth, double tolerance);
+
+}  // namespace orslam::pipeline

@@ -1,0 +1,148 @@
+#include "pipeline/fusion_stage.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "core/error.h"
+#include "fusion/rig_frames.h"
+
+namespace orslam::pipeline {
+
+namespace {
+
+constexpr double kMaxPoseGap = 0.1;  // s: a camera pose is interpolated at most this far from a tracked frame
+
+double ms_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+struct Event {
+  double timestamp;
+  std::size_t camera, step;
+};
+
+// The camera's cloud as it stood at time t (after its last keyframe up to t).
+const recon::Points* cloud_at(const CameraResult& camera, double t) {
+  const recon::Points* cloud = nullptr;
+  for (const KeyframeStep& s : camera.steps) {
+    if (s.timestamp > t + 1e-9) break;
+    cloud = s.cloud.get();
+  }
+  return cloud;
+}
+
+}  // namespace
+
+std::optional<Pose> base_from_world_at(const RigCamera& camera, const RigExtrinsics& calibration,
+                                       const Trajectory& kinematics, const Trajectory& trajectory, double t) {
+  Pose world_from_cam;
+  if (!interpolate_pose(trajectory, t, world_from_cam, kMaxPoseGap)) return std::nullopt;
+  Pose op_from_base = Pose::Identity();
+  if (camera.mount == Mount::op) {
+    try {
+      op_from_base = fusion::op_from_base_at(kinematics, t);
+    } catch (const DegenerateInputError&) {
+      return std::nullopt;
+    }
+  }
+  return fusion::base_from_world(camera.mount, calibration, op_from_base, world_from_cam);
+}
+
+FusedMap run_fusion(const RigSequence& sequence, const RigExtrinsics& calibration,
+                    const std::vector<CameraResult>& cameras, const PipelineOptions& options) {
+  const std::size_t n = cameras.size();
+  std::vector<Event> events;
+  for (std::size_t c = 0; c < n; ++c) {
+    for (std::size_t s = 0; s < cameras[c].steps.size(); ++s) events.push_back({cameras[c].steps[s].timestamp, c, s});
+  }
+  std::stable_sort(events.begin(), events.end(), [](const Event& a, const Event& b) { return a.timestamp < b.timestamp; });
+
+  // Every camera's cloud as it stood at time t (final: its last cloud) in the base
+  // frame at t; base_from_world[c] says which cameras took part.
+  struct Gathered {
+    std::vector<fusion::CameraCloud> clouds;
+    std::vector<std::optional<Pose>> base_from_world;
+  };
+  auto gather = [&](double t, bool final_clouds) {
+    Gathered g;
+    g.base_from_world.assign(n, std::nullopt);
+    for (std::size_t c = 0; c < n; ++c) {
+      const recon::Points* cloud = final_clouds ? &cameras[c].cloud() : cloud_at(cameras[c], t);
+      if (!cloud || cloud->empty()) continue;
+      const auto base_from_world = base_from_world_at(sequence.config.camera(cameras[c].name), calibration,
+                                                      sequence.kinematics, cameras[c].trajectory, t);
+      if (!base_from_world) continue;
+      g.clouds.push_back({cameras[c].name, *cloud, *base_from_world});
+      g.base_from_world[c] = base_from_world;
+    }
+    return g;
+  };
+  auto table_of = [&](const recon::Points& points) -> std::optional<fusion::TableGeometry> {
+    try {
+      return fusion::estimate_table_geometry(points, options.table);
+    } catch (const DegenerateInputError&) {
+      return std::nullopt;
+    }
+  };
+
+  FusedMap map;
+  std::size_t fused_points = 0;
+  for (std::size_t e = 0; e < events.size(); ++e) {
+    FusionStep step;
+    step.timestamp = events[e].timestamp;
+    step.camera = cameras[events[e].camera].name;
+    for (std::size_t c = 0; c < n; ++c) {
+      const recon::Points* cloud = cloud_at(cameras[c], step.timestamp);
+      step.camera_points.push_back(cloud ? cloud->size() : 0);
+    }
+    const bool last = e + 1 == events.size();
+    if ((e + 1) % static_cast<std::size_t>(options.fusion_every_keyframes) == 0 && !last) {
+      auto start = std::chrono::steady_clock::now();
+      const Gathered g = gather(step.timestamp, false);
+      const fusion::FusionResult fused = g.clouds.empty() ? fusion::FusionResult{} : fusion::fuse_clouds(g.clouds, options.fusion);
+      step.fusion_ms = ms_since(start);
+      start = std::chrono::steady_clock::now();
+      step.table = table_of(fused.points);
+      step.table_ms = ms_since(start);
+      step.fused = true;
+      fused_points = fused.points.size();
+    }
+    step.fused_points = fused_points;
+    map.steps.push_back(std::move(step));
+  }
+
+  // The final fusion: all clouds complete, at the latest time every camera has a pose.
+  double t_final = std::numeric_limits<double>::infinity();
+  for (const CameraResult& c : cameras) {
+    if (!c.trajectory.empty() && !c.steps.empty()) t_final = std::min(t_final, c.trajectory.back().timestamp);
+  }
+  if (!std::isfinite(t_final)) return map;
+  map.timestamp = t_final;
+  auto start = std::chrono::steady_clock::now();
+  const Gathered g = gather(t_final, true);
+  if (!g.clouds.empty()) map.fusion = fusion::fuse_clouds(g.clouds, options.fusion);
+  const double fusion_ms = ms_since(start);
+  start = std::chrono::steady_clock::now();
+  map.table = table_of(map.fusion.points);
+  const double table_ms = ms_since(start);
+  map.global_from_world.assign(n, std::nullopt);
+  for (std::size_t c = 0; c < n; ++c) {
+    if (!g.base_from_world[c]) continue;
+    for (const fusion::CameraAlignment& a : map.fusion.cameras) {
+      if (a.name == cameras[c].name) map.global_from_world[c] = a.correction * *g.base_from_world[c];
+    }
+  }
+  if (!map.steps.empty()) {
+    FusionStep& last = map.steps.back();
+    last.fused = true;
+    last.fused_points = map.fusion.points.size();
+    last.table = map.table;
+    last.fusion_ms = fusion_ms;
+    last.table_ms = table_ms;
+  }
+  return map;
+}
+
+}  // namespace orslam::pipeline

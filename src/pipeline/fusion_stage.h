@@ -1,0 +1,46 @@
+#pragma once
+// The cross-camera share of `orslam run`: multi-camera fusion in the robot-base
+// frame (Algorithm 2, fusion/fusion.h) replayed over the keyframes of all cameras in
+// time order, fusing after every n-th keyframe and at the end, with the table
+// geometry of each fused cloud (issue 8: "per keyframe") and the growth of every
+// cloud for the completeness curve (the paper's Fig. 6).
+#include <optional>
+#include <vector>
+
+#include "fusion/fusion.h"
+#include "fusion/table_geometry.h"
+#include "io/rig.h"
+#include "pipeline/camera_stage.h"
+#include "pipeline/pipeline_options.h"
+
+namespace orslam::pipeline {
+
+struct FusionStep {
+  double timestamp = 0.0;
+  std::string camera;                     // whose keyframe this is
+  std::vector<std::size_t> camera_points;  // size of every camera's cloud (rig order) after it
+  std::size_t fused_points = 0;           // of the latest fusion (this step's when fused)
+  bool fused = false;
+  std::optional<fusion::TableGeometry> table;  // when fused and a table plane was found
+  double fusion_ms = 0.0, table_ms = 0.0;
+};
+
+struct FusedMap {
+  double timestamp = 0.0;  // the robot-base frame of the fused cloud is the base at this time
+  fusion::FusionResult fusion;
+  std::optional<fusion::TableGeometry> table;
+  // Per camera (rig order): global_from_world_c, mapping its SLAM world into the fused
+  // frame at `timestamp`; nullopt when the camera took no part.
+  std::vector<std::optional<Pose>> global_from_world;
+  std::vector<FusionStep> steps;
+};
+
+// The robot-base frame from the SLAM world of each camera at time t (nullopt when the
+// camera has no pose near t or t lies outside the kinematics).
+std::optional<Pose> base_from_world_at(const RigCamera& camera, const RigExtrinsics& calibration,
+                                       const Trajectory& kinematics, const Trajectory& trajectory, double t);
+
+FusedMap run_fusion(const RigSequence& sequence, const RigExtrinsics& calibration,
+                    const std::vector<CameraResult>& cameras, const PipelineOptions& options);
+
+}  // namespace orslam::pipeline

@@ -1,0 +1,27 @@
+#pragma once
+// `orslam run` (issue 8): all cameras of a rig sequence, each on its own thread
+// (camera_stage.h: SLAM, segmentation at keyframes, semantic map), then fusion in
+// the robot-base frame (fusion_stage.h), reprojection of the clouds into the
+// evaluated frames and, where ground truth exists, evaluation (evaluation.h).
+// Writes DESIGN.md's run outputs: DIR/<camera>/{trajectory.txt, keyframes.txt,
+// table.ply, masks/{network,slam,fused}/}, DIR/global_table.ply, DIR/metrics.json,
+// DIR/run.log and DIR/config.yaml (the effective configuration).
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "pipeline/pipeline_options.h"
+
+namespace orslam::pipeline {
+
+struct RunRequest {
+  std::filesystem::path rig;  // rig sequence folder
+  std::filesystem::path out;  // output folder (created)
+  PipelineOptions options;
+  bool quiet = false;  // no progress or information lines on the terminal
+};
+
+// Returns metrics.json's content. Throws orslam::Error on unusable input or options.
+nlohmann::json run_pipeline(const RunRequest& request);
+
+}  // namespace orslam::pipeline

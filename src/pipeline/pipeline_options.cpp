@@ -1,0 +1,111 @@
+#include "pipeline/pipeline_options.h"
+
+#include "core/error.h"
+#include "io/yaml_util.h"
+
+namespace orslam::pipeline {
+
+namespace {
+
+template <typename T>
+void read_key(const YAML::Node& section, const char* key, T& value, const std::filesystem::path& file,
+              const std::string& prefix) {
+  if (!section || !section[key]) return;
+  try {
+    value = section[key].as<T>();
+  } catch (const YAML::Exception&) {
+    throw InputError(file, static_cast<std::size_t>(section[key].Mark().line + 1),
+                     "bad value for " + prefix + key);
+  }
+}
+
+}  // namespace
+
+void EvaluationOptions::validate() const {
+  if (dice_stride < 1 || dice_stride > 5) throw ConfigError("evaluation.dice_stride must be 1..5 (issue 8: every fifth frame at least)");
+  if (!(truth_tolerance > 0)) throw ConfigError("evaluation.truth_tolerance must be positive");
+  if (truth_frame_stride < 1) throw ConfigError("evaluation.truth_frame_stride must be >= 1");
+  if (!(truth_voxel_size > 0)) throw ConfigError("evaluation.truth_voxel_size must be positive");
+  if (truth_erode_px < 0) throw ConfigError("evaluation.truth_erode_px must be >= 0");
+}
+
+void PipelineOptions::validate() const {
+  slam.validate();
+  segmenter.validate();
+  semantic_map.validate();
+  fusion.validate();
+  if (fusion_every_keyframes < 1) throw ConfigError("fusion.every_keyframes must be >= 1");
+  table.validate();
+  reprojection.validate();
+  evaluation.validate();
+}
+
+PipelineOptions read_pipeline_options(const std::filesystem::path& file) {
+  PipelineOptions o;
+  o.slam = slam::read_slam_options(file);
+  const YAML::Node root = load_yaml_file(file);
+  if (root["segmenter"]) o.segmenter = segmenter_config_from_yaml(root, file);
+  if (const YAML::Node m = root["semantic_map"]) {
+    read_key(m, "voxel_size", o.semantic_map.voxel_grid.voxel_size, file, "semantic_map.");
+    read_key(m, "outlier_k", o.semantic_map.outlier_removal.k, file, "semantic_map.");
+    read_key(m, "outlier_std_ratio", o.semantic_map.outlier_removal.std_ratio, file, "semantic_map.");
+    read_key(m, "icp_iterations", o.semantic_map.icp.max_iterations, file, "semantic_map.");
+    read_key(m, "pixel_stride", o.semantic_map.back_projection.pixel_stride, file, "semantic_map.");
+    read_key(m, "use_icp", o.semantic_map.use_icp, file, "semantic_map.");
+  }
+  if (const YAML::Node f = root["fusion"]) {
+    read_key(f, "voxel_size", o.fusion.voxel_grid.voxel_size, file, "fusion.");
+    read_key(f, "outlier_k", o.fusion.outlier_removal.k, file, "fusion.");
+    read_key(f, "outlier_std_ratio", o.fusion.outlier_removal.std_ratio, file, "fusion.");
+    read_key(f, "icp_iterations", o.fusion.icp.max_iterations, file, "fusion.");
+    read_key(f, "use_icp", o.fusion.use_icp, file, "fusion.");
+    read_key(f, "every_keyframes", o.fusion_every_keyframes, file, "fusion.");
+  }
+  if (const YAML::Node r = root["reprojection"]) {
+    read_key(r, "closing_radius", o.reprojection.closing_radius, file, "reprojection.");
+    read_key(r, "occlusion_tolerance", o.reprojection.occlusion_tolerance, file, "reprojection.");
+  }
+  if (const YAML::Node e = root["evaluation"]) {
+    read_key(e, "dice_stride", o.evaluation.dice_stride, file, "evaluation.");
+    read_key(e, "truth_tolerance", o.evaluation.truth_tolerance, file, "evaluation.");
+    read_key(e, "truth_frame_stride", o.evaluation.truth_frame_stride, file, "evaluation.");
+  }
+  read_key(root, "sequential", o.sequential, file, "");
+  o.reprojection.point_spacing = o.semantic_map.voxel_grid.voxel_size;
+  try {
+    o.validate();
+  } catch (const ConfigError& e) {
+    throw ConfigError(file.string() + ": " + e.what());
+  }
+  return o;
+}
+
+YAML::Node pipeline_options_to_yaml(const PipelineOptions& o) {
+  YAML::Node root = slam::slam_options_to_yaml(o.slam);
+  root["segmenter"] = segmenter_config_to_yaml(o.segmenter);
+  YAML::Node m;
+  m["voxel_size"] = o.semantic_map.voxel_grid.voxel_size;
+  m["outlier_k"] = o.semantic_map.outlier_removal.k;
+  m["outlier_std_ratio"] = o.semantic_map.outlier_removal.std_ratio;
+  m["icp_iterations"] = o.semantic_map.icp.max_iterations;
+  m["pixel_stride"] = o.semantic_map.back_projection.pixel_stride;
+  m["use_icp"] = o.semantic_map.use_icp;
+  root["semantic_map"] = m;
+  YAML::Node f;
+  f["voxel_size"] = o.fusion.voxel_grid.voxel_size;
+  f["outlier_k"] = o.fusion.outlier_removal.k;
+  f["outlier_std_ratio"] = o.fusion.outlier_removal.std_ratio;
+  f["icp_iterations"] = o.fusion.icp.max_iterations;
+  f["use_icp"] = o.fusion.use_icp;
+  f["every_keyframes"] = o.fusion_every_keyframes;
+  root["fusion"] = f;
+  root["reprojection"]["closing_radius"] = o.reprojection.closing_radius;
+  root["reprojection"]["occlusion_tolerance"] = o.reprojection.occlusion_tolerance;
+  root["evaluation"]["dice_stride"] = o.evaluation.dice_stride;
+  root["evaluation"]["truth_tolerance"] = o.evaluation.truth_tolerance;
+  root["evaluation"]["truth_frame_stride"] = o.evaluation.truth_frame_stride;
+  root["sequential"] = o.sequential;
+  return root;
+}
+
+}  // namespace orslam::pipeline

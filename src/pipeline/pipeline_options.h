@@ -1,0 +1,54 @@
+#pragma once
+// Options of `orslam run` (issue 8): the stages' own option structs plus the
+// pipeline's. YAML (every key optional); the SLAM keys sit at the top level as in
+// `orslam slam --config` (one file serves both commands):
+//   orb: {...}, tracking: {...}, mapping: {...}, loop: {...}   (slam/options.h)
+//   segmenter: {kind, onnx: {...}, refinement: {disc_radius_px}}  (segmenter_config.h)
+//   semantic_map: {voxel_size, outlier_k, outlier_std_ratio, icp_iterations, pixel_stride, use_icp}
+//   fusion: {voxel_size, outlier_k, outlier_std_ratio, icp_iterations, use_icp, every_keyframes}
+//   reprojection: {closing_radius, occlusion_tolerance}
+//   evaluation: {dice_stride, truth_tolerance}
+//   sequential: false
+#include <filesystem>
+
+#include <yaml-cpp/yaml.h>
+
+#include "fusion/fusion.h"
+#include "fusion/table_geometry.h"
+#include "recon/reprojection.h"
+#include "recon/semantic_map.h"
+#include "segmentation/segmenter_config.h"
+#include "slam/options.h"
+
+namespace orslam::pipeline {
+
+struct EvaluationOptions {
+  int dice_stride = 5;            // DICE on every n-th frame of each camera (issue 8: at least every fifth)
+  double truth_tolerance = 0.01;  // metres: fused points this close to the true table surface count as on it
+  int truth_frame_stride = 10;    // frames of each camera back-projected for the true surface
+  double truth_voxel_size = 0.004;  // metres: voxel grid of the true surface
+  int truth_erode_px = 2;         // ground-truth table labels eroded by this much (mixed depth at edges)
+  void validate() const;
+};
+
+struct PipelineOptions {
+  slam::SlamOptions slam;
+  SegmenterConfig segmenter;
+  bool segmenter_fallback = true;  // default ONNX model absent: ground-truth labels, with a warning
+  recon::SemanticMapOptions semantic_map;
+  fusion::FusionOptions fusion;
+  int fusion_every_keyframes = 4;  // fuse after every n-th keyframe (of all cameras) and at the end
+  fusion::TableGeometryOptions table;
+  recon::ReprojectionOptions reprojection;
+  EvaluationOptions evaluation;
+  bool sequential = false;  // cameras one after another, SLAM sequential: deterministic
+
+  void validate() const;
+};
+
+// Fills options from a YAML file (see above); ConfigError naming the file on bad values.
+PipelineOptions read_pipeline_options(const std::filesystem::path& file);
+// The effective configuration, in the same layout (written next to the run's outputs).
+YAML::Node pipeline_options_to_yaml(const PipelineOptions& options);
+
+}  // namespace orslam::pipeline

@@ -1,0 +1,46 @@
+#include "pipeline/run_summary.h"
+
+#include <fmt/format.h>
+
+namespace orslam::pipeline {
+
+std::string format_run_summary(const nlohmann::json& m) {
+  std::string s;
+  if (m.contains("cameras")) {
+    s += fmt::format("  {:<8} {:>7} {:>9} {:>10} {:>12} {:>9} {:>9} {:>9}\n", "camera", "tracked", "keyframes",
+                     "ATE (mm)", "RPE (deg/s)", "DICE net", "DICE slam", "DICE fused");
+    for (const auto& [name, c] : m["cameras"].items()) {
+      const auto num = [](const nlohmann::json& j, double scale, const char* f) {
+        return j.is_number() ? fmt::format(fmt::runtime(f), j.get<double>() * scale) : std::string("-");
+      };
+      const nlohmann::json none;
+      const auto& ate = c.contains("ate") ? c["ate"]["rmse"] : none;
+      const auto& rpe = c.contains("rpe") ? c["rpe"]["rot_rmse_deg"] : none;
+      const bool dice = c.contains("dice");
+      s += fmt::format("  {:<8} {:>7} {:>9} {:>10} {:>12} {:>9} {:>9} {:>9}\n", name,
+                       fmt::format("{}/{}", c["tracked"].get<int>(), c["frames"].get<int>()), c["keyframes"].get<int>(),
+                       num(ate, 1000.0, "{:.1f}"), num(rpe, 1.0, "{:.2f}"),
+                       dice ? num(c["dice"]["network"]["mean"], 1.0, "{:.3f}") : "-",
+                       dice ? num(c["dice"]["slam"]["mean"], 1.0, "{:.3f}") : "-",
+                       dice ? num(c["dice"]["fused"]["mean"], 1.0, "{:.3f}") : "-");
+    }
+  }
+  if (m.contains("fusion")) s += fmt::format("  fused table cloud: {} points\n", m["fusion"]["points"].get<std::size_t>());
+  if (m.contains("accuracy")) {
+    s += fmt::format("  fused points within {:.0f} mm of the true table: {:.1f} %\n",
+                     m["accuracy"]["tolerance"].get<double>() * 1000.0,
+                     m["accuracy"]["fused_within_tolerance"].get<double>() * 100.0);
+  }
+  if (m.contains("table")) {
+    const auto& size = m["table"]["box"]["size"];
+    s += fmt::format("  table box: {:.2f} x {:.2f} x {:.2f} m\n", size[0].get<double>(), size[1].get<double>(),
+                     size[2].get<double>());
+  }
+  const auto& t = m["timing"];
+  s += fmt::format("  time: pipeline {:.2f} s, total {:.2f} s (tracking {:.1f} ms/frame, reconstruction {:.1f} ms/keyframe)\n",
+                   t["pipeline_s"].get<double>(), t["total_s"].get<double>(), t["tracking_ms"].get<double>(),
+                   t["recon_ms"].get<double>());
+  return s;
+}
+
+}  // namespace orslam::pipeline

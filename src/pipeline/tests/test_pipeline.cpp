@@ -1,0 +1,108 @@
+// End-to-end: a short simulated dynamic two-camera sequence through `orslam run`'s
+// pipeline (sequential, ground-truth segmenter so that no model file is needed),
+// with bounds on ATE, DICE and the fused cloud's accuracy.
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "io/ply.h"
+#include "pipeline/pipeline.h"
+#include "pipeline/pipeline_options.h"
+#include "sim/simulate.h"
+
+namespace orslam::pipeline {
+namespace {
+
+const std::filesystem::path kTmp = std::filesystem::path(ORSLAM_TEST_TMP) / "pipeline";
+
+// One simulated sequence shared by the tests of this file.
+const std::filesystem::path& sequence() {
+  static const std::filesystem::path dir = [] {
+    const std::filesystem::path d = kTmp / "dynamic_seq";
+    std::filesystem::remove_all(d);
+    sim::SimOptions o;
+    o.preset = "dynamic";
+    o.frames = 60;
+    o.seed = 11;
+    o.width = 640;
+    o.height = 480;
+    o.quiet = true;
+    o.texture_dir = std::filesystem::path(ORSLAM_SHARED_DATA) / "textures";
+    sim::simulate(o, d);
+    return d;
+  }();
+  return dir;
+}
+
+TEST(Pipeline, EndToEndOnSimulatedDynamicSequence) {
+  RunRequest request;
+  request.rig = sequence();
+  request.out = kTmp / "run";
+  request.options.sequential = true;
+  request.options.segmenter.kind = SegmenterKind::ground_truth;
+  request.quiet = true;
+  std::filesystem::remove_all(request.out);
+  const nlohmann::json m = run_pipeline(request);
+
+  for (const char* cam : {"base", "op"}) {
+    SCOPED_TRACE(cam);
+    ASSERT_TRUE(m["cameras"].contains(cam));
+    const auto& c = m["cameras"][cam];
+    EXPECT_GE(c["tracked"].get<int>(), 55);
+    EXPECT_LT(c["ate"]["rmse"].get<double>(), 0.03);  // metres
+    EXPECT_GT(c["rpe"]["pairs"].get<int>(), 0);
+    const auto& dice = c["dice"];
+    EXPECT_GE(dice["fused"]["frames"].get<int>(), 10);  // every fifth of 60 frames, table in view
+    EXPECT_GT(dice["slam"]["mean"].get<double>(), 0.80);
+    EXPECT_GT(dice["fused"]["mean"].get<double>(), 0.85);
+    EXPECT_TRUE(std::filesystem::exists(request.out / cam / "trajectory.txt"));
+    EXPECT_TRUE(std::filesystem::exists(request.out / cam / "keyframes.txt"));
+    EXPECT_GT(read_ply(request.out / cam / "table.ply").points.size(), 1000u);
+    EXPECT_TRUE(std::filesystem::exists(request.out / cam / "masks" / "fused"));
+  }
+  EXPECT_GT(m["accuracy"]["fused_within_tolerance"].get<double>(), 0.9);
+  EXPECT_EQ(read_ply(request.out / "global_table.ply").points.size(), m["fusion"]["points"].get<std::size_t>());
+  // The fused cloud is the union: it holds more than either camera's cloud (Fig. 6 ends at 1).
+  const auto& last = m["completeness"]["per_keyframe"].back();
+  EXPECT_DOUBLE_EQ(last["fused"].get<double>(), 1.0);
+  EXPECT_LT(last["cameras"]["base"].get<double>(), 1.0);
+  // The table top is horizontal in the base frame and about a metre above the floor.
+  const auto& normal = m["table"]["plane"]["normal"];
+  EXPECT_GT(normal[2].get<double>(), 0.95);
+  EXPECT_GT(m["timing"]["pipeline_s"].get<double>(), 0.0);
+  EXPECT_GE(m["timing"]["total_s"].get<double>(), m["timing"]["pipeline_s"].get<double>());
+  EXPECT_TRUE(std::filesystem::exists(request.out / "metrics.json"));
+  EXPECT_TRUE(std::filesystem::exists(request.out / "run.log"));
+  // The effective configuration reads back.
+  const PipelineOptions again = read_pipeline_options(request.out / "config.yaml");
+  EXPECT_EQ(again.segmenter.kind, SegmenterKind::ground_truth);
+  EXPECT_TRUE(again.sequential);
+}
+
+TEST(PipelineOptions, YamlOverridesAndValidation) {
+  std::filesystem::create_directories(kTmp);
+  const auto file = kTmp / "options.yaml";
+  std::ofstream(file) << "semantic_map:\n  voxel_size: 0.02\nfusion:\n  every_keyframes: 3\nevaluation:\n  dice_stride: 2\n";
+  const PipelineOptions o = read_pipeline_options(file);
+  EXPECT_DOUBLE_EQ(o.semantic_map.voxel_grid.voxel_size, 0.02);
+  EXPECT_DOUBLE_EQ(o.reprojection.point_spacing, 0.02);
+  EXPECT_EQ(o.fusion_every_keyframes, 3);
+  EXPECT_EQ(o.evaluation.dice_stride, 2);
+  std::ofstream(file) << "evaluation:\n  dice_stride: 9\n";
+  EXPECT_THROW(read_pipeline_options(file), ConfigError);
+  std::ofstream(file) << "fusion:\n  use_icp: maybe\n";
+  EXPECT_THROW(read_pipeline_options(file), InputError);
+}
+
+TEST(Pipeline, MissingSequenceIsAnInputError) {
+  RunRequest request;
+  request.rig = kTmp / "no_such_sequence";
+  request.out = kTmp / "run_missing";
+  request.quiet = true;
+  EXPECT_THROW(run_pipeline(request), Error);
+}
+
+}  // namespace
+}  // namespace orslam::pipeline
