@@ -25,8 +25,8 @@ pipeline::PipelineOptions options_from(const RunArgs& args) {
   if (!args.labels_dir.empty()) options.segmenter.labels_dir = args.labels_dir;
   if (!args.dynamic.empty()) options.slam.tracking.dynamic_mode = args.dynamic;
   if (args.sequential) options.sequential = true;
-  // An explicitly chosen network must exist; only the implicit default falls back.
-  if (!args.segmenter.empty() || !args.model.empty()) options.segmenter_fallback = false;
+  // An explicitly given model must exist; only the default model falls back to the labels.
+  if (!args.model.empty()) options.segmenter_fallback = false;
   options.validate();
   return options;
 }

@@ -1,5 +1,6 @@
 #include "pipeline/camera_stage.h"
 
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <deque>
@@ -135,6 +136,8 @@ CameraResult run_camera(const RigCameraStream& stream, const PipelineOptions& op
   system.finish();
   result.trajectory = system.trajectory();
   result.keyframes = system.keyframe_trajectory();
+  std::sort(result.keyframes.begin(), result.keyframes.end(),
+            [](const StampedPose& a, const StampedPose& b) { return a.timestamp < b.timestamp; });
   result.slam_stats = system.stats();
   result.slam_s = ms_since(slam_start) / 1000.0;
 
@@ -171,9 +174,7 @@ CameraResult run_camera(const RigCameraStream& stream, const PipelineOptions& op
     const cv::Mat table = refined == kOrTable;
     s.segment_ms = ms_since(seg_start);
     s.update = map.integrate(depth, table, kf.pose);
-    if (s.update.map_points != cloud->size() || s.update.frame_points > 0) {
-      cloud = std::make_shared<const recon::Points>(map.points());
-    }
+    if (s.update.frame_points > 0) cloud = std::make_shared<const recon::Points>(map.points());
     s.cloud = cloud;
     result.steps.push_back(std::move(s));
   }
