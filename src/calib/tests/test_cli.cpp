@@ -25,7 +25,8 @@ struct CliRun {
 
 CliRun run(const std::string& args) {
   std::filesystem::create_directories(kTmp);
-  const auto log = kTmp / "out.txt";
+  // One log per test: CTest may run this file's tests in parallel processes.
+  const auto log = kTmp / (std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + ".out.txt");
   const int status = std::system(fmt::format("{} {} > {} 2>&1", ORSLAM_BINARY, args, log.string()).c_str());
   std::ifstream in(log);
   std::stringstream s;
