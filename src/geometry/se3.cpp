@@ -102,4 +102,12 @@ Pose make_pose(const Eigen::Matrix3d& rotation, const Eigen::Vector3d& translati
   return pose;
 }
 
+Pose translation_pose(double x, double y, double z) {
+  return make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(x, y, z));
+}
+
+Pose rotation_pose(const Eigen::Vector3d& axis, double angle) {
+  return make_pose(Eigen::AngleAxisd(angle, axis).toRotationMatrix(), Eigen::Vector3d::Zero());
+}
+
 }  // namespace orslam

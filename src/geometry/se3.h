@@ -44,5 +44,8 @@ Eigen::Matrix3d orthonormalize(const Eigen::Matrix3d& m);
 
 // Pose from rotation R and translation t.
 Pose make_pose(const Eigen::Matrix3d& rotation, const Eigen::Vector3d& translation);
+// A pure translation, and a pure rotation by angle (radians) about a unit axis.
+Pose translation_pose(double x, double y, double z);
+Pose rotation_pose(const Eigen::Vector3d& axis, double angle);
 
 }  // namespace orslam

@@ -8,24 +8,12 @@
 namespace orslam::sim {
 namespace {
 
-Pose translation(double x, double y, double z) {
-  Pose p = Pose::Identity();
-  p.translation() = Eigen::Vector3d(x, y, z);
-  return p;
-}
-
-Pose rot(const Eigen::Vector3d& axis, double angle) {
-  Pose p = Pose::Identity();
-  p.linear() = Eigen::AngleAxisd(angle, axis).toRotationMatrix();
-  return p;
-}
-
 const Eigen::Vector3d kX = Eigen::Vector3d::UnitX(), kY = Eigen::Vector3d::UnitY(), kZ = Eigen::Vector3d::UnitZ();
 
 // A limb hanging from its joint along -z.
 Mesh limb(double radius, double length, int material) {
   Mesh m;
-  add_cylinder(m, translation(0, 0, -length), radius, length, 8, material, kHuman, 0.3);
+  add_cylinder(m, translation_pose(0, 0, -length), radius, length, 8, material, kHuman, 0.3);
   return m;
 }
 
@@ -51,15 +39,15 @@ Person::Person(Rng& rng, const PersonPath& path, MaterialLibrary& materials, int
   const int s = materials.add(scrub), k = materials.add(skin), c = materials.add(cap);
   const double sc = scale_;
   parts_.resize(kPartCount);
-  add_box(parts_[kTorso], translation(0, 0, 0.30 * sc), Eigen::Vector3d(0.24, 0.40, 0.62) * sc, s, kHuman, 0.3);
-  add_box(parts_[kHead], translation(0, 0, 0.12 * sc), Eigen::Vector3d(0.21, 0.18, 0.24) * sc, k, kHuman, 0.3);
-  add_box(parts_[kHead], translation(-0.005, 0, 0.27 * sc), Eigen::Vector3d(0.23, 0.2, 0.07) * sc, c, kHuman, 0.3);
-  add_box(parts_[kHead], translation(0.1 * sc, 0, 0.07 * sc), Eigen::Vector3d(0.03, 0.17, 0.1) * sc, c, kHuman, 0.3);
+  add_box(parts_[kTorso], translation_pose(0, 0, 0.30 * sc), Eigen::Vector3d(0.24, 0.40, 0.62) * sc, s, kHuman, 0.3);
+  add_box(parts_[kHead], translation_pose(0, 0, 0.12 * sc), Eigen::Vector3d(0.21, 0.18, 0.24) * sc, k, kHuman, 0.3);
+  add_box(parts_[kHead], translation_pose(-0.005, 0, 0.27 * sc), Eigen::Vector3d(0.23, 0.2, 0.07) * sc, c, kHuman, 0.3);
+  add_box(parts_[kHead], translation_pose(0.1 * sc, 0, 0.07 * sc), Eigen::Vector3d(0.03, 0.17, 0.1) * sc, c, kHuman, 0.3);
   parts_[kUpperArmL] = parts_[kUpperArmR] = limb(0.055 * sc, 0.30 * sc, s);
   parts_[kLowerArmL] = parts_[kLowerArmR] = limb(0.045 * sc, 0.30 * sc, k);
   parts_[kUpperLegL] = parts_[kUpperLegR] = limb(0.08 * sc, 0.45 * sc, s);
   parts_[kLowerLegL] = limb(0.06 * sc, 0.43 * sc, s);
-  add_box(parts_[kLowerLegL], translation(0.06 * sc, 0, -0.46 * sc), Eigen::Vector3d(0.25, 0.1, 0.07) * sc, c, kHuman, 0.3);
+  add_box(parts_[kLowerLegL], translation_pose(0.06 * sc, 0, -0.46 * sc), Eigen::Vector3d(0.25, 0.1, 0.07) * sc, c, kHuman, 0.3);
   parts_[kLowerLegR] = parts_[kLowerLegL];
 }
 
@@ -102,22 +90,22 @@ void Person::draw_items(double t, std::vector<DrawItem>& items) const {
   const double elbow_l = standing ? 0.9 - work : 0.25 + 0.2 * std::max(0.0, std::sin(phi));
   const double elbow_r = standing ? 0.9 + work : 0.25 + 0.2 * std::max(0.0, -std::sin(phi));
   const double bob = standing ? 0.0 : 0.025 * std::abs(std::cos(phi));
-  const Pose world_from_person = translation(fp.x(), fp.y(), 0) * rot(kZ, fp.z());
-  const Pose pelvis = world_from_person * translation(0, 0, 0.92 * sc + bob) *
-                      rot(kZ, standing ? 0.1 * std::sin(0.9 * t) : 0.08 * std::sin(phi)) *
-                      rot(kY, standing ? 0.15 : 0.05);
+  const Pose world_from_person = translation_pose(fp.x(), fp.y(), 0) * rotation_pose(kZ, fp.z());
+  const Pose pelvis = world_from_person * translation_pose(0, 0, 0.92 * sc + bob) *
+                      rotation_pose(kZ, standing ? 0.1 * std::sin(0.9 * t) : 0.08 * std::sin(phi)) *
+                      rotation_pose(kY, standing ? 0.15 : 0.05);
   auto add = [&](Part part, const Pose& pose) { items.push_back({&parts_[part], pose}); };
   add(kTorso, pelvis);
-  add(kHead, pelvis * translation(0.01, 0, 0.64 * sc) * rot(kZ, standing ? work : 0.0));
+  add(kHead, pelvis * translation_pose(0.01, 0, 0.64 * sc) * rotation_pose(kZ, standing ? work : 0.0));
   for (int side = 0; side < 2; ++side) {
     const double y = side == 0 ? 1.0 : -1.0;
-    const Pose shoulder = pelvis * translation(0, y * 0.255 * sc, 0.58 * sc) * rot(kY, -(side == 0 ? shoulder_l : shoulder_r)) *
-                          rot(kX, y * 0.08);
+    const Pose shoulder = pelvis * translation_pose(0, y * 0.255 * sc, 0.58 * sc) * rotation_pose(kY, -(side == 0 ? shoulder_l : shoulder_r)) *
+                          rotation_pose(kX, y * 0.08);
     add(side == 0 ? kUpperArmL : kUpperArmR, shoulder);
-    add(side == 0 ? kLowerArmL : kLowerArmR, shoulder * translation(0, 0, -0.30 * sc) * rot(kY, -(side == 0 ? elbow_l : elbow_r)));
-    const Pose hip = world_from_person * translation(0, y * 0.1 * sc, 0.92 * sc + bob) * rot(kY, -(side == 0 ? hip_l : hip_r));
+    add(side == 0 ? kLowerArmL : kLowerArmR, shoulder * translation_pose(0, 0, -0.30 * sc) * rotation_pose(kY, -(side == 0 ? elbow_l : elbow_r)));
+    const Pose hip = world_from_person * translation_pose(0, y * 0.1 * sc, 0.92 * sc + bob) * rotation_pose(kY, -(side == 0 ? hip_l : hip_r));
     add(side == 0 ? kUpperLegL : kUpperLegR, hip);
-    add(side == 0 ? kLowerLegL : kLowerLegR, hip * translation(0, 0, -0.45 * sc) * rot(kY, side == 0 ? knee_l : knee_r));
+    add(side == 0 ? kLowerLegL : kLowerLegR, hip * translation_pose(0, 0, -0.45 * sc) * rotation_pose(kY, side == 0 ? knee_l : knee_r));
   }
 }
 

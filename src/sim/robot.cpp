@@ -7,31 +7,19 @@
 namespace orslam::sim {
 namespace {
 
-Pose translation(double x, double y, double z) {
-  Pose p = Pose::Identity();
-  p.translation() = Eigen::Vector3d(x, y, z);
-  return p;
-}
-
-Pose rotation(const Eigen::Vector3d& axis, double angle) {
-  Pose p = Pose::Identity();
-  p.linear() = Eigen::AngleAxisd(angle, axis).toRotationMatrix();
-  return p;
-}
-
 constexpr double kDeg = M_PI / 180.0;
 
 }  // namespace
 
 Pose base_from_boom(const RobotJoints& j, const RobotGeometry& g) {
-  return translation(g.column_x, 0, j.column_height) * rotation(Eigen::Vector3d::UnitZ(), j.boom_yaw);
+  return translation_pose(g.column_x, 0, j.column_height) * rotation_pose(Eigen::Vector3d::UnitZ(), j.boom_yaw);
 }
 
 Pose op_from_base(const RobotJoints& j, const RobotGeometry& g) {
-  const Pose boom_from_op = translation(g.boom_length, 0, -g.platform_drop) *
-                            rotation(Eigen::Vector3d::UnitZ(), j.platform_yaw) *
-                            rotation(Eigen::Vector3d::UnitY(), j.platform_pitch) *
-                            rotation(Eigen::Vector3d::UnitX(), j.platform_roll);
+  const Pose boom_from_op = translation_pose(g.boom_length, 0, -g.platform_drop) *
+                            rotation_pose(Eigen::Vector3d::UnitZ(), j.platform_yaw) *
+                            rotation_pose(Eigen::Vector3d::UnitY(), j.platform_pitch) *
+                            rotation_pose(Eigen::Vector3d::UnitX(), j.platform_roll);
   return (base_from_boom(j, g) * boom_from_op).inverse();
 }
 
@@ -46,7 +34,7 @@ Eigen::Matrix3d look_rotation(const Eigen::Vector3d& forward, double roll) {
 }
 
 Pose planar_pose(double x, double y, double yaw) {
-  return translation(x, y, 0) * rotation(Eigen::Vector3d::UnitZ(), yaw);
+  return translation_pose(x, y, 0) * rotation_pose(Eigen::Vector3d::UnitZ(), yaw);
 }
 
 // BASE camera on the front of the column, 1.15 m up, pitched 17 deg down, a few
@@ -72,32 +60,32 @@ Pose cam_op_from_op() {
 
 // Optical-tracker marker on the back of the cart.
 Pose marker_from_base() {
-  const Pose base_from_marker = translation(-0.36, 0.21, 0.97) * rotation(Eigen::Vector3d::UnitZ(), 0.2) *
-                                rotation(Eigen::Vector3d::UnitX(), 0.1);
+  const Pose base_from_marker = translation_pose(-0.36, 0.21, 0.97) * rotation_pose(Eigen::Vector3d::UnitZ(), 0.2) *
+                                rotation_pose(Eigen::Vector3d::UnitX(), 0.1);
   return base_from_marker.inverse();
 }
 
 RobotMeshes make_robot_meshes(int body_material, int metal_material, int dark_material, const RobotGeometry& g) {
   RobotMeshes m;
   const int label = kPatientSideCart;
-  add_box(m.base, translation(0, 0, 0.2), {0.8, 0.6, 0.2}, body_material, label, 0.5);
+  add_box(m.base, translation_pose(0, 0, 0.2), {0.8, 0.6, 0.2}, body_material, label, 0.5);
   for (int k = 0; k < 4; ++k) {  // wheels
     const double x = k % 2 ? 0.3 : -0.3, y = k / 2 ? 0.24 : -0.24;
-    add_cylinder(m.base, translation(x, y + 0.03, 0.07) * rotation(Eigen::Vector3d::UnitX(), M_PI / 2), 0.07, 0.06, 10,
+    add_cylinder(m.base, translation_pose(x, y + 0.03, 0.07) * rotation_pose(Eigen::Vector3d::UnitX(), M_PI / 2), 0.07, 0.06, 10,
                  dark_material, label);
   }
-  add_box(m.base, translation(g.column_x, 0, 0.3 + 0.45), {0.24, 0.24, 0.9}, body_material, label, 0.5);
+  add_box(m.base, translation_pose(g.column_x, 0, 0.3 + 0.45), {0.24, 0.24, 0.9}, body_material, label, 0.5);
   // Telescoping section: 0.7 m long, ending at the column top.
-  add_box(m.column, translation(0, 0, -0.35), {0.17, 0.17, 0.7}, metal_material, label, 0.5);
-  add_box(m.boom, translation(g.boom_length / 2, 0, 0), {g.boom_length + 0.2, 0.16, 0.12}, body_material, label, 0.5);
-  add_cylinder(m.platform, translation(0, 0, -0.04), 0.18, 0.08, 16, dark_material, label);
+  add_box(m.column, translation_pose(0, 0, -0.35), {0.17, 0.17, 0.7}, metal_material, label, 0.5);
+  add_box(m.boom, translation_pose(g.boom_length / 2, 0, 0), {g.boom_length + 0.2, 0.16, 0.12}, body_material, label, 0.5);
+  add_cylinder(m.platform, translation_pose(0, 0, -0.04), 0.18, 0.08, 16, dark_material, label);
   return m;
 }
 
 RobotPartPoses robot_part_poses(const Pose& world_from_base, const RobotJoints& joints, const RobotGeometry& g) {
   RobotPartPoses p;
   p.world_from_base = world_from_base;
-  p.world_from_column = world_from_base * translation(g.column_x, 0, joints.column_height);
+  p.world_from_column = world_from_base * translation_pose(g.column_x, 0, joints.column_height);
   p.world_from_boom = world_from_base * base_from_boom(joints, g);
   p.world_from_op = world_from_base * op_from_base(joints, g).inverse();
   return p;

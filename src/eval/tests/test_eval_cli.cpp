@@ -6,6 +6,8 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+
+#include "core/testing/run_orslam.h"
 #include <nlohmann/json.hpp>
 
 #include "eval_test_util.h"
@@ -14,19 +16,9 @@
 namespace orslam {
 namespace {
 
-struct CommandResult {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr
-};
+using test::CommandResult;
 
-CommandResult run(const std::string& args) {
-  CommandResult r;
-  std::FILE* pipe = popen((std::string(ORSLAM_BINARY) + " " + args + " 2>&1").c_str(), "r");
-  std::array<char, 4096> buffer{};
-  while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr) r.output += buffer.data();
-  r.exit_code = WEXITSTATUS(pclose(pipe));
-  return r;
-}
+CommandResult run(const std::string& args) { return test::run_orslam(args); }
 
 class EvalCli : public ::testing::Test {
  protected:
