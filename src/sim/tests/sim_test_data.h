@@ -4,6 +4,8 @@
 #include <map>
 #include <string>
 
+#include <unistd.h>
+
 #include "sim/simulate.h"
 
 namespace orslam::sim::testing {
@@ -22,12 +24,13 @@ inline SimOptions small_options(const std::string& preset, int frames, int width
   return o;
 }
 
-// Simulates into test_dir(name) the first time it is asked for in this process.
+// Simulates the first time it is asked for in this process, into a folder of this
+// process's own (CTest runs each test in its own process, several at once).
 inline const std::filesystem::path& simulated(const std::string& name, const SimOptions& options) {
   static std::map<std::string, std::filesystem::path> done;
   auto it = done.find(name);
   if (it != done.end()) return it->second;
-  const auto dir = test_dir(name);
+  const auto dir = test_dir(name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   simulate(options, dir);
   return done[name] = dir;
