@@ -254,15 +254,7 @@ int run_handeye(const HandEyeArgs& a) {
       data.board_from_cam.push_back(p.cam_from_board.inverse());
       data.hand_from_base.push_back(hand_from_base_of(p.base_from_flange, to_hand));
     }
-    check_motion_diversity(data, options.degeneracy);
-    solution.methods.emplace_back(options.method, solve_hand_eye(data, options.method));
-    if (options.compare_all) {
-      for (HandEyeMethod m : all_hand_eye_methods()) {
-        if (m != options.method) solution.methods.emplace_back(m, solve_hand_eye(data, m));
-      }
-    }
-    solution.cam_from_hand = solution.methods.front().second;
-    solution.Z = constant_transform(data, solution.cam_from_hand);
+    solve_linear_hand_eye(data, options, solution);
     if (a.refine) {
       const PosePairRefinement r = refine_pose_pairs(data, solution.cam_from_hand, a.noise);
       solution.cam_from_hand = r.cam_from_hand;

@@ -82,6 +82,18 @@ void update_residuals(HandEyeSolution& solution, const std::vector<DetectedCaptu
   }
 }
 
+void solve_linear_hand_eye(const HandEyeData& data, const HandEyeOptions& options, HandEyeSolution& solution) {
+  check_motion_diversity(data, options.degeneracy);
+  solution.methods.emplace_back(options.method, solve_hand_eye(data, options.method));
+  if (options.compare_all) {
+    for (HandEyeMethod m : all_hand_eye_methods()) {
+      if (m != options.method) solution.methods.emplace_back(m, solve_hand_eye(data, m));
+    }
+  }
+  solution.cam_from_hand = solution.methods.front().second;
+  solution.Z = constant_transform(data, solution.cam_from_hand);
+}
+
 HandEyeSolution solve_hand_eye_captures(const std::vector<DetectedCapture>& detections,
                                         const std::vector<Pose>& hand_from_base, const PinholeCamera& camera,
                                         const BoardSpec& board, const HandEyeOptions& options) {
@@ -95,15 +107,7 @@ HandEyeSolution solve_hand_eye_captures(const std::vector<DetectedCapture>& dete
     data.board_from_cam.push_back(detections[i].board->cam_from_board.inverse());
     data.hand_from_base.push_back(hand_from_base[i]);
   }
-  check_motion_diversity(data, options.degeneracy);
-  solution.methods.emplace_back(options.method, solve_hand_eye(data, options.method));
-  if (options.compare_all) {
-    for (HandEyeMethod m : all_hand_eye_methods()) {
-      if (m != options.method) solution.methods.emplace_back(m, solve_hand_eye(data, m));
-    }
-  }
-  solution.cam_from_hand = solution.methods.front().second;
-  solution.Z = constant_transform(data, solution.cam_from_hand);
+  solve_linear_hand_eye(data, options, solution);
   if (options.refine) {
     ReprojectionInput input;
     input.board = board;

@@ -58,6 +58,11 @@ struct HandEyeSolution {
   double mean_chain_rms_px = 0.0;
 };
 
+// The linear step shared by every input kind: degeneracy checks, X by the chosen
+// method (and every other one with compare_all), then Z for that X. Fills
+// solution.methods, cam_from_hand and Z. Throws DegenerateInputError.
+void solve_linear_hand_eye(const HandEyeData& data, const HandEyeOptions& options, HandEyeSolution& solution);
+
 // hand_from_base[i] is T_i of detections[i]. Throws DegenerateInputError (degeneracy checks).
 HandEyeSolution solve_hand_eye_captures(const std::vector<DetectedCapture>& detections,
                                         const std::vector<Pose>& hand_from_base, const PinholeCamera& camera,
