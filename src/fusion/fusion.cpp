@@ -14,6 +14,7 @@ void FusionOptions::validate() const {
   voxel_grid.validate();
   outlier_removal.validate();
   icp.validate();
+  label_evidence.validate();
   if (normal_k < 2) throw ConfigError(fmt::format("fusion normal_k = {} must be at least 2", normal_k));
   if (icp_max_source_points < 1) throw ConfigError("fusion icp_max_source_points must be at least 1");
   if (!(icp_min_inlier_fraction >= 0.0 && icp_min_inlier_fraction <= 1.0)) {
@@ -24,7 +25,8 @@ void FusionOptions::validate() const {
   }
 }
 
-FusionResult fuse_clouds(const std::vector<CameraCloud>& clouds, const FusionOptions& options) {
+FusionResult fuse_clouds(const std::vector<CameraCloud>& clouds, const FusionOptions& options,
+                         const std::vector<EvidenceView>& views) {
   options.validate();
   const auto start = std::chrono::steady_clock::now();
   FusionResult result;
@@ -61,6 +63,24 @@ FusionResult fuse_clouds(const std::vector<CameraCloud>& clouds, const FusionOpt
   const recon::OutlierRemovalResult outliers = recon::statistical_outliers(centroids, options.outlier_removal);
   result.points = recon::select(centroids, outliers.inlier);
   result.outliers_removed = centroids.size() - result.points.size();
+  if (options.label_evidence.enabled && !views.empty()) {
+    std::vector<recon::LabelVotes> votes(result.points.size());
+    const recon::Normals normals = recon::estimate_normals(result.points, {.k = options.normal_k, .viewpoint = std::nullopt});
+    for (const EvidenceView& view : views) {
+      if (view.cloud >= clouds.size()) {
+        throw DegenerateInputError(fmt::format("evidence view of cloud {} but {} clouds", view.cloud, clouds.size()));
+      }
+      const Pose global_from_cam =
+          result.cameras[view.cloud].correction * clouds[view.cloud].base_from_points * view.points_from_cam;
+      recon::add_label_votes(result.points, normals, view.camera, global_from_cam.inverse(), view.depth, view.depth_scale,
+                             view.mask, options.label_evidence, votes);
+    }
+    std::vector<std::uint8_t> keep(votes.size());
+    for (std::size_t i = 0; i < votes.size(); ++i) keep[i] = votes[i].contradicted() ? 0 : 1;
+    const std::size_t before = result.points.size();
+    result.points = recon::select(result.points, keep);
+    result.contradicted_removed = before - result.points.size();
+  }
   result.total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return result;
 }

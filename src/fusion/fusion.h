@@ -4,10 +4,19 @@
 // the clouds fused so far (the first camera is the reference), then merge, voxel
 // grid and statistical outlier removal give P_global. Reprojection into camera c
 // uses global_from_cam_c = correction_c * base_from_cam_c(t).
+//
+// Ours, after the paper's steps: every keyframe of every camera votes on the fused
+// voxels it sees (recon/label_evidence.h), so one camera's mistake (a patch of floor
+// its network took for table) is voted out by the other camera's views of it.
 #include <string>
 #include <vector>
 
+#include <opencv2/core.hpp>
+
+#include "geometry/camera.h"
+
 #include "recon/icp.h"
+#include "recon/label_evidence.h"
 #include "recon/outlier_removal.h"
 #include "recon/voxel_grid.h"
 
@@ -17,6 +26,15 @@ struct CameraCloud {
   std::string name;
   recon::Points points;     // in the frame given by base_from_points
   Pose base_from_points;    // e.g. base_from_world_c(t) for a SLAM-world cloud
+};
+
+// One keyframe's view for the label evidence.
+struct EvidenceView {
+  std::size_t cloud = 0;                 // index of the CameraCloud whose frame points_from_cam refers to
+  Pose points_from_cam = Pose::Identity();
+  PinholeCamera camera;
+  double depth_scale = 1000.0;
+  cv::Mat depth, mask;  // CV_16UC1 (depth_scale) or CV_32FC1 metres; CV_8UC1 non-zero = table
 };
 
 struct FusionOptions {
@@ -30,6 +48,7 @@ struct FusionOptions {
   double icp_min_inlier_fraction = 0.2;           // of the source points, to accept the correction
   double icp_max_correction_translation = 0.10;  // metres
   double icp_max_correction_rotation = 0.17;     // radians
+  recon::LabelEvidenceOptions label_evidence;     // ours: the keyframes vote on the fused voxels
   void validate() const;
 };
 
@@ -45,9 +64,11 @@ struct FusionResult {
   recon::Points points;  // P_global, robot-base frame
   std::vector<CameraAlignment> cameras;
   std::size_t outliers_removed = 0;
+  std::size_t contradicted_removed = 0;  // voxels the views voted out
   double total_ms = 0.0;
 };
 
-FusionResult fuse_clouds(const std::vector<CameraCloud>& clouds, const FusionOptions& options = {});
+FusionResult fuse_clouds(const std::vector<CameraCloud>& clouds, const FusionOptions& options = {},
+                         const std::vector<EvidenceView>& views = {});
 
 }  // namespace orslam::fusion

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "recon/voxel_hash.h"
 
 namespace orslam::fusion {
 namespace {
@@ -45,6 +46,48 @@ std::vector<std::uint32_t> plane_inliers(const recon::Points& points, const Plan
   return inliers;
 }
 
+// The table as an object: the points linked to the top plane's largest connected
+// part through chains of points less than about `gap` apart (cells of size gap and
+// their 26 neighbours). Leaves out whatever else the cloud holds: a stray patch of
+// floor, a person's arm, another plane at the same height.
+std::vector<std::uint32_t> table_object(const recon::Points& points, const std::vector<std::uint32_t>& top, double gap) {
+  const auto inverse = static_cast<float>(1.0 / gap);
+  recon::VoxelIndex index(points.size() / 4);
+  std::vector<Eigen::Vector3i> cells;
+  std::vector<std::uint32_t> cell_of(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector3i c = recon::voxel_coordinates(points[i], inverse);
+    const auto next = static_cast<std::uint32_t>(cells.size());
+    cell_of[i] = index.insert(recon::pack_voxel(c), next);
+    if (cell_of[i] == next) cells.push_back(c);
+  }
+  std::vector<std::uint32_t> parent(cells.size());
+  for (std::uint32_t c = 0; c < parent.size(); ++c) parent[c] = c;
+  const auto root = [&](std::uint32_t c) {
+    while (parent[c] != c) c = parent[c] = parent[parent[c]];
+    return c;
+  };
+  for (std::uint32_t c = 0; c < cells.size(); ++c) {
+    for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dz = -1; dz <= 1; ++dz) {
+          const std::uint32_t other = index.find(recon::pack_voxel(cells[c] + Eigen::Vector3i(dx, dy, dz)));
+          if (other != recon::VoxelIndex::kNone) parent[root(other)] = root(c);
+        }
+      }
+    }
+  }
+  std::map<std::uint32_t, std::size_t> top_count;
+  for (std::uint32_t i : top) ++top_count[root(cell_of[i])];
+  const auto largest = std::max_element(top_count.begin(), top_count.end(),
+                                        [](const auto& a, const auto& b) { return a.second < b.second; });
+  std::vector<std::uint32_t> object;
+  for (std::uint32_t i = 0; i < points.size(); ++i) {
+    if (root(cell_of[i]) == largest->first) object.push_back(i);
+  }
+  return object;
+}
+
 }  // namespace
 
 void TableGeometryOptions::validate() const {
@@ -53,6 +96,7 @@ void TableGeometryOptions::validate() const {
   if (ransac_max_points < 3) throw ConfigError("ransac_max_points must be at least 3");
   if (up && !(up->norm() > 0.0)) throw ConfigError("the up direction must be non-zero");
   if (min_plane_points < 3) throw ConfigError("min_plane_points must be at least 3");
+  if (!(object_gap > 0.0)) throw ConfigError(fmt::format("object_gap = {} must be positive", object_gap));
 }
 
 TableGeometry estimate_table_geometry(const recon::Points& points, const TableGeometryOptions& options) {
@@ -133,19 +177,20 @@ TableGeometry estimate_table_geometry(const recon::Points& points, const TableGe
   for (std::uint32_t i : inliers) squared += best.distance(points[i]) * best.distance(points[i]);
   table.plane_rmse = std::sqrt(squared / static_cast<double>(inliers.size()));
 
-  // In-plane axes from the PCA of all points projected onto the plane (the top may be
-  // partly covered, e.g. by a draped patient); extents along the normal and in the
-  // plane from all points.
+  // In-plane axes from the PCA of the table object's points projected onto the plane
+  // (the top may be partly covered, e.g. by a draped patient); extents along the
+  // normal and in the plane from all of the object's points.
+  const std::vector<std::uint32_t> object = table_object(points, inliers, options.object_gap);
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const auto& p : points) mean += p.cast<double>();
-  mean /= static_cast<double>(points.size());
+  for (std::uint32_t i : object) mean += points[i].cast<double>();
+  mean /= static_cast<double>(object.size());
   mean -= best.normal * best.distance(mean.cast<float>());  // onto the top plane
   const Eigen::Vector3d helper = std::abs(best.normal.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
   const Eigen::Vector3d e1 = best.normal.cross(helper).normalized();
   const Eigen::Vector3d e2 = best.normal.cross(e1);
   Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
-  for (const auto& p : points) {
-    const Eigen::Vector3d d = p.cast<double>() - mean;
+  for (std::uint32_t i : object) {
+    const Eigen::Vector3d d = points[i].cast<double>() - mean;
     const Eigen::Vector2d q(d.dot(e1), d.dot(e2));
     covariance += q * q.transpose();
   }
@@ -155,8 +200,8 @@ TableGeometry estimate_table_geometry(const recon::Points& points, const TableGe
   const Eigen::Vector3d y_axis = best.normal.cross(x_axis);
   Eigen::Vector3d low = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   Eigen::Vector3d high = -low;
-  for (const auto& p : points) {
-    const Eigen::Vector3d d = p.cast<double>() - mean;
+  for (std::uint32_t i : object) {
+    const Eigen::Vector3d d = points[i].cast<double>() - mean;
     const Eigen::Vector3d q(d.dot(x_axis), d.dot(y_axis), d.dot(best.normal));
     low = low.cwiseMin(q);
     high = high.cwiseMax(q);

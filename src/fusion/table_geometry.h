@@ -1,10 +1,13 @@
 #pragma once
 // Table geometry for navigation, from the fused cloud in the robot-base frame: the
 // top plane (with the up direction: the most populated level in a histogram of
-// heights; without: RANSAC; then a least-squares refit on its inliers), an oriented bounding box aligned with that plane (PCA of all points
-// projected onto it gives the long axis; extents from all points, so drapes and a
-// patient on the table count), and the table's pose base_from_table (origin on the
-// top plane above the box centre, z up along the plane normal, x along the long side).
+// heights; without: RANSAC; then a least-squares refit on its inliers), the table
+// object (the points connected to the top's largest part: stray points elsewhere in
+// the cloud do not stretch the box), an oriented bounding box aligned with the plane
+// (PCA of the object's points projected onto it gives the long axis; extents from all
+// of them, so drapes and a patient on the table count), and the table's pose
+// base_from_table (origin on the top plane above the box centre, z up along the plane
+// normal, x along the long side).
 #include <cstdint>
 #include <optional>
 
@@ -25,6 +28,7 @@ struct TableGeometryOptions {
   std::optional<Eigen::Vector3d> up = Eigen::Vector3d::UnitZ();
   double max_up_angle = 0.17;  // radians (~10 deg)
   std::size_t min_plane_points = 50;
+  double object_gap = 0.05;  // metres: points closer than about this belong to one object
   void validate() const;
 };
 

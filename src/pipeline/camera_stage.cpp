@@ -174,6 +174,8 @@ CameraResult run_camera(const RigCameraStream& stream, const PipelineOptions& op
     const cv::Mat table = refined == kOrTable;
     s.segment_ms = ms_since(seg_start);
     s.update = map.integrate(depth, table, kf.pose);
+    s.depth = depth;
+    s.table_mask = table;
     if (s.update.frame_points > 0) cloud = std::make_shared<const recon::Points>(map.points());
     s.cloud = cloud;
     result.steps.push_back(std::move(s));

@@ -27,6 +27,7 @@ struct KeyframeStep {
   std::shared_ptr<const recon::Points> cloud;  // P_c after this keyframe, camera's SLAM world
   recon::KeyframeUpdate update;
   double segment_ms = 0.0;  // network + refinement
+  cv::Mat depth, table_mask;  // the keyframe's view, for the fusion's label evidence
 };
 
 struct CameraResult {

@@ -64,6 +64,7 @@ FusedMap run_fusion(const RigSequence& sequence, const RigExtrinsics& calibratio
   struct Gathered {
     std::vector<fusion::CameraCloud> clouds;
     std::vector<std::optional<Pose>> base_from_world;
+    std::vector<fusion::EvidenceView> views;  // the keyframes up to t of the cameras taking part
   };
   auto gather = [&](double t, bool final_clouds) {
     Gathered g;
@@ -76,6 +77,12 @@ FusedMap run_fusion(const RigSequence& sequence, const RigExtrinsics& calibratio
       if (!base_from_world) continue;
       g.clouds.push_back({cameras[c].name, *cloud, *base_from_world});
       g.base_from_world[c] = base_from_world;
+      const CameraIntrinsics& intrinsics = sequence.config.camera(cameras[c].name).intrinsics;
+      for (const KeyframeStep& s : cameras[c].steps) {
+        if (!final_clouds && s.timestamp > t + 1e-9) break;
+        g.views.push_back({g.clouds.size() - 1, s.update.world_from_cam_refined, intrinsics.camera, intrinsics.depth_scale, s.depth,
+                           s.table_mask});
+      }
     }
     return g;
   };
@@ -101,7 +108,7 @@ FusedMap run_fusion(const RigSequence& sequence, const RigExtrinsics& calibratio
     if ((e + 1) % static_cast<std::size_t>(options.fusion_every_keyframes) == 0 && !last) {
       auto start = std::chrono::steady_clock::now();
       const Gathered g = gather(step.timestamp, false);
-      const fusion::FusionResult fused = g.clouds.empty() ? fusion::FusionResult{} : fusion::fuse_clouds(g.clouds, options.fusion);
+      const fusion::FusionResult fused = g.clouds.empty() ? fusion::FusionResult{} : fusion::fuse_clouds(g.clouds, options.fusion, g.views);
       step.fusion_ms = ms_since(start);
       start = std::chrono::steady_clock::now();
       step.table = table_of(fused.points);
@@ -122,7 +129,7 @@ FusedMap run_fusion(const RigSequence& sequence, const RigExtrinsics& calibratio
   map.timestamp = t_final;
   auto start = std::chrono::steady_clock::now();
   const Gathered g = gather(t_final, true);
-  if (!g.clouds.empty()) map.fusion = fusion::fuse_clouds(g.clouds, options.fusion);
+  if (!g.clouds.empty()) map.fusion = fusion::fuse_clouds(g.clouds, options.fusion, g.views);
   const double fusion_ms = ms_since(start);
   start = std::chrono::steady_clock::now();
   map.table = table_of(map.fusion.points);

@@ -52,6 +52,10 @@ PipelineOptions read_pipeline_options(const std::filesystem::path& file) {
     read_key(m, "icp_iterations", o.semantic_map.icp.max_iterations, file, "semantic_map.");
     read_key(m, "pixel_stride", o.semantic_map.back_projection.pixel_stride, file, "semantic_map.");
     read_key(m, "use_icp", o.semantic_map.use_icp, file, "semantic_map.");
+    read_key(m, "label_evidence", o.semantic_map.label_evidence.enabled, file, "semantic_map.");
+    read_key(m, "evidence_depth_tolerance", o.semantic_map.label_evidence.depth_tolerance, file, "semantic_map.");
+    read_key(m, "evidence_depth_tolerance_quadratic", o.semantic_map.label_evidence.depth_tolerance_quadratic, file,
+             "semantic_map.");
   }
   if (const YAML::Node f = root["fusion"]) {
     read_key(f, "voxel_size", o.fusion.voxel_grid.voxel_size, file, "fusion.");
@@ -64,6 +68,8 @@ PipelineOptions read_pipeline_options(const std::filesystem::path& file) {
   if (const YAML::Node r = root["reprojection"]) {
     read_key(r, "closing_radius", o.reprojection.closing_radius, file, "reprojection.");
     read_key(r, "occlusion_tolerance", o.reprojection.occlusion_tolerance, file, "reprojection.");
+    read_key(r, "occlusion_tolerance_quadratic", o.reprojection.occlusion_tolerance_quadratic, file, "reprojection.");
+    read_key(r, "reject_seen_through", o.reprojection.reject_seen_through, file, "reprojection.");
   }
   if (const YAML::Node e = root["evaluation"]) {
     read_key(e, "dice_stride", o.evaluation.dice_stride, file, "evaluation.");
@@ -90,6 +96,9 @@ YAML::Node pipeline_options_to_yaml(const PipelineOptions& o) {
   m["icp_iterations"] = o.semantic_map.icp.max_iterations;
   m["pixel_stride"] = o.semantic_map.back_projection.pixel_stride;
   m["use_icp"] = o.semantic_map.use_icp;
+  m["label_evidence"] = o.semantic_map.label_evidence.enabled;
+  m["evidence_depth_tolerance"] = o.semantic_map.label_evidence.depth_tolerance;
+  m["evidence_depth_tolerance_quadratic"] = o.semantic_map.label_evidence.depth_tolerance_quadratic;
   root["semantic_map"] = m;
   YAML::Node f;
   f["voxel_size"] = o.fusion.voxel_grid.voxel_size;
@@ -101,6 +110,8 @@ YAML::Node pipeline_options_to_yaml(const PipelineOptions& o) {
   root["fusion"] = f;
   root["reprojection"]["closing_radius"] = o.reprojection.closing_radius;
   root["reprojection"]["occlusion_tolerance"] = o.reprojection.occlusion_tolerance;
+  root["reprojection"]["occlusion_tolerance_quadratic"] = o.reprojection.occlusion_tolerance_quadratic;
+  root["reprojection"]["reject_seen_through"] = o.reprojection.reject_seen_through;
   root["evaluation"]["dice_stride"] = o.evaluation.dice_stride;
   root["evaluation"]["truth_tolerance"] = o.evaluation.truth_tolerance;
   root["evaluation"]["truth_frame_stride"] = o.evaluation.truth_frame_stride;

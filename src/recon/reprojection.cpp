@@ -15,7 +15,10 @@ void ReprojectionOptions::validate() const {
   if (!(min_splat_radius >= 0.0) || !(max_splat_radius >= min_splat_radius)) {
     throw ConfigError(fmt::format("splat radius range [{}, {}] is invalid", min_splat_radius, max_splat_radius));
   }
-  if (!(occlusion_tolerance >= 0.0)) throw ConfigError("occlusion_tolerance must be non-negative");
+  if (!(occlusion_tolerance >= 0.0) || !(occlusion_tolerance_quadratic >= 0.0)) {
+    throw ConfigError("occlusion_tolerance and occlusion_tolerance_quadratic must be non-negative");
+  }
+  if (hole_fill_radius < 0) throw ConfigError(fmt::format("hole_fill_radius = {} must be non-negative", hole_fill_radius));
   if (closing_radius < 0) throw ConfigError(fmt::format("closing_radius = {} must be non-negative", closing_radius));
   if (label == 0) throw ConfigError("the mask label must be non-zero");
 }
@@ -31,6 +34,13 @@ Reprojection reproject(const Points& points_world, const PinholeCamera& camera, 
   }
   Reprojection out;
   out.depth = cv::Mat::zeros(camera.height, camera.width, CV_32FC1);
+  cv::Mat confirmed = cv::Mat::zeros(camera.height, camera.width, CV_8UC1);
+  cv::Mat unmeasured = cv::Mat::zeros(camera.height, camera.width, CV_8UC1);
+  const bool millimetres = depth.type() == CV_16UC1;
+  const auto scale = static_cast<float>(1.0 / depth_scale);
+  const auto measured_at = [&](int u, int v) {
+    return millimetres ? static_cast<float>(depth.ptr<std::uint16_t>(v)[u]) * scale : depth.ptr<float>(v)[u];
+  };
   const Eigen::Matrix3d rotation = cam_from_world.rotation();
   const Eigen::Vector3d translation = cam_from_world.translation();
   const double half_patch = 0.5 * options.point_spacing * std::max(camera.fx, camera.fy);
@@ -44,6 +54,20 @@ Reprojection reproject(const Points& points_world, const PinholeCamera& camera, 
       continue;
     }
     const auto z = static_cast<float>(p.z());
+    const int u_near = static_cast<int>(std::lround(pixel.x())), v_near = static_cast<int>(std::lround(pixel.y()));
+    const bool inside = u_near >= 0 && v_near >= 0 && u_near < camera.width && v_near < camera.height;
+    cv::Mat* target = &confirmed;
+    if (!depth.empty()) {
+      const float measured = inside ? measured_at(u_near, v_near) : 0.0f;
+      const double allowed = options.occlusion_tolerance + options.occlusion_tolerance_quadratic * p.z() * p.z();
+      if (!(measured > 0.0f)) {
+        target = &unmeasured;
+      } else if (measured < p.z() - allowed) {
+        continue;  // something in front of the cloud
+      } else if (options.reject_seen_through && measured > p.z() + allowed) {
+        continue;  // the cloud is not there
+      }
+    }
     const int u0 = std::max(0, static_cast<int>(std::ceil(pixel.x() - radius)));
     const int u1 = std::min(camera.width - 1, static_cast<int>(std::floor(pixel.x() + radius)));
     const int v0 = std::max(0, static_cast<int>(std::ceil(pixel.y() - radius)));
@@ -51,9 +75,9 @@ Reprojection reproject(const Points& points_world, const PinholeCamera& camera, 
     const auto draw = [&](int u, int v) {
       float& stored = out.depth.at<float>(v, u);
       if (stored == 0.0f || z < stored) stored = z;
+      target->at<std::uint8_t>(v, u) = 255;
     };
-    const int u_near = static_cast<int>(std::lround(pixel.x())), v_near = static_cast<int>(std::lround(pixel.y()));
-    if (u_near >= 0 && v_near >= 0 && u_near < camera.width && v_near < camera.height) draw(u_near, v_near);
+    if (inside) draw(u_near, v_near);
     const double r2 = radius * radius;
     for (int v = v0; v <= v1; ++v) {
       const double dv = v - pixel.y();
@@ -63,22 +87,15 @@ Reprojection reproject(const Points& points_world, const PinholeCamera& camera, 
       }
     }
   }
-  out.mask = cv::Mat::zeros(camera.height, camera.width, CV_8UC1);
-  const bool millimetres = depth.type() == CV_16UC1;
-  const auto tolerance = static_cast<float>(options.occlusion_tolerance);
-  const auto scale = static_cast<float>(1.0 / depth_scale);
-  for (int v = 0; v < camera.height; ++v) {
-    const float* z_row = out.depth.ptr<float>(v);
-    std::uint8_t* mask_row = out.mask.ptr<std::uint8_t>(v);
-    for (int u = 0; u < camera.width; ++u) {
-      if (z_row[u] == 0.0f) continue;
-      if (!depth.empty()) {
-        const float measured = millimetres ? depth.ptr<std::uint16_t>(v)[u] * scale : depth.ptr<float>(v)[u];
-        if (measured > 0.0f && measured < z_row[u] - tolerance) continue;  // something in front of the cloud
-      }
-      mask_row[u] = options.label;
-    }
+  if (options.hole_fill_radius > 0 && cv::countNonZero(unmeasured) > 0) {
+    const int size = 2 * options.hole_fill_radius + 1;
+    cv::Mat near_confirmed;
+    cv::dilate(confirmed, near_confirmed, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(size, size)));
+    cv::bitwise_and(unmeasured, near_confirmed, unmeasured);
   }
+  cv::bitwise_or(confirmed, unmeasured, confirmed);
+  out.mask = cv::Mat::zeros(camera.height, camera.width, CV_8UC1);
+  out.mask.setTo(options.label, confirmed);
   if (options.closing_radius > 0) {
     const int size = 2 * options.closing_radius + 1;
     const cv::Mat disc = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(size, size));

@@ -2,8 +2,15 @@
 // Reprojection of a cloud into a camera image as a mask (the paper's refined
 // segmentation): every point is drawn as a disc sized by its depth (a point stands
 // for a point_spacing-wide patch: radius = f * spacing / 2 / z pixels) into a
-// z-buffer; points hidden behind the frame's measured depth (something closer in
-// front, e.g. a person) are dropped; small holes are closed morphologically.
+// z-buffer. With the frame's depth, each point is first checked at its own pixel:
+// a reading closer than the point means something in front (a person), a farther
+// one that the camera sees through the cloud there (a point off the true surface,
+// a splat past the table's edge); both drop the point. Checking the point rather
+// than the splat's pixels keeps surfaces seen at a grazing angle, where a splat's
+// one depth differs from its pixels' readings. Points at pixels without a reading
+// fill the sensor's holes, but only next to points the depth confirmed: a large
+// region without readings is usually something too close for the sensor. Small
+// holes of the mask are closed morphologically.
 #include <optional>
 
 #include <opencv2/core.hpp>
@@ -17,7 +24,12 @@ struct ReprojectionOptions {
   double point_spacing = 0.01;        // metres between cloud points (the voxel size)
   double min_splat_radius = 0.5;      // pixels
   double max_splat_radius = 12.0;     // pixels
-  double occlusion_tolerance = 0.03;  // metres: measured depth this much closer hides the point
+  // Depth agreement |measured - z| <= tolerance + quadratic * z^2 (metres): about
+  // three sigma of a structured-light sensor's depth noise plus a voxel.
+  double occlusion_tolerance = 0.02;
+  double occlusion_tolerance_quadratic = 0.004;
+  bool reject_seen_through = true;  // false: only closer readings hide the cloud
+  int hole_fill_radius = 4;          // pixels: unmeasured points kept this close to confirmed ones
   int closing_radius = 2;             // pixels (0: no closing)
   std::uint8_t label = 255;           // mask value of covered pixels
   double min_depth = 0.05;            // metres: nearer points are not drawn
@@ -30,7 +42,7 @@ struct Reprojection {
 };
 
 // depth (optional): the frame's CV_16UC1 depth (depth_scale units) or CV_32FC1 metres;
-// pixels without a reading (0) never occlude.
+// without it every point in view is drawn.
 Reprojection reproject(const Points& points_world, const PinholeCamera& camera, const Pose& cam_from_world,
                        const ReprojectionOptions& options = {}, const cv::Mat& depth = cv::Mat(),
                        double depth_scale = 1000.0);

@@ -24,6 +24,7 @@ void SemanticMapOptions::validate() const {
   voxel_grid.validate();
   outlier_removal.validate();
   icp.validate();
+  label_evidence.validate();
   if (normal_k < 2 || normal_k > outlier_removal.k) {
     throw ConfigError(fmt::format("normal_k = {} must lie in [2, outlier_removal.k = {}]", normal_k, outlier_removal.k));
   }
@@ -51,6 +52,7 @@ void SemanticMap::clear() {
   mean_distance_.clear();
   kth_distance_.clear();
   reference_.clear();
+  votes_.clear();
   changes_.clear();
   change_radius_ = 0.0f;
 }
@@ -103,7 +105,7 @@ KeyframeUpdate SemanticMap::integrate(const cv::Mat& depth, const cv::Mat& mask,
   VoxelAccumulator frame(options_.voxel_grid);
   frame.add(points_cam);
   update.back_project_ms = ms_since(start);
-  return integrate_voxels(frame, world_from_cam, update);
+  return integrate_voxels(frame, world_from_cam, update, depth, mask);
 }
 
 KeyframeUpdate SemanticMap::integrate_points(const Points& points_world, const Pose& world_from_cam) {
@@ -113,11 +115,33 @@ KeyframeUpdate SemanticMap::integrate_points(const Points& points_world, const P
   VoxelAccumulator frame(options_.voxel_grid);
   frame.add(transform_points(world_from_cam.inverse(), points_world));
   update.back_project_ms = ms_since(start);
-  return integrate_voxels(frame, world_from_cam, update);
+  return integrate_voxels(frame, world_from_cam, update, cv::Mat(), cv::Mat());
+}
+
+std::size_t SemanticMap::remove_contradicted(const cv::Mat& depth, const cv::Mat& mask, const Pose& world_from_cam) {
+  add_label_votes(points_, normals_, projector_.camera(), world_from_cam.inverse(), depth, projector_.depth_scale(), mask,
+                  options_.label_evidence, votes_);
+  std::vector<std::uint8_t> keep(points_.size(), 1);
+  std::size_t removed = 0;
+  for (std::size_t i = 0; i < points_.size(); ++i) {
+    if (!votes_[i].contradicted()) continue;
+    keep[i] = 0;
+    ++removed;
+    changes_.push_back(points_[i]);  // its neighbours' statistics change
+  }
+  if (removed == 0) return 0;
+  map_.keep(keep);
+  points_ = select(points_, keep);
+  normals_ = select(normals_, keep);
+  mean_distance_ = select(mean_distance_, keep);
+  kth_distance_ = select(kth_distance_, keep);
+  reference_ = select(reference_, keep);
+  votes_ = select(votes_, keep);
+  return removed;
 }
 
 KeyframeUpdate SemanticMap::integrate_voxels(const VoxelAccumulator& frame, const Pose& world_from_cam,
-                                             KeyframeUpdate update) {
+                                             KeyframeUpdate update, const cv::Mat& depth, const cv::Mat& mask) {
   const auto start = Clock::now();
   update.frame_voxels = frame.size();
   update.world_from_cam_refined = world_from_cam;
@@ -145,12 +169,19 @@ KeyframeUpdate SemanticMap::integrate_voxels(const VoxelAccumulator& frame, cons
   }
   update.icp_ms = ms_since(icp_start);
 
+  const auto evidence_start = Clock::now();
+  if (options_.label_evidence.enabled && !depth.empty() && !points_.empty()) {
+    update.contradicted_removed = remove_contradicted(depth, mask, update.world_from_cam_refined);
+  }
+  update.evidence_ms = ms_since(evidence_start);
+
   // Merge + voxel grid: the voxel hash adds each frame voxel with its raw-point weight.
   const auto merge_start = Clock::now();
   const std::size_t old_size = map_.size();
   std::vector<std::uint32_t> touched(frame_world.size());
   for (std::size_t i = 0; i < frame_world.size(); ++i) touched[i] = map_.add(frame_world[i], frame.weight(i));
   const Points merged = map_.centroids();
+  votes_.resize(merged.size());
   update.merge_ms = ms_since(merge_start);
 
   // Statistical outlier removal, recomputed where neighbourhoods changed; the same
@@ -209,6 +240,7 @@ KeyframeUpdate SemanticMap::integrate_voxels(const VoxelAccumulator& frame, cons
   mean_distance_ = select(mean_distance_, outliers.inlier);
   kth_distance_ = select(kth_distance_, outliers.inlier);
   reference_ = select(reference_, outliers.inlier);
+  votes_ = select(votes_, outliers.inlier);
   // R: the 95th percentile of the k-th distances; the few larger ones are recomputed every time.
   if (!kth_distance_.empty()) {
     std::vector<float> sorted = kth_distance_;

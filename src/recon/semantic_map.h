@@ -3,7 +3,8 @@
 // Algorithm 1. Per keyframe:
 //   refined mask ∩ valid depth -> back-project (every pixel_stride-th pixel) ->
 //   pre-voxelize (weights kept) -> world frame with the SLAM pose world_from_cam ->
-//   point-to-plane ICP onto the existing map (<= 10 iterations) -> merge ->
+//   point-to-plane ICP onto the existing map (<= 10 iterations) -> label evidence
+//   (label_evidence.h: the keyframe re-checks the map's voxels it sees) -> merge ->
 //   voxel grid (10 mm) -> statistical outlier removal (k = 100, 3 sigma) = P_c.
 // The map is a voxel hash of running centroid sums, so merge + voxel grid cost one
 // hash look-up per new point. Voxelizing before the outlier removal (the paper does
@@ -25,6 +26,7 @@
 #include "recon/depth_points.h"
 #include "recon/icp.h"
 #include "recon/kdtree.h"
+#include "recon/label_evidence.h"
 #include "recon/outlier_removal.h"
 #include "recon/voxel_grid.h"
 
@@ -35,6 +37,7 @@ struct SemanticMapOptions {
   VoxelGridOptions voxel_grid;           // paper: 10 mm
   OutlierRemovalOptions outlier_removal;  // paper: k = 100, 3 sigma
   IcpOptions icp;                         // paper: <= 10 iterations
+  LabelEvidenceOptions label_evidence;    // ours: keyframes vote on the voxels they see
   bool use_icp = true;
   std::size_t icp_min_map_points = 300;      // smaller maps: the SLAM pose is used as is
   std::size_t icp_max_source_points = 3000;  // evenly subsampled frame voxels for ICP
@@ -56,9 +59,10 @@ struct KeyframeUpdate {
   Pose correction = Pose::Identity();  // world_from_slam_world: applied to the frame's points
   Pose world_from_cam_refined = Pose::Identity();
   std::size_t outliers_removed = 0;
+  std::size_t contradicted_removed = 0;  // voxels the keyframes' views voted out (label evidence)
   std::size_t outlier_recomputed = 0;  // voxels whose neighbourhood statistics were recomputed
   std::size_t map_points = 0;
-  double back_project_ms = 0.0, icp_ms = 0.0, merge_ms = 0.0, outlier_ms = 0.0, total_ms = 0.0;
+  double back_project_ms = 0.0, icp_ms = 0.0, evidence_ms = 0.0, merge_ms = 0.0, outlier_ms = 0.0, total_ms = 0.0;
 };
 
 class SemanticMap {
@@ -77,7 +81,11 @@ class SemanticMap {
   void clear();
 
  private:
-  KeyframeUpdate integrate_voxels(const VoxelAccumulator& frame, const Pose& world_from_cam, KeyframeUpdate update);
+  // depth, mask: the keyframe's view for the label evidence (empty: no votes).
+  KeyframeUpdate integrate_voxels(const VoxelAccumulator& frame, const Pose& world_from_cam, KeyframeUpdate update,
+                                  const cv::Mat& depth, const cv::Mat& mask);
+  // Adds the keyframe's votes and removes the voxels they contradict.
+  std::size_t remove_contradicted(const cv::Mat& depth, const cv::Mat& mask, const Pose& world_from_cam);
 
   // Marks the voxels whose neighbourhood may have changed (see the header comment).
   std::vector<std::uint8_t> dirty_voxels(const Points& merged, std::size_t old_size,
@@ -92,6 +100,7 @@ class SemanticMap {
   // Per voxel of map_ (same order): cached outlier statistics and the centroid they saw.
   std::vector<float> mean_distance_, kth_distance_;
   Points reference_;
+  std::vector<LabelVotes> votes_;
   Points changes_;           // removed voxels, to be spread at the next keyframe
   float change_radius_ = 0.0f;  // R: coarse cell of the change grid
 };

@@ -85,5 +85,47 @@ TEST(Fusion, IcpCorrectsAHandEyeError) {
   EXPECT_GT(fraction_near(fused.points, s, 0.004), 0.98);
 }
 
+TEST(Fusion, ViewsVoteOutOneCamerasMistake) {
+  // Camera b's cloud holds the table top and a patch of floor its network took for
+  // table; camera a's view sees the floor there, off its table mask.
+  PinholeCamera camera;
+  camera.width = 640, camera.height = 480, camera.fx = camera.fy = 525.0, camera.cx = 319.5, camera.cy = 239.5;
+  recon::Points top, patch;
+  for (int i = -50; i <= 50; ++i) {
+    for (int j = -20; j <= 20; ++j) top.emplace_back(0.01f * static_cast<float>(i), 0.01f * static_cast<float>(j), 0.0f);
+  }
+  for (int i = 0; i < 20; ++i) {
+    for (int j = 0; j < 20; ++j) patch.emplace_back(0.8f + 0.01f * static_cast<float>(i), 0.01f * static_cast<float>(j), -0.9f);
+  }
+  recon::Points with_patch = top;
+  with_patch.insert(with_patch.end(), patch.begin(), patch.end());
+  // Camera a 2.5 m above the table looking down (camera z = -world z).
+  Eigen::Matrix3d down;
+  down << 1, 0, 0, 0, -1, 0, 0, 0, -1;
+  const Pose world_from_a = make_pose(down, Eigen::Vector3d(0.4, 0.0, 2.5));
+  cv::Mat depth(camera.height, camera.width, CV_32FC1), mask(camera.height, camera.width, CV_8UC1, cv::Scalar(0));
+  for (int v = 0; v < camera.height; ++v) {
+    for (int u = 0; u < camera.width; ++u) {
+      const Eigen::Vector3d ray = world_from_a.rotation() * camera.back_project(Eigen::Vector2d(u, v), 1.0);
+      const Eigen::Vector3d on_top = world_from_a.translation() + ray * (2.5 / -ray.z());
+      const bool table = std::abs(on_top.x()) <= 0.505 && std::abs(on_top.y()) <= 0.205;
+      depth.at<float>(v, u) = table ? 2.5f : 3.4f;  // the floor lies 0.9 m below the top
+      mask.at<std::uint8_t>(v, u) = table ? 255 : 0;
+    }
+  }
+  const std::vector<CameraCloud> clouds{{"a", top, Pose::Identity()}, {"b", with_patch, Pose::Identity()}};
+  FusionOptions options;
+  options.use_icp = false;
+  const FusionResult plain = fuse_clouds(clouds, options);
+  const FusionResult voted = fuse_clouds(clouds, options, {{0, world_from_a, camera, 1000.0, depth, mask}});
+  const auto on_floor = [](const recon::Points& points) {
+    return std::count_if(points.begin(), points.end(), [](const Eigen::Vector3f& p) { return p.z() < -0.5f; });
+  };
+  EXPECT_GT(on_floor(plain.points), 300);
+  EXPECT_EQ(on_floor(voted.points), 0);
+  EXPECT_EQ(voted.contradicted_removed, plain.points.size() - voted.points.size());
+  EXPECT_GE(voted.points.size(), plain.points.size() - patch.size());
+}
+
 }  // namespace
 }  // namespace orslam::fusion

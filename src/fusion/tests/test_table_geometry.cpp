@@ -29,6 +29,25 @@ TEST(TableGeometry, RecoversPlaneBoxAndPose) {
   }
 }
 
+TEST(TableGeometry, StrayPatchesDoNotStretchTheBox) {
+  const unsigned faces = testing::kTop | testing::kMinusX | testing::kPlusX | testing::kMinusY | testing::kPlusY;
+  recon::Points points = recon::transform_points(make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.0, 0.0, 0.9)),
+                                                 testing::box_faces(2.0, 0.6, 0.9, faces, 0.01, 0.002f));
+  // A patch of floor 1.5 m to the side and a plane at the table's height 1 m away
+  // (another table): neither touches the table.
+  for (int i = 0; i < 20; ++i) {
+    for (int j = 0; j < 20; ++j) {
+      points.emplace_back(0.3f + 0.01f * static_cast<float>(i), 1.8f + 0.01f * static_cast<float>(j), 0.0f);
+      points.emplace_back(-0.5f + 0.02f * static_cast<float>(i), -1.3f - 0.01f * static_cast<float>(j), 0.9f);
+    }
+  }
+  const TableGeometry table = estimate_table_geometry(points);
+  EXPECT_NEAR(table.size.x(), 2.0, 0.02);
+  EXPECT_NEAR(table.size.y(), 0.6, 0.02);
+  EXPECT_NEAR(table.size.z(), 0.9, 0.02);
+  EXPECT_LT(table.base_from_table.translation().head<2>().norm(), 0.01);
+}
+
 TEST(TableGeometry, WithoutUpTheLargestPlaneWinsAndFacesAwayFromTheBody) {
   // Top larger than the sides: the top is found without a hint, its normal pointing up.
   const recon::Points points = testing::box_faces(1.8, 0.7, 0.3, testing::kTop | testing::kMinusY | testing::kPlusX, 0.01);

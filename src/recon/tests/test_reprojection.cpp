@@ -38,11 +38,53 @@ TEST(Reprojection, MeasuredDepthInFrontOccludes) {
   const PinholeCamera camera = testing::vga_camera();
   cv::Mat depth(camera.height, camera.width, CV_16UC1, cv::Scalar(2000));
   depth(cv::Rect(0, 0, 320, 480)).setTo(1000);  // a person at 1 m covers the left half
-  depth(cv::Rect(300, 0, 20, 480)).setTo(0);    // no reading: does not occlude
   const Reprojection r = reproject(plane_points(), camera, Pose::Identity(), {}, depth, 1000.0);
+  EXPECT_EQ(cv::countNonZero(r.mask(cv::Rect(220, 170, 95, 140))), 0);
+  EXPECT_EQ(cv::countNonZero(r.mask(cv::Rect(325, 170, 90, 140))), 90 * 140);
+}
+
+TEST(Reprojection, DepthBehindTheCloudRejectsIt) {
+  const PinholeCamera camera = testing::vga_camera();
+  cv::Mat depth(camera.height, camera.width, CV_16UC1, cv::Scalar(2000));
+  depth(cv::Rect(0, 0, 320, 480)).setTo(3000);  // the camera sees a wall at 3 m through the cloud's left half
+  const Reprojection r = reproject(plane_points(), camera, Pose::Identity(), {}, depth, 1000.0);
+  EXPECT_EQ(cv::countNonZero(r.mask(cv::Rect(220, 170, 95, 140))), 0);
+  EXPECT_EQ(cv::countNonZero(r.mask(cv::Rect(325, 170, 90, 140))), 90 * 140);
+  // Without the see-through test only closer readings hide the cloud.
+  const Reprojection kept = reproject(plane_points(), camera, Pose::Identity(), {.reject_seen_through = false}, depth, 1000.0);
+  EXPECT_EQ(cv::countNonZero(kept.mask(cv::Rect(220, 170, 95, 140))), 95 * 140);
+}
+
+TEST(Reprojection, SmallDepthHolesAreFilledLargeOnesAreNot) {
+  const PinholeCamera camera = testing::vga_camera();
+  cv::Mat depth(camera.height, camera.width, CV_16UC1, cv::Scalar(2000));
+  depth(cv::Rect(330, 200, 6, 6)).setTo(0);  // sensor dropout on the plane
+  depth(cv::Rect(0, 0, 300, 480)).setTo(0);  // no reading at all: something too close to measure
+  const Reprojection r = reproject(plane_points(), camera, Pose::Identity(), {}, depth, 1000.0);
+  EXPECT_EQ(cv::countNonZero(r.mask(cv::Rect(330, 200, 6, 6))), 36);
   EXPECT_EQ(cv::countNonZero(r.mask(cv::Rect(220, 170, 70, 140))), 0);
-  EXPECT_EQ(cv::countNonZero(r.mask(cv::Rect(302, 170, 16, 140))), 16 * 140);
-  EXPECT_EQ(cv::countNonZero(r.mask(cv::Rect(330, 170, 90, 140))), 90 * 140);
+  EXPECT_EQ(cv::countNonZero(r.mask(cv::Rect(300, 170, 110, 140))), 110 * 140);
+}
+
+TEST(Reprojection, GrazingSurfaceSurvivesTheDepthTest) {
+  // A floor 1 m below the camera seen at a grazing angle: neighbouring points'
+  // splats overlap with depths several centimetres apart.
+  const PinholeCamera camera = testing::vga_camera();
+  Points floor;
+  for (int i = -60; i <= 60; ++i) {
+    for (int j = 0; j <= 400; ++j) floor.emplace_back(0.01f * static_cast<float>(i), 1.0f, 2.0f + 0.01f * static_cast<float>(j));
+  }
+  cv::Mat depth(camera.height, camera.width, CV_32FC1, cv::Scalar(0.0f));
+  for (int v = 0; v < camera.height; ++v) {
+    const double y = (v - camera.cy) / camera.fy;  // ray (x, y, 1) meets y = 1 m at z = 1 / y
+    if (y <= 0.0) continue;
+    depth.row(v).setTo(static_cast<float>(1.0 / y));
+  }
+  const Reprojection r = reproject(floor, camera, Pose::Identity(), {}, depth);
+  // Rows of the floor between z = 2.5 m and 5.5 m: 1 / z * fy + cy.
+  const int top = static_cast<int>(camera.cy + camera.fy / 5.5) + 1, bottom = static_cast<int>(camera.cy + camera.fy / 2.5);
+  const cv::Rect band(300, top, 40, bottom - top);
+  EXPECT_GE(cv::countNonZero(r.mask(band)), 0.98 * band.area());
 }
 
 TEST(Reprojection, CameraPoseMovesTheMask) {

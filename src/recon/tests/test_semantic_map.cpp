@@ -111,7 +111,7 @@ TEST(SemanticMap, IncrementalOutlierRemovalMatchesFullRecomputation) {
     for (const auto& [depth, pose] : frames) {
       const cv::Mat mask = depth > 0;
       full.integrate(depth, mask, pose);
-      const KeyframeUpdate e = exact.integrate(depth, mask, pose);
+      exact.integrate(depth, mask, pose);
       const KeyframeUpdate u = fast.integrate(depth, mask, pose);
       EXPECT_LE(u.outlier_recomputed, u.map_points + u.outliers_removed);
       ASSERT_EQ(exact.size(), full.size());
@@ -123,6 +123,60 @@ TEST(SemanticMap, IncrementalOutlierRemovalMatchesFullRecomputation) {
   std::size_t near = 0;
   for (const auto& p : fast.points()) near += kTable.surface_distance(p.cast<double>()) < 0.008;
   EXPECT_GT(static_cast<double>(near), 0.99 * static_cast<double>(fast.size()));
+}
+
+// Depth of the nearest of several boxes, and the mask of those among them flagged.
+void render_scene(const std::vector<std::pair<Box, bool>>& boxes, const PinholeCamera& camera, const Pose& world_from_cam,
+                  cv::Mat& depth, cv::Mat& mask) {
+  depth = cv::Mat::zeros(camera.height, camera.width, CV_16UC1);
+  mask = cv::Mat::zeros(camera.height, camera.width, CV_8UC1);
+  for (const auto& [box, masked] : boxes) {
+    cv::Mat d, m;
+    render_box(box, camera, world_from_cam, d, m);
+    const cv::Mat nearer = (d > 0) & ((depth == 0) | (d < depth));
+    d.copyTo(depth, nearer);
+    mask.setTo(masked ? 255 : 0, nearer);
+  }
+}
+
+TEST(SemanticMap, MaskMistakesAreVotedOutByLaterKeyframes) {
+  // The first keyframe's network takes a person next to the table for table; the
+  // person walks off, and two later keyframes see the wall and floor behind where they stood.
+  const PinholeCamera camera = testing::vga_camera();
+  const Box person{{-0.4, -1.0, 0.0}, {0.0, -0.6, 1.7}};
+  const Box wall{{-3.0, 3.0, 0.0}, {3.0, 3.2, 3.0}};
+  const Box back_wall{{-3.2, -3.0, 0.0}, {-3.0, 3.0, 3.0}};
+  const Box floor{{-3.0, -3.0, -0.1}, {3.0, 3.0, 0.0}};
+  const Pose first_view = testing::look_at({1.5, -2.4, 1.9}, {0.0, 0.0, 0.8}, Eigen::Vector3d::UnitZ());
+  const Pose views[] = {testing::look_at({2.0, -1.8, 1.9}, {0.0, 0.0, 0.8}, Eigen::Vector3d::UnitZ()),
+                        testing::look_at({0.6, -2.8, 1.9}, {0.0, 0.0, 0.8}, Eigen::Vector3d::UnitZ())};
+  for (const bool evidence : {true, false}) {
+    SemanticMapOptions options;
+    options.label_evidence.enabled = evidence;
+    options.use_icp = false;  // exact poses: only the voting is under test
+    SemanticMap map(camera, 1000.0, options);
+    cv::Mat depth, mask;
+    render_scene({{kTable, true}, {person, true}, {wall, false}, {back_wall, false}, {floor, false}}, camera, first_view, depth, mask);
+    map.integrate(depth, mask, first_view);
+    std::size_t removed = 0;
+    for (const Pose& view : views) {
+      render_scene({{kTable, true}, {wall, false}, {back_wall, false}, {floor, false}}, camera, view, depth, mask);
+      removed += map.integrate(depth, mask, view).contradicted_removed;
+    }
+    std::size_t on_person = 0, on_table = 0;
+    for (const auto& p : map.points()) {
+      on_person += person.surface_distance(p.cast<double>()) < 0.01;
+      on_table += kTable.surface_distance(p.cast<double>()) < 0.01;
+    }
+    EXPECT_GT(on_table, 3000u);
+    if (evidence) {
+      EXPECT_EQ(on_person, 0u);
+      EXPECT_GT(removed, 100u);
+    } else {
+      EXPECT_GT(on_person, 300u);
+      EXPECT_EQ(removed, 0u);
+    }
+  }
 }
 
 TEST(SemanticMap, ValidatesOptions) {

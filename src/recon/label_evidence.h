@@ -1,0 +1,50 @@
+#pragma once
+// Per-voxel label evidence from the keyframes' views (our addition to the paper's
+// Algorithm 1, in the spirit of SemanticFusion's label fusion). A single
+// keyframe's mask carries the network's mistakes into the map: a person who
+// walks past the table, a patch of floor or wall. Every keyframe therefore
+// re-checks the voxels already in the map where it can see them:
+//   measured depth ~ voxel depth, pixel on the mask       -> a table vote;
+//   measured depth ~ voxel depth, no mask in the neighbourhood -> a vote against;
+//   measured depth clearly behind the voxel (seen through) -> a vote against;
+//   measured depth clearly in front (occluded), no reading -> no vote.
+// A voxel with at least as many votes against as for it leaves the map; a later
+// keyframe that sees table there creates it again. Views at a grazing angle to the
+// voxel's surface do not vote: there the sensor's depth and the network's labels are
+// least reliable, and one pixel spans centimetres of depth.
+#include <cstdint>
+#include <span>
+
+#include <opencv2/core.hpp>
+
+#include "geometry/camera.h"
+#include "geometry/se3.h"
+#include "recon/point_cloud.h"
+
+namespace orslam::recon {
+
+struct LabelEvidenceOptions {
+  bool enabled = true;
+  // Depth agreement |measured - z| <= tolerance + quadratic * z^2 (metres): about
+  // three sigma of a structured-light sensor's depth noise plus a voxel.
+  double depth_tolerance = 0.02;
+  double depth_tolerance_quadratic = 0.004;
+  int mask_margin = 1;  // pixels: a vote against needs no mask pixel within this distance
+  double min_view_cos = 0.3;  // |cos| of the angle between the view ray and the voxel's normal
+  void validate() const;
+};
+
+struct LabelVotes {
+  std::uint16_t table = 1;  // a voxel is created by one keyframe's table pixels
+  std::uint16_t other = 0;
+  bool contradicted() const { return other >= table; }
+};
+
+// Adds one keyframe's votes to votes[i] for every points_world[i] it sees.
+// depth: CV_16UC1 (depth_scale units) or CV_32FC1 metres; mask: CV_8UC1, non-zero = class.
+// normals_world: one unit normal per point (empty: every angle votes).
+void add_label_votes(const Points& points_world, const Normals& normals_world, const PinholeCamera& camera,
+                     const Pose& cam_from_world, const cv::Mat& depth, double depth_scale, const cv::Mat& mask,
+                     const LabelEvidenceOptions& options, std::span<LabelVotes> votes);
+
+}  // namespace orslam::recon
