@@ -3,6 +3,6 @@ orslam_add_module(calib
   DEPS orslam_io orslam_geometry opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d Ceres::ceres)
 target_include_directories(orslam_calib PUBLIC ${OpenCV_INCLUDE_DIRS})
 orslam_add_test(calib
-  SOURCES tests/test_handeye.cpp tests/test_board.cpp tests/test_rig_calibration.cpp tests/test_franka.cpp tests/test_cli.cpp
+  SOURCES tests/test_handeye.cpp tests/test_board.cpp tests/test_rig_calibration.cpp tests/test_franka.cpp tests/test_cli.cpp tests/test_simulated_rig.cpp
           tests/synthetic_rig.cpp
-  DEPS orslam_calib nlohmann_json::nlohmann_json)
+  DEPS orslam_calib orslam_sim nlohmann_json::nlohmann_json)
