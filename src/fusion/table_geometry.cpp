@@ -88,6 +88,34 @@ std::vector<std::uint32_t> table_object(const recon::Points& points, const std::
   return object;
 }
 
+// Area spanned by the points (indices) in the plane normal to `normal`: the product
+// of their 2nd-98th percentile extents along their principal axes in that plane.
+double span_area(const recon::Points& points, const std::vector<std::uint32_t>& indices, const Eigen::Vector3d& normal) {
+  const Eigen::Vector3d helper = std::abs(normal.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d e1 = normal.cross(helper).normalized(), e2 = normal.cross(e1);
+  std::vector<Eigen::Vector2d> q;
+  q.reserve(indices.size());
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (std::uint32_t i : indices) {
+    const Eigen::Vector3d p = points[i].cast<double>();
+    q.emplace_back(p.dot(e1), p.dot(e2));
+    mean += q.back();
+  }
+  mean /= static_cast<double>(q.size());
+  Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
+  for (const auto& v : q) covariance += (v - mean) * (v - mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> solver(covariance);
+  double area = 1.0;
+  for (int axis = 0; axis < 2; ++axis) {
+    std::vector<double> along;
+    along.reserve(q.size());
+    for (const auto& v : q) along.push_back(v.dot(solver.eigenvectors().col(axis)));
+    std::sort(along.begin(), along.end());
+    area *= along[along.size() * 98 / 100] - along[along.size() * 2 / 100];
+  }
+  return area;
+}
+
 }  // namespace
 
 void TableGeometryOptions::validate() const {
@@ -110,17 +138,44 @@ TableGeometry estimate_table_geometry(const recon::Points& points, const TableGe
   Plane best;
   std::size_t best_count = 0;
   if (up) {
-    // Up known: the top is the most populated level, found by a histogram of heights
-    // along up (bins of plane_threshold); RANSAC's three-point planes tilt towards
-    // drape folds and a patient on the table.
+    // Up known: the top is the broadest level, found by a histogram of heights along
+    // up (bins of plane_threshold): of the levels (three bins around a local maximum)
+    // holding at least min_plane_points and a third of the most populated level's
+    // points, the one whose points span the largest area. A patient or a pillow on
+    // the table and the pedestal's foot below it are horizontal too, and may hold more
+    // points than the uncovered rim of the top; the sides' points span the footprint
+    // at every height but are few at any one. RANSAC's three-point planes tilt
+    // towards drape folds.
     const double bin = options.plane_threshold;
-    std::map<long, std::size_t> histogram;
-    for (const auto& p : points) ++histogram[std::lround(up->dot(p.cast<double>()) / bin)];
+    std::map<long, std::vector<std::uint32_t>> levels;
+    for (std::uint32_t i = 0; i < points.size(); ++i) {
+      levels[std::lround(up->dot(points[i].cast<double>()) / bin)].push_back(i);
+    }
+    const auto size_at = [&](long key) {
+      const auto it = levels.find(key);
+      return it == levels.end() ? std::size_t{0} : it->second.size();
+    };
+    const auto around = [&](long key) { return size_at(key - 1) + size_at(key) + size_at(key + 1); };
+    std::size_t most = 0;
+    for (const auto& [key, members] : levels) most = std::max(most, around(key));
+    double best_area = -1.0;
     long mode = 0;
-    for (const auto& [key, count] : histogram) {
-      const std::size_t around = count + (histogram.count(key - 1) ? histogram.at(key - 1) : 0) +
-                                 (histogram.count(key + 1) ? histogram.at(key + 1) : 0);
-      if (around > best_count) best_count = around, mode = key;
+    for (const auto& [key, members] : levels) {
+      const std::size_t count = around(key);
+      if (count < options.min_plane_points || 3 * count < most || count < around(key - 1) || count < around(key + 1)) {
+        continue;
+      }
+      std::vector<std::uint32_t> level;
+      for (long k = key - 1; k <= key + 1; ++k) {
+        if (const auto it = levels.find(k); it != levels.end()) level.insert(level.end(), it->second.begin(), it->second.end());
+      }
+      const double area = span_area(points, level, *up);
+      if (area > best_area) best_area = area, best_count = count, mode = key;
+    }
+    if (best_area < 0.0) {  // no level holds min_plane_points: the most populated one, refused below
+      for (const auto& [key, members] : levels) {
+        if (around(key) > best_count) best_count = around(key), mode = key;
+      }
     }
     best.normal = *up;
     best.offset = -static_cast<double>(mode) * bin;

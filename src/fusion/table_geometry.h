@@ -1,7 +1,7 @@
 #pragma once
 // Table geometry for navigation, from the fused cloud in the robot-base frame: the
-// top plane (with the up direction: the most populated level in a histogram of
-// heights; without: RANSAC; then a least-squares refit on its inliers), the table
+// top plane (with the up direction: the broadest level in a histogram of heights;
+// without: RANSAC; then a least-squares refit on its inliers), the table
 // object (the points connected to the top's largest part: stray points elsewhere in
 // the cloud do not stretch the box), an oriented bounding box aligned with the plane
 // (PCA of the object's points projected onto it gives the long axis; extents from all
@@ -21,7 +21,7 @@ struct TableGeometryOptions {
   std::size_t ransac_max_points = 5000;  // evenly subsampled for scoring hypotheses
   std::uint32_t seed = 1;
   // Up direction in the base frame (the robot base's z axis points up): the top is
-  // the most populated level along it, refits stay within max_up_angle of it, and the
+  // the broadest level along it, refits stay within max_up_angle of it, and the
   // normal points along it. It must be accurate to about plane_threshold / table length. Without it the
   // largest plane wins and its normal points away from the bulk of the off-plane
   // points (the table's body hangs below its top).

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <exception>
 #include <fstream>
+#include <map>
 #include <mutex>
 #include <thread>
 
@@ -190,6 +191,8 @@ json run_pipeline(const RunRequest& request) {
   metrics["mode"] = options.sequential ? "sequential" : "threaded";
   metrics["dynamic_mode"] = options.slam.tracking.dynamic_mode;
   std::vector<double> read_ms, tracking_ms, segment_ms, recon_ms, reproject_ms, network_eval_ms;
+  std::map<std::string, std::vector<double>> recon_step_ms;  // Algorithm 1's steps
+  std::vector<double> recon_recomputed;                      // voxels whose outlier statistics were recomputed
   for (std::size_t c = 0; c < cameras.size(); ++c) {
     const CameraResult& cam = cameras[c];
     const RigCameraStream& stream = sequence.streams[c];
@@ -225,6 +228,12 @@ json run_pipeline(const RunRequest& request) {
     for (const KeyframeStep& s : cam.steps) {
       segment_ms.push_back(s.segment_ms);
       recon_ms.push_back(s.update.total_ms);
+      recon_step_ms["back_project"].push_back(s.update.back_project_ms);
+      recon_step_ms["icp"].push_back(s.update.icp_ms);
+      recon_step_ms["label_evidence"].push_back(s.update.evidence_ms);
+      recon_step_ms["merge"].push_back(s.update.merge_ms);
+      recon_step_ms["outlier_removal"].push_back(s.update.outlier_ms);
+      recon_recomputed.push_back(static_cast<double>(s.update.outlier_recomputed));
     }
     for (const FrameMasks& m : masks[c]) {
       if (m.tracked) reproject_ms.push_back(m.reproject_ms);
@@ -304,6 +313,8 @@ json run_pipeline(const RunRequest& request) {
                        {"evaluation_s", evaluation_s},
                        {"pipeline_s", pipeline_s},
                        {"total_s", seconds_since(total_start)}};
+  for (const auto& [step, ms] : recon_step_ms) metrics["timing"]["recon_steps_ms"][step] = median_of(ms);
+  metrics["timing"]["recon_outlier_recomputed"] = median_of(recon_recomputed);
   std::ofstream(request.out / "metrics.json") << metrics.dump(2) << "\n";
   log.info(fmt::format("done: pipeline {:.2f} s, total {:.2f} s -> {}", pipeline_s, seconds_since(total_start),
                        request.out.string()));

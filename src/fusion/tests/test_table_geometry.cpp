@@ -48,6 +48,25 @@ TEST(TableGeometry, StrayPatchesDoNotStretchTheBox) {
   EXPECT_LT(table.base_from_table.translation().head<2>().norm(), 0.01);
 }
 
+TEST(TableGeometry, TheTopIsTheBroadestLevelNotTheMostPopulated) {
+  // A patient covers the middle of the top; the uncovered rim holds fewer points than
+  // the patient's top and than the pedestal's foot below (sampled more densely).
+  const auto at = [](double z) { return make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.0, 0.0, z)); };
+  recon::Points points;
+  for (const Eigen::Vector3f& p : recon::transform_points(at(0.9), testing::box_faces(2.0, 0.6, 0.1, testing::kTop, 0.01, 0.002f))) {
+    if (std::abs(p.x()) > 0.73f || std::abs(p.y()) > 0.22f) points.push_back(p);
+  }
+  const std::size_t rim = points.size();
+  for (const auto& [z, l, w, spacing] : {std::tuple{1.06, 1.45, 0.42, 0.01}, std::tuple{0.12, 0.9, 0.55, 0.007}}) {
+    const recon::Points part = recon::transform_points(at(z), testing::box_faces(l, w, 0.1, testing::kTop, spacing, 0.002f));
+    EXPECT_GT(part.size(), rim);
+    points.insert(points.end(), part.begin(), part.end());
+  }
+  const TableGeometry table = estimate_table_geometry(points);
+  EXPECT_NEAR(-table.offset, 0.9, 0.005);
+  EXPECT_NEAR(table.size.x(), 2.0, 0.02);
+}
+
 TEST(TableGeometry, WithoutUpTheLargestPlaneWinsAndFacesAwayFromTheBody) {
   // Top larger than the sides: the top is found without a hint, its normal pointing up.
   const recon::Points points = testing::box_faces(1.8, 0.7, 0.3, testing::kTop | testing::kMinusY | testing::kPlusX, 0.01);
