@@ -5,4 +5,5 @@ orslam_add_module(slam
 target_compile_definitions(orslam_slam PRIVATE ORSLAM_DEFAULT_VOCABULARY="${PROJECT_SOURCE_DIR}/data/orb_vocabulary.bin")
 orslam_add_test(slam
   SOURCES tests/test_pose_optimizer.cpp tests/test_optimization.cpp tests/test_tum_regression.cpp tests/test_bad_input.cpp
+          tests/test_matcher.cpp tests/test_triangulation.cpp
   DEPS orslam_slam)

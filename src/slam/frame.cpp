@@ -78,7 +78,6 @@ FrameFeatures make_frame_features(const cv::Mat& gray, const cv::Mat& depth, con
   f.points.resize(n);
   f.depth.assign(n, -1.0f);
   f.u_right.assign(n, -1.0f);
-  f.grid.assign(static_cast<std::size_t>(FrameGeometry::kGridCols * FrameGeometry::kGridRows), {});
   const bool distorted = g.camera.has_distortion();
   for (std::size_t i = 0; i < n; ++i) {
     const cv::Point2f& pt = f.keypoints[i].pt;
@@ -94,13 +93,20 @@ FrameFeatures make_frame_features(const cv::Mat& gray, const cv::Mat& depth, con
         }
       }
     }
+  }
+  assign_to_grid(f, g);
+  return f;
+}
+
+void assign_to_grid(FrameFeatures& f, const FrameGeometry& g) {
+  f.grid.assign(static_cast<std::size_t>(FrameGeometry::kGridCols * FrameGeometry::kGridRows), {});
+  for (std::size_t i = 0; i < f.points.size(); ++i) {
     const int cx = static_cast<int>(std::floor((f.points[i].x() - g.min_x) * g.grid_inv_w));
     const int cy = static_cast<int>(std::floor((f.points[i].y() - g.min_y) * g.grid_inv_h));
     if (cx >= 0 && cy >= 0 && cx < FrameGeometry::kGridCols && cy < FrameGeometry::kGridRows) {
       f.grid[static_cast<std::size_t>(cy * FrameGeometry::kGridCols + cx)].push_back(static_cast<int>(i));
     }
   }
-  return f;
 }
 
 void Frame::reset_matches() {

@@ -56,6 +56,10 @@ struct FrameFeatures {
   Eigen::Vector3d back_project(const FrameGeometry& g, std::size_t i) const;
 };
 
+// Puts every feature into the grid cell of its undistorted point (features outside the
+// bounds are in no cell); make_frame_features calls it, tests that build features by hand too.
+void assign_to_grid(FrameFeatures& features, const FrameGeometry& g);
+
 // Builds the features of an image: extraction, undistortion, depth lookup (depth CV_16UC1
 // in depth_scale units, or empty), u_right, grid.
 FrameFeatures make_frame_features(const cv::Mat& gray, const cv::Mat& depth, const FrameGeometry& g,
