@@ -48,6 +48,7 @@ void MappingOptions::validate() const {
 void LoopOptions::validate() const {
   require(min_keyframes >= 3, "loop.min_keyframes must be >= 3");
   require(min_inliers >= 20, "loop.min_inliers must be >= 20");
+  require(consistency >= 0, "loop.consistency must be >= 0");
 }
 
 void SlamOptions::validate() const {
@@ -91,6 +92,7 @@ SlamOptions read_slam_options(const std::filesystem::path& path) {
   if (!vocabulary.empty()) o.loop.vocabulary = vocabulary;
   read_field(loop, "min_keyframes", o.loop.min_keyframes, path);
   read_field(loop, "min_inliers", o.loop.min_inliers, path);
+  read_field(loop, "consistency", o.loop.consistency, path);
   read_field(loop, "global_ba", o.loop.global_ba, path);
   read_field(root, "sequential", o.sequential, path);
   o.validate();
@@ -127,6 +129,7 @@ YAML::Node slam_options_to_yaml(const SlamOptions& o) {
   root["loop"]["vocabulary"] = o.loop.vocabulary.string();
   root["loop"]["min_keyframes"] = o.loop.min_keyframes;
   root["loop"]["min_inliers"] = o.loop.min_inliers;
+  root["loop"]["consistency"] = o.loop.consistency;
   root["loop"]["global_ba"] = o.loop.global_ba;
   root["sequential"] = o.sequential;
   return root;

@@ -47,6 +47,9 @@ struct LoopOptions {
   std::filesystem::path vocabulary;  // empty: data/orb_vocabulary.bin beside the binary's source, if present
   int min_keyframes = 10;            // no loop detection before this many keyframes
   int min_inliers = 40;
+  // A candidate must be confirmed by this many consecutive keyframes whose candidates
+  // fall into connected groups (ORB-SLAM's covisibility consistency threshold).
+  int consistency = 3;
   bool global_ba = true;
 
   void validate() const;

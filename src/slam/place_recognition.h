@@ -18,7 +18,7 @@ class PlaceRecognition {
   void add(Keyframe& keyframe);
   // Relocalization: best-scoring live keyframes for the frame's descriptors.
   std::vector<KeyframeId> relocalization_candidates(const Frame& frame, const Map& map, std::size_t max = 10) const;
-  // Loop detection (ORB-SLAM's DetectLoop without the consistency groups): keyframes
+  // Loop detection (ORB-SLAM's DetectLoop; the consistency groups are LoopConsistency): keyframes
   // that score at least the weakest covisible neighbour, are not connected to the
   // keyframe and are at least min_age keyframes older.
   std::vector<KeyframeId> loop_candidates(const Map& map, KeyframeId keyframe, KeyframeId min_age) const;

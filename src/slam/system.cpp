@@ -38,7 +38,8 @@ System::System(const SlamOptions& options, const CameraIntrinsics& intrinsics)
       extractor_(options.orb),
       geometry_(make_geometry(options, intrinsics, extractor_)),
       tracker_(options, geometry_),
-      mapper_(options, geometry_) {
+      mapper_(options, geometry_),
+      loop_consistency_(options.loop.consistency) {
   options_.validate();
   intrinsics.camera.validate();
   const dynamic::DynamicMode mode = dynamic::parse_dynamic_mode(options_.tracking.dynamic_mode);
@@ -148,7 +149,7 @@ void System::close_loops(KeyframeId id) {
     if (!map_.has_keyframe(id) || map_.keyframe_count() < static_cast<std::size_t>(options_.loop.min_keyframes)) return;
     if (last_loop_keyframe_ != kNoId && id < last_loop_keyframe_ + 10) return;
     bool closed = false;
-    for (KeyframeId candidate : places_->loop_candidates(map_, id, 10)) {
+    for (KeyframeId candidate : loop_consistency_.confirm(map_, places_->loop_candidates(map_, id, 10))) {
       const LoopClosure loop = close_loop(map_, id, candidate, geometry_, options_.loop);
       if (loop.closed) {
         spdlog::info("loop closed: keyframe {} with keyframe {} ({} landmark pairs)", id, candidate, loop.inliers);
@@ -157,6 +158,7 @@ void System::close_loops(KeyframeId id) {
       }
     }
     if (!closed) return;
+    loop_consistency_.reset();
     ++loops_closed_;
     last_loop_keyframe_ = id;
     tracker_.on_map_corrected(map_);

@@ -24,6 +24,7 @@
 #include "io/trajectory.h"
 #include "slam/frame.h"
 #include "slam/local_mapper.h"
+#include "slam/loop_consistency.h"
 #include "slam/map.h"
 #include "slam/dynamic_hook.h"
 #include "slam/options.h"
@@ -100,6 +101,7 @@ class System {
   LocalMapper mapper_;
   std::unique_ptr<PlaceRecognition> places_;  // null without a vocabulary
   std::unique_ptr<DynamicRejector> dynamic_;  // null in dynamic mode none
+  LoopConsistency loop_consistency_;
   int loops_closed_ = 0;
   KeyframeId last_loop_keyframe_ = kNoId;
   std::vector<FrameRecord> records_;

@@ -37,6 +37,12 @@ TrackOutcome Tracker::track(Frame& frame, Map& map, std::size_t mapping_queue) {
     const bool just_relocalized = relocalized_once_ && frame.index < last_relocalization_frame_ + 2;
     if (velocity_ && !just_relocalized && options_.tracking.motion_model_matching) ok = track_motion_model(frame, map);
     if (!ok) ok = track_reference_keyframe(frame, map);
+    // Reference-keyframe matching fails when the camera turns away from the reference
+    // faster than keyframes are made; the projection search at the constant-velocity
+    // prediction then still finds the last frame's landmarks.
+    if (!ok && velocity_ && !just_relocalized && !options_.tracking.motion_model_matching) {
+      ok = track_motion_model(frame, map);
+    }
   } else {
     ok = relocalize(frame, map);
     if (ok) {
@@ -162,6 +168,7 @@ int Tracker::discard_outliers(Frame& frame, const Map& map) {
 }
 
 bool Tracker::track_motion_model(Frame& frame, Map& map) {
+  on_map_corrected(map);  // the last frame follows its reference keyframe (ORB-SLAM's UpdateLastFrame)
   frame.cam_from_world = *velocity_ * last_->cam_from_world;
   frame.reset_matches();
   int matches = search_last_frame(frame, *last_, map, g_, options_.tracking.motion_radius);
