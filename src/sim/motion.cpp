@@ -20,6 +20,14 @@ RobotMotion RobotMotion::docking(double dock_duration) {
   return m;
 }
 
+RobotMotion RobotMotion::loop(double duration) {
+  RobotMotion m;
+  m.docking_ = true;  // same joint motion
+  m.loop_ = true;
+  m.loop_duration_ = duration;
+  return m;
+}
+
 RobotMotion RobotMotion::through_configurations(const Pose& world_from_base, std::vector<RobotJoints> configurations,
                                                 double period) {
   RobotMotion m;
@@ -32,6 +40,12 @@ RobotMotion RobotMotion::through_configurations(const Pose& world_from_base, std
 
 Pose RobotMotion::world_from_base(double t) const {
   if (!docking_) return fixed_base_;
+  if (loop_) {
+    // The docking end pose (below), turned by an eased revolution and 60 degrees more,
+    // so the cameras pass their first view again for a while.
+    const double yaw = (90.0 + 420.0 * smoothstep(t / loop_duration_)) * M_PI / 180.0;
+    return planar_pose(3.8, 1.4, yaw);
+  }
   // Quadratic Bezier from the door side of the room to the docking pose beside
   // the table, eased so the cart starts and stops gently (< 0.3 m/s).
   const double s = smoothstep(t / dock_duration_);

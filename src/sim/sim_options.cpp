@@ -29,6 +29,8 @@ void visit_fields(SimOptions& o, Visitor&& v) {
   v("hfov_deg", o.hfov_deg);
   v("distortion", o.distortion);
   v("dock_duration", o.dock_duration);
+  v("motion", o.motion);
+  v("loop_duration", o.loop_duration);
   v("lowlight_scale", o.lowlight_scale);
   v("calibration_captures", o.calibration_captures);
   v("calibration_supersample", o.calibration_supersample);
@@ -87,6 +89,8 @@ void SimOptions::validate() const {
   if (!(start_time >= 0 && start_time < 1e7)) throw ConfigError("start_time must be in [0, 1e7) s");
   if (!(hfov_deg >= 20 && hfov_deg <= 120)) throw ConfigError("hfov_deg must be in [20, 120]");
   if (!(dock_duration > 0)) throw ConfigError("dock_duration must be > 0");
+  if (motion != "docking" && motion != "loop") throw ConfigError(fmt::format("unknown motion '{}' (docking, loop)", motion));
+  if (!(loop_duration > 0)) throw ConfigError("loop_duration must be > 0");
   if (!(lowlight_scale > 0 && lowlight_scale <= 1)) throw ConfigError("lowlight_scale must be in (0, 1]");
   if (calibration_captures < 15 || calibration_captures > 100) throw ConfigError("calibration_captures must be in [15, 100]");
   if (calibration_supersample < 1 || calibration_supersample > 8) throw ConfigError("calibration_supersample must be in [1, 8]");

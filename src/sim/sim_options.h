@@ -24,6 +24,12 @@ struct SimOptions {
   bool distortion = false;            // Azure Kinect-like radial/tangential distortion
   std::filesystem::path texture_dir = "../shared/data/textures";
   double dock_duration = 12.0;        // s, the base's approach to the table
+  // Base motion of the non-calibration presets: "docking" (the approach above) or
+  // "loop": the base stands beside the table and turns once around its vertical axis
+  // (and 60 degrees more) over loop_duration seconds, so the cameras come back to their
+  // first view (for loop closing).
+  std::string motion = "docking";
+  double loop_duration = 12.0;
   double lowlight_scale = 0.02;       // room light in the lowlight preset (surgical light stays on)
   SensorModel sensor;
   // Calibration preset.

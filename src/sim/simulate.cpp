@@ -166,7 +166,8 @@ SimSummary simulate(const SimOptions& options, const std::filesystem::path& out_
   }
   const OrScene scene(scene_options, options.seed);
   const RobotMotion motion = calibration ? RobotMotion::through_configurations(plan.world_from_base, plan.configurations, 1.0)
-                                         : RobotMotion::docking(options.dock_duration);
+                                         : options.motion == "loop" ? RobotMotion::loop(options.loop_duration)
+                                                                    : RobotMotion::docking(options.dock_duration);
 
   const std::vector<CameraRig> cams = {{"base", Mount::base, 0.0}, {"op", Mount::op, options.camera_time_offset}};
   RigConfig rig;
