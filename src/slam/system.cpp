@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <ctime>
+#include <unordered_map>
+#include <unordered_set>
 
 #include <spdlog/spdlog.h>
 
@@ -29,6 +31,42 @@ double percentile(std::vector<double> v, double q) {
   std::sort(v.begin(), v.end());
   const auto k = static_cast<std::size_t>(std::min<double>(static_cast<double>(v.size() - 1), std::floor(q * static_cast<double>(v.size() - 1) + 0.5)));
   return v[k];
+}
+
+// Keyframes and landmarks that tracking made while the global BA ran on its copy (threaded
+// mode) are not in the job: they move with the correction of their nearest optimized
+// ancestor in the spanning tree (ORB-SLAM's propagation after RunGlobalBundleAdjustment).
+// `before` holds the job's poses before the solve.
+void propagate_global_ba(Map& map, const BaJob& job, const std::vector<Pose>& before, const FrameGeometry& g) {
+  std::unordered_map<KeyframeId, Pose> correction;  // world_new_from_world_old
+  for (std::size_t p = 0; p < job.keyframes.size(); ++p) {
+    if (const Keyframe* kf = map.find_keyframe(job.keyframes[p])) correction[kf->id] = kf->world_from_cam() * before[p];
+  }
+  const auto correction_of = [&](KeyframeId id) -> const Pose* {
+    for (std::size_t steps = 0; id != kNoId && steps <= map.keyframe_count(); ++steps) {
+      if (auto it = correction.find(id); it != correction.end()) return &it->second;
+      const Keyframe* kf = map.find_keyframe(id);
+      if (kf == nullptr) return nullptr;
+      id = kf->parent;
+    }
+    return nullptr;
+  };
+  const std::unordered_set<LandmarkId> in_job(job.landmarks.begin(), job.landmarks.end());
+  std::vector<LandmarkId> moved;
+  for (const auto& [id, lm] : map.landmarks()) {
+    if (in_job.contains(id)) continue;
+    if (const Pose* c = correction_of(lm.reference)) {
+      map.landmark(id).position = *c * lm.position;
+      moved.push_back(id);
+    }
+  }
+  std::vector<std::pair<KeyframeId, Pose>> keyframes;
+  for (const auto& [id, kf] : map.keyframes()) {
+    if (correction.contains(id)) continue;
+    if (const Pose* c = correction_of(kf.parent)) keyframes.emplace_back(id, *c);
+  }
+  for (const auto& [id, c] : keyframes) map.keyframe(id).cam_from_world = map.keyframe(id).cam_from_world * c.inverse();
+  for (LandmarkId id : moved) map.update_landmark(id, g);
 }
 
 }  // namespace
@@ -165,10 +203,12 @@ void System::close_loops(KeyframeId id) {
     if (!options_.loop.global_ba) return;
     job = prepare_global_ba(map_, geometry_, 10);
   }
-  // Global BA on a copy; keyframes added meanwhile keep their pose relative to the map.
+  // Global BA on a copy; keyframes and landmarks added meanwhile follow the correction.
+  const std::vector<Pose> before = job.problem.cam_from_world;
   const BaResult result = solve_ba(job);
   std::lock_guard lock(map_mutex_);
   apply_ba(map_, job, result, geometry_);
+  propagate_global_ba(map_, job, before, geometry_);
   tracker_.on_map_corrected(map_);
 }
 
