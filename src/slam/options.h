@@ -15,9 +15,11 @@ struct TrackingOptions {
   double close_depth_factor = 40.0; // close points: depth < factor * bf / fx (ORB-SLAM2 ThDepth)
   int min_init_features = 500;      // features with depth needed to initialize
   // Projection matching of the last frame's landmarks at the constant-velocity prediction
-  // (ORB-SLAM's TrackWithMotionModel). Off by default: on the TUM sequences it loses
-  // accuracy under motion blur (the prediction runs away on tum_fr3_teddy_head), so
-  // the default tracks by descriptor matching against the reference keyframe.
+  // (ORB-SLAM's TrackWithMotionModel) as the first tracking step. Off by default: the pose
+  // runs away some 35 frames after a keyframe, on tum_fr3_teddy_head (139 mm ATE) and on the
+  // synthetic static preset as well (361 mm, no blur there), so the default tracks by
+  // descriptor matching against the reference keyframe and uses the projection search only
+  // when that fails (a fast turn away from the reference).
   bool motion_model_matching = false;
   double motion_radius = 15.0;      // projection window (px at level 0) for the motion model
   double local_radius = 3.0;        // window factor for the local map search
