@@ -281,6 +281,29 @@ TEST(Motion, StaticPresetCameraSpeedsAreModerate) {
   EXPECT_GT(travelled, 1.0) << "the base must really move toward the table";
 }
 
+// The loop motion starts at the docking end pose, turns the base once around and 60 degrees
+// further (so the cameras pass their first view again), without translating the base.
+TEST(Motion, LoopMotionTurnsOnceAroundAndPassesTheStartAgain) {
+  const double duration = 12.0;
+  const RobotMotion loop = RobotMotion::loop(duration);
+  const Pose start = loop.world_from_base(0.0);
+  EXPECT_LT(pose_difference(start, RobotMotion::docking(SimOptions{}.dock_duration).world_from_base(1e3)), 1e-9);
+  double turned = 0.0, closest_return = 10.0;
+  Pose previous = start;
+  for (int k = 1; k <= 30 * 12; ++k) {
+    const Pose p = loop.world_from_base(k / 30.0);
+    EXPECT_LT((p.translation() - start.translation()).norm(), 1e-9);
+    turned += rotation_angle(previous.linear().transpose() * p.linear());
+    if (turned > 1.5 * M_PI) closest_return = std::min(closest_return, rotation_angle(start.linear().transpose() * p.linear()));
+    previous = p;
+  }
+  EXPECT_NEAR(turned * 180 / M_PI, 420.0, 0.5);
+  EXPECT_LT(closest_return, 0.01) << "the base must come back to its start orientation";
+  SimOptions o;
+  o.motion = "circle";
+  EXPECT_THROW(o.validate(), ConfigError);
+}
+
 }  // namespace
 }  // namespace orslam::sim
 
