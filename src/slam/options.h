@@ -15,9 +15,11 @@ struct TrackingOptions {
   double close_depth_factor = 40.0; // close points: depth < factor * bf / fx (ORB-SLAM2 ThDepth)
   int min_init_features = 500;      // features with depth needed to initialize
   // Projection matching of the last frame's landmarks at the constant-velocity prediction
-  // (ORB-SLAM's TrackWithMotionModel). Off by default: on the TUM sequences it loses
-  // accuracy under motion blur (the prediction runs away on tum_fr3_teddy_head), so
-  // the default tracks by descriptor matching against the reference keyframe.
+  // (ORB-SLAM's TrackWithMotionModel) as the first tracking step. Off by default: the pose
+  // runs away some 35 frames after a keyframe, on tum_fr3_teddy_head (139 mm ATE) and on the
+  // synthetic static preset as well (361 mm, no blur there), so the default tracks by
+  // descriptor matching against the reference keyframe and uses the projection search only
+  // when that fails (a fast turn away from the reference).
   bool motion_model_matching = false;
   double motion_radius = 15.0;      // projection window (px at level 0) for the motion model
   double local_radius = 3.0;        // window factor for the local map search
@@ -47,6 +49,9 @@ struct LoopOptions {
   std::filesystem::path vocabulary;  // empty: data/orb_vocabulary.bin beside the binary's source, if present
   int min_keyframes = 10;            // no loop detection before this many keyframes
   int min_inliers = 40;
+  // A candidate must be confirmed by this many consecutive keyframes whose candidates
+  // fall into connected groups (ORB-SLAM's covisibility consistency threshold).
+  int consistency = 3;
   bool global_ba = true;
 
   void validate() const;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <ctime>
+#include <unordered_map>
+#include <unordered_set>
 
 #include <spdlog/spdlog.h>
 
@@ -31,6 +33,42 @@ double percentile(std::vector<double> v, double q) {
   return v[k];
 }
 
+// Keyframes and landmarks that tracking made while the global BA ran on its copy (threaded
+// mode) are not in the job: they move with the correction of their nearest optimized
+// ancestor in the spanning tree (ORB-SLAM's propagation after RunGlobalBundleAdjustment).
+// `before` holds the job's poses before the solve.
+void propagate_global_ba(Map& map, const BaJob& job, const std::vector<Pose>& before, const FrameGeometry& g) {
+  std::unordered_map<KeyframeId, Pose> correction;  // world_new_from_world_old
+  for (std::size_t p = 0; p < job.keyframes.size(); ++p) {
+    if (const Keyframe* kf = map.find_keyframe(job.keyframes[p])) correction[kf->id] = kf->world_from_cam() * before[p];
+  }
+  const auto correction_of = [&](KeyframeId id) -> const Pose* {
+    for (std::size_t steps = 0; id != kNoId && steps <= map.keyframe_count(); ++steps) {
+      if (auto it = correction.find(id); it != correction.end()) return &it->second;
+      const Keyframe* kf = map.find_keyframe(id);
+      if (kf == nullptr) return nullptr;
+      id = kf->parent;
+    }
+    return nullptr;
+  };
+  const std::unordered_set<LandmarkId> in_job(job.landmarks.begin(), job.landmarks.end());
+  std::vector<LandmarkId> moved;
+  for (const auto& [id, lm] : map.landmarks()) {
+    if (in_job.contains(id)) continue;
+    if (const Pose* c = correction_of(lm.reference)) {
+      map.landmark(id).position = *c * lm.position;
+      moved.push_back(id);
+    }
+  }
+  std::vector<std::pair<KeyframeId, Pose>> keyframes;
+  for (const auto& [id, kf] : map.keyframes()) {
+    if (correction.contains(id)) continue;
+    if (const Pose* c = correction_of(kf.parent)) keyframes.emplace_back(id, *c);
+  }
+  for (const auto& [id, c] : keyframes) map.keyframe(id).cam_from_world = map.keyframe(id).cam_from_world * c.inverse();
+  for (LandmarkId id : moved) map.update_landmark(id, g);
+}
+
 }  // namespace
 
 System::System(const SlamOptions& options, const CameraIntrinsics& intrinsics)
@@ -38,7 +76,8 @@ System::System(const SlamOptions& options, const CameraIntrinsics& intrinsics)
       extractor_(options.orb),
       geometry_(make_geometry(options, intrinsics, extractor_)),
       tracker_(options, geometry_),
-      mapper_(options, geometry_) {
+      mapper_(options, geometry_),
+      loop_consistency_(options.loop.consistency) {
   options_.validate();
   intrinsics.camera.validate();
   const dynamic::DynamicMode mode = dynamic::parse_dynamic_mode(options_.tracking.dynamic_mode);
@@ -148,7 +187,7 @@ void System::close_loops(KeyframeId id) {
     if (!map_.has_keyframe(id) || map_.keyframe_count() < static_cast<std::size_t>(options_.loop.min_keyframes)) return;
     if (last_loop_keyframe_ != kNoId && id < last_loop_keyframe_ + 10) return;
     bool closed = false;
-    for (KeyframeId candidate : places_->loop_candidates(map_, id, 10)) {
+    for (KeyframeId candidate : loop_consistency_.confirm(map_, places_->loop_candidates(map_, id, 10))) {
       const LoopClosure loop = close_loop(map_, id, candidate, geometry_, options_.loop);
       if (loop.closed) {
         spdlog::info("loop closed: keyframe {} with keyframe {} ({} landmark pairs)", id, candidate, loop.inliers);
@@ -157,16 +196,19 @@ void System::close_loops(KeyframeId id) {
       }
     }
     if (!closed) return;
+    loop_consistency_.reset();
     ++loops_closed_;
     last_loop_keyframe_ = id;
     tracker_.on_map_corrected(map_);
     if (!options_.loop.global_ba) return;
     job = prepare_global_ba(map_, geometry_, 10);
   }
-  // Global BA on a copy; keyframes added meanwhile keep their pose relative to the map.
+  // Global BA on a copy; keyframes and landmarks added meanwhile follow the correction.
+  const std::vector<Pose> before = job.problem.cam_from_world;
   const BaResult result = solve_ba(job);
   std::lock_guard lock(map_mutex_);
   apply_ba(map_, job, result, geometry_);
+  propagate_global_ba(map_, job, before, geometry_);
   tracker_.on_map_corrected(map_);
 }
 
