@@ -4,7 +4,9 @@
 #include <chrono>
 #include <condition_variable>
 #include <deque>
+#include <exception>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include <opencv2/imgproc.hpp>
@@ -95,6 +97,117 @@ slam::FrameInput load_slam_frame(const RgbdFrame& f, std::uint64_t index, int wi
   return in;
 }
 
+namespace {
+
+// A keyframe as tracking made it, for the semantic map.
+struct NewKeyframe {
+  std::size_t index = 0;
+  Pose world_from_cam = Pose::Identity();
+  cv::Mat labels;  // the segmenter's output when it already ran on this frame
+};
+
+// Segmentation, refinement and Algorithm 1 for one keyframe.
+class KeyframeIntegrator {
+ public:
+  KeyframeIntegrator(const RigCameraStream& stream, const PipelineOptions& options, Segmenter& segmenter,
+                     CameraResult& result)
+      : stream_(stream),
+        options_(options),
+        segmenter_(segmenter),
+        result_(result),
+        map_(stream.camera.intrinsics.camera, stream.camera.intrinsics.depth_scale, options.semantic_map) {}
+
+  void integrate(NewKeyframe kf) {
+    const auto start = std::chrono::steady_clock::now();
+    const PinholeCamera& camera = stream_.camera.intrinsics.camera;
+    const RgbdFrame& frame = stream_.frames[kf.index];
+    KeyframeStep s;
+    s.frame_index = kf.index;
+    s.timestamp = frame.timestamp;
+    s.world_from_cam = kf.world_from_cam;
+    try {
+      s.depth = read_depth_image(frame.depth, camera.width, camera.height);
+    } catch (const Error&) {
+      return;  // SLAM reported the frame; nothing to integrate
+    }
+    const auto seg_start = std::chrono::steady_clock::now();
+    if (kf.labels.empty()) {
+      kf.labels = segmenter_.segment(load_segmenter_input(frame, segmenter_.needs(), cv::Size(camera.width, camera.height)));
+    }
+    s.table_mask = refine_mask(kf.labels, options_.segmenter.refinement) == kOrTable;
+    s.segment_ms = ms_since(seg_start);
+    s.update = map_.integrate(s.depth, s.table_mask, kf.world_from_cam);
+    if (s.update.frame_points > 0 || !cloud_) cloud_ = std::make_shared<const recon::Points>(map_.points());
+    s.cloud = cloud_;
+    result_.network_labels[kf.index] = kf.labels;
+    result_.steps.push_back(std::move(s));
+    recon_ms_ += ms_since(start);
+  }
+  double recon_ms() const { return recon_ms_; }
+
+ private:
+  const RigCameraStream& stream_;
+  const PipelineOptions& options_;
+  Segmenter& segmenter_;
+  CameraResult& result_;
+  recon::SemanticMap map_;
+  std::shared_ptr<const recon::Points> cloud_;
+  double recon_ms_ = 0.0;
+};
+
+// Runs the integrator on its own thread, in keyframe order.
+class KeyframeWorker {
+ public:
+  explicit KeyframeWorker(KeyframeIntegrator& integrator)
+      : thread_([this, &integrator] {
+          for (;;) {
+            NewKeyframe kf;
+            {
+              std::unique_lock lock(mutex_);
+              cv_.wait(lock, [this] { return !queue_.empty() || done_; });
+              if (queue_.empty()) return;
+              kf = std::move(queue_.front());
+              queue_.pop_front();
+            }
+            try {
+              integrator.integrate(std::move(kf));
+            } catch (...) {
+              std::lock_guard lock(mutex_);
+              if (!error_) error_ = std::current_exception();
+            }
+          }
+        }) {}
+  ~KeyframeWorker() { finish(); }
+  KeyframeWorker(const KeyframeWorker&) = delete;
+  KeyframeWorker& operator=(const KeyframeWorker&) = delete;
+
+  void push(NewKeyframe kf) {
+    std::lock_guard lock(mutex_);
+    queue_.push_back(std::move(kf));
+    cv_.notify_all();
+  }
+  // Integrates what is queued, stops, and rethrows the first error.
+  void finish() {
+    {
+      std::lock_guard lock(mutex_);
+      done_ = true;
+    }
+    cv_.notify_all();
+    if (thread_.joinable()) thread_.join();
+    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::deque<NewKeyframe> queue_;
+  bool done_ = false;
+  std::exception_ptr error_;
+  std::thread thread_;
+};
+
+}  // namespace
+
 CameraResult run_camera(const RigCameraStream& stream, const PipelineOptions& options, Segmenter& segmenter,
                         const std::function<void()>& step) {
   CameraResult result;
@@ -108,19 +221,31 @@ CameraResult run_camera(const RigCameraStream& stream, const PipelineOptions& op
   const bool labels_from_files = semantic && segmenter.name() == "ground-truth";
   const bool labels_from_segmenter = semantic && !labels_from_files;
 
-  // SLAM over every frame.
+  // SLAM over every frame; each new keyframe goes to the semantic map as tracking
+  // made it (threaded: on a worker thread, so tracking does not wait for it).
   slam::SlamOptions slam_options = options.slam;
   if (options.sequential) slam_options.sequential = true;
   auto slam_start = std::chrono::steady_clock::now();
   slam::System system(slam_options, intrinsics);
+  KeyframeIntegrator integrator(stream, options, segmenter, result);
+  std::optional<KeyframeWorker> worker;
+  if (!slam_options.sequential) worker.emplace(integrator);
   auto feed = [&](std::pair<slam::FrameInput, double> item) {
     result.read_ms.push_back(item.second);
     if (labels_from_segmenter && item.first.problem.empty()) {
       const RgbdFrame& f = stream.frames[item.first.index];
       item.first.labels = segmenter.segment(load_segmenter_input(f, segmenter.needs(), size));
-      result.network_labels[item.first.index] = item.first.labels;
     }
-    system.process(item.first);
+    const slam::FrameRecord& record = system.process(item.first);
+    if (record.tracked && record.new_keyframe) {
+      NewKeyframe kf{static_cast<std::size_t>(item.first.index), record.world_from_cam,
+                     labels_from_segmenter ? item.first.labels : cv::Mat()};
+      if (worker) {
+        worker->push(std::move(kf));
+      } else {
+        integrator.integrate(std::move(kf));
+      }
+    }
     step();
   };
   if (slam_options.sequential) {
@@ -134,53 +259,14 @@ CameraResult run_camera(const RigCameraStream& stream, const PipelineOptions& op
     for (std::size_t i = 0; i < stream.frames.size(); ++i) feed(reader.next());
   }
   system.finish();
+  if (worker) worker->finish();
   result.trajectory = system.trajectory();
   result.keyframes = system.keyframe_trajectory();
   std::sort(result.keyframes.begin(), result.keyframes.end(),
             [](const StampedPose& a, const StampedPose& b) { return a.timestamp < b.timestamp; });
   result.slam_stats = system.stats();
   result.slam_s = ms_since(slam_start) / 1000.0;
-
-  // Semantic reconstruction at the keyframes (final keyframe poses, after BA and loops).
-  const auto recon_start = std::chrono::steady_clock::now();
-  std::map<double, std::size_t> index_of;
-  for (std::size_t i = 0; i < stream.frames.size(); ++i) index_of[stream.frames[i].timestamp] = i;
-  recon::SemanticMap map(intrinsics.camera, intrinsics.depth_scale, options.semantic_map);
-  auto cloud = std::make_shared<const recon::Points>();
-  for (const StampedPose& kf : result.keyframes) {
-    const auto it = index_of.lower_bound(kf.timestamp - 1e-6);
-    if (it == index_of.end() || std::abs(it->first - kf.timestamp) > 1e-4) continue;
-    const std::size_t index = it->second;
-    const RgbdFrame& frame = stream.frames[index];
-    KeyframeStep s;
-    s.frame_index = index;
-    s.timestamp = kf.timestamp;
-    s.world_from_cam = kf.pose;
-    cv::Mat depth;
-    try {
-      depth = read_depth_image(frame.depth, width, height);
-    } catch (const Error&) {
-      continue;  // SLAM reported the frame; nothing to integrate
-    }
-    const auto seg_start = std::chrono::steady_clock::now();
-    cv::Mat labels;
-    if (const auto cached = result.network_labels.find(index); cached != result.network_labels.end()) {
-      labels = cached->second;
-    } else {
-      labels = segmenter.segment(load_segmenter_input(frame, segmenter.needs(), size));
-      result.network_labels[index] = labels;
-    }
-    const cv::Mat refined = refine_mask(labels, options.segmenter.refinement);
-    const cv::Mat table = refined == kOrTable;
-    s.segment_ms = ms_since(seg_start);
-    s.update = map.integrate(depth, table, kf.pose);
-    s.depth = depth;
-    s.table_mask = table;
-    if (s.update.frame_points > 0) cloud = std::make_shared<const recon::Points>(map.points());
-    s.cloud = cloud;
-    result.steps.push_back(std::move(s));
-  }
-  result.recon_s = ms_since(recon_start) / 1000.0;
+  result.recon_s = integrator.recon_ms() / 1000.0;
   return result;
 }
 

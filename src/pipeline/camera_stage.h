@@ -1,8 +1,10 @@
 #pragma once
 // One camera's share of `orslam run` (issue 8, DESIGN.md data flow): SLAM over
-// every frame (a reader thread decodes ahead of tracking), then, at the keyframes,
-// segmentation -> mask refinement (opening) -> the camera's semantic map (Algorithm 1)
-// with the SLAM pose. Runs on the caller's thread; the pipeline runs one per camera.
+// every frame (a reader thread decodes ahead of tracking) and, at each keyframe as
+// tracking makes it, segmentation -> mask refinement (opening) -> the camera's
+// semantic map (Algorithm 1) with the tracked pose, on a worker thread (in the
+// caller's thread when sequential). The map is thus live: it never waits for the end
+// of the sequence. Runs on the caller's thread; the pipeline runs one per camera.
 #include <functional>
 #include <map>
 #include <memory>
@@ -25,6 +27,7 @@ struct KeyframeStep {
   double timestamp = 0.0;
   Pose world_from_cam = Pose::Identity();
   std::shared_ptr<const recon::Points> cloud;  // P_c after this keyframe, camera's SLAM world
+  // world_from_cam: as tracked when the keyframe was made (the map corrects it by ICP).
   recon::KeyframeUpdate update;
   double segment_ms = 0.0;  // network + refinement
   cv::Mat depth, table_mask;  // the keyframe's view, for the fusion's label evidence
@@ -35,7 +38,7 @@ struct CameraResult {
   Trajectory trajectory;  // world_from_cam, every tracked frame
   Trajectory keyframes;
   slam::SlamStats slam_stats;
-  std::vector<KeyframeStep> steps;
+  std::vector<KeyframeStep> steps;  // every keyframe tracking made (SLAM may cull some later)
   std::map<std::size_t, cv::Mat> network_labels;  // frame index -> raw segmenter output, at keyframes
   std::vector<double> read_ms;  // per frame, image decoding
   double slam_s = 0.0, recon_s = 0.0;

@@ -133,7 +133,9 @@ const FrameRecord& System::process(const FrameInput& input) {
       const KeyframeId ref = tracker_.reference_keyframe();
       record.reference = ref;
       record.reference_from_cam = map_.keyframe(ref).cam_from_world * frame.cam_from_world.inverse();
+      record.world_from_cam = frame.cam_from_world.inverse();
     }
+    record.new_keyframe = outcome.new_keyframe != kNoId;
   }
   record.tracking_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   record.tracking_ms_cpu = thread_cpu_ms() - cpu_start;

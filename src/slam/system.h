@@ -48,6 +48,8 @@ struct FrameRecord {
   bool tracked = false;
   KeyframeId reference = kNoId;
   Pose reference_from_cam = Pose::Identity();
+  Pose world_from_cam = Pose::Identity();  // as tracked (before later BA and loop corrections)
+  bool new_keyframe = false;               // this frame became a keyframe
   double tracking_ms = 0.0;      // wall clock: feature extraction + tracking
   double tracking_ms_cpu = 0.0;  // CPU time of the tracking thread for the same work
   int inliers = 0;
