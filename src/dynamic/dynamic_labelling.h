@@ -15,11 +15,21 @@
 namespace orslam::dynamic {
 
 // Cues of one landmark matched in the current frame.
+// Pixel cues are in level-0 pixels of the keypoint's pyramid level (error / scale of the level):
+// a keypoint detected at level l is localized to about scale_l pixels (ORB-SLAM's sigma_l), so
+// Du et al.'s pixel statistics (mu_alpha, mu_gamma) only describe keypoints in those units.
 struct LandmarkCues {
-  double alpha = 0.0;     // mean reprojection error (px) over the keyframes that observe the landmark
+  double alpha = 0.0;     // mean reprojection error over the observing keyframes, each / its level's scale
   int beta = 0;           // number of keyframe observations of the landmark
-  double gamma = -1.0;    // symmetric epipolar distance (px) against the reference frame; < 0 = unknown
+  // Keyframes since the landmark was created, its own first one included (0 = unknown): a landmark
+  // cannot have more observations than that, so its expected beta is min(mu_beta, beta_possible).
+  int beta_possible = 0;
+  double gamma = -1.0;    // symmetric epipolar distance against the reference frame / scale; < 0 = unknown
+  double scale = 1.0;     // pyramid scale of the current keypoint (label_frame divides gamma by it)
   Eigen::Vector2d pixel = Eigen::Vector2d::Zero();  // keypoint position in the current image
+  // Semantic rule on frames without labels (segmentation runs on every N-th frame only): the
+  // landmark was on a dynamic class in the last labelled frame that saw it.
+  bool on_dynamic_class_before = false;
 };
 
 struct CrfOptions {
@@ -88,7 +98,8 @@ bool uses_semantic(DynamicMode mode);  // semantic, crf+semantic
 
 // Everything for one frame, by mode: the epipolar cue for the features that have a reference
 // pixel (non-finite = not matched there; fewer than 8 matched = gamma unknown for all), the LC-CRF
-// (crf modes), the semantic rule (semantic modes; labels may be empty: no segmentation).
+// (crf modes), the semantic rule (semantic modes; labels empty = no segmentation for this frame:
+// then cues[i].on_dynamic_class_before decides).
 // cues[i].gamma is overwritten. reference_pixels is empty or has one entry per cue.
 struct FrameLabelling {
   std::vector<std::uint8_t> is_dynamic;  // per landmark: 1 = leave out of pose, mapping and BA

@@ -30,7 +30,7 @@ FrameLabelling label_frame(DynamicMode mode, std::span<LandmarkCues> cues,
     }
     const std::vector<double> gamma = epipolar_distances(reference, current, epipolar);
     for (LandmarkCues& c : cues) c.gamma = -1.0;
-    for (std::size_t k = 0; k < gamma.size(); ++k) cues[matched[k]].gamma = gamma[k];
+    for (std::size_t k = 0; k < gamma.size(); ++k) cues[matched[k]].gamma = gamma[k] / cues[matched[k]].scale;
     CrfResult result = label_landmarks(cues, crf);
     for (std::size_t i = 0; i < cues.size(); ++i) {
       if (result.is_dynamic[i]) {
@@ -42,7 +42,9 @@ FrameLabelling label_frame(DynamicMode mode, std::span<LandmarkCues> cues,
   }
   if (uses_semantic(mode)) {
     for (std::size_t i = 0; i < cues.size(); ++i) {
-      if (on_dynamic_class(labels, cues[i].pixel, dynamic_classes)) {
+      const bool on_class = labels.empty() ? cues[i].on_dynamic_class_before
+                                           : on_dynamic_class(labels, cues[i].pixel, dynamic_classes);
+      if (on_class) {
         out.is_dynamic[i] = 1;
         ++out.semantic_rejected;
       }

@@ -20,6 +20,10 @@
 // Du et al.'s mu_beta = 5.4 describes a mature map. Early on (or after a move into new space)
 // every track is short, and beta would call the whole frame dynamic; so, by default, mu_beta is
 // capped by the median beta of the frame's landmarks (a person is a minority of them).
+// Per landmark, it is also capped by beta_possible, the keyframes since the landmark was created:
+// a static landmark made at the newest keyframe has one observation and could not have more. Without
+// this cap, every landmark made in new space looked dynamic until it had aged over mu_beta
+// keyframes (on static TUM fr3 teddy, half of the remaining false rejections had beta <= 2).
 // The confidence c says how far the unary is trusted (the "ground-truth probability" of dense-CRF
 // unaries): P_u(static) = c l + (1 - c)(1 - l), in [1 - c, c]; psi_u(x) = -log P_u(x).
 // With c = 0.7 < static threshold 0.8 no landmark is static from its own cues alone: it takes
@@ -137,7 +141,9 @@ namespace detail {
 
 double unary_static_probability(const LandmarkCues& cues, const CrfOptions& options) {
   const double z_alpha = std::max(0.0, (cues.alpha - options.mu_alpha) / options.sigma_alpha);
-  const double z_beta = std::max(0.0, (options.mu_beta - cues.beta) / options.sigma_beta);
+  const double mu_beta = cues.beta_possible > 0 ? std::min(options.mu_beta, static_cast<double>(cues.beta_possible))
+                                                : options.mu_beta;
+  const double z_beta = std::max(0.0, (mu_beta - cues.beta) / options.sigma_beta);
   const double z_gamma = cues.gamma < 0.0 ? 0.0 : std::max(0.0, (cues.gamma - options.mu_gamma) / options.sigma_gamma);
   const double l = std::exp(-0.5 * (z_alpha * z_alpha + z_beta * z_beta + z_gamma * z_gamma));
   return options.confidence * l + (1.0 - options.confidence) * (1.0 - l);

@@ -1,5 +1,6 @@
 #include "slam/dynamic_hook.h"
 
+#include <algorithm>
 #include <limits>
 
 #include "io/rig.h"
@@ -20,9 +21,14 @@ int DynamicRejector::classify(Frame& frame, const Map& map) {
   }
   const double nan = std::numeric_limits<double>::quiet_NaN();
   std::unordered_map<LandmarkId, Eigen::Vector2d> current;
+  // Live keyframe ids, ascending (std::map order): beta_possible = live keyframes since the first one.
+  std::vector<KeyframeId> keyframe_ids;
+  keyframe_ids.reserve(map.keyframe_count());
+  for (const auto& entry : map.keyframes()) keyframe_ids.push_back(entry.first);
   for (std::size_t i = 0; i < frame.landmarks.size(); ++i) {
     const Landmark* lm = frame.landmarks[i] == kNoId ? nullptr : map.find_landmark(frame.landmarks[i]);
-    if (lm == nullptr) continue;
+    // Pose outliers are wrong matches and already out of the pose: they are no evidence either way.
+    if (lm == nullptr || frame.outlier[i]) continue;
     dynamic::LandmarkCues c;
     double error = 0.0;
     for (const auto& [kf_id, f] : lm->observations) {
@@ -30,16 +36,21 @@ int DynamicRejector::classify(Frame& frame, const Map& map) {
       const Eigen::Vector3d pc = kf.cam_from_world * lm->position;
       if (pc.z() <= 0) continue;
       const Eigen::Vector2d pred(g_.camera.fx * pc.x() / pc.z() + g_.camera.cx, g_.camera.fy * pc.y() / pc.z() + g_.camera.cy);
-      error += (pred - kf.features.points[static_cast<std::size_t>(f)]).norm();
+      const auto feature = static_cast<std::size_t>(f);
+      error += (pred - kf.features.points[feature]).norm() / g_.scales[static_cast<std::size_t>(kf.features.level(feature))];
     }
     c.alpha = lm->observations.empty() ? 0.0 : error / static_cast<double>(lm->observations.size());
     c.beta = static_cast<int>(lm->observations.size());
+    c.beta_possible = static_cast<int>(keyframe_ids.end() - std::lower_bound(keyframe_ids.begin(), keyframe_ids.end(),
+                                                                           lm->first_keyframe));
     c.pixel = frame.features.points[i];
+    c.scale = g_.scales[static_cast<std::size_t>(frame.features.level(i))];
     current[lm->id] = c.pixel;
     Eigen::Vector2d reference_pixel(nan, nan);
     if (ref != nullptr) {
       if (auto it = ref->find(lm->id); it != ref->end()) reference_pixel = it->second;
     }
+    c.on_dynamic_class_before = on_human_.contains(lm->id);
     reference.push_back(reference_pixel);
     cues.push_back(c);
     features.push_back(i);
@@ -51,12 +62,28 @@ int DynamicRejector::classify(Frame& frame, const Map& map) {
 
   const int dynamic_classes[] = {kHuman};
   const dynamic::FrameLabelling labelling = dynamic::label_frame(mode_, cues, reference, frame.labels, dynamic_classes);
+  if (dynamic::uses_semantic(mode_) && !frame.labels.empty()) remember_labels(frame, map, dynamic_classes);
   int rejected = 0;
   for (std::size_t k = 0; k < features.size(); ++k) {
     frame.dynamic[features[k]] = labelling.is_dynamic[k];
     rejected += labelling.is_dynamic[k] ? 1 : 0;
   }
   return rejected;
+}
+
+void DynamicRejector::remember_labels(Frame& frame, const Map& map, std::span<const int> dynamic_classes) {
+  std::erase_if(on_human_, [&](LandmarkId id) { return !map.has_landmark(id); });
+  for (std::size_t i = 0; i < frame.features.size(); ++i) {
+    if (!dynamic::on_dynamic_class(frame.labels, frame.features.points[i], dynamic_classes)) {
+      if (frame.landmarks[i] != kNoId) on_human_.erase(frame.landmarks[i]);
+      continue;
+    }
+    if (frame.landmarks[i] == kNoId) {
+      frame.dynamic[i] = 1;  // no landmark on a person (the keyframe made now skips it)
+    } else if (!frame.outlier[i] && map.has_landmark(frame.landmarks[i])) {
+      on_human_.insert(frame.landmarks[i]);
+    }
+  }
 }
 
 }  // namespace orslam::slam

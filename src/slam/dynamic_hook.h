@@ -4,7 +4,9 @@
 // the observing keyframes), beta (keyframe observations), gamma (epipolar distance
 // against the frame ~10 back) and the semantic labels, labelled by dynamic::label_frame.
 #include <deque>
+#include <span>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "dynamic/dynamic_labelling.h"
 #include "slam/frame.h"
@@ -16,15 +18,22 @@ class DynamicRejector {
  public:
   DynamicRejector(dynamic::DynamicMode mode, const FrameGeometry& geometry, int reference_gap = 10);
 
-  // Sets frame.dynamic for the matched features; returns how many were rejected.
+  // Sets frame.dynamic for the matched features; returns how many were rejected. In semantic
+  // modes, features on human pixels that match no landmark are also set (so that no landmark is
+  // made of them), and frames without labels reuse each landmark's label from the last labelled
+  // frame that saw it.
   int classify(Frame& frame, const Map& map);
 
  private:
+  void remember_labels(Frame& frame, const Map& map, std::span<const int> dynamic_classes);
   dynamic::DynamicMode mode_;
   FrameGeometry g_;
   int reference_gap_;
   // Recent frames: landmark -> pixel where it was matched.
   std::deque<std::pair<std::uint64_t, std::unordered_map<LandmarkId, Eigen::Vector2d>>> history_;
+  // Landmarks on human pixels in the last labelled frame that saw them (labels arrive on some
+  // frames only); a landmark leaves when a labelled frame sees it elsewhere or the map erases it.
+  std::unordered_set<LandmarkId> on_human_;
 };
 
 }  // namespace orslam::slam

@@ -26,7 +26,7 @@ struct TrackingOptions {
   int min_inliers_after_relocalization = 50;
   int keyframe_max_frames = 30;     // a keyframe at least every this many frames (1 s at 30 Hz) if needed
   double time_jump = 0.5;           // seconds between frames beyond which the motion model is dropped
-  std::string dynamic_mode = "none";  // none | semantic | crf | crf+semantic
+  std::string dynamic_mode = "crf+semantic";  // none | semantic | crf | crf+semantic (issue 7)
 
   void validate() const;
 };

@@ -56,6 +56,35 @@ TEST(LabelFrame, SemanticRejectsTheFeaturesOnPeople) {
   EXPECT_EQ(out.crf_rejected, 0);
 }
 
+TEST(LabelFrame, SemanticRuleRemembersLabelsOnFramesWithout) {
+  const auto views = synthetic::make_two_views(2, 200, 0, true);
+  auto cues = landmarks_of(views);
+  for (std::size_t i = 0; i < cues.size(); i += 3) cues[i].on_dynamic_class_before = true;
+  // No labels for this frame: the landmarks' earlier labels decide.
+  const FrameLabelling without = label_frame(DynamicMode::semantic, cues, {}, cv::Mat(), kDynamicClasses);
+  for (std::size_t i = 0; i < cues.size(); ++i) EXPECT_EQ(without.is_dynamic[i], i % 3 == 0 ? 1 : 0) << i;
+  EXPECT_EQ(without.semantic_rejected, static_cast<int>((cues.size() + 2) / 3));
+  // With labels, the labels of this frame decide.
+  const FrameLabelling with = label_frame(DynamicMode::semantic, cues, {}, labels_with_person(), kDynamicClasses);
+  for (std::size_t i = 0; i < cues.size(); ++i) {
+    const long col = std::lround(cues[i].pixel.x()), row = std::lround(cues[i].pixel.y());
+    EXPECT_EQ(with.is_dynamic[i], col >= 0 && col < 160 && row >= 0 && row < 480 ? 1 : 0) << i;
+  }
+  // The CRF alone ignores them.
+  const FrameLabelling crf = label_frame(DynamicMode::crf, cues, {}, cv::Mat(), kDynamicClasses);
+  EXPECT_EQ(crf.semantic_rejected, 0);
+}
+
+TEST(LabelFrame, GammaIsInLevelZeroPixels) {
+  const auto views = synthetic::make_two_views(3, 300, 0, true);
+  auto level0 = landmarks_of(views);
+  auto coarse = level0;
+  for (LandmarkCues& c : coarse) c.scale = 2.0;
+  label_frame(DynamicMode::crf, level0, views.reference, cv::Mat(), kDynamicClasses);
+  label_frame(DynamicMode::crf, coarse, views.reference, cv::Mat(), kDynamicClasses);
+  for (std::size_t i = 0; i < level0.size(); ++i) EXPECT_DOUBLE_EQ(coarse[i].gamma, level0[i].gamma / 2.0) << i;
+}
+
 TEST(LabelFrame, CrfGetsGammaForMatchedFeaturesOnly) {
   const auto views = synthetic::make_two_views(3, 300, 0, true);
   auto cues = landmarks_of(views);

@@ -70,6 +70,18 @@ TEST(Unary, MonotoneInEachCue) {
   }
 }
 
+TEST(Unary, YoungLandmarkIsJudgedByTheKeyframesItCouldHave) {
+  const CrfOptions o;
+  const double mature = detail::unary_static_probability(cues(1.0, 10, 0.1), o);
+  LandmarkCues young = cues(1.0, 1, 0.1);
+  const double unknown_age = detail::unary_static_probability(young, o);
+  young.beta_possible = 1;  // made at the newest keyframe: one observation is all it can have
+  EXPECT_DOUBLE_EQ(detail::unary_static_probability(young, o), mature);
+  EXPECT_LT(unknown_age, 0.5);
+  young.beta_possible = 20;  // twenty keyframes old and seen once: beta speaks against it again
+  EXPECT_DOUBLE_EQ(detail::unary_static_probability(young, o), unknown_age);
+}
+
 // Worst precision and recall of the dynamic label over seeds 1..10.
 synthetic::PrecisionRecall worst_over_seeds(const SyntheticOptions& scene, const CrfOptions& crf) {
   synthetic::PrecisionRecall worst{1.0, 1.0};
