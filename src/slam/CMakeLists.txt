@@ -6,3 +6,7 @@ target_compile_definitions(orslam_slam PRIVATE ORSLAM_DEFAULT_VOCABULARY="${PROJ
 orslam_add_test(slam
   SOURCES tests/test_pose_optimizer.cpp tests/test_optimization.cpp tests/test_tum_regression.cpp tests/test_bad_input.cpp
   DEPS orslam_slam)
+# Dynamic landmark rejection end to end on a simulated sequence (issue 7).
+orslam_add_test(slam_dynamic
+  SOURCES tests/test_dynamic_person.cpp
+  DEPS orslam_slam orslam_sim orslam_eval)

@@ -1,0 +1,113 @@
+// End to end (issue 7): people walk across the BASE camera's view of a small simulated OR
+// sequence; SLAM with --dynamic crf+semantic rejects the landmarks on them and keeps its ATE
+// bound, with labels on every frame and with labels on every 5th frame only (the pipeline runs
+// the segmentation network on some frames), while --dynamic none rejects nothing.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <map>
+#include <string>
+
+#include <unistd.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include "eval/ate.h"
+#include "io/images.h"
+#include "io/rig.h"
+#include "sim/simulate.h"
+#include "slam/system.h"
+
+namespace orslam::slam {
+namespace {
+
+constexpr int kFrames = 90;
+constexpr double kAteBoundM = 0.010;  // issue 7: crf+semantic at most 10 mm with people in view
+
+// 90 frames at 320x240 with eight people (the dynamic preset walks them across the view).
+const std::filesystem::path& sequence() {
+  static const std::filesystem::path dir = [] {
+    sim::SimOptions o;
+    o.preset = "dynamic";
+    o.people = 8;
+    o.frames = kFrames;
+    o.width = 320;
+    o.height = 240;
+    o.seed = 11;
+    o.quiet = true;
+    o.texture_dir = std::filesystem::path(ORSLAM_SHARED_DATA) / "textures";
+    const auto out = std::filesystem::path(ORSLAM_TEST_TMP) / ("dynamic_person_" + std::to_string(::getpid()));
+    std::filesystem::remove_all(out);
+    sim::simulate(o, out);
+    return out;
+  }();
+  return dir;
+}
+
+struct RunResult {
+  double ate_m = 0.0;
+  int rejected = 0;                  // landmarks, all frames
+  int rejected_unlabelled = 0;       // on frames given no labels
+  std::map<std::uint64_t, int> rejected_per_frame;
+};
+
+// labels_every: labels on frames i % labels_every == 0 (0 = none).
+RunResult run_slam(const std::string& mode, int labels_every) {
+  const RigSequence seq = open_rig_sequence(sequence());
+  const RigCameraStream& stream = seq.stream("base");
+  SlamOptions options;
+  options.sequential = true;
+  options.tracking.dynamic_mode = mode;
+  options.tracking.min_init_features = 150;  // a 320x240 image has fewer than the default 500
+  System system(options, stream.camera.intrinsics);
+  RunResult out;
+  for (std::size_t i = 0; i < stream.frames.size(); ++i) {
+    const RgbdFrame& f = stream.frames[i];
+    FrameInput in;
+    in.index = i;
+    in.timestamp = f.timestamp;
+    cv::cvtColor(read_color_image(f.rgb), in.gray, cv::COLOR_BGR2GRAY);
+    in.depth = read_depth_image(f.depth);
+    const bool labelled = labels_every > 0 && i % static_cast<std::size_t>(labels_every) == 0;
+    if (labelled) in.labels = read_label_image(f.labels);
+    const FrameRecord& r = system.process(in);
+    out.rejected += r.dynamic_rejected;
+    if (!labelled) out.rejected_unlabelled += r.dynamic_rejected;
+    out.rejected_per_frame[i] = r.dynamic_rejected;
+  }
+  system.finish();
+  out.ate_m = compute_ate(stream.ground_truth, system.trajectory()).error.rmse;
+  return out;
+}
+
+TEST(DynamicPerson, CrfSemanticRejectsThePeopleAndKeepsTheBound) {
+  // The premise: people cover a good part of the view in many frames.
+  const RigSequence seq = open_rig_sequence(sequence());
+  int crowded = 0;
+  for (const RgbdFrame& f : seq.stream("base").frames) {
+    const cv::Mat labels = read_label_image(f.labels);
+    crowded += static_cast<std::size_t>(cv::countNonZero(labels == kHuman)) > labels.total() / 10 ? 1 : 0;
+  }
+  ASSERT_GT(crowded, kFrames / 3);
+
+  const RunResult none = run_slam("none", 1);
+  const RunResult both = run_slam("crf+semantic", 1);
+  EXPECT_EQ(none.rejected, 0);
+  EXPECT_GT(both.rejected, kFrames);  // more than one landmark a frame on average
+  EXPECT_LT(both.ate_m, kAteBoundM);
+  EXPECT_LE(both.ate_m, 1.2 * none.ate_m + 0.001);
+}
+
+TEST(DynamicPerson, SemanticRuleHoldsBetweenLabelledFrames) {
+  const RunResult every = run_slam("semantic", 1);
+  const RunResult fifth = run_slam("semantic", 5);
+  // Landmarks seen on people stay rejected on the four frames in five without labels...
+  EXPECT_GT(fifth.rejected_unlabelled, fifth.rejected / 2);
+  // ...so the rule keeps most of its rejections and its accuracy.
+  EXPECT_GT(fifth.rejected, every.rejected / 2);
+  EXPECT_LT(fifth.ate_m, kAteBoundM);
+  EXPECT_LE(fifth.ate_m, 1.5 * every.ate_m + 0.001);
+}
+
+}  // namespace
+}  // namespace orslam::slam
