@@ -1,8 +1,9 @@
 #pragma once
 // Dynamic landmark rejection in tracking (issue 7; DESIGN.md "Dynamic landmarks"): per
-// frame, for the matched landmarks, the LC-CRF cues alpha (mean reprojection error over
-// the observing keyframes), beta (keyframe observations), gamma (epipolar distance
-// against the frame ~10 back) and the semantic labels, labelled by dynamic::label_frame.
+// frame, for the matched landmarks that pose optimization kept (outliers are wrong matches),
+// the LC-CRF cues alpha (mean reprojection error over the observing keyframes, level-0 pixels),
+// beta (keyframe observations, and the keyframes since the landmark was made), gamma (epipolar
+// distance against the frame ~10 back) and the semantic labels, labelled by dynamic::label_frame.
 #include <deque>
 #include <span>
 #include <unordered_map>
