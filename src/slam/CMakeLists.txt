@@ -8,3 +8,7 @@ orslam_add_test(slam
           tests/test_matcher.cpp tests/test_triangulation.cpp tests/test_loop_consistency.cpp
           tests/test_loop_closer.cpp
   DEPS orslam_slam)
+# Dynamic landmark rejection end to end on a simulated sequence (issue 7).
+orslam_add_test(slam_dynamic
+  SOURCES tests/test_dynamic_person.cpp
+  DEPS orslam_slam orslam_sim orslam_eval)
