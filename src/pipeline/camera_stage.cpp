@@ -99,6 +99,23 @@ slam::FrameInput load_slam_frame(const RgbdFrame& f, std::uint64_t index, int wi
 
 namespace {
 
+// One camera's segmenter, used by the tracking thread (labels for semantic dynamic
+// rejection) and by the keyframe worker: a network is not safe to run from two
+// threads at once.
+class SharedSegmenter {
+ public:
+  explicit SharedSegmenter(Segmenter& segmenter) : segmenter_(segmenter) {}
+  cv::Mat segment(const RgbdFrame& frame, const cv::Size& size) {
+    const SegmenterInput input = load_segmenter_input(frame, segmenter_.needs(), size);
+    std::lock_guard lock(mutex_);
+    return segmenter_.segment(input);
+  }
+
+ private:
+  Segmenter& segmenter_;
+  std::mutex mutex_;
+};
+
 // A keyframe as tracking made it, for the semantic map.
 struct NewKeyframe {
   std::size_t index = 0;
@@ -109,7 +126,7 @@ struct NewKeyframe {
 // Segmentation, refinement and Algorithm 1 for one keyframe.
 class KeyframeIntegrator {
  public:
-  KeyframeIntegrator(const RigCameraStream& stream, const PipelineOptions& options, Segmenter& segmenter,
+  KeyframeIntegrator(const RigCameraStream& stream, const PipelineOptions& options, SharedSegmenter& segmenter,
                      CameraResult& result)
       : stream_(stream),
         options_(options),
@@ -132,7 +149,7 @@ class KeyframeIntegrator {
     }
     const auto seg_start = std::chrono::steady_clock::now();
     if (kf.labels.empty()) {
-      kf.labels = segmenter_.segment(load_segmenter_input(frame, segmenter_.needs(), cv::Size(camera.width, camera.height)));
+      kf.labels = segmenter_.segment(frame, cv::Size(camera.width, camera.height));
     }
     s.table_mask = refine_mask(kf.labels, options_.segmenter.refinement) == kOrTable;
     s.segment_ms = ms_since(seg_start);
@@ -148,7 +165,7 @@ class KeyframeIntegrator {
  private:
   const RigCameraStream& stream_;
   const PipelineOptions& options_;
-  Segmenter& segmenter_;
+  SharedSegmenter& segmenter_;
   CameraResult& result_;
   recon::SemanticMap map_;
   std::shared_ptr<const recon::Points> cloud_;
@@ -215,8 +232,9 @@ CameraResult run_camera(const RigCameraStream& stream, const PipelineOptions& op
   const CameraIntrinsics& intrinsics = stream.camera.intrinsics;
   const int width = intrinsics.camera.width, height = intrinsics.camera.height;
   const cv::Size size(width, height);
-  // Semantic dynamic rejection reads labels of every frame: the sequence's own when
-  // the segmenter is the ground truth, otherwise the segmenter's (run on every frame).
+  // Semantic dynamic rejection reads labels: the sequence's own on every frame when
+  // the segmenter is the ground truth, otherwise the segmenter's on every
+  // semantic_label_stride-th frame.
   const bool semantic = needs_labels(options.slam.tracking.dynamic_mode);
   const bool labels_from_files = semantic && segmenter.name() == "ground-truth";
   const bool labels_from_segmenter = semantic && !labels_from_files;
@@ -227,14 +245,16 @@ CameraResult run_camera(const RigCameraStream& stream, const PipelineOptions& op
   if (options.sequential) slam_options.sequential = true;
   auto slam_start = std::chrono::steady_clock::now();
   slam::System system(slam_options, intrinsics);
-  KeyframeIntegrator integrator(stream, options, segmenter, result);
+  SharedSegmenter shared_segmenter(segmenter);
+  KeyframeIntegrator integrator(stream, options, shared_segmenter, result);
   std::optional<KeyframeWorker> worker;
   if (!slam_options.sequential) worker.emplace(integrator);
   auto feed = [&](std::pair<slam::FrameInput, double> item) {
     result.read_ms.push_back(item.second);
-    if (labels_from_segmenter && item.first.problem.empty()) {
+    if (labels_from_segmenter && item.first.problem.empty() &&
+        item.first.index % static_cast<std::uint64_t>(options.semantic_label_stride) == 0) {
       const RgbdFrame& f = stream.frames[item.first.index];
-      item.first.labels = segmenter.segment(load_segmenter_input(f, segmenter.needs(), size));
+      item.first.labels = shared_segmenter.segment(f, size);
     }
     const slam::FrameRecord& record = system.process(item.first);
     if (record.tracked && record.new_keyframe) {

@@ -35,6 +35,7 @@ void PipelineOptions::validate() const {
   semantic_map.validate();
   fusion.validate();
   if (fusion_every_keyframes < 1) throw ConfigError("fusion.every_keyframes must be >= 1");
+  if (semantic_label_stride < 1) throw ConfigError("semantic_label_stride must be >= 1");
   table.validate();
   reprojection.validate();
   evaluation.validate();
@@ -77,6 +78,7 @@ PipelineOptions read_pipeline_options(const std::filesystem::path& file) {
     read_key(e, "truth_tolerance", o.evaluation.truth_tolerance, file, "evaluation.");
     read_key(e, "truth_frame_stride", o.evaluation.truth_frame_stride, file, "evaluation.");
   }
+  read_key(root, "semantic_label_stride", o.semantic_label_stride, file, "");
   read_key(root, "sequential", o.sequential, file, "");
   o.reprojection.point_spacing = o.semantic_map.voxel_grid.voxel_size;
   try {
@@ -117,6 +119,7 @@ YAML::Node pipeline_options_to_yaml(const PipelineOptions& o) {
   root["evaluation"]["dice_stride"] = o.evaluation.dice_stride;
   root["evaluation"]["truth_tolerance"] = o.evaluation.truth_tolerance;
   root["evaluation"]["truth_frame_stride"] = o.evaluation.truth_frame_stride;
+  root["semantic_label_stride"] = o.semantic_label_stride;
   root["sequential"] = o.sequential;
   return root;
 }
