@@ -10,6 +10,7 @@
 
 #include "geometry/camera.h"
 #include "recon/point_cloud.h"
+#include "geometry/testing/vga_camera.h"
 
 namespace orslam::bench {
 
@@ -34,15 +35,7 @@ inline recon::Points table_cloud(std::size_t n, unsigned seed = 1) {
   return points;
 }
 
-inline PinholeCamera vga_camera() {
-  PinholeCamera camera;
-  camera.width = 640;
-  camera.height = 480;
-  camera.fx = camera.fy = 525.0;
-  camera.cx = 319.5;
-  camera.cy = 239.5;
-  return camera;
-}
+using orslam::test::vga_camera;
 
 struct Keyframe {
   cv::Mat depth;  // CV_16UC1 mm

@@ -9,6 +9,7 @@
 
 #include "geometry/camera.h"
 #include "recon/point_cloud.h"
+#include "geometry/testing/vga_camera.h"
 
 namespace orslam::recon::testing {
 
@@ -45,15 +46,7 @@ struct Box {
   }
 };
 
-inline PinholeCamera vga_camera() {
-  PinholeCamera camera;
-  camera.width = 640;
-  camera.height = 480;
-  camera.fx = camera.fy = 525.0;
-  camera.cx = 319.5;
-  camera.cy = 239.5;
-  return camera;
-}
+using orslam::test::vga_camera;
 
 // Depth (CV_16UC1 mm) and mask (255 on the box) of a box seen by camera at world_from_cam.
 inline void render_box(const Box& box, const PinholeCamera& camera, const Pose& world_from_cam, cv::Mat& depth,

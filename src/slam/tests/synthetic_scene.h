@@ -12,21 +12,14 @@
 #include "features/orb_extractor.h"
 #include "slam/frame.h"
 #include "slam/map.h"
+#include "geometry/testing/vga_camera.h"
 
 namespace orslam::slam::test {
 
-inline PinholeCamera synthetic_camera() {
-  PinholeCamera c;
-  c.width = 640;
-  c.height = 480;
-  c.fx = c.fy = 525.0;
-  c.cx = 319.5;
-  c.cy = 239.5;
-  return c;
-}
+using orslam::test::vga_camera;
 
 inline FrameGeometry synthetic_geometry() {
-  const PinholeCamera camera = synthetic_camera();
+  const PinholeCamera camera = vga_camera();
   const double bf = 40.0;
   return FrameGeometry::make(camera, 1000.0, bf, 40.0 * bf / camera.fx, features::OrbExtractor{});
 }
