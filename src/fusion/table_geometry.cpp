@@ -46,11 +46,11 @@ std::vector<std::uint32_t> plane_inliers(const recon::Points& points, const Plan
   return inliers;
 }
 
-// The table as an object: the points linked to the top plane's largest connected
-// part through chains of points less than about `gap` apart (cells of size gap and
-// their 26 neighbours). Leaves out whatever else the cloud holds: a stray patch of
-// floor, a person's arm, another plane at the same height.
-std::vector<std::uint32_t> table_object(const recon::Points& points, const std::vector<std::uint32_t>& top, double gap) {
+// The table as an object: the largest set of points linked through chains of points
+// less than about `gap` apart (cells of size gap and their 26 neighbours). Leaves
+// out whatever else the cloud holds: a stray patch of floor, a person's arm,
+// another plane at the same height.
+recon::Points largest_object(const recon::Points& points, double gap) {
   const auto inverse = static_cast<float>(1.0 / gap);
   recon::VoxelIndex index(points.size() / 4);
   std::vector<Eigen::Vector3i> cells;
@@ -77,13 +77,13 @@ std::vector<std::uint32_t> table_object(const recon::Points& points, const std::
       }
     }
   }
-  std::map<std::uint32_t, std::size_t> top_count;
-  for (std::uint32_t i : top) ++top_count[root(cell_of[i])];
-  const auto largest = std::max_element(top_count.begin(), top_count.end(),
-                                        [](const auto& a, const auto& b) { return a.second < b.second; });
-  std::vector<std::uint32_t> object;
+  std::map<std::uint32_t, std::size_t> size;
+  for (std::uint32_t i = 0; i < points.size(); ++i) ++size[root(cell_of[i])];
+  const auto largest = std::max_element(size.begin(), size.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
+  recon::Points object;
+  object.reserve(largest->second);
   for (std::uint32_t i = 0; i < points.size(); ++i) {
-    if (root(cell_of[i]) == largest->first) object.push_back(i);
+    if (root(cell_of[i]) == largest->first) object.push_back(points[i]);
   }
   return object;
 }
@@ -127,8 +127,12 @@ void TableGeometryOptions::validate() const {
   if (!(object_gap > 0.0)) throw ConfigError(fmt::format("object_gap = {} must be positive", object_gap));
 }
 
-TableGeometry estimate_table_geometry(const recon::Points& points, const TableGeometryOptions& options) {
+TableGeometry estimate_table_geometry(const recon::Points& cloud, const TableGeometryOptions& options) {
   options.validate();
+  if (cloud.size() < options.min_plane_points) {
+    throw DegenerateInputError(fmt::format("table geometry: {} points, need at least {}", cloud.size(), options.min_plane_points));
+  }
+  const recon::Points points = largest_object(cloud, options.object_gap);
   if (points.size() < options.min_plane_points) {
     throw DegenerateInputError(fmt::format("table geometry: {} points, need at least {}", points.size(), options.min_plane_points));
   }
@@ -232,20 +236,19 @@ TableGeometry estimate_table_geometry(const recon::Points& points, const TableGe
   for (std::uint32_t i : inliers) squared += best.distance(points[i]) * best.distance(points[i]);
   table.plane_rmse = std::sqrt(squared / static_cast<double>(inliers.size()));
 
-  // In-plane axes from the PCA of the table object's points projected onto the plane
-  // (the top may be partly covered, e.g. by a draped patient); extents along the
-  // normal and in the plane from all of the object's points.
-  const std::vector<std::uint32_t> object = table_object(points, inliers, options.object_gap);
+  // In-plane axes from the PCA of the object's points projected onto the plane (the
+  // top may be partly covered, e.g. by a draped patient); extents along the normal
+  // and in the plane from all of them.
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (std::uint32_t i : object) mean += points[i].cast<double>();
-  mean /= static_cast<double>(object.size());
+  for (const auto& p : points) mean += p.cast<double>();
+  mean /= static_cast<double>(points.size());
   mean -= best.normal * best.distance(mean.cast<float>());  // onto the top plane
   const Eigen::Vector3d helper = std::abs(best.normal.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
   const Eigen::Vector3d e1 = best.normal.cross(helper).normalized();
   const Eigen::Vector3d e2 = best.normal.cross(e1);
   Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
-  for (std::uint32_t i : object) {
-    const Eigen::Vector3d d = points[i].cast<double>() - mean;
+  for (const auto& p : points) {
+    const Eigen::Vector3d d = p.cast<double>() - mean;
     const Eigen::Vector2d q(d.dot(e1), d.dot(e2));
     covariance += q * q.transpose();
   }
@@ -255,8 +258,8 @@ TableGeometry estimate_table_geometry(const recon::Points& points, const TableGe
   const Eigen::Vector3d y_axis = best.normal.cross(x_axis);
   Eigen::Vector3d low = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   Eigen::Vector3d high = -low;
-  for (std::uint32_t i : object) {
-    const Eigen::Vector3d d = points[i].cast<double>() - mean;
+  for (const auto& p : points) {
+    const Eigen::Vector3d d = p.cast<double>() - mean;
     const Eigen::Vector3d q(d.dot(x_axis), d.dot(y_axis), d.dot(best.normal));
     low = low.cwiseMin(q);
     high = high.cwiseMax(q);

@@ -1,13 +1,13 @@
 #pragma once
 // Table geometry for navigation, from the fused cloud in the robot-base frame: the
-// top plane (with the up direction: the broadest level in a histogram of heights;
-// without: RANSAC; then a least-squares refit on its inliers), the table
-// object (the points connected to the top's largest part: stray points elsewhere in
-// the cloud do not stretch the box), an oriented bounding box aligned with the plane
-// (PCA of the object's points projected onto it gives the long axis; extents from all
-// of them, so drapes and a patient on the table count), and the table's pose
-// base_from_table (origin on the top plane above the box centre, z up along the plane
-// normal, x along the long side).
+// table object (the cloud's largest connected part: stray points elsewhere, such as
+// a patch of floor the network took for table, neither pick the plane nor stretch
+// the box), its top plane (with the up direction: the broadest level in a histogram
+// of heights; without: RANSAC; then a least-squares refit on its inliers), an
+// oriented bounding box aligned with the plane (PCA of the object's points projected
+// onto it gives the long axis; extents from all of them, so drapes and a patient on
+// the table count), and the table's pose base_from_table (origin on the top plane
+// above the box centre, z up along the plane normal, x along the long side).
 #include <cstdint>
 #include <optional>
 

@@ -50,21 +50,27 @@ TEST(TableGeometry, StrayPatchesDoNotStretchTheBox) {
 
 TEST(TableGeometry, TheTopIsTheBroadestLevelNotTheMostPopulated) {
   // A patient covers the middle of the top; the uncovered rim holds fewer points than
-  // the patient's top and than the pedestal's foot below (sampled more densely).
+  // the patient's top (joined to it by the patient's sides) and than a floor-level
+  // patch below (sampled more densely, not joined: not part of the table).
   const auto at = [](double z) { return make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.0, 0.0, z)); };
+  const unsigned sides = testing::kMinusX | testing::kPlusX | testing::kMinusY | testing::kPlusY;
   recon::Points points;
-  for (const Eigen::Vector3f& p : recon::transform_points(at(0.9), testing::box_faces(2.0, 0.6, 0.1, testing::kTop, 0.01, 0.002f))) {
-    if (std::abs(p.x()) > 0.73f || std::abs(p.y()) > 0.22f) points.push_back(p);
+  for (const Eigen::Vector3f& p : recon::transform_points(at(0.9), testing::box_faces(2.0, 0.6, 0.3, testing::kTop | sides, 0.01, 0.002f))) {
+    if (std::abs(p.z() - 0.9f) > 0.01f || std::abs(p.x()) > 0.73f || std::abs(p.y()) > 0.22f) points.push_back(p);
   }
-  const std::size_t rim = points.size();
-  for (const auto& [z, l, w, spacing] : {std::tuple{1.06, 1.45, 0.42, 0.01}, std::tuple{0.12, 0.9, 0.55, 0.007}}) {
-    const recon::Points part = recon::transform_points(at(z), testing::box_faces(l, w, 0.1, testing::kTop, spacing, 0.002f));
-    EXPECT_GT(part.size(), rim);
+  std::size_t rim = 0;
+  for (const auto& p : points) rim += std::abs(p.z() - 0.9f) <= 0.01f;
+  const auto add = [&](double z, double l, double w, double h, unsigned faces, double spacing) {
+    const recon::Points part = recon::transform_points(at(z), testing::box_faces(l, w, h, faces, spacing, 0.002f));
     points.insert(points.end(), part.begin(), part.end());
-  }
+    return part.size();
+  };
+  EXPECT_GT(add(1.06, 1.45, 0.42, 0.16, testing::kTop | sides, 0.01), rim);  // the patient
+  EXPECT_GT(add(0.12, 0.9, 0.55, 0.12, testing::kTop, 0.007), rim);          // the patch
   const TableGeometry table = estimate_table_geometry(points);
   EXPECT_NEAR(-table.offset, 0.9, 0.005);
   EXPECT_NEAR(table.size.x(), 2.0, 0.02);
+  EXPECT_NEAR(table.size.z(), 1.06 - 0.6, 0.02);  // patient's top to the sides' lower edge
 }
 
 TEST(TableGeometry, WithoutUpTheLargestPlaneWinsAndFacesAwayFromTheBody) {
