@@ -69,14 +69,15 @@ void add_label_votes(const Points& points_world, const Normals& normals_world, c
     if (!(measured > 0.0f)) continue;
     const double tolerance = options.depth_tolerance + options.depth_tolerance_quadratic * p.z() * p.z();
     LabelVotes& vote = votes[i];
+    const auto add = [](std::uint16_t& count) { count = static_cast<std::uint16_t>(std::min<int>(count + 1, 0xFFFF)); };
     if (std::abs(measured - p.z()) <= tolerance) {
       if (mask.at<std::uint8_t>(v, u) != 0) {
-        vote.table = static_cast<std::uint16_t>(std::min<int>(vote.table + 1, 0xFFFF));
+        add(vote.table);
       } else if (near_mask.at<std::uint8_t>(v, u) == 0) {
-        vote.other = static_cast<std::uint16_t>(std::min<int>(vote.other + 1, 0xFFFF));
+        add(vote.other);
       }
     } else if (nearest.at<float>(v, u) > p.z() + tolerance && std::isfinite(nearest.at<float>(v, u))) {
-      vote.other = static_cast<std::uint16_t>(std::min<int>(vote.other + 1, 0xFFFF));
+      add(vote.other);
     }
   }
 }

@@ -122,12 +122,16 @@ std::size_t SemanticMap::remove_contradicted(const cv::Mat& depth, const cv::Mat
   add_label_votes(points_, normals_, projector_.camera(), world_from_cam.inverse(), depth, projector_.depth_scale(), mask,
                   options_.label_evidence, votes_);
   std::vector<std::uint8_t> keep(points_.size(), 1);
+  for (std::size_t i = 0; i < points_.size(); ++i) keep[i] = votes_[i].contradicted() ? 0 : 1;
+  return keep_voxels(keep);
+}
+
+std::size_t SemanticMap::keep_voxels(const std::vector<std::uint8_t>& keep) {
   std::size_t removed = 0;
   for (std::size_t i = 0; i < points_.size(); ++i) {
-    if (!votes_[i].contradicted()) continue;
-    keep[i] = 0;
+    if (keep[i]) continue;
     ++removed;
-    changes_.push_back(points_[i]);  // its neighbours' statistics change
+    changes_.push_back(points_[i]);  // its neighbours' statistics change at the next keyframe
   }
   if (removed == 0) return 0;
   map_.keep(keep);
@@ -231,16 +235,8 @@ KeyframeUpdate SemanticMap::integrate_voxels(const VoxelAccumulator& frame, cons
       &dirty);
   for (std::uint8_t d : dirty) update.outlier_recomputed += d;
   const OutlierRemovalResult outliers = classify_outliers(mean_distance_, options_.outlier_removal.std_ratio);
-  for (std::size_t i = 0; i < merged.size(); ++i) {
-    if (!outliers.inlier[i]) changes_.push_back(merged[i]);
-  }
-  map_.keep(outliers.inlier);
-  points_ = select(merged, outliers.inlier);
-  normals_ = select(normals_, outliers.inlier);
-  mean_distance_ = select(mean_distance_, outliers.inlier);
-  kth_distance_ = select(kth_distance_, outliers.inlier);
-  reference_ = select(reference_, outliers.inlier);
-  votes_ = select(votes_, outliers.inlier);
+  points_ = merged;
+  update.outliers_removed = keep_voxels(outliers.inlier);
   // R: the 95th percentile of the k-th distances; the few larger ones are recomputed every time.
   if (!kth_distance_.empty()) {
     std::vector<float> sorted = kth_distance_;
@@ -249,7 +245,6 @@ KeyframeUpdate SemanticMap::integrate_voxels(const VoxelAccumulator& frame, cons
     change_radius_ = std::max(sorted[at], static_cast<float>(options_.voxel_grid.voxel_size));
   }
   tree_ = std::make_unique<KdTree>(points_);
-  update.outliers_removed = merged.size() - points_.size();
   update.map_points = points_.size();
   update.outlier_ms = ms_since(outlier_start);
   update.total_ms = update.back_project_ms + ms_since(start);

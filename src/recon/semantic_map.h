@@ -86,6 +86,9 @@ class SemanticMap {
                                   const cv::Mat& depth, const cv::Mat& mask);
   // Adds the keyframe's votes and removes the voxels they contradict.
   std::size_t remove_contradicted(const cv::Mat& depth, const cv::Mat& mask, const Pose& world_from_cam);
+  // Keeps the voxels flagged non-zero in every per-voxel array (aligned with map_);
+  // the removed ones go to changes_. Returns how many were removed.
+  std::size_t keep_voxels(const std::vector<std::uint8_t>& keep);
 
   // Marks the voxels whose neighbourhood may have changed (see the header comment).
   std::vector<std::uint8_t> dirty_voxels(const Points& merged, std::size_t old_size,
