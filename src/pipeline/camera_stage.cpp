@@ -121,6 +121,7 @@ struct NewKeyframe {
   std::size_t index = 0;
   Pose world_from_cam = Pose::Identity();
   cv::Mat labels;  // the segmenter's output when it already ran on this frame
+  cv::Mat depth;   // as decoded for tracking (empty: read from the file)
 };
 
 // Segmentation, refinement and Algorithm 1 for one keyframe.
@@ -142,10 +143,13 @@ class KeyframeIntegrator {
     s.frame_index = kf.index;
     s.timestamp = frame.timestamp;
     s.world_from_cam = kf.world_from_cam;
-    try {
-      s.depth = read_depth_image(frame.depth, camera.width, camera.height);
-    } catch (const Error&) {
-      return;  // SLAM reported the frame; nothing to integrate
+    s.depth = kf.depth;
+    if (s.depth.empty()) {
+      try {
+        s.depth = read_depth_image(frame.depth, camera.width, camera.height);
+      } catch (const Error&) {
+        return;  // SLAM reported the frame; nothing to integrate
+      }
     }
     const auto seg_start = std::chrono::steady_clock::now();
     if (kf.labels.empty()) {
@@ -259,7 +263,7 @@ CameraResult run_camera(const RigCameraStream& stream, const PipelineOptions& op
     const slam::FrameRecord& record = system.process(item.first);
     if (record.tracked && record.new_keyframe) {
       NewKeyframe kf{static_cast<std::size_t>(item.first.index), record.world_from_cam,
-                     labels_from_segmenter ? item.first.labels : cv::Mat()};
+                     labels_from_segmenter ? item.first.labels : cv::Mat(), item.first.depth};
       if (worker) {
         worker->push(std::move(kf));
       } else {
