@@ -5,6 +5,7 @@
 #include <limits>
 #include <map>
 #include <random>
+#include <utility>
 
 #include <Eigen/Eigenvalues>
 #include <fmt/format.h>
@@ -88,11 +89,17 @@ recon::Points largest_object(const recon::Points& points, double gap) {
   return object;
 }
 
+// Two unit vectors spanning the plane normal to `normal` (with it, a right-handed frame).
+std::pair<Eigen::Vector3d, Eigen::Vector3d> in_plane_axes(const Eigen::Vector3d& normal) {
+  const Eigen::Vector3d helper = std::abs(normal.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d e1 = normal.cross(helper).normalized();
+  return {e1, normal.cross(e1)};
+}
+
 // Area spanned by the points (indices) in the plane normal to `normal`: the product
 // of their 2nd-98th percentile extents along their principal axes in that plane.
 double span_area(const recon::Points& points, const std::vector<std::uint32_t>& indices, const Eigen::Vector3d& normal) {
-  const Eigen::Vector3d helper = std::abs(normal.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
-  const Eigen::Vector3d e1 = normal.cross(helper).normalized(), e2 = normal.cross(e1);
+  const auto [e1, e2] = in_plane_axes(normal);
   std::vector<Eigen::Vector2d> q;
   q.reserve(indices.size());
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
@@ -243,9 +250,7 @@ TableGeometry estimate_table_geometry(const recon::Points& cloud, const TableGeo
   for (const auto& p : points) mean += p.cast<double>();
   mean /= static_cast<double>(points.size());
   mean -= best.normal * best.distance(mean.cast<float>());  // onto the top plane
-  const Eigen::Vector3d helper = std::abs(best.normal.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
-  const Eigen::Vector3d e1 = best.normal.cross(helper).normalized();
-  const Eigen::Vector3d e2 = best.normal.cross(e1);
+  const auto [e1, e2] = in_plane_axes(best.normal);
   Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
   for (const auto& p : points) {
     const Eigen::Vector3d d = p.cast<double>() - mean;
