@@ -82,7 +82,8 @@ Grid build_grid(const Points& points, float cell_size) {
 
 }  // namespace
 
-void for_each_knn(const Points& points, std::size_t k, const KnnVisitor& visit, const std::vector<std::uint8_t>* only) {
+void for_each_knn(const Points& points, std::size_t k, const KnnVisitor& visit, const std::vector<std::uint8_t>* only,
+                  const KdTree* tree) {
   const std::size_t n = points.size();
   const auto wanted = [&](std::size_t i) { return only == nullptr || (*only)[i] != 0; };
   const std::size_t k_eff = n == 0 ? 0 : std::min(k, n - 1);
@@ -99,10 +100,11 @@ void for_each_knn(const Points& points, std::size_t k, const KnnVisitor& visit, 
   const Grid grid = build_grid(points, cell);
 
   std::once_flag tree_once;
-  std::unique_ptr<KdTree> tree;
+  std::unique_ptr<KdTree> own_tree;
   const auto fallback_tree = [&]() -> const KdTree& {
-    std::call_once(tree_once, [&] { tree = std::make_unique<KdTree>(points); });
-    return *tree;
+    if (tree != nullptr) return *tree;
+    std::call_once(tree_once, [&] { own_tree = std::make_unique<KdTree>(points); });
+    return *own_tree;
   };
 
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, grid.cells.size(), 8), [&](const tbb::blocked_range<std::size_t>& range) {

@@ -11,6 +11,7 @@
 #include <span>
 #include <vector>
 
+#include "recon/kdtree.h"
 #include "recon/point_cloud.h"
 
 namespace orslam::recon {
@@ -21,8 +22,9 @@ namespace orslam::recon {
 using KnnVisitor = std::function<void(std::uint32_t point, std::span<const std::uint32_t> neighbours,
                                       std::span<const float> squared_distances)>;
 
-// Visits every point, or only those whose flag in `only` is non-zero.
+// Visits every point, or only those whose flag in `only` is non-zero. tree: a k-d tree
+// over `points` when the caller has one (else one is built if a sparse point needs it).
 void for_each_knn(const Points& points, std::size_t k, const KnnVisitor& visit,
-                  const std::vector<std::uint8_t>* only = nullptr);
+                  const std::vector<std::uint8_t>* only = nullptr, const KdTree* tree = nullptr);
 
 }  // namespace orslam::recon

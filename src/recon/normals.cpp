@@ -23,7 +23,8 @@ Eigen::Vector3f neighbourhood_normal(const Points& points, std::uint32_t centre,
   };
   accumulate(centre);
   for (std::uint32_t j : neighbours) accumulate(j);
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
+  solver.computeDirect(covariance);  // closed form for 3x3, several times faster than the iterative solver
   return solver.eigenvectors().col(0).cast<float>();  // eigenvalues ascending
 }
 

@@ -17,6 +17,27 @@ using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
+
+// The `count` nearest of the neighbours (by squared distance), written to `out`.
+std::span<const std::uint32_t> nearest_of(std::span<const std::uint32_t> neighbours, std::span<const float> d2,
+                                          std::size_t count, std::vector<std::uint32_t>& out) {
+  out.clear();
+  if (count >= neighbours.size()) {
+    out.assign(neighbours.begin(), neighbours.end());
+    return out;
+  }
+  thread_local std::vector<float> sorted;
+  sorted.assign(d2.begin(), d2.end());
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(count - 1), sorted.end());
+  const float limit = sorted[count - 1];
+  for (std::size_t q = 0; q < neighbours.size() && out.size() < count; ++q) {
+    if (d2[q] < limit) out.push_back(neighbours[q]);
+  }
+  for (std::size_t q = 0; q < neighbours.size() && out.size() < count; ++q) {
+    if (d2[q] == limit) out.push_back(neighbours[q]);  // ties at the count-th distance
+  }
+  return out;
+}
 }  // namespace
 
 void SemanticMapOptions::validate() const {
@@ -28,7 +49,10 @@ void SemanticMapOptions::validate() const {
   if (normal_k < 2 || normal_k > outlier_removal.k) {
     throw ConfigError(fmt::format("normal_k = {} must lie in [2, outlier_removal.k = {}]", normal_k, outlier_removal.k));
   }
-  if (!(outlier_motion_tolerance >= 0.0)) throw ConfigError("outlier_motion_tolerance must be non-negative");
+  if (!(outlier_statistic_tolerance >= 0.0)) throw ConfigError("outlier_statistic_tolerance must be non-negative");
+  if (outlier_refresh_interval < 1) {
+    throw ConfigError(fmt::format("outlier_refresh_interval = {} must be at least 1", outlier_refresh_interval));
+  }
   if (icp_source_normal_k < 2) throw ConfigError(fmt::format("icp_source_normal_k = {} must be at least 2", icp_source_normal_k));
   if (icp_max_source_points < 1) throw ConfigError("icp_max_source_points must be at least 1");
   if (!(icp_min_inlier_fraction >= 0.0 && icp_min_inlier_fraction <= 1.0)) {
@@ -49,50 +73,83 @@ void SemanticMap::clear() {
   points_.clear();
   normals_.clear();
   tree_.reset();
+  icp_target_.clear();
+  icp_target_normals_.clear();
   mean_distance_.clear();
-  kth_distance_.clear();
+  reach_distance_.clear();
   reference_.clear();
+  drift_.clear();
   votes_.clear();
   changes_.clear();
   change_radius_ = 0.0f;
+  outlier_threshold_ = 0.0f;
+  keyframes_integrated_ = 0;
 }
 
-std::vector<std::uint8_t> SemanticMap::dirty_voxels(const Points& merged, std::size_t old_size,
-                                                    const std::vector<std::uint32_t>& touched) {
+std::vector<std::uint8_t> SemanticMap::dirty_voxels(const Points& merged, std::size_t old_size) {
   std::vector<std::uint8_t> dirty(merged.size(), 0);
-  Points& changes = changes_;  // removed voxels of the last keyframe, then this keyframe's changes
-  for (std::size_t j = old_size; j < merged.size(); ++j) dirty[j] = 1, changes.push_back(merged[j]);
-  const auto tolerance = static_cast<float>(options_.outlier_motion_tolerance);
-  for (std::uint32_t j : touched) {
-    if (j >= old_size || dirty[j]) continue;
-    if ((merged[j] - reference_[j]).norm() > tolerance) {
-      dirty[j] = 1;
-      changes.push_back(reference_[j]);
-      changes.push_back(merged[j]);
-    }
+  for (std::size_t j = old_size; j < merged.size(); ++j) dirty[j] = 1;
+  if (!options_.incremental_outlier_removal || change_radius_ <= 0.0f) {
+    std::fill(dirty.begin(), dirty.end(), 1);
+    changes_.clear();
+    return dirty;
   }
-  if (options_.incremental_outlier_removal && change_radius_ > 0.0f) {
-    // Cells of size R / 2 holding a change, dilated by two cells: every voxel whose
-    // k-th distance is at most R and that has a change within it lies in one of them.
-    const float inverse = 2.0f / change_radius_;
-    VoxelIndex dilated(changes.size() * 16);
-    for (const auto& c : changes) {
-      const Eigen::Vector3i cell = voxel_coordinates(c, inverse);
-      for (int dx = -2; dx <= 2; ++dx) {
-        for (int dy = -2; dy <= 2; ++dy) {
-          for (int dz = -2; dz <= 2; ++dz) dilated.insert(pack_voxel(cell + Eigen::Vector3i(dx, dy, dz)), 0);
+  // Creations and removals change the neighbourhoods they fall in: a new voxel at
+  // distance d < reach_i replaces a neighbour no nearer than d, changing d_i by at most
+  // (reach_i - d) / k; a removed one at d lets the (k+1)-th in, at most (reach_i - d) / k
+  // as well (reach_i: the (k+1)-th distance). They are bucketed in cells of size R,
+  // and a voxel reads the 3x3x3 cells around its own, which hold every change within R.
+  const float k = static_cast<float>(options_.outlier_removal.k);
+  const float inverse = 1.0f / change_radius_;
+  const auto cell_of = [&](const Eigen::Vector3f& p) { return voxel_coordinates(p, inverse); };
+  Points created_or_removed = std::move(changes_);
+  changes_.clear();
+  for (std::size_t j = old_size; j < merged.size(); ++j) created_or_removed.push_back(merged[j]);
+  VoxelIndex change_cells(created_or_removed.size() + 16);
+  std::vector<std::vector<std::uint32_t>> cell_members;
+  for (std::size_t q = 0; q < created_or_removed.size(); ++q) {
+    const auto next = static_cast<std::uint32_t>(cell_members.size());
+    const std::uint32_t id = change_cells.insert(pack_voxel(cell_of(created_or_removed[q])), next);
+    if (id == next) cell_members.emplace_back();
+    cell_members[id].push_back(static_cast<std::uint32_t>(q));
+  }
+  // Per occupied cell, once: the changes in its 3x3x3 block.
+  VoxelIndex block_index(merged.size() / 8 + 16);
+  std::vector<std::vector<std::uint32_t>> blocks;
+  const auto block_of = [&](const Eigen::Vector3i& home) -> const std::vector<std::uint32_t>& {
+    const auto next = static_cast<std::uint32_t>(blocks.size());
+    const std::uint32_t id = block_index.insert(pack_voxel(home), next);
+    if (id != next) return blocks[id];
+    std::vector<std::uint32_t> block;
+    for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dz = -1; dz <= 1; ++dz) {
+          const std::uint32_t c = change_cells.find(pack_voxel(home + Eigen::Vector3i(dx, dy, dz)));
+          if (c != VoxelIndex::kNone) block.insert(block.end(), cell_members[c].begin(), cell_members[c].end());
         }
       }
     }
-    for (std::size_t j = 0; j < old_size; ++j) {
-      if (dirty[j]) continue;
-      dirty[j] = kth_distance_[j] > change_radius_ ||
-                 dilated.find(pack_voxel(voxel_coordinates(merged[j], inverse))) != VoxelIndex::kNone;
+    blocks.push_back(std::move(block));
+    return blocks.back();
+  };
+  // Recomputed: a voxel whose own move plus the bound above exceeds the tolerance, one
+  // that may lie above the last threshold (its classification must be exact), and every
+  // refresh_interval-th voxel in turn: the neighbours' small moves (re-observed centroids
+  // drift a little every keyframe) are left to the refresh, not tracked one by one.
+  const auto tolerance = static_cast<float>(options_.outlier_statistic_tolerance);
+  const auto interval = static_cast<std::size_t>(options_.outlier_refresh_interval);
+  const std::size_t turn = keyframes_integrated_ % interval;
+  for (std::size_t j = 0; j < old_size; ++j) {
+    if (reach_distance_[j] > change_radius_ || j % interval == turn) {
+      dirty[j] = 1;
+      continue;
     }
-  } else {
-    std::fill(dirty.begin(), dirty.end(), 1);
+    for (std::uint32_t q : block_of(cell_of(merged[j]))) {
+      drift_[j] += std::max(0.0f, reach_distance_[j] - (created_or_removed[q] - merged[j]).norm()) / k;
+    }
+    const float bound = (merged[j] - reference_[j]).norm() + drift_[j];
+    dirty[j] = bound > tolerance || (bound > 0.0f && mean_distance_[j] + bound > outlier_threshold_ - tolerance);
   }
-  changes.clear();
   return dirty;
 }
 
@@ -138,8 +195,9 @@ std::size_t SemanticMap::keep_voxels(const std::vector<std::uint8_t>& keep) {
   points_ = select(points_, keep);
   normals_ = select(normals_, keep);
   mean_distance_ = select(mean_distance_, keep);
-  kth_distance_ = select(kth_distance_, keep);
+  reach_distance_ = select(reach_distance_, keep);
   reference_ = select(reference_, keep);
+  drift_ = select(drift_, keep);
   votes_ = select(votes_, keep);
   return removed;
 }
@@ -159,7 +217,7 @@ KeyframeUpdate SemanticMap::integrate_voxels(const VoxelAccumulator& frame, cons
     source.reserve(frame_world.size() / stride + 1);
     for (std::size_t i = 0; i < frame_world.size(); i += stride) source.push_back(frame_world[i]);
     const Normals source_normals = estimate_normals(source, {.k = options_.icp_source_normal_k, .viewpoint = std::nullopt});
-    update.icp = icp_point_to_plane(source, points_, normals_, *tree_, Pose::Identity(), options_.icp, source_normals);
+    update.icp = icp_point_to_plane(source, icp_target_, icp_target_normals_, *tree_, Pose::Identity(), options_.icp, source_normals);
     const Pose& correction = update.icp.target_from_source;
     update.icp_applied = static_cast<double>(update.icp.num_inliers) >=
                              options_.icp_min_inlier_fraction * static_cast<double>(source.size()) &&
@@ -182,70 +240,62 @@ KeyframeUpdate SemanticMap::integrate_voxels(const VoxelAccumulator& frame, cons
   // Merge + voxel grid: the voxel hash adds each frame voxel with its raw-point weight.
   const auto merge_start = Clock::now();
   const std::size_t old_size = map_.size();
-  std::vector<std::uint32_t> touched(frame_world.size());
-  for (std::size_t i = 0; i < frame_world.size(); ++i) touched[i] = map_.add(frame_world[i], frame.weight(i));
-  const Points merged = map_.centroids();
+  for (std::size_t i = 0; i < frame_world.size(); ++i) map_.add(frame_world[i], frame.weight(i));
+  // The merged cloud is also the next ICP's target: one k-d tree serves the outlier
+  // removal's sparse points now and the ICP later.
+  tree_.reset();
+  icp_target_ = map_.centroids();
+  const Points& merged = icp_target_;
+  tree_ = std::make_unique<KdTree>(icp_target_);
   votes_.resize(merged.size());
   update.merge_ms = ms_since(merge_start);
 
   // Statistical outlier removal, recomputed where neighbourhoods changed; the same
   // neighbourhoods give the normals.
   const auto outlier_start = Clock::now();
-  const std::vector<std::uint8_t> dirty = dirty_voxels(merged, old_size, touched);
+  const std::vector<std::uint8_t> dirty = dirty_voxels(merged, old_size);
   mean_distance_.resize(merged.size(), 0.0f);
-  kth_distance_.resize(merged.size(), 0.0f);
+  reach_distance_.resize(merged.size(), 0.0f);
   reference_.resize(merged.size());
+  drift_.resize(merged.size(), 0.0f);
   normals_.resize(merged.size(), Eigen::Vector3f::UnitZ());
   const auto normal_k = static_cast<std::size_t>(options_.normal_k);
+  thread_local std::vector<std::uint32_t> nearest;
+  // k + 1 neighbours: d_i over the nearest k, the (k+1)-th bounds the next changes (dirty_voxels).
   for_each_knn(
-      merged, static_cast<std::size_t>(options_.outlier_removal.k),
+      merged, static_cast<std::size_t>(options_.outlier_removal.k) + 1,
       [&](std::uint32_t i, std::span<const std::uint32_t> neighbours, std::span<const float> d2) {
         reference_[i] = merged[i];
+        drift_[i] = 0.0f;
         if (neighbours.empty()) return;
         double sum = 0.0;
-        float kth = 0.0f;
-        for (float v : d2) sum += std::sqrt(v), kth = std::max(kth, v);
-        mean_distance_[i] = static_cast<float>(sum / static_cast<double>(d2.size()));
-        kth_distance_[i] = std::sqrt(kth);
+        float farthest = 0.0f;
+        for (float v : d2) sum += std::sqrt(v), farthest = std::max(farthest, v);
+        farthest = std::sqrt(farthest);
+        // The k nearest: all but the farthest, unless the cloud has no more than k others.
+        const bool extra = d2.size() > static_cast<std::size_t>(options_.outlier_removal.k);
+        if (extra) sum -= farthest;
+        mean_distance_[i] = static_cast<float>(sum / static_cast<double>(d2.size() - (extra ? 1 : 0)));
+        reach_distance_[i] = farthest;
         if (neighbours.size() < 2) return;
-        std::array<std::pair<float, std::uint32_t>, 128> buffer;
-        std::vector<std::pair<float, std::uint32_t>> heap_buffer;
-        std::span<std::pair<float, std::uint32_t>> pairs;
-        if (neighbours.size() <= buffer.size()) {
-          pairs = std::span(buffer.data(), neighbours.size());
-        } else {
-          heap_buffer.resize(neighbours.size());
-          pairs = heap_buffer;
-        }
-        for (std::size_t q = 0; q < neighbours.size(); ++q) pairs[q] = {d2[q], neighbours[q]};
-        const std::size_t count = std::min(normal_k, pairs.size());
-        std::nth_element(pairs.begin(), pairs.begin() + static_cast<std::ptrdiff_t>(count - 1), pairs.end());
-        std::array<std::uint32_t, 128> nearest_buffer;
-        std::vector<std::uint32_t> nearest_heap;
-        std::span<std::uint32_t> nearest;
-        if (count <= nearest_buffer.size()) {
-          nearest = std::span(nearest_buffer.data(), count);
-        } else {
-          nearest_heap.resize(count);
-          nearest = nearest_heap;
-        }
-        for (std::size_t q = 0; q < count; ++q) nearest[q] = pairs[q].second;
-        normals_[i] = neighbourhood_normal(merged, i, nearest);
+        normals_[i] = neighbourhood_normal(merged, i, nearest_of(neighbours, d2, normal_k, nearest));
       },
-      &dirty);
+      &dirty, tree_.get());
+  icp_target_normals_ = normals_;
   for (std::uint8_t d : dirty) update.outlier_recomputed += d;
   const OutlierRemovalResult outliers = classify_outliers(mean_distance_, options_.outlier_removal.std_ratio);
+  outlier_threshold_ = static_cast<float>(outliers.threshold);
   points_ = merged;
   update.outliers_removed = keep_voxels(outliers.inlier);
-  // R: the 95th percentile of the k-th distances; the few larger ones are recomputed every time.
-  if (!kth_distance_.empty()) {
-    std::vector<float> sorted = kth_distance_;
+  // R: the 95th percentile of the (k+1)-th distances; the few larger ones are recomputed every time.
+  if (!reach_distance_.empty()) {
+    std::vector<float> sorted = reach_distance_;
     const std::size_t at = sorted.size() * 95 / 100;
     std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(at), sorted.end());
     change_radius_ = std::max(sorted[at], static_cast<float>(options_.voxel_grid.voxel_size));
   }
-  tree_ = std::make_unique<KdTree>(points_);
   update.map_points = points_.size();
+  ++keyframes_integrated_;
   update.outlier_ms = ms_since(outlier_start);
   update.total_ms = update.back_project_ms + ms_since(start);
   return update;

@@ -13,14 +13,12 @@
 // come from the outlier-removal neighbourhoods (nearest normal_k of the k).
 //
 // The outlier removal is incremental: a voxel's mean neighbour distance d_i is
-// recomputed only when its neighbourhood changed, i.e. when a voxel within its k-th
-// neighbour distance was created, removed, or moved by more than
-// outlier_motion_tolerance since d_i was computed (changes are spread over a coarse
-// grid of cell R / 2 dilated by two cells, R >= the cached k-th distance of every voxel
-// not recomputed anyway, so no affected voxel is missed). The
-// cached d_i then differ from a full recomputation by at most 2 * tolerance; the
-// threshold mean + 3 sigma is recomputed over all d_i each keyframe. Tolerance 0
-// recomputes every neighbourhood that changed at all.
+// recomputed when it was created, when its own move plus a bound on what creations and
+// removals within its neighbourhood did to d_i exceeds outlier_statistic_tolerance, when
+// it may lie above the last threshold, and for every outlier_refresh_interval-th voxel
+// in turn (neighbours' sub-millimetre drift is caught by that refresh); see
+// dirty_voxels(). The threshold mean + 3 sigma is recomputed over all d_i each
+// keyframe. Tolerance 0 with interval 1 recomputes every voxel every keyframe.
 #include <opencv2/core.hpp>
 
 #include "recon/depth_points.h"
@@ -47,7 +45,8 @@ struct SemanticMapOptions {
   double icp_max_correction_rotation = 0.17;     // radians (~10 degrees)
   int normal_k = 20;                              // <= outlier_removal.k
   bool incremental_outlier_removal = true;         // false: every voxel, every keyframe
-  double outlier_motion_tolerance = 0.001;         // metres, see above (0 = exact)
+  double outlier_statistic_tolerance = 0.002;      // metres, see above
+  int outlier_refresh_interval = 8;                // keyframes; see above
   void validate() const;
 };
 
@@ -91,21 +90,27 @@ class SemanticMap {
   std::size_t keep_voxels(const std::vector<std::uint8_t>& keep);
 
   // Marks the voxels whose neighbourhood may have changed (see the header comment).
-  std::vector<std::uint8_t> dirty_voxels(const Points& merged, std::size_t old_size,
-                                         const std::vector<std::uint32_t>& touched);
+  std::vector<std::uint8_t> dirty_voxels(const Points& merged, std::size_t old_size);
 
   SemanticMapOptions options_;
   DepthBackProjector projector_;
   VoxelAccumulator map_;
   Points points_;
   Normals normals_;
-  std::unique_ptr<KdTree> tree_;  // over points_, for the next ICP
+  // The last merged cloud before outlier removal, its normals and a tree over it: the
+  // next ICP's target.
+  Points icp_target_;
+  Normals icp_target_normals_;
+  std::unique_ptr<KdTree> tree_;
   // Per voxel of map_ (same order): cached outlier statistics and the centroid they saw.
-  std::vector<float> mean_distance_, kth_distance_;
+  std::vector<float> mean_distance_, reach_distance_;  // d_i and the (k+1)-th distance
   Points reference_;
+  std::vector<float> drift_;  // bound on the change of d_i by creations and removals since it was computed
   std::vector<LabelVotes> votes_;
   Points changes_;           // removed voxels, to be spread at the next keyframe
-  float change_radius_ = 0.0f;  // R: coarse cell of the change grid
+  float change_radius_ = 0.0f;  // R: coarse cell of the change grid, >= most k-th distances
+  float outlier_threshold_ = 0.0f;  // the last keyframe's mean + 3 sigma
+  std::size_t keyframes_integrated_ = 0;
 };
 
 }  // namespace orslam::recon
