@@ -31,7 +31,9 @@ struct DemoArgs {
 
 // A sequence is reused when it was completed with the same settings.
 void ensure_sequence(const DemoArgs& args, const std::filesystem::path& dir) {
-  const std::string stamp = fmt::format("preset {} frames {} seed {} size 640x480\n", args.preset, args.frames, args.seed);
+  // "uncompressed": sequences from before the simulator stored sensor PNGs uncompressed are remade.
+  const std::string stamp =
+      fmt::format("preset {} frames {} seed {} size 640x480 uncompressed\n", args.preset, args.frames, args.seed);
   const std::filesystem::path marker = dir / "demo_complete.txt";
   if (std::filesystem::exists(marker)) {
     std::ifstream in(marker);

@@ -75,10 +75,10 @@ cv::Mat read_label_image(const std::filesystem::path& path, int width, int heigh
   return image;
 }
 
-void write_png(const std::filesystem::path& path, const cv::Mat& image) {
+void write_png(const std::filesystem::path& path, const cv::Mat& image, PngCompression compression) {
   if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
-  // Fastest zlib level: our PNGs are written in bulk by the simulator and pipeline.
-  if (!cv::imwrite(path.string(), image, {cv::IMWRITE_PNG_COMPRESSION, 1})) {
+  const int level = compression == PngCompression::none ? 0 : 1;
+  if (!cv::imwrite(path.string(), image, {cv::IMWRITE_PNG_COMPRESSION, level})) {
     throw InputError(path, "cannot be written");
   }
 }

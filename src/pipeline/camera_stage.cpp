@@ -237,8 +237,8 @@ CameraResult run_camera(const RigCameraStream& stream, const PipelineOptions& op
   const int width = intrinsics.camera.width, height = intrinsics.camera.height;
   const cv::Size size(width, height);
   // Semantic dynamic rejection reads labels: the sequence's own on every frame when
-  // the segmenter is the ground truth, otherwise the segmenter's on every
-  // semantic_label_stride-th frame.
+  // the segmenter is the ground truth, otherwise the segmenter's on each new keyframe
+  // (and on every semantic_label_stride-th frame when that is set).
   const bool semantic = needs_labels(options.slam.tracking.dynamic_mode);
   const bool labels_from_files = semantic && segmenter.name() == "ground-truth";
   const bool labels_from_segmenter = semantic && !labels_from_files;
@@ -253,17 +253,23 @@ CameraResult run_camera(const RigCameraStream& stream, const PipelineOptions& op
   KeyframeIntegrator integrator(stream, options, shared_segmenter, result);
   std::optional<KeyframeWorker> worker;
   if (!slam_options.sequential) worker.emplace(integrator);
+  const auto stride = static_cast<std::uint64_t>(options.semantic_label_stride);
   auto feed = [&](std::pair<slam::FrameInput, double> item) {
     result.read_ms.push_back(item.second);
-    if (labels_from_segmenter && item.first.problem.empty() &&
-        item.first.index % static_cast<std::uint64_t>(options.semantic_label_stride) == 0) {
+    cv::Mat keyframe_labels;  // the network's labels when SLAM asked for them (a new keyframe)
+    if (labels_from_segmenter && item.first.problem.empty()) {
       const RgbdFrame& f = stream.frames[item.first.index];
-      item.first.labels = shared_segmenter.segment(f, size);
+      if (stride > 0 && item.first.index % stride == 0) {
+        item.first.labels = shared_segmenter.segment(f, size);
+      } else {
+        item.first.keyframe_labels = [&] { return keyframe_labels = shared_segmenter.segment(f, size); };
+      }
     }
     const slam::FrameRecord& record = system.process(item.first);
     if (record.tracked && record.new_keyframe) {
+      if (!item.first.labels.empty()) keyframe_labels = item.first.labels;
       NewKeyframe kf{static_cast<std::size_t>(item.first.index), record.world_from_cam,
-                     labels_from_segmenter ? item.first.labels : cv::Mat(), item.first.depth};
+                     labels_from_segmenter ? keyframe_labels : cv::Mat(), item.first.depth};
       if (worker) {
         worker->push(std::move(kf));
       } else {

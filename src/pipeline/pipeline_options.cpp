@@ -35,7 +35,7 @@ void PipelineOptions::validate() const {
   semantic_map.validate();
   fusion.validate();
   if (fusion_every_keyframes < 1) throw ConfigError("fusion.every_keyframes must be >= 1");
-  if (semantic_label_stride < 1) throw ConfigError("semantic_label_stride must be >= 1");
+  if (semantic_label_stride < 0) throw ConfigError("semantic_label_stride must be >= 0 (0: keyframes only)");
   table.validate();
   reprojection.validate();
   evaluation.validate();

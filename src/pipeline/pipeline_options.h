@@ -10,7 +10,7 @@
 //   fusion: {voxel_size, outlier_k, outlier_std_ratio, icp_iterations, use_icp, every_keyframes}
 //   reprojection: {closing_radius, occlusion_tolerance, occlusion_tolerance_quadratic, reject_seen_through}
 //   evaluation: {dice_stride, truth_tolerance}
-//   semantic_label_stride: 5
+//   semantic_label_stride: 0 (keyframes only)
 //   sequential: false
 #include <filesystem>
 
@@ -42,10 +42,11 @@ struct PipelineOptions {
   fusion::FusionOptions fusion;
   int fusion_every_keyframes = 4;  // fuse after every n-th keyframe (of all cameras) and at the end
   // Semantic dynamic rejection (--dynamic semantic, crf+semantic) with a network: the
-  // network runs on every n-th frame (and at keyframes); SLAM keeps landmarks seen on
-  // people flagged in between. The network on every frame of every camera would cost
-  // more than tracking itself.
-  int semantic_label_stride = 5;
+  // network runs on each new keyframe, whose labels keep people out of the landmarks it
+  // makes and observes; SLAM keeps landmarks seen on people flagged in between. n > 0
+  // also labels every n-th frame. The network on every frame of every camera would
+  // cost more than tracking itself.
+  int semantic_label_stride = 0;
   fusion::TableGeometryOptions table;
   recon::ReprojectionOptions reprojection;
   EvaluationOptions evaluation;

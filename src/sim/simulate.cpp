@@ -231,10 +231,13 @@ SimSummary simulate(const SimOptions& options, const std::filesystem::path& out_
                                  world_from_cam, buffers);
         const std::string name = timestamp_file_name(timestamp);
         const std::uint64_t frame_key = noise_key(options.seed, ci, k);
-        write_png(cam_dir / "rgb" / name, make_color_image(buffers.radiance, options.sensor, noise_key(frame_key, 1)));
+        // Sensor images are noisy and hardly compress: stored uncompressed, they decode fast.
+        constexpr PngCompression kSensor = PngCompression::none;
+        write_png(cam_dir / "rgb" / name, make_color_image(buffers.radiance, options.sensor, noise_key(frame_key, 1)),
+                  kSensor);
         write_png(cam_dir / "depth" / name,
-                  make_depth_image(buffers.depth, buffers.cos_incidence, options.sensor, noise_key(frame_key, 2)));
-        write_png(cam_dir / "ir" / name, make_ir_image(buffers.ir, options.sensor, noise_key(frame_key, 3)));
+                  make_depth_image(buffers.depth, buffers.cos_incidence, options.sensor, noise_key(frame_key, 2)), kSensor);
+        write_png(cam_dir / "ir" / name, make_ir_image(buffers.ir, options.sensor, noise_key(frame_key, 3)), kSensor);
         write_png(cam_dir / "labels" / name, buffers.labels);
         rgb[k] = {timestamp, cam_dir / "rgb" / name};
         depth[k] = {timestamp, cam_dir / "depth" / name};

@@ -71,6 +71,14 @@ int DynamicRejector::classify(Frame& frame, const Map& map) {
   return rejected;
 }
 
+void DynamicRejector::label_keyframe(Frame& frame, const Map& map) {
+  const int dynamic_classes[] = {kHuman};
+  remember_labels(frame, map, dynamic_classes);
+  for (std::size_t i = 0; i < frame.landmarks.size(); ++i) {
+    if (frame.landmarks[i] != kNoId && on_human_.contains(frame.landmarks[i])) frame.dynamic[i] = 1;
+  }
+}
+
 void DynamicRejector::remember_labels(Frame& frame, const Map& map, std::span<const int> dynamic_classes) {
   std::erase_if(on_human_, [&](LandmarkId id) { return !map.has_landmark(id); });
   for (std::size_t i = 0; i < frame.features.size(); ++i) {

@@ -24,6 +24,10 @@ class DynamicRejector {
   // made of them), and frames without labels reuse each landmark's label from the last labelled
   // frame that saw it.
   int classify(Frame& frame, const Map& map);
+  // Labels that arrive for a keyframe only (after classify ran without them): remembers
+  // its landmarks on human pixels and sets frame.dynamic for them and for the unmatched
+  // features on people, so the keyframe neither observes nor makes landmarks there.
+  void label_keyframe(Frame& frame, const Map& map);
 
  private:
   void remember_labels(Frame& frame, const Map& map, std::span<const int> dynamic_classes);

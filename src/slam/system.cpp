@@ -84,6 +84,13 @@ System::System(const SlamOptions& options, const CameraIntrinsics& intrinsics)
   if (mode != dynamic::DynamicMode::none) {
     dynamic_ = std::make_unique<DynamicRejector>(mode, geometry_);
     tracker_.set_dynamic_classifier([this](Frame& frame, const Map& map) { return dynamic_->classify(frame, map); });
+    if (dynamic::uses_semantic(mode)) {
+      tracker_.set_keyframe_labeller([this](Frame& frame, const Map& map) {
+        if (!frame.labels.empty() || !keyframe_labels_) return;  // labelled frames were classified with them
+        frame.labels = keyframe_labels_();
+        if (!frame.labels.empty()) dynamic_->label_keyframe(frame, map);
+      });
+    }
   }
   const std::filesystem::path vocabulary =
       options_.loop.vocabulary.empty() ? default_vocabulary_path() : options_.loop.vocabulary;
@@ -127,7 +134,9 @@ const FrameRecord& System::process(const FrameInput& input) {
   TrackOutcome outcome;
   {
     std::lock_guard lock(map_mutex_);
+    keyframe_labels_ = input.keyframe_labels;
     outcome = tracker_.track(frame, map_, queued);
+    keyframe_labels_ = nullptr;
     if (outcome.new_keyframe != kNoId && places_) places_->add(map_.keyframe(outcome.new_keyframe));
     if (outcome.tracked) {
       const KeyframeId ref = tracker_.reference_keyframe();

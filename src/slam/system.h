@@ -11,6 +11,7 @@
 // closing likewise for detection and correction. Stages exchange keyframe ids only.
 #include <condition_variable>
 #include <deque>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -39,6 +40,10 @@ struct FrameInput {
   cv::Mat gray;    // CV_8UC1; empty when the image could not be read
   cv::Mat depth;   // CV_16UC1; empty when missing
   cv::Mat labels;  // optional CV_8UC1
+  // Optional, for semantic dynamic modes without labels: called (once) only when the
+  // frame becomes a keyframe, so that a network runs on keyframes alone; its labels keep
+  // people out of the keyframe's new landmarks and observations.
+  std::function<cv::Mat()> keyframe_labels;
   std::string problem;  // why the input is bad (missing file, ...), empty when fine
 };
 
@@ -103,6 +108,7 @@ class System {
   LocalMapper mapper_;
   std::unique_ptr<PlaceRecognition> places_;  // null without a vocabulary
   std::unique_ptr<DynamicRejector> dynamic_;  // null in dynamic mode none
+  std::function<cv::Mat()> keyframe_labels_;  // the frame being tracked's FrameInput::keyframe_labels
   LoopConsistency loop_consistency_;
   int loops_closed_ = 0;
   KeyframeId last_loop_keyframe_ = kNoId;

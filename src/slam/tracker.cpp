@@ -65,7 +65,10 @@ TrackOutcome Tracker::track(Frame& frame, Map& map, std::size_t mapping_queue) {
   out.tracked = true;
   out.inliers = matches_inliers_;
   if (last_) velocity_ = frame.cam_from_world * last_->cam_from_world.inverse();
-  if (need_keyframe(frame, map, mapping_queue)) out.new_keyframe = create_keyframe(frame, map);
+  if (need_keyframe(frame, map, mapping_queue)) {
+    if (keyframe_labeller_) keyframe_labeller_(frame, map);
+    out.new_keyframe = create_keyframe(frame, map);
+  }
   // Outliers leave the frame before it becomes the last frame.
   for (std::size_t i = 0; i < frame.landmarks.size(); ++i) {
     if (frame.outlier[i]) frame.landmarks[i] = kNoId;
@@ -81,6 +84,7 @@ bool Tracker::initialize(Frame& frame, Map& map) {
   for (float d : frame.features.depth) with_depth += d > 0 ? 1 : 0;
   if (with_depth < options_.tracking.min_init_features) return false;
   frame.cam_from_world = Pose::Identity();
+  if (keyframe_labeller_) keyframe_labeller_(frame, map);
   Keyframe kf;
   kf.frame_index = frame.index;
   kf.timestamp = frame.timestamp;

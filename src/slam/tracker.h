@@ -43,6 +43,9 @@ class Tracker {
   KeyframeId reference_keyframe() const { return reference_; }
   void set_candidate_source(CandidateSource source) { candidates_ = std::move(source); }
   void set_dynamic_classifier(DynamicClassifier classifier) { dynamic_ = std::move(classifier); }
+  // Runs on a frame about to become a keyframe, before its landmarks are made (it may
+  // set frame.dynamic to keep features out of them).
+  void set_keyframe_labeller(std::function<void(Frame&, const Map&)> labeller) { keyframe_labeller_ = std::move(labeller); }
   // After a loop correction the last frame's pose is stale: predict from its reference keyframe.
   void on_map_corrected(const Map& map);
 
@@ -77,6 +80,7 @@ class Tracker {
   std::vector<LandmarkId> local_landmarks_;
   CandidateSource candidates_;
   DynamicClassifier dynamic_;
+  std::function<void(Frame&, const Map&)> keyframe_labeller_;
   int last_dynamic_rejected_ = 0;
   KeyframeId last_reference_ = kNoId;
   Pose last_reference_from_cam_ = Pose::Identity();

@@ -1,9 +1,10 @@
 // End to end (issue 7): people walk across the BASE camera's view of a small simulated OR
 // sequence; SLAM with --dynamic crf+semantic rejects the landmarks on them and keeps its ATE
-// bound, with labels on every frame and with labels on every 5th frame only (the pipeline runs
-// the segmentation network on some frames), while --dynamic none rejects nothing.
+// bound, with labels on every frame, on every 5th frame only, and on keyframes only (the
+// pipeline runs the segmentation network on keyframes), while --dynamic none rejects nothing.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -49,9 +50,13 @@ struct RunResult {
   int rejected = 0;                  // landmarks, all frames
   int rejected_unlabelled = 0;       // on frames given no labels
   std::map<std::uint64_t, int> rejected_per_frame;
+  int labels_asked = 0, keyframes = 0;  // keyframe labels: how often SLAM asked for them
 };
 
-// labels_every: labels on frames i % labels_every == 0 (0 = none).
+constexpr int kKeyframeLabels = -1;
+
+// labels_every: labels on frames i % labels_every == 0 (0 = none); kKeyframeLabels: labels
+// only when SLAM asks for them (FrameInput::keyframe_labels).
 RunResult run_slam(const std::string& mode, int labels_every) {
   const RigSequence seq = open_rig_sequence(sequence());
   const RigCameraStream& stream = seq.stream("base");
@@ -70,7 +75,17 @@ RunResult run_slam(const std::string& mode, int labels_every) {
     in.depth = read_depth_image(f.depth);
     const bool labelled = labels_every > 0 && i % static_cast<std::size_t>(labels_every) == 0;
     if (labelled) in.labels = read_label_image(f.labels);
+    bool asked = false;
+    if (labels_every == kKeyframeLabels) {
+      in.keyframe_labels = [&] {
+        asked = true;
+        return read_label_image(f.labels);
+      };
+    }
     const FrameRecord& r = system.process(in);
+    out.labels_asked += asked ? 1 : 0;
+    out.keyframes += r.new_keyframe ? 1 : 0;
+    EXPECT_TRUE(!asked || r.new_keyframe) << "labels asked for frame " << i << ", which is no keyframe";
     out.rejected += r.dynamic_rejected;
     if (!labelled) out.rejected_unlabelled += r.dynamic_rejected;
     out.rejected_per_frame[i] = r.dynamic_rejected;
@@ -107,6 +122,18 @@ TEST(DynamicPerson, SemanticRuleHoldsBetweenLabelledFrames) {
   EXPECT_GT(fifth.rejected, every.rejected / 2);
   EXPECT_LT(fifth.ate_m, kAteBoundM);
   EXPECT_LE(fifth.ate_m, 1.5 * every.ate_m + 0.001);
+}
+
+TEST(DynamicPerson, KeyframeLabelsKeepPeopleOutOfTheMap) {
+  const RunResult every = run_slam("crf+semantic", 1);
+  const RunResult keyframes = run_slam("crf+semantic", kKeyframeLabels);
+  // The labels are computed for the keyframes alone (asked on no other frame, above).
+  EXPECT_EQ(keyframes.labels_asked, keyframes.keyframes);
+  EXPECT_GT(keyframes.rejected, 0);
+  EXPECT_LT(keyframes.ate_m, kAteBoundM);
+  EXPECT_LE(keyframes.ate_m, 1.5 * every.ate_m + 0.001);
+  std::printf("labels on every frame: %d rejected, ATE %.2f mm; on %d keyframes: %d rejected, ATE %.2f mm\n",
+              every.rejected, every.ate_m * 1e3, keyframes.keyframes, keyframes.rejected, keyframes.ate_m * 1e3);
 }
 
 }  // namespace
