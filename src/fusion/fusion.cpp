@@ -1,11 +1,13 @@
 #include "fusion/fusion.h"
 
 #include <chrono>
+#include <cmath>
 
 #include <fmt/format.h>
 
 #include "core/error.h"
 #include "recon/kdtree.h"
+#include "recon/knn_grid.h"
 #include "recon/normals.h"
 
 namespace orslam::fusion {
@@ -31,14 +33,29 @@ FusionResult fuse_clouds(const std::vector<CameraCloud>& clouds, const FusionOpt
   const auto start = std::chrono::steady_clock::now();
   FusionResult result;
   recon::VoxelAccumulator merged(options.voxel_grid);
+  // The ICP target: the clouds aligned so far, with their own normals when all have them.
+  recon::Points aligned_points;
+  recon::Normals aligned_normals;
+  bool aligned_have_normals = true;
   for (const CameraCloud& cloud : clouds) {
     CameraAlignment alignment;
     alignment.name = cloud.name;
     alignment.points = cloud.points.size();
+    if (!cloud.normals.empty() && cloud.normals.size() != cloud.points.size()) {
+      throw DegenerateInputError(fmt::format("camera {}: {} normals for {} points", cloud.name, cloud.normals.size(),
+                                             cloud.points.size()));
+    }
     recon::Points points_base = recon::transform_points(cloud.base_from_points, cloud.points);
     if (options.use_icp && merged.size() >= options.icp_min_points && points_base.size() >= options.icp_min_points) {
-      const recon::Points target = merged.centroids();
-      const recon::Normals target_normals = recon::estimate_normals(target, {.k = options.normal_k, .viewpoint = std::nullopt});
+      recon::Points target;
+      recon::Normals target_normals;
+      if (aligned_have_normals) {
+        target = aligned_points;
+        target_normals = aligned_normals;
+      } else {
+        target = merged.centroids();
+        target_normals = recon::estimate_normals(target, {.k = options.normal_k, .viewpoint = std::nullopt});
+      }
       const recon::KdTree tree(target);
       const std::size_t stride = (points_base.size() + options.icp_max_source_points - 1) / options.icp_max_source_points;
       recon::Points source;
@@ -56,16 +73,38 @@ FusionResult fuse_clouds(const std::vector<CameraCloud>& clouds, const FusionOpt
         points_base = recon::transform_points(correction, points_base);
       }
     }
+    aligned_have_normals = aligned_have_normals && !cloud.normals.empty();
+    if (aligned_have_normals) {
+      const Eigen::Matrix3f rotation = (alignment.correction * cloud.base_from_points).rotation().cast<float>();
+      aligned_points.insert(aligned_points.end(), points_base.begin(), points_base.end());
+      for (const Eigen::Vector3f& n : cloud.normals) aligned_normals.push_back(rotation * n);
+    }
     merged.add(points_base);
     result.cameras.push_back(alignment);
   }
+  // Outlier removal; the same k = 100 neighbourhoods give the normals for the label evidence.
   const recon::Points centroids = merged.centroids();
-  const recon::OutlierRemovalResult outliers = recon::statistical_outliers(centroids, options.outlier_removal);
+  std::vector<float> mean_distances(centroids.size(), 0.0f);
+  recon::Normals normals(centroids.size(), Eigen::Vector3f::UnitZ());
+  const bool want_normals = options.label_evidence.enabled && !views.empty();
+  recon::for_each_knn(centroids, static_cast<std::size_t>(options.outlier_removal.k),
+                      [&](std::uint32_t i, std::span<const std::uint32_t> neighbours, std::span<const float> d2) {
+                        if (d2.empty()) return;
+                        double sum = 0.0;
+                        for (float v : d2) sum += std::sqrt(v);
+                        mean_distances[i] = static_cast<float>(sum / static_cast<double>(d2.size()));
+                        if (want_normals && neighbours.size() >= 2) {
+                          normals[i] = recon::nearest_neighbourhood_normal(centroids, i, neighbours, d2,
+                                                                           static_cast<std::size_t>(options.normal_k));
+                        }
+                      });
+  const recon::OutlierRemovalResult outliers =
+      recon::classify_outliers(std::move(mean_distances), options.outlier_removal.std_ratio);
   result.points = recon::select(centroids, outliers.inlier);
   result.outliers_removed = centroids.size() - result.points.size();
-  if (options.label_evidence.enabled && !views.empty()) {
+  if (want_normals) {
+    normals = recon::select(normals, outliers.inlier);
     std::vector<recon::LabelVotes> votes(result.points.size());
-    const recon::Normals normals = recon::estimate_normals(result.points, {.k = options.normal_k, .viewpoint = std::nullopt});
     for (const EvidenceView& view : views) {
       if (view.cloud >= clouds.size()) {
         throw DegenerateInputError(fmt::format("evidence view of cloud {} but {} clouds", view.cloud, clouds.size()));

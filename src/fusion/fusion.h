@@ -26,6 +26,7 @@ struct CameraCloud {
   std::string name;
   recon::Points points;     // in the frame given by base_from_points
   Pose base_from_points;    // e.g. base_from_world_c(t) for a SLAM-world cloud
+  recon::Normals normals;   // optional, one per point (the semantic map has them): spares their estimation
 };
 
 // One keyframe's view for the label evidence.

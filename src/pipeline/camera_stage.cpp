@@ -158,8 +158,12 @@ class KeyframeIntegrator {
     s.table_mask = refine_mask(kf.labels, options_.segmenter.refinement) == kOrTable;
     s.segment_ms = ms_since(seg_start);
     s.update = map_.integrate(s.depth, s.table_mask, kf.world_from_cam);
-    if (s.update.frame_points > 0 || !cloud_) cloud_ = std::make_shared<const recon::Points>(map_.points());
+    if (s.update.frame_points > 0 || !cloud_) {
+      cloud_ = std::make_shared<const recon::Points>(map_.points());
+      normals_ = std::make_shared<const recon::Normals>(map_.normals());
+    }
     s.cloud = cloud_;
+    s.normals = normals_;
     result_.network_labels[kf.index] = kf.labels;
     result_.steps.push_back(std::move(s));
     recon_ms_ += ms_since(start);
@@ -173,6 +177,7 @@ class KeyframeIntegrator {
   CameraResult& result_;
   recon::SemanticMap map_;
   std::shared_ptr<const recon::Points> cloud_;
+  std::shared_ptr<const recon::Normals> normals_;
   double recon_ms_ = 0.0;
 };
 

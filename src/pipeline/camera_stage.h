@@ -27,6 +27,7 @@ struct KeyframeStep {
   double timestamp = 0.0;
   Pose world_from_cam = Pose::Identity();
   std::shared_ptr<const recon::Points> cloud;  // P_c after this keyframe, camera's SLAM world
+  std::shared_ptr<const recon::Normals> normals;  // one per point of cloud
   // world_from_cam: as tracked when the keyframe was made (the map corrects it by ICP).
   recon::KeyframeUpdate update;
   double segment_ms = 0.0;  // network + refinement

@@ -23,14 +23,14 @@ struct Event {
   std::size_t camera, step;
 };
 
-// The camera's cloud as it stood at time t (after its last keyframe up to t).
-const recon::Points* cloud_at(const CameraResult& camera, double t) {
-  const recon::Points* cloud = nullptr;
+// The camera's last keyframe up to time t (its cloud as it stood then), or null.
+const KeyframeStep* step_at(const CameraResult& camera, double t) {
+  const KeyframeStep* step = nullptr;
   for (const KeyframeStep& s : camera.steps) {
     if (s.timestamp > t + 1e-9) break;
-    cloud = s.cloud.get();
+    step = &s;
   }
-  return cloud;
+  return step;
 }
 
 }  // namespace
@@ -70,12 +70,13 @@ FusedMap run_fusion(const RigSequence& sequence, const RigExtrinsics& calibratio
     Gathered g;
     g.base_from_world.assign(n, std::nullopt);
     for (std::size_t c = 0; c < n; ++c) {
-      const recon::Points* cloud = final_clouds ? &cameras[c].cloud() : cloud_at(cameras[c], t);
-      if (!cloud || cloud->empty()) continue;
+      const KeyframeStep* step =
+          final_clouds ? (cameras[c].steps.empty() ? nullptr : &cameras[c].steps.back()) : step_at(cameras[c], t);
+      if (!step || !step->cloud || step->cloud->empty()) continue;
       const auto base_from_world = base_from_world_at(sequence.config.camera(cameras[c].name), calibration,
                                                       sequence.kinematics, cameras[c].trajectory, t);
       if (!base_from_world) continue;
-      g.clouds.push_back({cameras[c].name, *cloud, *base_from_world});
+      g.clouds.push_back({cameras[c].name, *step->cloud, *base_from_world, step->normals ? *step->normals : recon::Normals{}});
       g.base_from_world[c] = base_from_world;
       const CameraIntrinsics& intrinsics = sequence.config.camera(cameras[c].name).intrinsics;
       for (const KeyframeStep& s : cameras[c].steps) {
@@ -101,8 +102,8 @@ FusedMap run_fusion(const RigSequence& sequence, const RigExtrinsics& calibratio
     step.timestamp = events[e].timestamp;
     step.camera = cameras[events[e].camera].name;
     for (std::size_t c = 0; c < n; ++c) {
-      const recon::Points* cloud = cloud_at(cameras[c], step.timestamp);
-      step.camera_points.push_back(cloud ? cloud->size() : 0);
+      const KeyframeStep* at = step_at(cameras[c], step.timestamp);
+      step.camera_points.push_back(at && at->cloud ? at->cloud->size() : 0);
     }
     const bool last = e + 1 == events.size();
     if ((e + 1) % static_cast<std::size_t>(options.fusion_every_keyframes) == 0 && !last) {

@@ -1,5 +1,8 @@
 #include "recon/normals.h"
 
+#include <algorithm>
+#include <vector>
+
 #include <Eigen/Eigenvalues>
 #include <fmt/format.h>
 
@@ -26,6 +29,25 @@ Eigen::Vector3f neighbourhood_normal(const Points& points, std::uint32_t centre,
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
   solver.computeDirect(covariance);  // closed form for 3x3, several times faster than the iterative solver
   return solver.eigenvectors().col(0).cast<float>();  // eigenvalues ascending
+}
+
+Eigen::Vector3f nearest_neighbourhood_normal(const Points& points, std::uint32_t centre,
+                                             std::span<const std::uint32_t> neighbours,
+                                             std::span<const float> squared_distances, std::size_t count) {
+  if (count >= neighbours.size()) return neighbourhood_normal(points, centre, neighbours);
+  thread_local std::vector<float> sorted;
+  thread_local std::vector<std::uint32_t> nearest;
+  sorted.assign(squared_distances.begin(), squared_distances.end());
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(count - 1), sorted.end());
+  const float limit = sorted[count - 1];
+  nearest.clear();
+  for (std::size_t q = 0; q < neighbours.size() && nearest.size() < count; ++q) {
+    if (squared_distances[q] < limit) nearest.push_back(neighbours[q]);
+  }
+  for (std::size_t q = 0; q < neighbours.size() && nearest.size() < count; ++q) {
+    if (squared_distances[q] == limit) nearest.push_back(neighbours[q]);  // ties at the count-th distance
+  }
+  return neighbourhood_normal(points, centre, nearest);
 }
 
 Normals estimate_normals(const Points& points, const NormalOptions& options) {

@@ -17,27 +17,6 @@ using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
-
-// The `count` nearest of the neighbours (by squared distance), written to `out`.
-std::span<const std::uint32_t> nearest_of(std::span<const std::uint32_t> neighbours, std::span<const float> d2,
-                                          std::size_t count, std::vector<std::uint32_t>& out) {
-  out.clear();
-  if (count >= neighbours.size()) {
-    out.assign(neighbours.begin(), neighbours.end());
-    return out;
-  }
-  thread_local std::vector<float> sorted;
-  sorted.assign(d2.begin(), d2.end());
-  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(count - 1), sorted.end());
-  const float limit = sorted[count - 1];
-  for (std::size_t q = 0; q < neighbours.size() && out.size() < count; ++q) {
-    if (d2[q] < limit) out.push_back(neighbours[q]);
-  }
-  for (std::size_t q = 0; q < neighbours.size() && out.size() < count; ++q) {
-    if (d2[q] == limit) out.push_back(neighbours[q]);  // ties at the count-th distance
-  }
-  return out;
-}
 }  // namespace
 
 void SemanticMapOptions::validate() const {
@@ -260,7 +239,6 @@ KeyframeUpdate SemanticMap::integrate_voxels(const VoxelAccumulator& frame, cons
   drift_.resize(merged.size(), 0.0f);
   normals_.resize(merged.size(), Eigen::Vector3f::UnitZ());
   const auto normal_k = static_cast<std::size_t>(options_.normal_k);
-  thread_local std::vector<std::uint32_t> nearest;
   // k + 1 neighbours: d_i over the nearest k, the (k+1)-th bounds the next changes (dirty_voxels).
   for_each_knn(
       merged, static_cast<std::size_t>(options_.outlier_removal.k) + 1,
@@ -278,7 +256,7 @@ KeyframeUpdate SemanticMap::integrate_voxels(const VoxelAccumulator& frame, cons
         mean_distance_[i] = static_cast<float>(sum / static_cast<double>(d2.size() - (extra ? 1 : 0)));
         reach_distance_[i] = farthest;
         if (neighbours.size() < 2) return;
-        normals_[i] = neighbourhood_normal(merged, i, nearest_of(neighbours, d2, normal_k, nearest));
+        normals_[i] = nearest_neighbourhood_normal(merged, i, neighbours, d2, normal_k);
       },
       &dirty, tree_.get());
   icp_target_normals_ = normals_;

@@ -113,7 +113,7 @@ TEST(Fusion, ViewsVoteOutOneCamerasMistake) {
       mask.at<std::uint8_t>(v, u) = table ? 255 : 0;
     }
   }
-  const std::vector<CameraCloud> clouds{{"a", top, Pose::Identity()}, {"b", with_patch, Pose::Identity()}};
+  const std::vector<CameraCloud> clouds{{"a", top, Pose::Identity(), {}}, {"b", with_patch, Pose::Identity(), {}}};
   FusionOptions options;
   options.use_icp = false;
   const FusionResult plain = fuse_clouds(clouds, options);

@@ -62,7 +62,7 @@ TEST(SimReconstruction, GroundTruthPosesAndLabelsGiveTheTable) {
     const Pose op_from_base = op_from_base_at(sequence.kinematics, last->timestamp);
     const Pose base_from_world =
         fusion::base_from_world(stream.camera.mount, *sequence.config.ground_truth, op_from_base, world_from_cam_last);
-    clouds.push_back({stream.camera.name, map.points(), base_from_world});
+    clouds.push_back({stream.camera.name, map.points(), base_from_world, map.normals()});
     if (stream.camera.mount == Mount::base) world_from_base_last = base_from_world.inverse();
   }
   const FusionResult fused = fuse_clouds(clouds);
