@@ -1,6 +1,10 @@
 #include "io/images.h"
 
+#include <csetjmp>
+#include <cstdio>
+
 #include <fmt/format.h>
+#include <png.h>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -75,8 +79,46 @@ cv::Mat read_label_image(const std::filesystem::path& path, int width, int heigh
   return image;
 }
 
+namespace {
+
+// A PNG with stored zlib blocks and unfiltered rows, through libpng (OpenCV's writer
+// always filters rows, which the reader then has to undo). 8-bit grey or BGR, 16-bit
+// grey. No C++ objects live here: libpng reports errors by longjmp.
+bool write_stored_png(const char* path, const cv::Mat& image) {
+  FILE* file = std::fopen(path, "wb");
+  if (file == nullptr) return false;
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png != nullptr ? png_create_info_struct(png) : nullptr;
+  if (info == nullptr || setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    std::fclose(file);
+    return false;
+  }
+  png_init_io(png, file);
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_NONE);
+  png_set_compression_level(png, 0);
+  const int bit_depth = image.depth() == CV_16U ? 16 : 8;
+  const int colour = image.channels() == 3 ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_GRAY;
+  png_set_IHDR(png, info, static_cast<png_uint_32>(image.cols), static_cast<png_uint_32>(image.rows), bit_depth, colour,
+               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_write_info(png, info);
+  if (bit_depth == 16) png_set_swap(png);  // PNG stores 16-bit samples big-endian
+  if (colour == PNG_COLOR_TYPE_RGB) png_set_bgr(png);
+  for (int r = 0; r < image.rows; ++r) png_write_row(png, image.ptr<png_byte>(r));
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  return std::fclose(file) == 0;
+}
+
+}  // namespace
+
 void write_png(const std::filesystem::path& path, const cv::Mat& image, PngCompression compression) {
   if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
+  const bool stored_kind = image.type() == CV_8UC1 || image.type() == CV_8UC3 || image.type() == CV_16UC1;
+  if (compression == PngCompression::none && stored_kind) {
+    if (!write_stored_png(path.string().c_str(), image)) throw InputError(path, "cannot be written");
+    return;
+  }
   const int level = compression == PngCompression::none ? 0 : 1;
   if (!cv::imwrite(path.string(), image, {cv::IMWRITE_PNG_COMPRESSION, level})) {
     throw InputError(path, "cannot be written");

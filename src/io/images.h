@@ -15,9 +15,9 @@ cv::Mat read_ir_image(const std::filesystem::path& path, int width = 0, int heig
 cv::Mat read_label_image(const std::filesystem::path& path, int width = 0, int height = 0);  // CV_8UC1
 
 // zlib effort of a PNG. fast (level 1) suits images that compress well (labels,
-// masks); none suits noisy sensor images, which level 1 shrinks by only 30-45% but
-// makes 2.5x slower to decode (640x480 RGB 8.5 -> 3.6 ms, depth 4.1 -> 1.5 ms): a
-// cost every reader of a sequence pays on every frame.
+// masks); none (stored, rows unfiltered) suits noisy sensor images, which level 1
+// shrinks by only 30-45% but makes 5x slower to decode (640x480 RGB 8.5 -> 1.1 ms,
+// depth 4.1 -> 0.8 ms): a cost every reader of a sequence pays on every frame.
 enum class PngCompression { fast, none };
 
 // PNG writer that creates parent folders and throws InputError on failure.
