@@ -5,6 +5,9 @@
 #include <cmath>
 #include <limits>
 
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
+
 #include "core/error.h"
 #include "fusion/rig_frames.h"
 
@@ -96,7 +99,7 @@ FusedMap run_fusion(const RigSequence& sequence, const RigExtrinsics& calibratio
   };
 
   FusedMap map;
-  std::size_t fused_points = 0;
+  std::vector<std::size_t> fused_steps;  // every fusion_every_keyframes-th keyframe (the last: the final fusion below)
   for (std::size_t e = 0; e < events.size(); ++e) {
     FusionStep step;
     step.timestamp = events[e].timestamp;
@@ -106,35 +109,51 @@ FusedMap run_fusion(const RigSequence& sequence, const RigExtrinsics& calibratio
       step.camera_points.push_back(at && at->cloud ? at->cloud->size() : 0);
     }
     const bool last = e + 1 == events.size();
-    if ((e + 1) % static_cast<std::size_t>(options.fusion_every_keyframes) == 0 && !last) {
-      auto start = std::chrono::steady_clock::now();
-      const Gathered g = gather(step.timestamp, false);
-      const fusion::FusionResult fused = g.clouds.empty() ? fusion::FusionResult{} : fusion::fuse_clouds(g.clouds, options.fusion, g.views);
-      step.fusion_ms = ms_since(start);
-      start = std::chrono::steady_clock::now();
-      step.table = table_of(fused.points);
-      step.table_ms = ms_since(start);
-      step.fused = true;
-      fused_points = fused.points.size();
-    }
-    step.fused_points = fused_points;
+    if ((e + 1) % static_cast<std::size_t>(options.fusion_every_keyframes) == 0 && !last) fused_steps.push_back(e);
     map.steps.push_back(std::move(step));
   }
-
   // The final fusion: all clouds complete, at the latest time every camera has a pose.
   double t_final = std::numeric_limits<double>::infinity();
   for (const CameraResult& c : cameras) {
     if (!c.trajectory.empty() && !c.steps.empty()) t_final = std::min(t_final, c.trajectory.back().timestamp);
   }
+  Gathered final_clouds;
+  double fusion_ms = 0.0, table_ms = 0.0;
+  const auto final_fusion = [&] {
+    if (!std::isfinite(t_final)) return;
+    auto start = std::chrono::steady_clock::now();
+    final_clouds = gather(t_final, true);
+    if (!final_clouds.clouds.empty()) map.fusion = fusion::fuse_clouds(final_clouds.clouds, options.fusion, final_clouds.views);
+    fusion_ms = ms_since(start);
+    start = std::chrono::steady_clock::now();
+    map.table = table_of(map.fusion.points);
+    table_ms = ms_since(start);
+  };
+  // The fusions at different times share nothing: they run in parallel.
+  const auto intermediate_fusions = [&] {
+    tbb::parallel_for(std::size_t{0}, fused_steps.size(), [&](std::size_t f) {
+      FusionStep& step = map.steps[fused_steps[f]];
+      auto start = std::chrono::steady_clock::now();
+      const Gathered g = gather(step.timestamp, false);
+      const fusion::FusionResult fused =
+          g.clouds.empty() ? fusion::FusionResult{} : fusion::fuse_clouds(g.clouds, options.fusion, g.views);
+      step.fusion_ms = ms_since(start);
+      start = std::chrono::steady_clock::now();
+      step.table = table_of(fused.points);
+      step.table_ms = ms_since(start);
+      step.fused = true;
+      step.fused_points = fused.points.size();
+    });
+  };
+  tbb::parallel_invoke(final_fusion, intermediate_fusions);
+  std::size_t fused_points = 0;
+  for (FusionStep& step : map.steps) {
+    if (step.fused) fused_points = step.fused_points;
+    step.fused_points = fused_points;
+  }
   if (!std::isfinite(t_final)) return map;
   map.timestamp = t_final;
-  auto start = std::chrono::steady_clock::now();
-  const Gathered g = gather(t_final, true);
-  if (!g.clouds.empty()) map.fusion = fusion::fuse_clouds(g.clouds, options.fusion, g.views);
-  const double fusion_ms = ms_since(start);
-  start = std::chrono::steady_clock::now();
-  map.table = table_of(map.fusion.points);
-  const double table_ms = ms_since(start);
+  const Gathered& g = final_clouds;
   map.global_from_world.assign(n, std::nullopt);
   for (std::size_t c = 0; c < n; ++c) {
     if (!g.base_from_world[c]) continue;

@@ -10,7 +10,7 @@
 //   fusion: {voxel_size, outlier_k, outlier_std_ratio, icp_iterations, use_icp, every_keyframes}
 //   reprojection: {closing_radius, occlusion_tolerance, occlusion_tolerance_quadratic, reject_seen_through}
 //   evaluation: {dice_stride, truth_tolerance}
-//   semantic_label_stride: 0 (keyframes only)
+//   semantic_label_stride: 10 (0: keyframes only)
 //   sequential: false
 #include <filesystem>
 
@@ -43,10 +43,12 @@ struct PipelineOptions {
   int fusion_every_keyframes = 4;  // fuse after every n-th keyframe (of all cameras) and at the end
   // Semantic dynamic rejection (--dynamic semantic, crf+semantic) with a network: the
   // network runs on each new keyframe, whose labels keep people out of the landmarks it
-  // makes and observes; SLAM keeps landmarks seen on people flagged in between. n > 0
-  // also labels every n-th frame. The network on every frame of every camera would
-  // cost more than tracking itself.
-  int semantic_label_stride = 0;
+  // makes and observes, and on every n-th frame (0: keyframes only); SLAM keeps
+  // landmarks seen on people flagged in between. Keyframes alone (about one frame in
+  // 30 on the demo) let a person who fills a moving camera's view pull its pose in
+  // about one threaded run in eight; every 10th frame held in all runs tried. The
+  // network on every frame of every camera would cost more than tracking itself.
+  int semantic_label_stride = 10;
   fusion::TableGeometryOptions table;
   recon::ReprojectionOptions reprojection;
   EvaluationOptions evaluation;

@@ -86,6 +86,7 @@ void DynamicRejector::remember_labels(Frame& frame, const Map& map, std::span<co
       if (frame.landmarks[i] != kNoId) on_human_.erase(frame.landmarks[i]);
       continue;
     }
+    frame.on_person[i] = 1;
     if (frame.landmarks[i] == kNoId) {
       frame.dynamic[i] = 1;  // no landmark on a person (the keyframe made now skips it)
     } else if (!frame.outlier[i] && map.has_landmark(frame.landmarks[i])) {

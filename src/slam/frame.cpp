@@ -113,6 +113,7 @@ void Frame::reset_matches() {
   landmarks.assign(features.size(), kNoId);
   outlier.assign(features.size(), 0);
   dynamic.assign(features.size(), 0);
+  on_person.assign(features.size(), 0);
 }
 
 int Frame::tracked_count() const {

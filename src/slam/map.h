@@ -21,6 +21,11 @@ struct Keyframe {
   double timestamp = 0.0;
   FrameFeatures features;
   std::vector<LandmarkId> landmarks;  // per feature, kNoId when none
+  // Per feature (or empty): on a person when the keyframe was made (semantic labels).
+  // Local mapping neither triangulates nor fuses them. (Features the CRF rejected stay
+  // free: later keyframes may show them static, and on TUM teddy excluding them too
+  // cost 13% ATE.)
+  std::vector<char> excluded;
   Pose cam_from_world = Pose::Identity();
   std::map<KeyframeId, int> covisibility;  // neighbour -> shared landmarks (>= threshold, or the best one)
   KeyframeId parent = kNoId;               // spanning tree
@@ -30,6 +35,7 @@ struct Keyframe {
   bow::FeatureVector bow_features;  // vocabulary node -> feature indices
   bool fixed = false;                      // the first keyframe anchors the world
 
+  bool is_excluded(std::size_t feature) const { return !excluded.empty() && excluded[feature] != 0; }
   Pose world_from_cam() const { return cam_from_world.inverse(); }
   Eigen::Vector3d center() const { return cam_from_world.inverse().translation(); }
 };

@@ -158,11 +158,11 @@ std::vector<std::pair<int, int>> search_for_triangulation(const Keyframe& a, con
 
   std::vector<int> free_b;
   for (std::size_t j = 0; j < b.features.size(); ++j) {
-    if (b.landmarks[j] == kNoId) free_b.push_back(static_cast<int>(j));
+    if (b.landmarks[j] == kNoId && !b.is_excluded(j)) free_b.push_back(static_cast<int>(j));
   }
   std::vector<int> best_a_for_b(b.features.size(), -1), best_dist_b(b.features.size(), kMatchThresholdLow + 1);
   for (std::size_t i = 0; i < a.features.size(); ++i) {
-    if (a.landmarks[i] != kNoId) continue;
+    if (a.landmarks[i] != kNoId || a.is_excluded(i)) continue;
     const Eigen::Vector3d xa(a.features.points[i].x(), a.features.points[i].y(), 1.0);
     const Eigen::Vector3d line = F.transpose() * xa;  // in b
     const double line_norm2 = line.x() * line.x() + line.y() * line.y();
@@ -220,6 +220,7 @@ int fuse_into_keyframe(Map& map, KeyframeId keyframe_id, const std::vector<Landm
     int best = std::numeric_limits<int>::max(), best_i = -1;
     for (int i : kf.features.in_area(g, p.pixel.x(), p.pixel.y(), radius, std::max(0, p.level - 1), p.level)) {
       const auto ui = static_cast<std::size_t>(i);
+      if (kf.is_excluded(ui)) continue;
       const Eigen::Vector2d e = kf.features.points[ui] - p.pixel;
       double chi2 = e.squaredNorm();
       const bool stereo = kf.features.u_right[ui] >= 0;

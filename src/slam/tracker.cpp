@@ -90,6 +90,7 @@ bool Tracker::initialize(Frame& frame, Map& map) {
   kf.timestamp = frame.timestamp;
   kf.features = frame.features;
   kf.cam_from_world = frame.cam_from_world;
+  kf.excluded = frame.on_person;
   kf.fixed = true;
   const KeyframeId id = map.add_keyframe(std::move(kf));
   create_depth_landmarks(map, id, g_, std::numeric_limits<int>::max(), frame.dynamic);
@@ -405,6 +406,7 @@ KeyframeId Tracker::create_keyframe(Frame& frame, Map& map) {
   kf.timestamp = frame.timestamp;
   kf.features = frame.features;
   kf.cam_from_world = frame.cam_from_world;
+  kf.excluded = frame.on_person;
   const KeyframeId id = map.add_keyframe(std::move(kf));
   for (std::size_t i = 0; i < frame.landmarks.size(); ++i) {
     const LandmarkId lm = frame.landmarks[i];
