@@ -54,6 +54,7 @@ PipelineOptions read_pipeline_options(const std::filesystem::path& file) {
     read_key(m, "pixel_stride", o.semantic_map.back_projection.pixel_stride, file, "semantic_map.");
     read_key(m, "use_icp", o.semantic_map.use_icp, file, "semantic_map.");
     read_key(m, "outlier_statistic_tolerance", o.semantic_map.outlier_statistic_tolerance, file, "semantic_map.");
+    read_key(m, "outlier_margin_fraction", o.semantic_map.outlier_margin_fraction, file, "semantic_map.");
     read_key(m, "outlier_refresh_interval", o.semantic_map.outlier_refresh_interval, file, "semantic_map.");
     read_key(m, "label_evidence", o.semantic_map.label_evidence.enabled, file, "semantic_map.");
     read_key(m, "evidence_depth_tolerance", o.semantic_map.label_evidence.depth_tolerance, file, "semantic_map.");
@@ -101,6 +102,7 @@ YAML::Node pipeline_options_to_yaml(const PipelineOptions& o) {
   m["pixel_stride"] = o.semantic_map.back_projection.pixel_stride;
   m["use_icp"] = o.semantic_map.use_icp;
   m["outlier_statistic_tolerance"] = o.semantic_map.outlier_statistic_tolerance;
+  m["outlier_margin_fraction"] = o.semantic_map.outlier_margin_fraction;
   m["outlier_refresh_interval"] = o.semantic_map.outlier_refresh_interval;
   m["label_evidence"] = o.semantic_map.label_evidence.enabled;
   m["evidence_depth_tolerance"] = o.semantic_map.label_evidence.depth_tolerance;

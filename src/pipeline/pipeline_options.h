@@ -5,7 +5,7 @@
 //   orb: {...}, tracking: {...}, mapping: {...}, loop: {...}   (slam/options.h)
 //   segmenter: {kind, onnx: {...}, refinement: {disc_radius_px}}  (segmenter_config.h)
 //   semantic_map: {voxel_size, outlier_k, outlier_std_ratio, icp_iterations, pixel_stride, use_icp,
-//                  outlier_statistic_tolerance, outlier_refresh_interval, label_evidence,
+//                  outlier_statistic_tolerance, outlier_margin_fraction, outlier_refresh_interval, label_evidence,
 //                  evidence_depth_tolerance, evidence_depth_tolerance_quadratic}
 //   fusion: {voxel_size, outlier_k, outlier_std_ratio, icp_iterations, use_icp, every_keyframes}
 //   reprojection: {closing_radius, occlusion_tolerance, occlusion_tolerance_quadratic, reject_seen_through}

@@ -29,6 +29,9 @@ void SemanticMapOptions::validate() const {
     throw ConfigError(fmt::format("normal_k = {} must lie in [2, outlier_removal.k = {}]", normal_k, outlier_removal.k));
   }
   if (!(outlier_statistic_tolerance >= 0.0)) throw ConfigError("outlier_statistic_tolerance must be non-negative");
+  if (!(outlier_margin_fraction >= 0.0 && outlier_margin_fraction < 1.0)) {
+    throw ConfigError(fmt::format("outlier_margin_fraction = {} must lie in [0, 1)", outlier_margin_fraction));
+  }
   if (outlier_refresh_interval < 1) {
     throw ConfigError(fmt::format("outlier_refresh_interval = {} must be at least 1", outlier_refresh_interval));
   }
@@ -111,12 +114,15 @@ std::vector<std::uint8_t> SemanticMap::dirty_voxels(const Points& merged, std::s
     blocks.push_back(std::move(block));
     return blocks.back();
   };
-  // Recomputed: a voxel whose own move plus the bound above exceeds the tolerance, one
-  // that may lie above the last threshold (its classification must be exact), and every
+  // Recomputed: a voxel whose own move plus the bound above exceeds the tolerance (or,
+  // when larger, margin_fraction of how far d_i lies below the threshold: far below it,
+  // a small error changes nothing), one that may lie above the last threshold (its
+  // classification must be exact), and every
   // refresh_interval-th voxel in turn: the neighbours' small moves (re-observed centroids
   // drift a little every keyframe) are left to the refresh, not tracked one by one.
   const auto tolerance = static_cast<float>(options_.outlier_statistic_tolerance);
   const auto interval = static_cast<std::size_t>(options_.outlier_refresh_interval);
+  const auto margin_fraction = static_cast<float>(options_.outlier_margin_fraction);
   const std::size_t turn = keyframes_integrated_ % interval;
   for (std::size_t j = 0; j < old_size; ++j) {
     if (reach_distance_[j] > change_radius_ || j % interval == turn) {
@@ -127,7 +133,9 @@ std::vector<std::uint8_t> SemanticMap::dirty_voxels(const Points& merged, std::s
       drift_[j] += std::max(0.0f, reach_distance_[j] - (created_or_removed[q] - merged[j]).norm()) / k;
     }
     const float bound = (merged[j] - reference_[j]).norm() + drift_[j];
-    dirty[j] = bound > tolerance || (bound > 0.0f && mean_distance_[j] + bound > outlier_threshold_ - tolerance);
+    const float margin = outlier_threshold_ - mean_distance_[j];  // how far d_i must move to flip
+    dirty[j] = bound > std::max(tolerance, margin_fraction * margin) ||
+               (bound > 0.0f && mean_distance_[j] + bound > outlier_threshold_ - tolerance);
   }
   return dirty;
 }

@@ -14,11 +14,12 @@
 //
 // The outlier removal is incremental: a voxel's mean neighbour distance d_i is
 // recomputed when it was created, when its own move plus a bound on what creations and
-// removals within its neighbourhood did to d_i exceeds outlier_statistic_tolerance, when
+// removals within its neighbourhood did to d_i exceeds outlier_statistic_tolerance (or
+// outlier_margin_fraction of its distance below the last threshold, if larger), when
 // it may lie above the last threshold, and for every outlier_refresh_interval-th voxel
 // in turn (neighbours' sub-millimetre drift is caught by that refresh); see
 // dirty_voxels(). The threshold mean + 3 sigma is recomputed over all d_i each
-// keyframe. Tolerance 0 with interval 1 recomputes every voxel every keyframe.
+// keyframe. Interval 1 recomputes every voxel every keyframe.
 #include <opencv2/core.hpp>
 
 #include "recon/depth_points.h"
@@ -46,6 +47,7 @@ struct SemanticMapOptions {
   int normal_k = 20;                              // <= outlier_removal.k
   bool incremental_outlier_removal = true;         // false: every voxel, every keyframe
   double outlier_statistic_tolerance = 0.002;      // metres, see above
+  double outlier_margin_fraction = 0.1;            // see above
   int outlier_refresh_interval = 8;                // keyframes; see above
   void validate() const;
 };
