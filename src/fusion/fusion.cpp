@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "fusion/objects.h"
 #include "recon/kdtree.h"
 #include "recon/knn_grid.h"
 #include "recon/normals.h"
@@ -19,6 +20,10 @@ void FusionOptions::validate() const {
   label_evidence.validate();
   if (normal_k < 2) throw ConfigError(fmt::format("fusion normal_k = {} must be at least 2", normal_k));
   if (icp_max_source_points < 1) throw ConfigError("fusion icp_max_source_points must be at least 1");
+  if (!(object_gap > 0.0)) throw ConfigError(fmt::format("fusion object_gap = {} must be positive", object_gap));
+  if (!(min_object_fraction >= 0.0 && min_object_fraction <= 1.0)) {
+    throw ConfigError(fmt::format("fusion min_object_fraction = {} must lie in [0, 1]", min_object_fraction));
+  }
   if (!(icp_min_inlier_fraction >= 0.0 && icp_min_inlier_fraction <= 1.0)) {
     throw ConfigError(fmt::format("fusion icp_min_inlier_fraction = {} must lie in [0, 1]", icp_min_inlier_fraction));
   }
@@ -119,6 +124,12 @@ FusionResult fuse_clouds(const std::vector<CameraCloud>& clouds, const FusionOpt
     const std::size_t before = result.points.size();
     result.points = recon::select(result.points, keep);
     result.contradicted_removed = before - result.points.size();
+  }
+  if (options.min_object_fraction > 0.0 && !result.points.empty()) {
+    const std::size_t before = result.points.size();
+    result.points = recon::select(result.points,
+                                  object_sizes_at_least(result.points, options.object_gap, options.min_object_fraction));
+    result.detached_removed = before - result.points.size();
   }
   result.total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return result;

@@ -50,6 +50,11 @@ struct FusionOptions {
   double icp_max_correction_translation = 0.10;  // metres
   double icp_max_correction_rotation = 0.17;     // radians
   recon::LabelEvidenceOptions label_evidence;     // ours: the keyframes vote on the fused voxels
+  // Ours: the table is one object (objects.h). Objects with fewer than
+  // min_object_fraction of the largest one's points leave the fused cloud (a patch of
+  // floor several views took for table); 0 keeps every object.
+  double object_gap = 0.05;  // metres
+  double min_object_fraction = 0.2;
   void validate() const;
 };
 
@@ -66,6 +71,7 @@ struct FusionResult {
   std::vector<CameraAlignment> cameras;
   std::size_t outliers_removed = 0;
   std::size_t contradicted_removed = 0;  // voxels the views voted out
+  std::size_t detached_removed = 0;      // voxels of small objects apart from the table
   double total_ms = 0.0;
 };
 

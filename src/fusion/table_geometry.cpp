@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "fusion/objects.h"
 #include "recon/voxel_hash.h"
 
 namespace orslam::fusion {
@@ -45,48 +46,6 @@ std::vector<std::uint32_t> plane_inliers(const recon::Points& points, const Plan
     if (std::abs(plane.distance(points[i])) <= threshold) inliers.push_back(i);
   }
   return inliers;
-}
-
-// The table as an object: the largest set of points linked through chains of points
-// less than about `gap` apart (cells of size gap and their 26 neighbours). Leaves
-// out whatever else the cloud holds: a stray patch of floor, a person's arm,
-// another plane at the same height.
-recon::Points largest_object(const recon::Points& points, double gap) {
-  const auto inverse = static_cast<float>(1.0 / gap);
-  recon::VoxelIndex index(points.size() / 4);
-  std::vector<Eigen::Vector3i> cells;
-  std::vector<std::uint32_t> cell_of(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const Eigen::Vector3i c = recon::voxel_coordinates(points[i], inverse);
-    const auto next = static_cast<std::uint32_t>(cells.size());
-    cell_of[i] = index.insert(recon::pack_voxel(c), next);
-    if (cell_of[i] == next) cells.push_back(c);
-  }
-  std::vector<std::uint32_t> parent(cells.size());
-  for (std::uint32_t c = 0; c < parent.size(); ++c) parent[c] = c;
-  const auto root = [&](std::uint32_t c) {
-    while (parent[c] != c) c = parent[c] = parent[parent[c]];
-    return c;
-  };
-  for (std::uint32_t c = 0; c < cells.size(); ++c) {
-    for (int dx = -1; dx <= 1; ++dx) {
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dz = -1; dz <= 1; ++dz) {
-          const std::uint32_t other = index.find(recon::pack_voxel(cells[c] + Eigen::Vector3i(dx, dy, dz)));
-          if (other != recon::VoxelIndex::kNone) parent[root(other)] = root(c);
-        }
-      }
-    }
-  }
-  std::map<std::uint32_t, std::size_t> size;
-  for (std::uint32_t i = 0; i < points.size(); ++i) ++size[root(cell_of[i])];
-  const auto largest = std::max_element(size.begin(), size.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
-  recon::Points object;
-  object.reserve(largest->second);
-  for (std::uint32_t i = 0; i < points.size(); ++i) {
-    if (root(cell_of[i]) == largest->first) object.push_back(points[i]);
-  }
-  return object;
 }
 
 // Two unit vectors spanning the plane normal to `normal` (with it, a right-handed frame).
@@ -211,14 +170,17 @@ TableGeometry estimate_table_geometry(const recon::Points& cloud, const TableGeo
   }
   if (best_count < 3) throw DegenerateInputError("table geometry: found no plane");
 
-  // Least-squares refit on all inliers, twice (the inlier set moves with the plane).
+  // Least-squares refit on the inliers, then twice more on those within half the
+  // threshold: points of an edge or a drape just inside the band tilt a refit on the
+  // full band (2 degrees on the simulator's draped table), the core of the top does not.
   std::vector<std::uint32_t> inliers = plane_inliers(points, best, options.plane_threshold);
-  for (int round = 0; round < 2 && inliers.size() >= 3; ++round) {
+  for (int round = 0; round < 3 && inliers.size() >= 3; ++round) {
     const Plane refit = fit_plane(points, inliers);
     if (up && std::abs(refit.normal.dot(*up)) < min_up_cos) break;
     best = refit;
-    inliers = plane_inliers(points, best, options.plane_threshold);
+    inliers = plane_inliers(points, best, 0.5 * options.plane_threshold);
   }
+  inliers = plane_inliers(points, best, options.plane_threshold);
   if (inliers.size() < options.min_plane_points) {
     throw DegenerateInputError(fmt::format("table geometry: top plane has {} inliers, need {}", inliers.size(),
                                            options.min_plane_points));

@@ -2,6 +2,7 @@
 
 #include "box_cloud.h"
 #include "fusion/fusion.h"
+#include "fusion/objects.h"
 #include "fusion/rig_frames.h"
 
 namespace orslam::fusion {
@@ -116,6 +117,7 @@ TEST(Fusion, ViewsVoteOutOneCamerasMistake) {
   const std::vector<CameraCloud> clouds{{"a", top, Pose::Identity(), {}}, {"b", with_patch, Pose::Identity(), {}}};
   FusionOptions options;
   options.use_icp = false;
+  options.min_object_fraction = 0.0;  // the votes alone (the patch is also a detached object)
   const FusionResult plain = fuse_clouds(clouds, options);
   const FusionResult voted = fuse_clouds(clouds, options, {{0, world_from_a, camera, 1000.0, depth, mask}});
   const auto on_floor = [](const recon::Points& points) {
@@ -125,6 +127,43 @@ TEST(Fusion, ViewsVoteOutOneCamerasMistake) {
   EXPECT_EQ(on_floor(voted.points), 0);
   EXPECT_EQ(voted.contradicted_removed, plain.points.size() - voted.points.size());
   EXPECT_GE(voted.points.size(), plain.points.size() - patch.size());
+}
+
+TEST(Fusion, SmallObjectsApartFromTheTableLeave) {
+  // A table top in two halves 10 cm apart (a person leaned over its middle in every
+  // view), and a patch of floor 0.9 m below.
+  recon::Points left, right, patch;
+  for (int i = 0; i <= 40; ++i) {
+    for (int j = -20; j <= 20; ++j) {
+      left.emplace_back(-0.5f + 0.01f * static_cast<float>(i), 0.01f * static_cast<float>(j), 0.0f);
+      right.emplace_back(0.1f + 0.01f * static_cast<float>(i), 0.01f * static_cast<float>(j), 0.0f);
+    }
+  }
+  for (int i = 0; i < 14; ++i) {  // 196 points: 12% of a half, and dense enough to pass the outlier removal
+    for (int j = 0; j < 14; ++j) patch.emplace_back(0.8f + 0.01f * static_cast<float>(i), 0.01f * static_cast<float>(j), -0.9f);
+  }
+  recon::Points cloud = left;
+  cloud.insert(cloud.end(), right.begin(), right.end());
+  cloud.insert(cloud.end(), patch.begin(), patch.end());
+  const auto count_where = [](const recon::Points& points, auto predicate) {
+    return std::count_if(points.begin(), points.end(), predicate);
+  };
+  const std::vector<std::uint8_t> keep = object_sizes_at_least(cloud, 0.05, 0.2);
+  EXPECT_EQ(std::count(keep.begin(), keep.end(), 1), static_cast<std::ptrdiff_t>(left.size() + right.size()));
+  EXPECT_EQ(largest_object(cloud, 0.05).size(), left.size() + right.size());  // a tie: both halves
+  EXPECT_EQ(largest_object(cloud, 0.2).size(), cloud.size() - patch.size());  // a wider gap joins the halves
+
+  FusionOptions options;
+  options.use_icp = false;
+  const FusionResult fused = fuse_clouds({{"a", cloud, Pose::Identity(), {}}}, options);
+  EXPECT_EQ(count_where(fused.points, [](const Eigen::Vector3f& p) { return p.z() < -0.5f; }), 0);
+  EXPECT_GT(count_where(fused.points, [](const Eigen::Vector3f& p) { return p.x() < -0.2f; }), 600);
+  EXPECT_GT(count_where(fused.points, [](const Eigen::Vector3f& p) { return p.x() > 0.2f; }), 600);
+  EXPECT_GT(fused.detached_removed, patch.size() / 2);  // the outlier removal takes some of its rim first
+  options.min_object_fraction = 0.0;
+  const FusionResult all = fuse_clouds({{"a", cloud, Pose::Identity(), {}}}, options);
+  EXPECT_EQ(all.detached_removed, 0u);
+  EXPECT_GT(count_where(all.points, [](const Eigen::Vector3f& p) { return p.z() < -0.5f; }), 100);
 }
 
 }  // namespace
