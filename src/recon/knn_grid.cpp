@@ -83,7 +83,7 @@ Grid build_grid(const Points& points, float cell_size) {
 }  // namespace
 
 void for_each_knn(const Points& points, std::size_t k, const KnnVisitor& visit, const std::vector<std::uint8_t>* only,
-                  const KdTree* tree) {
+                  const KdTree* tree, float typical_kth) {
   const std::size_t n = points.size();
   const auto wanted = [&](std::size_t i) { return only == nullptr || (*only)[i] != 0; };
   const std::size_t k_eff = n == 0 ? 0 : std::min(k, n - 1);
@@ -95,7 +95,7 @@ void for_each_knn(const Points& points, std::size_t k, const KnnVisitor& visit, 
   }
   // Cell of 0.7 times the typical k-th distance: the 5x5x5 block then covers at least 1.4 times
   // it, so only sparse points (edges, outliers) fall back to the k-d tree.
-  float cell = 0.7f * typical_kth_distance(points, k_eff);
+  float cell = 0.7f * (typical_kth > 0.0f ? typical_kth : typical_kth_distance(points, k_eff));
   if (!(cell > 1e-6f)) cell = 1e-3f;  // duplicates everywhere: any cell works, the check below stays exact
   const Grid grid = build_grid(points, cell);
 

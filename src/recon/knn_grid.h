@@ -24,7 +24,10 @@ using KnnVisitor = std::function<void(std::uint32_t point, std::span<const std::
 
 // Visits every point, or only those whose flag in `only` is non-zero. tree: a k-d tree
 // over `points` when the caller has one (else one is built if a sparse point needs it).
+// typical_kth: the median k-th neighbour distance when the caller knows it (0: it is
+// estimated from a few points by brute force); it sizes the grid, results do not depend on it.
 void for_each_knn(const Points& points, std::size_t k, const KnnVisitor& visit,
-                  const std::vector<std::uint8_t>* only = nullptr, const KdTree* tree = nullptr);
+                  const std::vector<std::uint8_t>* only = nullptr, const KdTree* tree = nullptr,
+                  float typical_kth = 0.0f);
 
 }  // namespace orslam::recon

@@ -64,6 +64,7 @@ void SemanticMap::clear() {
   votes_.clear();
   changes_.clear();
   change_radius_ = 0.0f;
+  typical_reach_ = 0.0f;
   outlier_threshold_ = 0.0f;
   keyframes_integrated_ = 0;
 }
@@ -266,7 +267,7 @@ KeyframeUpdate SemanticMap::integrate_voxels(const VoxelAccumulator& frame, cons
         if (neighbours.size() < 2) return;
         normals_[i] = nearest_neighbourhood_normal(merged, i, neighbours, d2, normal_k);
       },
-      &dirty, tree_.get());
+      &dirty, tree_.get(), typical_reach_);
   icp_target_normals_ = normals_;
   for (std::uint8_t d : dirty) update.outlier_recomputed += d;
   const OutlierRemovalResult outliers = classify_outliers(mean_distance_, options_.outlier_removal.std_ratio);
@@ -279,6 +280,8 @@ KeyframeUpdate SemanticMap::integrate_voxels(const VoxelAccumulator& frame, cons
     const std::size_t at = sorted.size() * 95 / 100;
     std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(at), sorted.end());
     change_radius_ = std::max(sorted[at], static_cast<float>(options_.voxel_grid.voxel_size));
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.begin() + static_cast<std::ptrdiff_t>(at));
+    typical_reach_ = sorted[sorted.size() / 2];
   }
   update.map_points = points_.size();
   ++keyframes_integrated_;

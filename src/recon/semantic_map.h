@@ -48,7 +48,7 @@ struct SemanticMapOptions {
   bool incremental_outlier_removal = true;         // false: every voxel, every keyframe
   double outlier_statistic_tolerance = 0.002;      // metres, see above
   double outlier_margin_fraction = 0.1;            // see above
-  int outlier_refresh_interval = 8;                // keyframes; see above
+  int outlier_refresh_interval = 16;               // keyframes; see above
   void validate() const;
 };
 
@@ -111,6 +111,7 @@ class SemanticMap {
   std::vector<LabelVotes> votes_;
   Points changes_;           // removed voxels, to be spread at the next keyframe
   float change_radius_ = 0.0f;  // R: coarse cell of the change grid, >= most k-th distances
+  float typical_reach_ = 0.0f;  // median (k+1)-th distance at the last keyframe: sizes the kNN grid
   float outlier_threshold_ = 0.0f;  // the last keyframe's mean + 3 sigma
   std::size_t keyframes_integrated_ = 0;
 };
