@@ -1,6 +1,7 @@
 #include "recon/normals.h"
 
 #include <algorithm>
+#include <limits>
 #include <vector>
 
 #include <Eigen/Eigenvalues>
@@ -34,20 +35,39 @@ Eigen::Vector3f neighbourhood_normal(const Points& points, std::uint32_t centre,
 Eigen::Vector3f nearest_neighbourhood_normal(const Points& points, std::uint32_t centre,
                                              std::span<const std::uint32_t> neighbours,
                                              std::span<const float> squared_distances, std::size_t count) {
-  if (count >= neighbours.size()) return neighbourhood_normal(points, centre, neighbours);
-  thread_local std::vector<float> sorted;
-  thread_local std::vector<std::uint32_t> nearest;
-  sorted.assign(squared_distances.begin(), squared_distances.end());
-  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(count - 1), sorted.end());
-  const float limit = sorted[count - 1];
-  nearest.clear();
-  for (std::size_t q = 0; q < neighbours.size() && nearest.size() < count; ++q) {
-    if (squared_distances[q] < limit) nearest.push_back(neighbours[q]);
+  // The count-th smallest squared distance; the nearest count are those below it plus
+  // enough of those equal to it.
+  float limit = std::numeric_limits<float>::infinity();
+  if (count < neighbours.size()) {
+    thread_local std::vector<float> sorted;
+    sorted.assign(squared_distances.begin(), squared_distances.end());
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(count - 1), sorted.end());
+    limit = sorted[count - 1];
   }
-  for (std::size_t q = 0; q < neighbours.size() && nearest.size() < count; ++q) {
-    if (squared_distances[q] == limit) nearest.push_back(neighbours[q]);  // ties at the count-th distance
+  // Covariance of the centre and the chosen neighbours, in offsets from the centre
+  // (a few centimetres: float keeps the precision).
+  const Eigen::Vector3f& c = points[centre];
+  Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+  Eigen::Matrix3f outer = Eigen::Matrix3f::Zero();
+  std::size_t taken = 0;
+  const auto take = [&](std::uint32_t j) {
+    const Eigen::Vector3f e = points[j] - c;
+    sum += e;
+    outer.noalias() += e * e.transpose();
+    ++taken;
+  };
+  for (std::size_t q = 0; q < neighbours.size() && taken < count; ++q) {
+    if (squared_distances[q] < limit) take(neighbours[q]);
   }
-  return neighbourhood_normal(points, centre, nearest);
+  for (std::size_t q = 0; q < neighbours.size() && taken < count; ++q) {
+    if (squared_distances[q] == limit) take(neighbours[q]);  // ties at the count-th distance
+  }
+  const double n = static_cast<double>(taken + 1);  // the centre is one of them (offset 0)
+  const Eigen::Vector3d mean = sum.cast<double>() / n;
+  const Eigen::Matrix3d covariance = outer.cast<double>() / n - mean * mean.transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
+  solver.computeDirect(covariance);
+  return solver.eigenvectors().col(0).cast<float>();  // eigenvalues ascending
 }
 
 Normals estimate_normals(const Points& points, const NormalOptions& options) {
