@@ -37,7 +37,9 @@ std::string format_run_summary(const nlohmann::json& m) {
                      size[2].get<double>());
   }
   const auto& t = m["timing"];
-  s += fmt::format("  time: pipeline {:.2f} s, total {:.2f} s (tracking {:.1f} ms/frame, reconstruction {:.1f} ms/keyframe)\n",
+  // Stage medians are wall clock on threads that share the cores (threaded mode), not CPU time.
+  s += fmt::format("  time: pipeline {:.2f} s, total {:.2f} s (wall medians: tracking {:.1f} ms/frame, "
+                   "reconstruction {:.1f} ms/keyframe)\n",
                    t["pipeline_s"].get<double>(), t["total_s"].get<double>(), t["tracking_ms"].get<double>(),
                    t["recon_ms"].get<double>());
   return s;
