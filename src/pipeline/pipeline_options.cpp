@@ -68,6 +68,8 @@ PipelineOptions read_pipeline_options(const std::filesystem::path& file) {
     read_key(f, "icp_iterations", o.fusion.icp.max_iterations, file, "fusion.");
     read_key(f, "use_icp", o.fusion.use_icp, file, "fusion.");
     read_key(f, "every_keyframes", o.fusion_every_keyframes, file, "fusion.");
+    read_key(f, "object_gap", o.fusion.object_gap, file, "fusion.");
+    read_key(f, "min_object_fraction", o.fusion.min_object_fraction, file, "fusion.");
   }
   if (const YAML::Node r = root["reprojection"]) {
     read_key(r, "closing_radius", o.reprojection.closing_radius, file, "reprojection.");
@@ -114,6 +116,8 @@ YAML::Node pipeline_options_to_yaml(const PipelineOptions& o) {
   f["outlier_std_ratio"] = o.fusion.outlier_removal.std_ratio;
   f["icp_iterations"] = o.fusion.icp.max_iterations;
   f["use_icp"] = o.fusion.use_icp;
+  f["object_gap"] = o.fusion.object_gap;
+  f["min_object_fraction"] = o.fusion.min_object_fraction;
   f["every_keyframes"] = o.fusion_every_keyframes;
   root["fusion"] = f;
   root["reprojection"]["closing_radius"] = o.reprojection.closing_radius;
