@@ -9,6 +9,7 @@
 #include <thread>
 
 #include <fmt/format.h>
+#include <opencv2/core/utility.hpp>
 
 #include "core/error.h"
 #include "core/progress.h"
@@ -117,6 +118,10 @@ json run_pipeline(const RunRequest& request) {
                        segmenters.front()->name(), options.sequential ? "sequential" : "threaded"));
 
   // Per camera: SLAM, segmentation at keyframes, semantic map; one thread each.
+  // The cameras' threads already fill the cores; OpenCV's own worker threads (network,
+  // FAST, resizing) would only add switching: 0.2-1.1 s of the demo's ~9 s.
+  const int opencv_threads = cv::getNumThreads();
+  if (!options.sequential) cv::setNumThreads(1);
   const auto pipeline_start = Clock::now();
   std::size_t total_frames = 0;
   for (const RigCameraStream& s : sequence.streams) total_frames += s.frames.size();
@@ -149,6 +154,7 @@ json run_pipeline(const RunRequest& request) {
     progress.finish();
   }
   const double cameras_s = seconds_since(pipeline_start);
+  cv::setNumThreads(opencv_threads);
   for (const CameraResult& c : cameras) {
     log.info(fmt::format("{}: {} of {} frames tracked, {} keyframes, table cloud {} points (slam {:.2f} s, recon {:.2f} s)",
                          c.name, c.slam_stats.tracked, c.slam_stats.frames, c.keyframes.size(), c.cloud().size(),

@@ -11,7 +11,7 @@
 //            min_object_fraction}
 //   reprojection: {closing_radius, occlusion_tolerance, occlusion_tolerance_quadratic, reject_seen_through}
 //   evaluation: {dice_stride, truth_tolerance}
-//   semantic_label_stride: 10 (0: keyframes only)
+//   semantic_label_stride: 5 (0: keyframes only)
 //   sequential: false
 #include <filesystem>
 
@@ -47,9 +47,9 @@ struct PipelineOptions {
   // makes and observes, and on every n-th frame (0: keyframes only); SLAM keeps
   // landmarks seen on people flagged in between. Keyframes alone (about one frame in
   // 30 on the demo) let a person who fills a moving camera's view pull its pose in
-  // about one threaded run in eight; every 10th frame held in all runs tried. The
-  // network on every frame of every camera would cost more than tracking itself.
-  int semantic_label_stride = 10;
+  // about one threaded run in eight, every 10th frame in about one in 25. The network
+  // on every frame of every camera would cost more than tracking itself.
+  int semantic_label_stride = 5;
   fusion::TableGeometryOptions table;
   recon::ReprojectionOptions reprojection;
   EvaluationOptions evaluation;
