@@ -1,7 +1,6 @@
 #include "recon/normals.h"
 
 #include <algorithm>
-#include <limits>
 #include <vector>
 
 #include <Eigen/Eigenvalues>
@@ -16,58 +15,63 @@ void NormalOptions::validate() const {
   if (k < 2) throw ConfigError(fmt::format("normal estimation k = {} must be at least 2", k));
 }
 
+namespace {
+
+// Covariance of a neighbourhood accumulated in one pass of offsets from its centre
+// point (a few centimetres: float keeps the precision); the normal is the eigenvector
+// of its smallest eigenvalue.
+class NeighbourhoodCovariance {
+ public:
+  explicit NeighbourhoodCovariance(const Eigen::Vector3f& centre) : centre_(centre) {}
+  void add(const Eigen::Vector3f& p) {
+    const Eigen::Vector3f e = p - centre_;
+    sum_ += e;
+    outer_.noalias() += e * e.transpose();
+    ++count_;
+  }
+  std::size_t count() const { return count_; }
+  Eigen::Vector3f normal() const {
+    const double n = static_cast<double>(count_ + 1);  // the centre is one of the points (offset 0)
+    const Eigen::Vector3d mean = sum_.cast<double>() / n;
+    const Eigen::Matrix3d covariance = outer_.cast<double>() / n - mean * mean.transpose();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
+    solver.computeDirect(covariance);  // closed form for 3x3, several times faster than the iterative solver
+    return solver.eigenvectors().col(0).cast<float>();  // eigenvalues ascending
+  }
+
+ private:
+  Eigen::Vector3f centre_;
+  Eigen::Vector3f sum_ = Eigen::Vector3f::Zero();
+  Eigen::Matrix3f outer_ = Eigen::Matrix3f::Zero();
+  std::size_t count_ = 0;
+};
+
+}  // namespace
+
 Eigen::Vector3f neighbourhood_normal(const Points& points, std::uint32_t centre, std::span<const std::uint32_t> neighbours) {
-  Eigen::Vector3d mean = points[centre].cast<double>();
-  for (std::uint32_t j : neighbours) mean += points[j].cast<double>();
-  mean /= static_cast<double>(neighbours.size() + 1);
-  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
-  const auto accumulate = [&](std::uint32_t j) {
-    const Eigen::Vector3d e = points[j].cast<double>() - mean;
-    covariance += e * e.transpose();
-  };
-  accumulate(centre);
-  for (std::uint32_t j : neighbours) accumulate(j);
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
-  solver.computeDirect(covariance);  // closed form for 3x3, several times faster than the iterative solver
-  return solver.eigenvectors().col(0).cast<float>();  // eigenvalues ascending
+  NeighbourhoodCovariance covariance(points[centre]);
+  for (std::uint32_t j : neighbours) covariance.add(points[j]);
+  return covariance.normal();
 }
 
 Eigen::Vector3f nearest_neighbourhood_normal(const Points& points, std::uint32_t centre,
                                              std::span<const std::uint32_t> neighbours,
                                              std::span<const float> squared_distances, std::size_t count) {
+  if (count >= neighbours.size()) return neighbourhood_normal(points, centre, neighbours);
   // The count-th smallest squared distance; the nearest count are those below it plus
   // enough of those equal to it.
-  float limit = std::numeric_limits<float>::infinity();
-  if (count < neighbours.size()) {
-    thread_local std::vector<float> sorted;
-    sorted.assign(squared_distances.begin(), squared_distances.end());
-    std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(count - 1), sorted.end());
-    limit = sorted[count - 1];
+  thread_local std::vector<float> sorted;
+  sorted.assign(squared_distances.begin(), squared_distances.end());
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(count - 1), sorted.end());
+  const float limit = sorted[count - 1];
+  NeighbourhoodCovariance covariance(points[centre]);
+  for (std::size_t q = 0; q < neighbours.size() && covariance.count() < count; ++q) {
+    if (squared_distances[q] < limit) covariance.add(points[neighbours[q]]);
   }
-  // Covariance of the centre and the chosen neighbours, in offsets from the centre
-  // (a few centimetres: float keeps the precision).
-  const Eigen::Vector3f& c = points[centre];
-  Eigen::Vector3f sum = Eigen::Vector3f::Zero();
-  Eigen::Matrix3f outer = Eigen::Matrix3f::Zero();
-  std::size_t taken = 0;
-  const auto take = [&](std::uint32_t j) {
-    const Eigen::Vector3f e = points[j] - c;
-    sum += e;
-    outer.noalias() += e * e.transpose();
-    ++taken;
-  };
-  for (std::size_t q = 0; q < neighbours.size() && taken < count; ++q) {
-    if (squared_distances[q] < limit) take(neighbours[q]);
+  for (std::size_t q = 0; q < neighbours.size() && covariance.count() < count; ++q) {
+    if (squared_distances[q] == limit) covariance.add(points[neighbours[q]]);  // ties at the count-th distance
   }
-  for (std::size_t q = 0; q < neighbours.size() && taken < count; ++q) {
-    if (squared_distances[q] == limit) take(neighbours[q]);  // ties at the count-th distance
-  }
-  const double n = static_cast<double>(taken + 1);  // the centre is one of them (offset 0)
-  const Eigen::Vector3d mean = sum.cast<double>() / n;
-  const Eigen::Matrix3d covariance = outer.cast<double>() / n - mean * mean.transpose();
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
-  solver.computeDirect(covariance);
-  return solver.eigenvectors().col(0).cast<float>();  // eigenvalues ascending
+  return covariance.normal();
 }
 
 Normals estimate_normals(const Points& points, const NormalOptions& options) {
