@@ -22,6 +22,12 @@ void LabelEvidenceOptions::validate() const {
   if (mask_margin < 0) throw ConfigError(fmt::format("label evidence mask_margin = {} must be non-negative", mask_margin));
 }
 
+std::vector<std::uint8_t> uncontradicted(std::span<const LabelVotes> votes) {
+  std::vector<std::uint8_t> keep(votes.size());
+  for (std::size_t i = 0; i < votes.size(); ++i) keep[i] = votes[i].contradicted() ? 0 : 1;
+  return keep;
+}
+
 void add_label_votes(const Points& points_world, const Normals& normals_world, const PinholeCamera& camera,
                      const Pose& cam_from_world, const cv::Mat& depth, double depth_scale, const cv::Mat& mask,
                      const LabelEvidenceOptions& options, std::span<LabelVotes> votes) {

@@ -14,6 +14,7 @@
 // least reliable, and one pixel spans centimetres of depth.
 #include <cstdint>
 #include <span>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -39,6 +40,9 @@ struct LabelVotes {
   std::uint16_t other = 0;
   bool contradicted() const { return other >= table; }
 };
+
+// Per voxel: 1 unless its votes contradict it (the flags select() keeps).
+std::vector<std::uint8_t> uncontradicted(std::span<const LabelVotes> votes);
 
 // Adds one keyframe's votes to votes[i] for every points_world[i] it sees.
 // depth: CV_16UC1 (depth_scale units) or CV_32FC1 metres; mask: CV_8UC1, non-zero = class.

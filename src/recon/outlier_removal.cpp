@@ -16,6 +16,13 @@ void OutlierRemovalOptions::validate() const {
   }
 }
 
+float mean_neighbour_distance(std::span<const float> squared_distances) {
+  if (squared_distances.empty()) return 0.0f;
+  double sum = 0.0;
+  for (float d2 : squared_distances) sum += std::sqrt(d2);
+  return static_cast<float>(sum / static_cast<double>(squared_distances.size()));
+}
+
 OutlierRemovalResult classify_outliers(std::vector<float> mean_distances, double std_ratio) {
   OutlierRemovalResult result;
   const std::size_t n = mean_distances.size();
@@ -41,10 +48,7 @@ OutlierRemovalResult statistical_outliers(const Points& points, const OutlierRem
   std::vector<float> mean_distances(points.size(), 0.0f);
   for_each_knn(points, static_cast<std::size_t>(options.k),
                [&](std::uint32_t i, std::span<const std::uint32_t>, std::span<const float> squared_distances) {
-                 if (squared_distances.empty()) return;
-                 double sum = 0.0;
-                 for (float d2 : squared_distances) sum += std::sqrt(d2);
-                 mean_distances[i] = static_cast<float>(sum / static_cast<double>(squared_distances.size()));
+                 mean_distances[i] = mean_neighbour_distance(squared_distances);
                });
   return classify_outliers(std::move(mean_distances), options.std_ratio);
 }

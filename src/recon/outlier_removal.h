@@ -4,6 +4,7 @@
 // point i to its k nearest other points; threshold = mean(d) + std_ratio *
 // stddev(d) (sample deviation, n - 1); point i is an outlier when d_i > threshold.
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "recon/point_cloud.h"
@@ -22,6 +23,9 @@ struct OutlierRemovalResult {
   std::size_t num_inliers = 0;
   double threshold = 0.0;
 };
+
+// d_i of one point from the squared distances to its k nearest (0 when there are none).
+float mean_neighbour_distance(std::span<const float> squared_distances);
 
 // mean_distances must hold d_i of every point; returns the inlier flags and threshold.
 OutlierRemovalResult classify_outliers(std::vector<float> mean_distances, double std_ratio);

@@ -166,9 +166,7 @@ KeyframeUpdate SemanticMap::integrate_points(const Points& points_world, const P
 std::size_t SemanticMap::remove_contradicted(const cv::Mat& depth, const cv::Mat& mask, const Pose& world_from_cam) {
   add_label_votes(points_, normals_, projector_.camera(), world_from_cam.inverse(), depth, projector_.depth_scale(), mask,
                   options_.label_evidence, votes_);
-  std::vector<std::uint8_t> keep(points_.size(), 1);
-  for (std::size_t i = 0; i < points_.size(); ++i) keep[i] = votes_[i].contradicted() ? 0 : 1;
-  return keep_voxels(keep);
+  return keep_voxels(uncontradicted(votes_));
 }
 
 std::size_t SemanticMap::keep_voxels(const std::vector<std::uint8_t>& keep) {
