@@ -1,7 +1,6 @@
 #include "fusion/fusion.h"
 
 #include <chrono>
-#include <cmath>
 
 #include <fmt/format.h>
 
@@ -52,15 +51,14 @@ FusionResult fuse_clouds(const std::vector<CameraCloud>& clouds, const FusionOpt
     }
     recon::Points points_base = recon::transform_points(cloud.base_from_points, cloud.points);
     if (options.use_icp && merged.size() >= options.icp_min_points && points_base.size() >= options.icp_min_points) {
-      recon::Points target;
-      recon::Normals target_normals;
-      if (aligned_have_normals) {
-        target = aligned_points;
-        target_normals = aligned_normals;
-      } else {
-        target = merged.centroids();
-        target_normals = recon::estimate_normals(target, {.k = options.normal_k, .viewpoint = std::nullopt});
+      recon::Points estimated_points;  // without normals: the merged voxels, normals estimated
+      recon::Normals estimated_normals;
+      if (!aligned_have_normals) {
+        estimated_points = merged.centroids();
+        estimated_normals = recon::estimate_normals(estimated_points, {.k = options.normal_k, .viewpoint = std::nullopt});
       }
+      const recon::Points& target = aligned_have_normals ? aligned_points : estimated_points;
+      const recon::Normals& target_normals = aligned_have_normals ? aligned_normals : estimated_normals;
       const recon::KdTree tree(target);
       const std::size_t stride = (points_base.size() + options.icp_max_source_points - 1) / options.icp_max_source_points;
       recon::Points source;
@@ -94,10 +92,7 @@ FusionResult fuse_clouds(const std::vector<CameraCloud>& clouds, const FusionOpt
   const bool want_normals = options.label_evidence.enabled && !views.empty();
   recon::for_each_knn(centroids, static_cast<std::size_t>(options.outlier_removal.k),
                       [&](std::uint32_t i, std::span<const std::uint32_t> neighbours, std::span<const float> d2) {
-                        if (d2.empty()) return;
-                        double sum = 0.0;
-                        for (float v : d2) sum += std::sqrt(v);
-                        mean_distances[i] = static_cast<float>(sum / static_cast<double>(d2.size()));
+                        mean_distances[i] = recon::mean_neighbour_distance(d2);
                         if (want_normals && neighbours.size() >= 2) {
                           normals[i] = recon::nearest_neighbourhood_normal(centroids, i, neighbours, d2,
                                                                            static_cast<std::size_t>(options.normal_k));
@@ -119,10 +114,8 @@ FusionResult fuse_clouds(const std::vector<CameraCloud>& clouds, const FusionOpt
       recon::add_label_votes(result.points, normals, view.camera, global_from_cam.inverse(), view.depth, view.depth_scale,
                              view.mask, options.label_evidence, votes);
     }
-    std::vector<std::uint8_t> keep(votes.size());
-    for (std::size_t i = 0; i < votes.size(); ++i) keep[i] = votes[i].contradicted() ? 0 : 1;
     const std::size_t before = result.points.size();
-    result.points = recon::select(result.points, keep);
+    result.points = recon::select(result.points, recon::uncontradicted(votes));
     result.contradicted_removed = before - result.points.size();
   }
   if (options.min_object_fraction > 0.0 && !result.points.empty()) {
