@@ -112,40 +112,49 @@ FusedMap run_fusion(const RigSequence& sequence, const RigExtrinsics& calibratio
     if ((e + 1) % static_cast<std::size_t>(options.fusion_every_keyframes) == 0 && !last) fused_steps.push_back(e);
     map.steps.push_back(std::move(step));
   }
+  // One fusion (Algorithm 2) of the clouds as they stood at time t, and the table in it.
+  struct Fusion {
+    Gathered gathered;
+    fusion::FusionResult result;
+    std::optional<fusion::TableGeometry> table;
+    double fusion_ms = 0.0, table_ms = 0.0;
+  };
+  const auto fuse_at = [&](double t, bool final_clouds) {
+    Fusion f;
+    auto start = std::chrono::steady_clock::now();
+    f.gathered = gather(t, final_clouds);
+    if (!f.gathered.clouds.empty()) f.result = fusion::fuse_clouds(f.gathered.clouds, options.fusion, f.gathered.views);
+    f.fusion_ms = ms_since(start);
+    start = std::chrono::steady_clock::now();
+    f.table = table_of(f.result.points);
+    f.table_ms = ms_since(start);
+    return f;
+  };
+  const auto record = [](FusionStep& step, const Fusion& f) {
+    step.fused = true;
+    step.fused_points = f.result.points.size();
+    step.table = f.table;
+    step.fusion_ms = f.fusion_ms;
+    step.table_ms = f.table_ms;
+  };
+
   // The final fusion: all clouds complete, at the latest time every camera has a pose.
   double t_final = std::numeric_limits<double>::infinity();
   for (const CameraResult& c : cameras) {
     if (!c.trajectory.empty() && !c.steps.empty()) t_final = std::min(t_final, c.trajectory.back().timestamp);
   }
-  Gathered final_clouds;
-  double fusion_ms = 0.0, table_ms = 0.0;
-  const auto final_fusion = [&] {
-    if (!std::isfinite(t_final)) return;
-    auto start = std::chrono::steady_clock::now();
-    final_clouds = gather(t_final, true);
-    if (!final_clouds.clouds.empty()) map.fusion = fusion::fuse_clouds(final_clouds.clouds, options.fusion, final_clouds.views);
-    fusion_ms = ms_since(start);
-    start = std::chrono::steady_clock::now();
-    map.table = table_of(map.fusion.points);
-    table_ms = ms_since(start);
-  };
+  Fusion final_fusion;
   // The fusions at different times share nothing: they run in parallel.
-  const auto intermediate_fusions = [&] {
-    tbb::parallel_for(std::size_t{0}, fused_steps.size(), [&](std::size_t f) {
-      FusionStep& step = map.steps[fused_steps[f]];
-      auto start = std::chrono::steady_clock::now();
-      const Gathered g = gather(step.timestamp, false);
-      const fusion::FusionResult fused =
-          g.clouds.empty() ? fusion::FusionResult{} : fusion::fuse_clouds(g.clouds, options.fusion, g.views);
-      step.fusion_ms = ms_since(start);
-      start = std::chrono::steady_clock::now();
-      step.table = table_of(fused.points);
-      step.table_ms = ms_since(start);
-      step.fused = true;
-      step.fused_points = fused.points.size();
-    });
-  };
-  tbb::parallel_invoke(final_fusion, intermediate_fusions);
+  tbb::parallel_invoke(
+      [&] {
+        if (std::isfinite(t_final)) final_fusion = fuse_at(t_final, true);
+      },
+      [&] {
+        tbb::parallel_for(std::size_t{0}, fused_steps.size(), [&](std::size_t f) {
+          FusionStep& step = map.steps[fused_steps[f]];
+          record(step, fuse_at(step.timestamp, false));
+        });
+      });
   std::size_t fused_points = 0;
   for (FusionStep& step : map.steps) {
     if (step.fused) fused_points = step.fused_points;
@@ -153,21 +162,16 @@ FusedMap run_fusion(const RigSequence& sequence, const RigExtrinsics& calibratio
   }
   if (!std::isfinite(t_final)) return map;
   map.timestamp = t_final;
-  const Gathered& g = final_clouds;
+  if (!map.steps.empty()) record(map.steps.back(), final_fusion);
+  map.fusion = std::move(final_fusion.result);
+  map.table = final_fusion.table;
+  const Gathered& g = final_fusion.gathered;
   map.global_from_world.assign(n, std::nullopt);
   for (std::size_t c = 0; c < n; ++c) {
     if (!g.base_from_world[c]) continue;
     for (const fusion::CameraAlignment& a : map.fusion.cameras) {
       if (a.name == cameras[c].name) map.global_from_world[c] = a.correction * *g.base_from_world[c];
     }
-  }
-  if (!map.steps.empty()) {
-    FusionStep& last = map.steps.back();
-    last.fused = true;
-    last.fused_points = map.fusion.points.size();
-    last.table = map.table;
-    last.fusion_ms = fusion_ms;
-    last.table_ms = table_ms;
   }
   return map;
 }
