@@ -12,7 +12,6 @@
 
 #include "core/error.h"
 #include "fusion/objects.h"
-#include "recon/voxel_hash.h"
 
 namespace orslam::fusion {
 namespace {
