@@ -6,6 +6,9 @@
 #include "io/rig.h"
 
 namespace orslam::slam {
+namespace {
+constexpr int kDynamicClasses[] = {kHuman};  // the label classes that move
+}  // namespace
 
 DynamicRejector::DynamicRejector(dynamic::DynamicMode mode, const FrameGeometry& geometry, int reference_gap)
     : mode_(mode), g_(geometry), reference_gap_(reference_gap) {}
@@ -60,9 +63,8 @@ int DynamicRejector::classify(Frame& frame, const Map& map) {
   history_.emplace_back(frame.index, std::move(current));
   while (history_.size() > static_cast<std::size_t>(reference_gap_ + 1)) history_.pop_front();
 
-  const int dynamic_classes[] = {kHuman};
-  const dynamic::FrameLabelling labelling = dynamic::label_frame(mode_, cues, reference, frame.labels, dynamic_classes);
-  if (dynamic::uses_semantic(mode_) && !frame.labels.empty()) remember_labels(frame, map, dynamic_classes);
+  const dynamic::FrameLabelling labelling = dynamic::label_frame(mode_, cues, reference, frame.labels, kDynamicClasses);
+  if (dynamic::uses_semantic(mode_) && !frame.labels.empty()) remember_labels(frame, map);
   int rejected = 0;
   for (std::size_t k = 0; k < features.size(); ++k) {
     frame.dynamic[features[k]] = labelling.is_dynamic[k];
@@ -72,17 +74,16 @@ int DynamicRejector::classify(Frame& frame, const Map& map) {
 }
 
 void DynamicRejector::label_keyframe(Frame& frame, const Map& map) {
-  const int dynamic_classes[] = {kHuman};
-  remember_labels(frame, map, dynamic_classes);
+  remember_labels(frame, map);
   for (std::size_t i = 0; i < frame.landmarks.size(); ++i) {
     if (frame.landmarks[i] != kNoId && on_human_.contains(frame.landmarks[i])) frame.dynamic[i] = 1;
   }
 }
 
-void DynamicRejector::remember_labels(Frame& frame, const Map& map, std::span<const int> dynamic_classes) {
+void DynamicRejector::remember_labels(Frame& frame, const Map& map) {
   std::erase_if(on_human_, [&](LandmarkId id) { return !map.has_landmark(id); });
   for (std::size_t i = 0; i < frame.features.size(); ++i) {
-    if (!dynamic::on_dynamic_class(frame.labels, frame.features.points[i], dynamic_classes)) {
+    if (!dynamic::on_dynamic_class(frame.labels, frame.features.points[i], kDynamicClasses)) {
       if (frame.landmarks[i] != kNoId) on_human_.erase(frame.landmarks[i]);
       continue;
     }

@@ -30,7 +30,7 @@ class DynamicRejector {
   void label_keyframe(Frame& frame, const Map& map);
 
  private:
-  void remember_labels(Frame& frame, const Map& map, std::span<const int> dynamic_classes);
+  void remember_labels(Frame& frame, const Map& map);
   dynamic::DynamicMode mode_;
   FrameGeometry g_;
   int reference_gap_;
