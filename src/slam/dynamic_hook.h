@@ -5,7 +5,6 @@
 // beta (keyframe observations, and the keyframes since the landmark was made), gamma (epipolar
 // distance against the frame ~10 back) and the semantic labels, labelled by dynamic::label_frame.
 #include <deque>
-#include <span>
 #include <unordered_map>
 #include <unordered_set>
 
