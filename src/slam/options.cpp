@@ -35,6 +35,7 @@ void TrackingOptions::validate() const {
   require(min_inliers_after_relocalization >= min_inliers, "tracking.min_inliers_after_relocalization < min_inliers");
   require(keyframe_max_frames >= 1, "tracking.keyframe_max_frames must be >= 1");
   require(time_jump > 0, "tracking.time_jump must be > 0");
+  require(max_prediction_error_m > 0 && max_prediction_error_deg > 0, "tracking.max_prediction_error_* must be > 0");
   dynamic::parse_dynamic_mode(dynamic_mode);  // throws ConfigError for an unknown mode
 }
 
@@ -79,6 +80,8 @@ SlamOptions read_slam_options(const std::filesystem::path& path) {
   read_field(tracking, "min_inliers_after_relocalization", o.tracking.min_inliers_after_relocalization, path);
   read_field(tracking, "keyframe_max_frames", o.tracking.keyframe_max_frames, path);
   read_field(tracking, "time_jump", o.tracking.time_jump, path);
+  read_field(tracking, "max_prediction_error_m", o.tracking.max_prediction_error_m, path);
+  read_field(tracking, "max_prediction_error_deg", o.tracking.max_prediction_error_deg, path);
   read_field(tracking, "dynamic_mode", o.tracking.dynamic_mode, path);
   read_field(mapping, "triangulation_neighbours", o.mapping.triangulation_neighbours, path);
   read_field(mapping, "fuse_neighbours", o.mapping.fuse_neighbours, path);
@@ -118,6 +121,8 @@ YAML::Node slam_options_to_yaml(const SlamOptions& o) {
   root["tracking"]["min_inliers_after_relocalization"] = o.tracking.min_inliers_after_relocalization;
   root["tracking"]["keyframe_max_frames"] = o.tracking.keyframe_max_frames;
   root["tracking"]["time_jump"] = o.tracking.time_jump;
+  root["tracking"]["max_prediction_error_m"] = o.tracking.max_prediction_error_m;
+  root["tracking"]["max_prediction_error_deg"] = o.tracking.max_prediction_error_deg;
   root["tracking"]["dynamic_mode"] = o.tracking.dynamic_mode;
   root["mapping"]["triangulation_neighbours"] = o.mapping.triangulation_neighbours;
   root["mapping"]["fuse_neighbours"] = o.mapping.fuse_neighbours;

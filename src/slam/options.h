@@ -28,6 +28,11 @@ struct TrackingOptions {
   int min_inliers_after_relocalization = 50;
   int keyframe_max_frames = 30;     // a keyframe at least every this many frames (1 s at 30 Hz) if needed
   double time_jump = 0.5;           // seconds between frames beyond which the motion model is dropped
+  // A tracked pose this far from the constant-velocity prediction (per 1/30 s of frame
+  // interval) is a wrong match set, not motion: with a person filling the view, matching
+  // against the reference keyframe once converged 1.3 m and 40 deg away on 34 matches.
+  double max_prediction_error_m = 0.15;
+  double max_prediction_error_deg = 15.0;
   std::string dynamic_mode = "crf+semantic";  // none | semantic | crf | crf+semantic (issue 7)
 
   void validate() const;

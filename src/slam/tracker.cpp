@@ -1,6 +1,7 @@
 #include "slam/tracker.h"
 
 #include <algorithm>
+#include <cmath>
 #include <unordered_set>
 
 #include <fmt/format.h>
@@ -32,17 +33,27 @@ TrackOutcome Tracker::track(Frame& frame, Map& map, std::size_t mapping_queue) {
     out.note = fmt::format("time jump of {:.3f} s: motion model dropped", frame.timestamp - last_->timestamp);
     velocity_.reset();
   }
-  bool ok = false;
+  bool ok = false, rejected_jump = false;
   if (state_ == TrackingState::ok) {
+    std::optional<Pose> predicted;
+    if (velocity_ && last_) predicted = *velocity_ * corrected_last_pose(map);
+    const auto plausible = [&] {
+      if (!predicted || near_prediction(frame.cam_from_world, *predicted, frame.timestamp - last_->timestamp)) return true;
+      rejected_jump = true;
+      return false;
+    };
     const bool just_relocalized = relocalized_once_ && frame.index < last_relocalization_frame_ + 2;
-    if (velocity_ && !just_relocalized && options_.tracking.motion_model_matching) ok = track_motion_model(frame, map);
-    if (!ok) ok = track_reference_keyframe(frame, map);
+    if (velocity_ && !just_relocalized && options_.tracking.motion_model_matching) {
+      ok = track_motion_model(frame, map) && plausible();
+    }
+    if (!ok) ok = track_reference_keyframe(frame, map) && plausible();
     // Reference-keyframe matching fails when the camera turns away from the reference
     // faster than keyframes are made; the projection search at the constant-velocity
     // prediction then still finds the last frame's landmarks.
     if (!ok && velocity_ && !just_relocalized && !options_.tracking.motion_model_matching) {
-      ok = track_motion_model(frame, map);
+      ok = track_motion_model(frame, map) && plausible();
     }
+    if (ok) ok = track_local_map(frame, map) && plausible();
   } else {
     ok = relocalize(frame, map);
     if (ok) {
@@ -50,13 +61,17 @@ TrackOutcome Tracker::track(Frame& frame, Map& map, std::size_t mapping_queue) {
       last_relocalization_frame_ = frame.index;
       relocalized_once_ = true;
     }
+    if (ok) ok = track_local_map(frame, map);
   }
-  if (ok) ok = track_local_map(frame, map);
   out.dynamic_rejected = last_dynamic_rejected_;
   if (!ok) {
     state_ = TrackingState::lost;
     velocity_.reset();
-    if (out.note.empty()) out.note = frame.features.size() < 50 ? "too few features (black or blank image?)" : "tracking lost";
+    if (out.note.empty()) {
+      out.note = frame.features.size() < 50 ? "too few features (black or blank image?)"
+                 : rejected_jump          ? "tracking lost (the matched pose was far from the motion prediction)"
+                                          : "tracking lost";
+    }
     frame.reset_matches();
     last_.reset();
     return out;
@@ -77,6 +92,16 @@ TrackOutcome Tracker::track(Frame& frame, Map& map, std::size_t mapping_queue) {
   last_reference_ = reference_;
   last_reference_from_cam_ = map.keyframe(reference_).cam_from_world * frame.cam_from_world.inverse();
   return out;
+}
+
+bool Tracker::near_prediction(const Pose& cam_from_world, const Pose& predicted, double frame_interval) const {
+  const double intervals = std::max(1.0, frame_interval * 30.0);
+  const Pose error = cam_from_world * predicted.inverse();
+  const double error_deg = rotation_angle(error.rotation()) * 180.0 / M_PI;
+  // Camera centres: the translation of cam_from_world mixes in the rotation error.
+  const double error_m = (cam_from_world.inverse().translation() - predicted.inverse().translation()).norm();
+  return error_m <= options_.tracking.max_prediction_error_m * intervals &&
+         error_deg <= options_.tracking.max_prediction_error_deg * intervals;
 }
 
 bool Tracker::initialize(Frame& frame, Map& map) {
@@ -427,12 +452,15 @@ KeyframeId Tracker::create_keyframe(Frame& frame, Map& map) {
   return id;
 }
 
-void Tracker::on_map_corrected(const Map& map) {
-  if (!last_) return;
+Pose Tracker::corrected_last_pose(const Map& map) const {
   // The last frame keeps its pose relative to its reference keyframe.
   const Keyframe* ref = map.find_keyframe(last_reference_);
-  if (ref == nullptr) return;
-  last_->cam_from_world = (ref->world_from_cam() * last_reference_from_cam_).inverse();
+  if (ref == nullptr) return last_->cam_from_world;
+  return (ref->world_from_cam() * last_reference_from_cam_).inverse();
+}
+
+void Tracker::on_map_corrected(const Map& map) {
+  if (last_) last_->cam_from_world = corrected_last_pose(map);
 }
 
 }  // namespace orslam::slam

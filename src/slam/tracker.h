@@ -48,6 +48,8 @@ class Tracker {
   void set_keyframe_labeller(std::function<void(Frame&, const Map&)> labeller) { keyframe_labeller_ = std::move(labeller); }
   // After a loop correction the last frame's pose is stale: predict from its reference keyframe.
   void on_map_corrected(const Map& map);
+  // The last frame's pose after the map moved its reference keyframe (needs a last frame).
+  Pose corrected_last_pose(const Map& map) const;
 
   const Intrinsics& intrinsics() const { return intrinsics_; }
 
@@ -57,6 +59,8 @@ class Tracker {
   bool track_reference_keyframe(Frame& frame, Map& map);
   bool relocalize(Frame& frame, Map& map);
   bool track_local_map(Frame& frame, Map& map);
+  // Whether a tracked pose is within max_prediction_error_* of the constant-velocity prediction.
+  bool near_prediction(const Pose& cam_from_world, const Pose& predicted, double frame_interval) const;
   // Pose-only optimization over the matched static features; marks outliers; returns inliers.
   int optimize_frame(Frame& frame, const Map& map);
   int discard_outliers(Frame& frame, const Map& map);

@@ -50,5 +50,40 @@ TEST(BadInput, IsReportedAndTrackingRecovers) {
   EXPECT_EQ(system.trajectory().size(), system.stats().tracked);
 }
 
+// A frame whose image and depth are shifted 200 px sideways looks like a 20-degree turn
+// within 1/30 s: a wrong match set, not motion. Tracking refuses that pose, says why, and
+// relocalizes on the next good frame.
+TEST(BadInput, PoseFarFromTheMotionPredictionIsRejected) {
+  const std::filesystem::path dir = std::filesystem::path(ORSLAM_SHARED_DATA) / "tum_fr1_xyz_head";
+  const CameraIntrinsics intrinsics = tum_intrinsics_preset("fr1");
+  const TumSequence seq = open_tum_sequence(dir, intrinsics);
+  ASSERT_GE(seq.frames.size(), 24u);
+  SlamOptions options;
+  options.sequential = true;
+  System system(options, intrinsics);
+  constexpr std::size_t kShifted = 15;
+  for (std::size_t i = 0; i < 24; ++i) {
+    FrameInput in;
+    in.index = i;
+    in.timestamp = seq.frames[i].timestamp;
+    cv::cvtColor(read_color_image(seq.frames[i].rgb), in.gray, cv::COLOR_BGR2GRAY);
+    in.depth = read_depth_image(seq.frames[i].depth);
+    if (i == kShifted) {
+      const cv::Mat shift = (cv::Mat_<double>(2, 3) << 1, 0, 200, 0, 1, 0);
+      cv::warpAffine(in.gray, in.gray, shift, in.gray.size(), cv::INTER_NEAREST);
+      cv::warpAffine(in.depth, in.depth, shift, in.depth.size(), cv::INTER_NEAREST);
+    }
+    system.process(in);
+  }
+  system.finish();
+  const auto records = system.records();
+  ASSERT_EQ(records.size(), 24u);
+  EXPECT_FALSE(records[kShifted].tracked);
+  EXPECT_NE(records[kShifted].note.find("motion prediction"), std::string::npos) << records[kShifted].note;
+  for (std::size_t i = 0; i < kShifted; ++i) EXPECT_TRUE(records[i].tracked) << i;
+  for (std::size_t i = kShifted + 2; i < 24; ++i) EXPECT_TRUE(records[i].tracked) << i;
+  EXPECT_GE(system.stats().relocalizations, 1);
+}
+
 }  // namespace
 }  // namespace orslam::slam
