@@ -259,6 +259,7 @@ CameraResult run_camera(const RigCameraStream& stream, const PipelineOptions& op
   std::optional<KeyframeWorker> worker;
   if (!slam_options.sequential) worker.emplace(integrator);
   const auto stride = static_cast<std::uint64_t>(options.semantic_label_stride);
+  std::map<std::size_t, cv::Mat> lost_labels;  // this thread's; the worker writes network_labels
   auto feed = [&](std::pair<slam::FrameInput, double> item) {
     result.read_ms.push_back(item.second);
     cv::Mat keyframe_labels;  // the network's labels when SLAM asked for them (a new keyframe)
@@ -271,6 +272,13 @@ CameraResult run_camera(const RigCameraStream& stream, const PipelineOptions& op
       }
     }
     const slam::FrameRecord& record = system.process(item.first);
+    if (!record.tracked && item.first.problem.empty()) {
+      // Lost: without a pose the map cannot be reprojected, so the frame's own
+      // segmentation is the mask the pipeline hands on (evaluation.cpp).
+      cv::Mat labels = item.first.labels;
+      if (labels.empty()) labels = shared_segmenter.segment(stream.frames[item.first.index], size);
+      lost_labels[static_cast<std::size_t>(item.first.index)] = labels;
+    }
     if (record.tracked && record.new_keyframe) {
       if (!item.first.labels.empty()) keyframe_labels = item.first.labels;
       NewKeyframe kf{static_cast<std::size_t>(item.first.index), record.world_from_cam,
@@ -295,6 +303,7 @@ CameraResult run_camera(const RigCameraStream& stream, const PipelineOptions& op
   }
   system.finish();
   if (worker) worker->finish();
+  result.network_labels.merge(lost_labels);
   result.trajectory = system.trajectory();
   result.keyframes = system.keyframe_trajectory();
   std::sort(result.keyframes.begin(), result.keyframes.end(),

@@ -40,7 +40,7 @@ struct CameraResult {
   Trajectory keyframes;
   slam::SlamStats slam_stats;
   std::vector<KeyframeStep> steps;  // every keyframe tracking made (SLAM may cull some later)
-  std::map<std::size_t, cv::Mat> network_labels;  // frame index -> raw segmenter output, at keyframes
+  std::map<std::size_t, cv::Mat> network_labels;  // frame index -> raw segmenter output, at keyframes and lost frames
   std::vector<double> read_ms;  // per frame, image decoding
   double slam_s = 0.0, recon_s = 0.0;
 

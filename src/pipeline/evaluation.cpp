@@ -11,6 +11,7 @@
 #include "recon/kdtree.h"
 #include "recon/reprojection.h"
 #include "recon/voxel_grid.h"
+#include "segmentation/mask_refinement.h"
 #include "segmentation/segmenter_config.h"
 
 namespace orslam::pipeline {
@@ -64,6 +65,12 @@ std::vector<FrameMasks> reproject_camera(const RigCameraStream& stream, const Ca
         m.fused = recon::reproject(fused_world, intrinsics.camera, cam_from_world, ro, depth, intrinsics.depth_scale).mask;
       }
       m.reproject_ms = ms_since(start);
+    } else if (const auto it = camera.network_labels.find(i); it != camera.network_labels.end()) {
+      // SLAM lost this frame: the pipeline handed on its refined network mask.
+      cv::Mat table = empty.clone();
+      table.setTo(kOrTable, refine_mask(it->second, options.segmenter.refinement) == kOrTable);
+      m.slam = table;
+      m.fused = table;
     }
     out.push_back(std::move(m));
   }

@@ -21,7 +21,7 @@ namespace orslam::pipeline {
 struct FrameMasks {
   std::size_t frame_index = 0;
   double timestamp = 0.0;
-  bool tracked = false;  // false: no SLAM pose, both masks empty
+  bool tracked = false;  // false: no SLAM pose; both masks are the refined network mask (empty without one)
   cv::Mat slam, fused;   // CV_8UC1, kOrTable where the cloud is visible
   double reproject_ms = 0.0;
 };

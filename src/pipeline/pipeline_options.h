@@ -11,7 +11,7 @@
 //            min_object_fraction}
 //   reprojection: {closing_radius, occlusion_tolerance, occlusion_tolerance_quadratic, reject_seen_through}
 //   evaluation: {dice_stride, truth_tolerance}
-//   semantic_label_stride: 5 (0: keyframes only)
+//   semantic_label_stride: 0 (keyframes only; n: also every n-th frame)
 //   sequential: false
 #include <filesystem>
 
@@ -44,12 +44,12 @@ struct PipelineOptions {
   int fusion_every_keyframes = 4;  // fuse after every n-th keyframe (of all cameras) and at the end
   // Semantic dynamic rejection (--dynamic semantic, crf+semantic) with a network: the
   // network runs on each new keyframe, whose labels keep people out of the landmarks it
-  // makes and observes, and on every n-th frame (0: keyframes only); SLAM keeps
-  // landmarks seen on people flagged in between. Keyframes alone (about one frame in
-  // 30 on the demo) let a person who fills a moving camera's view pull its pose in
-  // about one threaded run in eight, every 10th frame in about one in 25. The network
-  // on every frame of every camera would cost more than tracking itself.
-  int semantic_label_stride = 5;
+  // makes and observes, and, when n > 0, on every n-th frame as well; SLAM keeps
+  // landmarks seen on people flagged in between. Keyframes alone (about one frame in 30
+  // on the demo) suffice since tracking refuses poses far from the motion prediction
+  // (before that, a person filling a moving camera's view pulled its pose in about one
+  // threaded run in eight). Lost frames get the network too (their mask is its mask).
+  int semantic_label_stride = 0;
   fusion::TableGeometryOptions table;
   recon::ReprojectionOptions reprojection;
   EvaluationOptions evaluation;

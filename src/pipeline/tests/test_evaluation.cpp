@@ -1,0 +1,40 @@
+// Masks of frames that SLAM lost: without a pose nothing can be reprojected, so the
+// pipeline hands on the frame's refined network mask, and that is what gets evaluated.
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include "geometry/testing/vga_camera.h"
+#include "pipeline/evaluation.h"
+
+namespace orslam::pipeline {
+namespace {
+
+TEST(Evaluation, LostFramesHandOnTheRefinedNetworkMask) {
+  RigCameraStream stream;
+  stream.camera.name = "op";
+  stream.camera.intrinsics.camera = orslam::test::vga_camera();
+  stream.frames.resize(6);
+  for (std::size_t i = 0; i < stream.frames.size(); ++i) stream.frames[i].timestamp = 1.0 + 0.1 * static_cast<double>(i);
+  CameraResult camera;  // no trajectory: every frame lost
+  cv::Mat labels = cv::Mat::zeros(480, 640, CV_8UC1);
+  cv::rectangle(labels, cv::Rect(100, 200, 300, 150), cv::Scalar(kOrTable), cv::FILLED);
+  labels.at<std::uint8_t>(50, 50) = static_cast<std::uint8_t>(kOrTable);  // a speck the opening removes
+  camera.network_labels[0] = labels;
+  PipelineOptions options;
+  options.evaluation.dice_stride = 5;
+
+  const std::vector<FrameMasks> masks = reproject_camera(stream, camera, {}, options);
+  ASSERT_EQ(masks.size(), 2u);  // frames 0 and 5
+  EXPECT_FALSE(masks[0].tracked);
+  const cv::Mat table = masks[0].slam == kOrTable;
+  EXPECT_EQ(table.at<std::uint8_t>(275, 250), 255);
+  EXPECT_EQ(table.at<std::uint8_t>(50, 50), 0);
+  EXPECT_NEAR(cv::countNonZero(table), 300 * 150, 300 * 150 / 50);
+  EXPECT_EQ(cv::countNonZero(masks[0].fused != masks[0].slam), 0);
+  // Frame 5 was neither tracked nor segmented: nothing to hand on.
+  EXPECT_EQ(cv::countNonZero(masks[1].slam), 0);
+}
+
+}  // namespace
+}  // namespace orslam::pipeline
