@@ -70,6 +70,7 @@ PipelineOptions read_pipeline_options(const std::filesystem::path& file) {
     read_key(f, "every_keyframes", o.fusion_every_keyframes, file, "fusion.");
     read_key(f, "object_gap", o.fusion.object_gap, file, "fusion.");
     read_key(f, "min_object_fraction", o.fusion.min_object_fraction, file, "fusion.");
+    read_key(f, "label_evidence", o.fusion.label_evidence.enabled, file, "fusion.");
   }
   if (const YAML::Node r = root["reprojection"]) {
     read_key(r, "closing_radius", o.reprojection.closing_radius, file, "reprojection.");
@@ -118,6 +119,7 @@ YAML::Node pipeline_options_to_yaml(const PipelineOptions& o) {
   f["use_icp"] = o.fusion.use_icp;
   f["object_gap"] = o.fusion.object_gap;
   f["min_object_fraction"] = o.fusion.min_object_fraction;
+  f["label_evidence"] = o.fusion.label_evidence.enabled;
   f["every_keyframes"] = o.fusion_every_keyframes;
   root["fusion"] = f;
   root["reprojection"]["closing_radius"] = o.reprojection.closing_radius;
