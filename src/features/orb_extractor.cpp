@@ -38,6 +38,50 @@ float ic_angle(const cv::Mat& image, cv::Point2f pt, const std::vector<int>& uma
 
 }  // namespace
 
+// FAST at the strong threshold over the whole image first, then at the weak one only
+// in the empty cells: the weak threshold over the whole image costs ~1.6x as much on
+// textured scenes. Each weak cell is searched with a 4-pixel margin (FAST skips 3) so
+// that its corners' non-maximum suppression sees the same neighbours as on the whole
+// image; only corners inside the cell are kept.
+std::vector<cv::KeyPoint> detect_cell_corners(const cv::Mat& image, const OrbOptions& options) {
+  const int cols = std::max(1, image.cols / options.cell_size), rows = std::max(1, image.rows / options.cell_size);
+  // Cell (cx, cy) holds the pixels with x * cols / width == cx (and likewise for y).
+  const auto begin_x = [&](int cx) { return (cx * image.cols + cols - 1) / cols; };
+  const auto begin_y = [&](int cy) { return (cy * image.rows + rows - 1) / rows; };
+  std::vector<cv::KeyPoint> corners;
+  cv::FAST(image, corners, options.fast_threshold, true);
+  std::vector<char> strong(static_cast<std::size_t>(cols * rows), 0);
+  for (const auto& kp : corners) {
+    const int cx = std::min(cols - 1, static_cast<int>(kp.pt.x) * cols / image.cols);
+    const int cy = std::min(rows - 1, static_cast<int>(kp.pt.y) * rows / image.rows);
+    strong[static_cast<std::size_t>(cy * cols + cx)] = 1;
+  }
+  if (options.min_fast_threshold >= options.fast_threshold) return corners;
+  constexpr int kMargin = 4;
+  std::vector<cv::KeyPoint> weak;
+  for (int cy = 0; cy < rows; ++cy) {
+    for (int cx = 0; cx < cols; ++cx) {
+      if (strong[static_cast<std::size_t>(cy * cols + cx)]) continue;
+      const int x0 = begin_x(cx), x1 = begin_x(cx + 1), y0 = begin_y(cy), y1 = begin_y(cy + 1);
+      const cv::Rect search = cv::Rect(x0 - kMargin, y0 - kMargin, x1 - x0 + 2 * kMargin, y1 - y0 + 2 * kMargin) &
+                              cv::Rect(0, 0, image.cols, image.rows);
+      weak.clear();
+      cv::FAST(image(search), weak, options.min_fast_threshold, true);
+      for (cv::KeyPoint kp : weak) {
+        kp.pt.x += static_cast<float>(search.x);
+        kp.pt.y += static_cast<float>(search.y);
+        if (kp.pt.x >= x0 && kp.pt.x < x1 && kp.pt.y >= y0 && kp.pt.y < y1) corners.push_back(kp);
+      }
+    }
+  }
+  // Raster order, as one FAST pass gives them: the quadtree's choice among equals depends on it.
+  std::sort(corners.begin(), corners.end(), [](const cv::KeyPoint& a, const cv::KeyPoint& b) {
+    return a.pt.y < b.pt.y || (a.pt.y == b.pt.y && a.pt.x < b.pt.x);
+  });
+  return corners;
+}
+
+
 void OrbOptions::validate() const {
   if (features_at_vga < 50) throw ConfigError(fmt::format("orb.features_at_vga must be >= 50 (got {})", features_at_vga));
   if (levels < 1 || levels > 16) throw ConfigError(fmt::format("orb.levels must be in [1, 16] (got {})", levels));
@@ -108,27 +152,12 @@ OrbFeatures OrbExtractor::extract(const cv::Mat& gray) const {
       level_image = next;
     }
     const int w = level_image.cols, h = level_image.rows;
-    // FAST once at the low threshold; per cell keep the strong corners if there are any.
-    std::vector<cv::KeyPoint> fast;
     const cv::Rect roi(kFastBorder, kFastBorder, w - 2 * kFastBorder, h - 2 * kFastBorder);
-    cv::FAST(level_image(roi), fast, options_.min_fast_threshold, true);
-    const int cols = std::max(1, roi.width / options_.cell_size), rows = std::max(1, roi.height / options_.cell_size);
-    std::vector<float> cell_max(static_cast<std::size_t>(cols * rows), 0.0f);
-    const auto cell_of = [&](const cv::KeyPoint& kp) {
-      const int cx = std::min(cols - 1, static_cast<int>(kp.pt.x) * cols / roi.width);
-      const int cy = std::min(rows - 1, static_cast<int>(kp.pt.y) * rows / roi.height);
-      return static_cast<std::size_t>(cy * cols + cx);
-    };
-    for (const auto& kp : fast) {
-      auto& m = cell_max[cell_of(kp)];
-      m = std::max(m, kp.response);
-    }
+    const std::vector<cv::KeyPoint> fast = detect_cell_corners(level_image(roi), options_);
     std::vector<cv::KeyPoint> candidates;
     candidates.reserve(fast.size());
     const float lo = static_cast<float>(kEdgeThreshold + 1);
     for (auto kp : fast) {
-      const bool strong_cell = cell_max[cell_of(kp)] >= static_cast<float>(options_.fast_threshold);
-      if (strong_cell && kp.response < static_cast<float>(options_.fast_threshold)) continue;
       kp.pt.x += static_cast<float>(kFastBorder);
       kp.pt.y += static_cast<float>(kFastBorder);
       if (kp.pt.x < lo || kp.pt.y < lo || kp.pt.x >= static_cast<float>(w) - lo || kp.pt.y >= static_cast<float>(h) - lo) {

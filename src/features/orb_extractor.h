@@ -27,6 +27,12 @@ struct OrbFeatures {
   cv::Mat descriptors;                  // N x 32, CV_8U
 };
 
+// FAST corners (non-maximum suppressed) with ORB-SLAM's two thresholds per grid cell
+// of options.cell_size: those passing fast_threshold, or, in a cell without any, those
+// passing min_fast_threshold. Cell (cx, cy) holds the pixels with
+// x * cols / width == cx, cols = width / cell_size (likewise for y). gray: CV_8UC1.
+std::vector<cv::KeyPoint> detect_cell_corners(const cv::Mat& gray, const OrbOptions& options);
+
 class OrbExtractor {
  public:
   explicit OrbExtractor(const OrbOptions& options = {});

@@ -1,5 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <set>
+#include <utility>
+
+#include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
@@ -25,6 +29,46 @@ cv::Mat textured_image(int width, int height, unsigned seed) {
   }
   cv::GaussianBlur(image, image, cv::Size(3, 3), 0.8);
   return image;
+}
+
+// The definition of detect_cell_corners, computed the slow way: FAST at the weak
+// threshold over the whole image, and per cell only the strong corners if it has any.
+std::set<std::pair<float, float>> cell_corners_by_definition(const cv::Mat& gray, const OrbOptions& o) {
+  std::vector<cv::KeyPoint> all;
+  cv::FAST(gray, all, o.min_fast_threshold, true);
+  const int cols = gray.cols / o.cell_size, rows = gray.rows / o.cell_size;
+  const auto cell_of = [&](const cv::KeyPoint& kp) {
+    return std::min(rows - 1, static_cast<int>(kp.pt.y) * rows / gray.rows) * cols +
+           std::min(cols - 1, static_cast<int>(kp.pt.x) * cols / gray.cols);
+  };
+  std::vector<char> strong(static_cast<std::size_t>(cols * rows), 0);
+  for (const auto& kp : all) {
+    if (kp.response >= static_cast<float>(o.fast_threshold)) strong[static_cast<std::size_t>(cell_of(kp))] = 1;
+  }
+  std::set<std::pair<float, float>> out;
+  for (const auto& kp : all) {
+    if (!strong[static_cast<std::size_t>(cell_of(kp))] || kp.response >= static_cast<float>(o.fast_threshold)) {
+      out.emplace(kp.pt.x, kp.pt.y);
+    }
+  }
+  return out;
+}
+
+TEST(OrbExtractor, CellCornersMatchTheirDefinition) {
+  // Texture on the left, a faint one on the right: cells of both kinds.
+  cv::Mat gray = textured_image(640, 480, 5);
+  cv::Mat right = gray(cv::Rect(320, 0, 320, 480));
+  right.convertTo(right, CV_8U, 0.12, 110);
+  const OrbOptions o;
+  const std::vector<cv::KeyPoint> corners = detect_cell_corners(gray, o);
+  std::set<std::pair<float, float>> found;
+  for (const auto& kp : corners) found.emplace(kp.pt.x, kp.pt.y);
+  const auto expected = cell_corners_by_definition(gray, o);
+  EXPECT_EQ(found.size(), corners.size());  // no corner twice
+  EXPECT_EQ(found, expected);
+  int weak = 0;
+  for (const auto& kp : corners) weak += kp.response < static_cast<float>(o.fast_threshold) ? 1 : 0;
+  EXPECT_GT(weak, 50);  // the faint half did use the weak threshold
 }
 
 TEST(OrbExtractor, FeatureBudgetScalesWithResolution) {
