@@ -38,22 +38,27 @@ TrackOutcome Tracker::track(Frame& frame, Map& map, std::size_t mapping_queue) {
     std::optional<Pose> predicted;
     if (velocity_ && last_) predicted = *velocity_ * corrected_last_pose(map);
     const auto plausible = [&] {
-      if (!predicted || near_prediction(frame.cam_from_world, *predicted, frame.timestamp - last_->timestamp)) return true;
-      rejected_jump = true;
-      return false;
+      return !predicted || near_prediction(frame.cam_from_world, *predicted, frame.timestamp - last_->timestamp);
     };
     const bool just_relocalized = relocalized_once_ && frame.index < last_relocalization_frame_ + 2;
-    if (velocity_ && !just_relocalized && options_.tracking.motion_model_matching) {
-      ok = track_motion_model(frame, map) && plausible();
+    const bool can_predict = velocity_ && !just_relocalized;
+    // The reference keyframe's descriptor matches first (see motion_model_matching), then
+    // the projection search at the constant-velocity prediction: it still finds the last
+    // frame's landmarks when the camera turns away from the reference faster than
+    // keyframes are made. A step whose pose after local-map tracking lies far from the
+    // prediction gives the next step its turn.
+    enum class Step { motion_model, reference_keyframe };
+    std::vector<Step> steps{Step::reference_keyframe};
+    if (can_predict && options_.tracking.motion_model_matching) steps.insert(steps.begin(), Step::motion_model);
+    else if (can_predict) steps.push_back(Step::motion_model);
+    for (const Step step : steps) {
+      const bool matched = step == Step::motion_model ? track_motion_model(frame, map) : track_reference_keyframe(frame, map);
+      if (!matched) continue;
+      ok = track_local_map(frame, map);
+      if (!ok || plausible()) break;
+      ok = false;
+      rejected_jump = true;
     }
-    if (!ok) ok = track_reference_keyframe(frame, map) && plausible();
-    // Reference-keyframe matching fails when the camera turns away from the reference
-    // faster than keyframes are made; the projection search at the constant-velocity
-    // prediction then still finds the last frame's landmarks.
-    if (!ok && velocity_ && !just_relocalized && !options_.tracking.motion_model_matching) {
-      ok = track_motion_model(frame, map) && plausible();
-    }
-    if (ok) ok = track_local_map(frame, map) && plausible();
   } else {
     ok = relocalize(frame, map);
     if (ok) {
