@@ -13,20 +13,37 @@
 namespace orslam::slam {
 namespace {
 
-TEST(BadInput, IsReportedAndTrackingRecovers) {
-  const std::filesystem::path dir = std::filesystem::path(ORSLAM_SHARED_DATA) / "tum_fr1_xyz_head";
-  const CameraIntrinsics intrinsics = tum_intrinsics_preset("fr1");
-  const TumSequence seq = open_tum_sequence(dir, intrinsics);
-  ASSERT_GE(seq.frames.size(), 30u);
+const CameraIntrinsics kFr1 = tum_intrinsics_preset("fr1");
+
+const TumSequence& fr1_xyz() {
+  static const TumSequence seq =
+      open_tum_sequence(std::filesystem::path(ORSLAM_SHARED_DATA) / "tum_fr1_xyz_head", kFr1);
+  return seq;
+}
+
+// Frame i of the sequence as SLAM takes it.
+FrameInput frame_input(const TumSequence& seq, std::size_t i) {
+  FrameInput in;
+  in.index = i;
+  in.timestamp = seq.frames[i].timestamp;
+  cv::cvtColor(read_color_image(seq.frames[i].rgb), in.gray, cv::COLOR_BGR2GRAY);
+  in.depth = read_depth_image(seq.frames[i].depth);
+  return in;
+}
+
+SlamOptions sequential_options() {
   SlamOptions options;
   options.sequential = true;
-  System system(options, intrinsics);
+  return options;
+}
+
+TEST(BadInput, IsReportedAndTrackingRecovers) {
+  const TumSequence& seq = fr1_xyz();
+  ASSERT_GE(seq.frames.size(), 30u);
+  System system(sequential_options(), kFr1);
   for (std::size_t i = 0; i < 30; ++i) {
-    FrameInput in;
-    in.index = i;
-    in.timestamp = seq.frames[i].timestamp + (i >= 20 ? 5.0 : 0.0);  // time jump before frame 20
-    cv::cvtColor(read_color_image(seq.frames[i].rgb), in.gray, cv::COLOR_BGR2GRAY);
-    in.depth = read_depth_image(seq.frames[i].depth);
+    FrameInput in = frame_input(seq, i);
+    if (i >= 20) in.timestamp += 5.0;  // time jump before frame 20
     if (i == 10) in.gray.setTo(0);  // black image
     if (i == 11) {                  // missing image
       in.gray.release();
@@ -54,20 +71,12 @@ TEST(BadInput, IsReportedAndTrackingRecovers) {
 // within 1/30 s: a wrong match set, not motion. Tracking refuses that pose, says why, and
 // relocalizes on the next good frame.
 TEST(BadInput, PoseFarFromTheMotionPredictionIsRejected) {
-  const std::filesystem::path dir = std::filesystem::path(ORSLAM_SHARED_DATA) / "tum_fr1_xyz_head";
-  const CameraIntrinsics intrinsics = tum_intrinsics_preset("fr1");
-  const TumSequence seq = open_tum_sequence(dir, intrinsics);
+  const TumSequence& seq = fr1_xyz();
   ASSERT_GE(seq.frames.size(), 24u);
-  SlamOptions options;
-  options.sequential = true;
-  System system(options, intrinsics);
+  System system(sequential_options(), kFr1);
   constexpr std::size_t kShifted = 15;
   for (std::size_t i = 0; i < 24; ++i) {
-    FrameInput in;
-    in.index = i;
-    in.timestamp = seq.frames[i].timestamp;
-    cv::cvtColor(read_color_image(seq.frames[i].rgb), in.gray, cv::COLOR_BGR2GRAY);
-    in.depth = read_depth_image(seq.frames[i].depth);
+    FrameInput in = frame_input(seq, i);
     if (i == kShifted) {
       const cv::Mat shift = (cv::Mat_<double>(2, 3) << 1, 0, 200, 0, 1, 0);
       cv::warpAffine(in.gray, in.gray, shift, in.gray.size(), cv::INTER_NEAREST);
