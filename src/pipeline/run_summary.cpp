@@ -38,9 +38,11 @@ std::string format_run_summary(const nlohmann::json& m) {
   }
   const auto& t = m["timing"];
   // Stage medians are wall clock on threads that share the cores (threaded mode), not CPU time.
-  s += fmt::format("  time: pipeline {:.2f} s, total {:.2f} s (wall medians: tracking {:.1f} ms/frame, "
+  const bool threaded = m.value("mode", "") == "threaded";
+  s += fmt::format("  time: pipeline {:.2f} s, total {:.2f} s (wall medians{}: tracking {:.1f} ms/frame, "
                    "reconstruction {:.1f} ms/keyframe)\n",
-                   t["pipeline_s"].get<double>(), t["total_s"].get<double>(), t["tracking_ms"].get<double>(),
+                   t["pipeline_s"].get<double>(), t["total_s"].get<double>(),
+                   threaded ? " on threads sharing the cores" : "", t["tracking_ms"].get<double>(),
                    t["recon_ms"].get<double>());
   return s;
 }
