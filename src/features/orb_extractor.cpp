@@ -81,7 +81,6 @@ std::vector<cv::KeyPoint> detect_cell_corners(const cv::Mat& image, const OrbOpt
   return corners;
 }
 
-
 void OrbOptions::validate() const {
   if (features_at_vga < 50) throw ConfigError(fmt::format("orb.features_at_vga must be >= 50 (got {})", features_at_vga));
   if (levels < 1 || levels > 16) throw ConfigError(fmt::format("orb.levels must be in [1, 16] (got {})", levels));

@@ -1,8 +1,10 @@
 #pragma once
 // Tracking (ORB-SLAM2's Tracking for RGB-D, restructured): initialization from the
-// first frame with enough depth, constant-velocity prediction + projection matching,
-// fallback to the reference keyframe, relocalization when lost, local map tracking,
-// and the keyframe decision. Works on a Map the caller lets it use (system.h).
+// first frame with enough depth, matching against the reference keyframe with the
+// constant-velocity projection search as fallback (or first, motion_model_matching),
+// local map tracking, refusal of a pose far from the constant-velocity prediction,
+// relocalization when lost, and the keyframe decision. Works on a Map the caller lets
+// it use (system.h).
 #include <functional>
 #include <optional>
 #include <string>
@@ -48,8 +50,6 @@ class Tracker {
   void set_keyframe_labeller(std::function<void(Frame&, const Map&)> labeller) { keyframe_labeller_ = std::move(labeller); }
   // After a loop correction the last frame's pose is stale: predict from its reference keyframe.
   void on_map_corrected(const Map& map);
-  // The last frame's pose after the map moved its reference keyframe (needs a last frame).
-  Pose corrected_last_pose(const Map& map) const;
 
   const Intrinsics& intrinsics() const { return intrinsics_; }
 
@@ -59,6 +59,8 @@ class Tracker {
   bool track_reference_keyframe(Frame& frame, Map& map);
   bool relocalize(Frame& frame, Map& map);
   bool track_local_map(Frame& frame, Map& map);
+  // The last frame's pose after the map moved its reference keyframe (needs a last frame).
+  Pose corrected_last_pose(const Map& map) const;
   // Whether a tracked pose is within max_prediction_error_* of the constant-velocity prediction.
   bool near_prediction(const Pose& cam_from_world, const Pose& predicted, double frame_interval) const;
   // Pose-only optimization over the matched static features; marks outliers; returns inliers.
