@@ -50,7 +50,9 @@ void add_label_votes(const Points& points_world, const Normals& normals_world, c
   // Near the mask's border and at depth edges one pixel decides little: a vote
   // against needs the whole neighbourhood off the mask, and "seen through" needs
   // even the nearest reading around the pixel behind the voxel.
-  cv::Mat near_mask = mask, nearest = metres;
+  // Both are new images: the caller's mask and depth stay as they are (the fusion
+  // stage votes with the same keyframe views again and again).
+  cv::Mat near_mask, nearest;
   if (options.mask_margin > 0) {
     const int k = 2 * options.mask_margin + 1;
     const cv::Mat square = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(k, k));
@@ -58,6 +60,9 @@ void add_label_votes(const Points& points_world, const Normals& normals_world, c
     cv::Mat readings = metres.clone();
     readings.setTo(std::numeric_limits<float>::infinity(), metres <= 0.0f);
     cv::erode(readings, nearest, square);
+  } else {
+    near_mask = mask;
+    nearest = metres;
   }
   const Eigen::Matrix3d rotation = cam_from_world.rotation();
   const Eigen::Vector3d translation = cam_from_world.translation();

@@ -1,0 +1,76 @@
+#include <gtest/gtest.h>
+
+#include <opencv2/core.hpp>
+
+#include "recon/label_evidence.h"
+#include "synthetic.h"
+
+namespace orslam::recon {
+namespace {
+
+// A wall 1 m in front of the camera (identity pose, looking along +z); the mask
+// covers the left half of the image (columns < 320).
+struct WallView {
+  PinholeCamera camera = testing::vga_camera();
+  cv::Mat depth = cv::Mat(480, 640, CV_32FC1, cv::Scalar(1.0f));
+  cv::Mat mask = cv::Mat::zeros(480, 640, CV_8UC1);
+  WallView() { mask.colRange(0, 320).setTo(255); }
+  // The point at depth z on the ray through pixel (u, v).
+  Eigen::Vector3f at(double u, double v, double z) const {
+    return Eigen::Vector3f(static_cast<float>((u - camera.cx) / camera.fx * z),
+                           static_cast<float>((v - camera.cy) / camera.fy * z), static_cast<float>(z));
+  }
+};
+
+TEST(LabelEvidence, VotesFollowTheDepthAndTheMask) {
+  const WallView view;
+  const Points points = {
+      view.at(100, 240, 1.0),  // on the wall, on the mask: for
+      view.at(500, 240, 1.0),  // on the wall, far from the mask: against
+      view.at(320, 240, 1.0),  // on the wall, one pixel right of the mask: inside the margin, no vote
+      view.at(500, 240, 0.7),  // in front of the wall where it sees the wall: seen through, against
+      view.at(100, 240, 1.4),  // behind the wall: occluded, no vote
+  };
+  const Normals normals(points.size(), Eigen::Vector3f(0.0f, 0.0f, -1.0f));
+  std::vector<LabelVotes> votes(points.size(), LabelVotes{.table = 0, .other = 0});
+  add_label_votes(points, normals, view.camera, Pose::Identity(), view.depth, 1.0, view.mask, {}, votes);
+  EXPECT_EQ(votes[0].table, 1);
+  EXPECT_EQ(votes[0].other, 0);
+  EXPECT_EQ(votes[1].table, 0);
+  EXPECT_EQ(votes[1].other, 1);
+  EXPECT_EQ(votes[2].table + votes[2].other, 0);
+  EXPECT_EQ(votes[3].other, 1);
+  EXPECT_EQ(votes[4].table + votes[4].other, 0);
+}
+
+TEST(LabelEvidence, GrazingViewsDoNotVote) {
+  const WallView view;
+  // On the optical axis, off the mask: a vote against if the view were not edge-on.
+  const Points points = {view.at(view.camera.cx, view.camera.cy, 1.0)};
+  const Normals along_the_ray = {Eigen::Vector3f(1.0f, 0.0f, 0.0f)};
+  std::vector<LabelVotes> votes(1, LabelVotes{.table = 0, .other = 0});
+  add_label_votes(points, along_the_ray, view.camera, Pose::Identity(), view.depth, 1.0, view.mask, {}, votes);
+  EXPECT_EQ(votes[0].table + votes[0].other, 0);
+}
+
+// The fusion stage votes with the same keyframe images once per fusion: the images
+// must come back as they went in, and the same call must give the same votes.
+TEST(LabelEvidence, LeavesTheImagesItReadsUnchanged) {
+  const WallView view;
+  cv::Mat depth = view.depth.clone(), mask = view.mask.clone();
+  depth(cv::Rect(400, 200, 20, 20)).setTo(0.0f);  // a hole: the margin's minimum filter skips it
+  const cv::Mat depth_before = depth.clone(), mask_before = mask.clone();
+  const Points points = {view.at(320, 240, 1.0), view.at(500, 240, 1.0)};
+  std::vector<LabelVotes> first(points.size(), LabelVotes{.table = 0, .other = 0}), second = first;
+  add_label_votes(points, {}, view.camera, Pose::Identity(), depth, 1.0, mask, {}, first);
+  add_label_votes(points, {}, view.camera, Pose::Identity(), depth, 1.0, mask, {}, second);
+  EXPECT_EQ(cv::countNonZero(mask != mask_before), 0);
+  EXPECT_EQ(cv::countNonZero(depth != depth_before), 0);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    EXPECT_EQ(first[i].table, second[i].table);
+    EXPECT_EQ(first[i].other, second[i].other);
+  }
+}
+
+}  // namespace
+}  // namespace orslam::recon
