@@ -68,6 +68,7 @@ TrackOutcome Tracker::track(Frame& frame, Map& map, std::size_t mapping_queue) {
     }
     if (ok) ok = track_local_map(frame, map);
   }
+  commit_sightings(map);
   out.dynamic_rejected = last_dynamic_rejected_;
   if (!ok) {
     state_ = TrackingState::lost;
@@ -351,13 +352,13 @@ void Tracker::update_local_map(const Frame& frame, const Map& map) {
 
 bool Tracker::track_local_map(Frame& frame, Map& map) {
   update_local_map(frame, map);
+  sightings_visible_.clear();
+  sightings_found_.clear();
   std::unordered_set<LandmarkId> matched;
   for (LandmarkId lm_id : frame.landmarks) {
-    if (lm_id == kNoId) continue;
-    if (Landmark* lm = map.find_landmark(lm_id)) {
-      lm->visible++;
-      matched.insert(lm_id);
-    }
+    if (lm_id == kNoId || !map.has_landmark(lm_id)) continue;
+    sightings_visible_.push_back(lm_id);
+    matched.insert(lm_id);
   }
   std::vector<ProjectedLandmark> projected;
   for (LandmarkId lm_id : local_landmarks_) {
@@ -366,7 +367,7 @@ bool Tracker::track_local_map(Frame& frame, Map& map) {
     if (lm == nullptr) continue;
     ProjectedLandmark p;
     if (project_into_frame(*lm, frame.cam_from_world, g_, p)) {
-      lm->visible++;
+      sightings_visible_.push_back(lm_id);
       projected.push_back(p);
     }
   }
@@ -391,8 +392,8 @@ bool Tracker::track_local_map(Frame& frame, Map& map) {
   matches_inliers_ = 0;
   for (std::size_t i = 0; i < frame.landmarks.size(); ++i) {
     if (frame.landmarks[i] == kNoId || frame.outlier[i] || frame.dynamic[i]) continue;
-    if (Landmark* lm = map.find_landmark(frame.landmarks[i])) {
-      lm->found++;
+    if (map.has_landmark(frame.landmarks[i])) {
+      sightings_found_.push_back(frame.landmarks[i]);
       ++matches_inliers_;
     }
   }
@@ -400,6 +401,17 @@ bool Tracker::track_local_map(Frame& frame, Map& map) {
       relocalized_once_ && frame.index < last_relocalization_frame_ + static_cast<std::uint64_t>(options_.tracking.keyframe_max_frames);
   if (recently_relocalized && matches_inliers_ < options_.tracking.min_inliers_after_relocalization) return false;
   return matches_inliers_ >= options_.tracking.min_inliers;
+}
+
+void Tracker::commit_sightings(Map& map) {
+  for (LandmarkId lm_id : sightings_visible_) {
+    if (Landmark* lm = map.find_landmark(lm_id)) lm->visible++;
+  }
+  for (LandmarkId lm_id : sightings_found_) {
+    if (Landmark* lm = map.find_landmark(lm_id)) lm->found++;
+  }
+  sightings_visible_.clear();
+  sightings_found_.clear();
 }
 
 bool Tracker::need_keyframe(const Frame& frame, const Map& map, std::size_t mapping_queue) const {

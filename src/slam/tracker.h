@@ -58,7 +58,10 @@ class Tracker {
   bool track_motion_model(Frame& frame, Map& map);
   bool track_reference_keyframe(Frame& frame, Map& map);
   bool relocalize(Frame& frame, Map& map);
+  // Leaves its landmark statistics in sightings_ (commit_sightings adds them to the map):
+  // a step refused after local-map tracking must not count the frame's landmarks twice.
   bool track_local_map(Frame& frame, Map& map);
+  void commit_sightings(Map& map);
   // The last frame's pose after the map moved its reference keyframe (needs a last frame).
   Pose corrected_last_pose(const Map& map) const;
   // Whether a tracked pose is within max_prediction_error_* of the constant-velocity prediction.
@@ -82,6 +85,8 @@ class Tracker {
   std::uint64_t last_relocalization_frame_ = 0;
   bool relocalized_once_ = false;
   int matches_inliers_ = 0;
+  // The last local-map tracking's landmarks in view (visible) and matched as inliers (found).
+  std::vector<LandmarkId> sightings_visible_, sightings_found_;
   std::vector<KeyframeId> local_keyframes_;
   std::vector<LandmarkId> local_landmarks_;
   CandidateSource candidates_;
