@@ -87,14 +87,22 @@ std::shared_ptr<o3d::geometry::PointCloud> integrate(std::shared_ptr<o3d::geomet
   return map->VoxelDownSample(0.01);
 }
 
-void BM_Open3D_KeyframeUpdate(benchmark::State& state) {
-  const std::vector<Keyframe> frames = table_keyframes(8);
+// As time_keyframe_updates in bench_recon.cpp, with Open3D doing Algorithm 1's steps.
+void time_keyframe_updates(benchmark::State& state, const std::vector<Keyframe>& frames, int warm_up_passes,
+                           bool restart) {
   auto map = std::make_shared<o3d::geometry::PointCloud>();
   const Pose slam_error = make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.003, -0.003, 0.002));
-  for (std::size_t f = 0; f < frames.size(); ++f) map = integrate(map, frames[f], slam_error * frames[f].world_from_cam);
+  for (std::size_t f = 0; f < static_cast<std::size_t>(warm_up_passes) * frames.size(); ++f) {
+    map = integrate(map, frames[f % frames.size()], slam_error * frames[f % frames.size()].world_from_cam);
+  }
   std::vector<double> ms, cpu_ms;
   std::size_t i = 0;
   for (auto _ : state) {
+    if (restart && i % frames.size() == 0) {
+      state.PauseTiming();
+      map = std::make_shared<o3d::geometry::PointCloud>();
+      state.ResumeTiming();
+    }
     const Keyframe& kf = frames[i++ % frames.size()];
     const auto start = std::chrono::steady_clock::now();
     const std::clock_t cpu_start = std::clock();
@@ -108,7 +116,14 @@ void BM_Open3D_KeyframeUpdate(benchmark::State& state) {
   state.counters["median_ms"] = ms[ms.size() / 2];
   state.counters["map_points"] = static_cast<double>(map->points_.size());
 }
+
+void BM_Open3D_KeyframeUpdate(benchmark::State& state) { time_keyframe_updates(state, table_keyframes(8), 1, false); }
 BENCHMARK(BM_Open3D_KeyframeUpdate)->Unit(benchmark::kMillisecond);
+
+void BM_Open3D_KeyframeUpdateNewSurface(benchmark::State& state) {
+  time_keyframe_updates(state, table_keyframes(8, 0.35), 0, true);
+}
+BENCHMARK(BM_Open3D_KeyframeUpdateNewSurface)->Unit(benchmark::kMillisecond)->Iterations(8);
 
 }  // namespace
 }  // namespace orslam::bench

@@ -45,15 +45,16 @@ struct Keyframe {
 };
 
 // Keyframes of the 1.8 x 0.6 x 0.9 m table (a box on the floor, z up) from an arc of
-// camera positions 2.3 m away, 1.8 m up, with 2 mm depth noise.
-inline std::vector<Keyframe> table_keyframes(int count, unsigned seed = 2) {
+// camera positions 2 m from its centre, 1.9 m up, angle_step radians apart, with 2 mm
+// depth noise.
+inline std::vector<Keyframe> table_keyframes(int count, double angle_step = 0.08, unsigned seed = 2) {
   const PinholeCamera camera = vga_camera();
   const Eigen::Vector3d low(-0.9, -0.3, 0.0), high(0.9, 0.3, 0.9);
   std::mt19937 rng(seed);
   std::normal_distribution<double> noise(0.0, 0.002);
   std::vector<Keyframe> frames;
   for (int f = 0; f < count; ++f) {
-    const double angle = -0.9 + 0.08 * f;
+    const double angle = -0.9 + angle_step * f;
     const Eigen::Vector3d eye(2.0 * std::cos(angle), 2.0 * std::sin(angle), 1.9);
     const Eigen::Vector3d z = (Eigen::Vector3d(0.0, 0.0, 0.6) - eye).normalized();
     const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
