@@ -81,6 +81,34 @@ TEST(Pipeline, EndToEndOnSimulatedDynamicSequence) {
   EXPECT_TRUE(again.sequential);
 }
 
+// `--sequential` promises the same outputs for the same input, also with a fusion after
+// every keyframe: the fusions run in parallel and all read the same keyframe images.
+TEST(Pipeline, SequentialRunsAreReproducible) {
+  std::vector<nlohmann::json> metrics;
+  for (const char* name : {"run_a", "run_b"}) {
+    RunRequest request;
+    request.rig = sequence();
+    request.out = kTmp / name;
+    request.options.sequential = true;
+    request.options.fusion_every_keyframes = 1;
+    request.options.segmenter.kind = SegmenterKind::ground_truth;
+    request.quiet = true;
+    std::filesystem::remove_all(request.out);
+    metrics.push_back(run_pipeline(request));
+  }
+  const auto cloud = [](const char* run, const std::filesystem::path& file) { return read_ply(kTmp / run / file).points; };
+  for (const char* cam : {"base", "op"}) {
+    SCOPED_TRACE(cam);
+    for (const char* kind : {"network", "slam", "fused"}) {
+      EXPECT_EQ(metrics[0]["cameras"][cam]["dice"][kind]["mean"], metrics[1]["cameras"][cam]["dice"][kind]["mean"]) << kind;
+    }
+    EXPECT_EQ(metrics[0]["cameras"][cam]["ate"]["rmse"], metrics[1]["cameras"][cam]["ate"]["rmse"]);
+    EXPECT_EQ(cloud("run_a", std::filesystem::path(cam) / "table.ply"), cloud("run_b", std::filesystem::path(cam) / "table.ply"));
+  }
+  EXPECT_EQ(cloud("run_a", "global_table.ply"), cloud("run_b", "global_table.ply"));
+  EXPECT_GT(metrics[0]["completeness"]["per_keyframe"].size(), 2u);
+}
+
 TEST(PipelineOptions, YamlOverridesAndValidation) {
   std::filesystem::create_directories(kTmp);
   const auto file = kTmp / "options.yaml";
