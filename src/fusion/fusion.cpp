@@ -1,5 +1,6 @@
 #include "fusion/fusion.h"
 
+#include <algorithm>
 #include <chrono>
 
 #include <fmt/format.h>
@@ -90,14 +91,16 @@ FusionResult fuse_clouds(const std::vector<CameraCloud>& clouds, const FusionOpt
   std::vector<float> mean_distances(centroids.size(), 0.0f);
   recon::Normals normals(centroids.size(), Eigen::Vector3f::UnitZ());
   const bool want_normals = options.label_evidence.enabled && !views.empty();
-  recon::for_each_knn(centroids, static_cast<std::size_t>(options.outlier_removal.k),
-                      [&](std::uint32_t i, std::span<const std::uint32_t> neighbours, std::span<const float> d2) {
-                        mean_distances[i] = recon::mean_neighbour_distance(d2);
-                        if (want_normals && neighbours.size() >= 2) {
-                          normals[i] = recon::nearest_neighbourhood_normal(centroids, i, neighbours, d2,
-                                                                           static_cast<std::size_t>(options.normal_k));
-                        }
-                      });
+  const auto normal_k = static_cast<std::size_t>(options.normal_k);
+  recon::for_each_knn(
+      centroids, static_cast<std::size_t>(options.outlier_removal.k),
+      [&](std::uint32_t i, std::span<const std::uint32_t> neighbours, std::span<const float> d2) {
+        mean_distances[i] = recon::mean_neighbour_distance(d2);
+        if (want_normals && neighbours.size() >= 2) {
+          normals[i] = recon::neighbourhood_normal(centroids, i, neighbours.first(std::min(normal_k, neighbours.size())));
+        }
+      },
+      nullptr, nullptr, 0.0f, want_normals ? normal_k : 0);
   const recon::OutlierRemovalResult outliers =
       recon::classify_outliers(std::move(mean_distances), options.outlier_removal.std_ratio);
   result.points = recon::select(centroids, outliers.inlier);

@@ -83,10 +83,11 @@ Grid build_grid(const Points& points, float cell_size) {
 }  // namespace
 
 void for_each_knn(const Points& points, std::size_t k, const KnnVisitor& visit, const std::vector<std::uint8_t>* only,
-                  const KdTree* tree, float typical_kth) {
+                  const KdTree* tree, float typical_kth, std::size_t nearest_first) {
   const std::size_t n = points.size();
   const auto wanted = [&](std::size_t i) { return only == nullptr || (*only)[i] != 0; };
   const std::size_t k_eff = n == 0 ? 0 : std::min(k, n - 1);
+  const std::size_t first = nearest_first < k_eff ? nearest_first : 0;  // 0: no order needed
   if (k_eff == 0) {
     for (std::size_t i = 0; i < n; ++i) {
       if (wanted(i)) visit(static_cast<std::uint32_t>(i), {}, {});
@@ -110,7 +111,7 @@ void for_each_knn(const Points& points, std::size_t k, const KnnVisitor& visit, 
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, grid.cells.size(), 8), [&](const tbb::blocked_range<std::size_t>& range) {
     std::vector<float> cx, cy, cz, d2;
     std::vector<std::uint8_t> bins;
-    std::vector<std::pair<float, std::uint32_t>> partial;
+    std::vector<std::pair<float, std::uint32_t>> partial, nearest;
     std::vector<std::uint32_t> cid, neighbours(k_eff + 1);
     std::vector<float> neighbour_d2(k_eff + 1);
     for (std::size_t c = range.begin(); c != range.end(); ++c) {
@@ -165,28 +166,57 @@ void for_each_knn(const Points& points, std::size_t k, const KnnVisitor& visit, 
             bins[q] = static_cast<std::uint8_t>(b);
             ++histogram[static_cast<std::size_t>(b)];
           }
-          int kth_bin = -1;
-          std::size_t below = 0;
+          int kth_bin = -1, first_bin = -1;  // the bins of the k-th and the nearest_first-th distance
+          std::size_t below = 0, below_first = 0;
           for (int b = 0; b < kBins; ++b) {
-            if (below + histogram[static_cast<std::size_t>(b)] >= k_eff) {
+            const std::size_t here = histogram[static_cast<std::size_t>(b)];
+            if (first_bin < 0 && first > 0 && below + here >= first) first_bin = b, below_first = below;
+            if (below + here >= k_eff) {
               kth_bin = b;
               break;
             }
-            below += histogram[static_cast<std::size_t>(b)];
+            below += here;
           }
           exact = kth_bin >= 0;
           if (exact) {
+            // Three groups in place: bins before first_bin (all among the nearest_first),
+            // first_bin's (partially sorted: its nearest complete them, the rest follow),
+            // then the bins up to the k-th's (whose bin is partially sorted as well).
+            const bool split = first_bin >= 0 && first_bin < kth_bin;
+            const int front_limit = split ? first_bin : kth_bin;
+            std::size_t front = 0, back = split ? below_first + histogram[static_cast<std::size_t>(first_bin)] : 0;
             partial.clear();
+            nearest.clear();
             for (std::size_t q = 0; q < m; ++q) {
-              if (bins[q] < kth_bin) {
-                neighbours[count] = cid[q], neighbour_d2[count++] = d2[q];
-              } else if (bins[q] == kth_bin) {
+              const int b = bins[q];
+              if (b < front_limit) {
+                neighbours[front] = cid[q], neighbour_d2[front++] = d2[q];
+              } else if (split && b == first_bin) {
+                nearest.emplace_back(d2[q], cid[q]);
+              } else if (b < kth_bin) {
+                neighbours[back] = cid[q], neighbour_d2[back++] = d2[q];
+              } else if (b == kth_bin) {
                 partial.emplace_back(d2[q], cid[q]);
               }
             }
-            const std::size_t need = k_eff - count;
+            if (split) {
+              std::nth_element(nearest.begin(), nearest.begin() + static_cast<std::ptrdiff_t>(first - front - 1), nearest.end());
+              for (const auto& [distance, id_near] : nearest) neighbours[front] = id_near, neighbour_d2[front++] = distance;
+            } else {
+              back = front;
+            }
+            const std::size_t need = k_eff - back;
             std::nth_element(partial.begin(), partial.begin() + static_cast<std::ptrdiff_t>(need - 1), partial.end());
-            for (std::size_t q = 0; q < need; ++q) neighbours[count] = partial[q].second, neighbour_d2[count++] = partial[q].first;
+            for (std::size_t q = 0; q < need; ++q) neighbours[back] = partial[q].second, neighbour_d2[back++] = partial[q].first;
+            count = k_eff;
+            if (first > 0 && !split) {
+              // The nearest_first-th distance shares the k-th's bin (rare): order them here.
+              std::vector<std::pair<float, std::uint32_t>>& all = nearest;
+              all.clear();
+              for (std::size_t q = 0; q < count; ++q) all.emplace_back(neighbour_d2[q], neighbours[q]);
+              std::nth_element(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(first - 1), all.end());
+              for (std::size_t q = 0; q < count; ++q) neighbours[q] = all[q].second, neighbour_d2[q] = all[q].first;
+            }
           }
         }
         if (!exact) {

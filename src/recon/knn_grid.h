@@ -17,7 +17,7 @@
 namespace orslam::recon {
 
 // neighbours: the k nearest other points (fewer only when the cloud has fewer),
-// in no particular order, with their squared distances. Called concurrently from
+// in no particular order (but see nearest_first), with their squared distances. Called concurrently from
 // several threads, once per visited point.
 using KnnVisitor = std::function<void(std::uint32_t point, std::span<const std::uint32_t> neighbours,
                                       std::span<const float> squared_distances)>;
@@ -26,8 +26,11 @@ using KnnVisitor = std::function<void(std::uint32_t point, std::span<const std::
 // over `points` when the caller has one (else one is built if a sparse point needs it).
 // typical_kth: the median k-th neighbour distance when the caller knows it (0: it is
 // estimated from a few points by brute force); it sizes the grid, results do not depend on it.
+// nearest_first: the first nearest_first neighbours passed to visit are the nearest
+// ones (in no particular order among themselves), e.g. for normals from a smaller
+// neighbourhood; the selection reuses the histogram of the k-th distance's.
 void for_each_knn(const Points& points, std::size_t k, const KnnVisitor& visit,
                   const std::vector<std::uint8_t>* only = nullptr, const KdTree* tree = nullptr,
-                  float typical_kth = 0.0f);
+                  float typical_kth = 0.0f, std::size_t nearest_first = 0);
 
 }  // namespace orslam::recon

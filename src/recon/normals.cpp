@@ -54,26 +54,6 @@ Eigen::Vector3f neighbourhood_normal(const Points& points, std::uint32_t centre,
   return covariance.normal();
 }
 
-Eigen::Vector3f nearest_neighbourhood_normal(const Points& points, std::uint32_t centre,
-                                             std::span<const std::uint32_t> neighbours,
-                                             std::span<const float> squared_distances, std::size_t count) {
-  if (count >= neighbours.size()) return neighbourhood_normal(points, centre, neighbours);
-  // The count-th smallest squared distance; the nearest count are those below it plus
-  // enough of those equal to it.
-  thread_local std::vector<float> sorted;
-  sorted.assign(squared_distances.begin(), squared_distances.end());
-  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(count - 1), sorted.end());
-  const float limit = sorted[count - 1];
-  NeighbourhoodCovariance covariance(points[centre]);
-  for (std::size_t q = 0; q < neighbours.size() && covariance.count() < count; ++q) {
-    if (squared_distances[q] < limit) covariance.add(points[neighbours[q]]);
-  }
-  for (std::size_t q = 0; q < neighbours.size() && covariance.count() < count; ++q) {
-    if (squared_distances[q] == limit) covariance.add(points[neighbours[q]]);  // ties at the count-th distance
-  }
-  return covariance.normal();
-}
-
 Normals estimate_normals(const Points& points, const NormalOptions& options) {
   options.validate();
   Normals normals(points.size(), Eigen::Vector3f::UnitZ());

@@ -20,11 +20,6 @@ struct NormalOptions {
 // Unit normal of the neighbourhood (centre + neighbours), from the 3x3 covariance.
 Eigen::Vector3f neighbourhood_normal(const Points& points, std::uint32_t centre, std::span<const std::uint32_t> neighbours);
 
-// The same from the `count` nearest of an unordered kNN list (as for_each_knn gives it),
-// so that one k = 100 search serves both the outlier removal and k = 20 normals.
-Eigen::Vector3f nearest_neighbourhood_normal(const Points& points, std::uint32_t centre,
-                                             std::span<const std::uint32_t> neighbours,
-                                             std::span<const float> squared_distances, std::size_t count);
 
 Normals estimate_normals(const Points& points, const NormalOptions& options = {});
 

@@ -263,9 +263,9 @@ KeyframeUpdate SemanticMap::integrate_voxels(const VoxelAccumulator& frame, cons
         mean_distance_[i] = static_cast<float>(sum / static_cast<double>(d2.size() - (extra ? 1 : 0)));
         reach_distance_[i] = farthest;
         if (neighbours.size() < 2) return;
-        normals_[i] = nearest_neighbourhood_normal(merged, i, neighbours, d2, normal_k);
+        normals_[i] = neighbourhood_normal(merged, i, neighbours.first(std::min(normal_k, neighbours.size())));
       },
-      &dirty, tree_.get(), typical_reach_);
+      &dirty, tree_.get(), typical_reach_, normal_k);
   icp_target_normals_ = normals_;
   for (std::uint8_t d : dirty) update.outlier_recomputed += d;
   const OutlierRemovalResult outliers = classify_outliers(mean_distance_, options_.outlier_removal.std_ratio);

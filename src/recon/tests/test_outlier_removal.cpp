@@ -107,6 +107,25 @@ TEST(KnnGrid, NeighboursMatchBruteForceWithDuplicatesAndSmallClouds) {
   EXPECT_EQ(visited, 3u);
 }
 
+TEST(KnnGrid, NearestFirstPutsTheNearestNeighboursAhead) {
+  Points points = testing::random_cloud(3000, 4, 0.2f);
+  for (int i = 0; i < 30; ++i) points.push_back(points[static_cast<std::size_t>(i)]);  // ties at distance 0
+  points.emplace_back(3.0f, 3.0f, 3.0f);                                              // found by the k-d tree
+  for (const auto [k, first] : {std::pair<std::size_t, std::size_t>{101, 20}, {50, 1}, {30, 29}}) {
+    std::vector<std::uint8_t> ordered(points.size(), 0);
+    for_each_knn(
+        points, k,
+        [&](std::uint32_t i, std::span<const std::uint32_t> nb, std::span<const float> d2) {
+          ASSERT_EQ(nb.size(), k);
+          const float nearest_max = *std::max_element(d2.begin(), d2.begin() + static_cast<std::ptrdiff_t>(first));
+          const float rest_min = *std::min_element(d2.begin() + static_cast<std::ptrdiff_t>(first), d2.end());
+          ordered[i] = nearest_max <= rest_min;
+        },
+        nullptr, nullptr, 0.0f, first);
+    EXPECT_EQ(std::count(ordered.begin(), ordered.end(), 1), static_cast<std::ptrdiff_t>(points.size())) << k << " " << first;
+  }
+}
+
 TEST(Normals, PlaneNormalsFaceTheViewpoint) {
   Points points;
   for (int i = 0; i < 40; ++i) {
