@@ -2,10 +2,7 @@
 // The per-keyframe update follows the paper's order: back-project -> world ->
 // point-to-plane ICP (10 iterations) onto the map -> merge -> statistical outlier
 // removal (k = 100, 3 sigma) -> voxel grid (10 mm).
-#include <algorithm>
-#include <chrono>
 #include <cstring>
-#include <ctime>
 
 #include <benchmark/benchmark.h>
 #include <open3d/camera/PinholeCameraIntrinsic.h>
@@ -87,41 +84,22 @@ std::shared_ptr<o3d::geometry::PointCloud> integrate(std::shared_ptr<o3d::geomet
   return map->VoxelDownSample(0.01);
 }
 
-// As time_keyframe_updates in bench_recon.cpp, with Open3D doing Algorithm 1's steps.
-void time_keyframe_updates(benchmark::State& state, const std::vector<Keyframe>& frames, int warm_up_passes,
-                           bool restart) {
+// time_keyframe_updates with Open3D doing Algorithm 1's steps.
+void time_open3d_updates(benchmark::State& state, const std::vector<Keyframe>& frames, int warm_up_passes,
+                         bool restart) {
   auto map = std::make_shared<o3d::geometry::PointCloud>();
-  const Pose slam_error = make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.003, -0.003, 0.002));
-  for (std::size_t f = 0; f < static_cast<std::size_t>(warm_up_passes) * frames.size(); ++f) {
-    map = integrate(map, frames[f % frames.size()], slam_error * frames[f % frames.size()].world_from_cam);
-  }
-  std::vector<double> ms, cpu_ms;
-  std::size_t i = 0;
-  for (auto _ : state) {
-    if (restart && i % frames.size() == 0) {
-      state.PauseTiming();
-      map = std::make_shared<o3d::geometry::PointCloud>();
-      state.ResumeTiming();
-    }
-    const Keyframe& kf = frames[i++ % frames.size()];
-    const auto start = std::chrono::steady_clock::now();
-    const std::clock_t cpu_start = std::clock();
-    map = integrate(map, kf, slam_error * kf.world_from_cam);
-    cpu_ms.push_back(1000.0 * static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC);
-    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
-  }
-  std::nth_element(cpu_ms.begin(), cpu_ms.begin() + static_cast<std::ptrdiff_t>(cpu_ms.size() / 2), cpu_ms.end());
-  state.counters["median_cpu_ms"] = cpu_ms[cpu_ms.size() / 2];
-  std::nth_element(ms.begin(), ms.begin() + static_cast<std::ptrdiff_t>(ms.size() / 2), ms.end());
-  state.counters["median_ms"] = ms[ms.size() / 2];
+  time_keyframe_updates(
+      state, frames, warm_up_passes, restart,
+      [&](const Keyframe& kf, const Pose& world_from_cam) { map = integrate(map, kf, world_from_cam); },
+      [&] { map = std::make_shared<o3d::geometry::PointCloud>(); });
   state.counters["map_points"] = static_cast<double>(map->points_.size());
 }
 
-void BM_Open3D_KeyframeUpdate(benchmark::State& state) { time_keyframe_updates(state, table_keyframes(8), 1, false); }
+void BM_Open3D_KeyframeUpdate(benchmark::State& state) { time_open3d_updates(state, table_keyframes(8), 1, false); }
 BENCHMARK(BM_Open3D_KeyframeUpdate)->Unit(benchmark::kMillisecond);
 
 void BM_Open3D_KeyframeUpdateNewSurface(benchmark::State& state) {
-  time_keyframe_updates(state, table_keyframes(8, 0.35), 0, true);
+  time_open3d_updates(state, table_keyframes(8, 0.35), 0, true);
 }
 BENCHMARK(BM_Open3D_KeyframeUpdateNewSurface)->Unit(benchmark::kMillisecond)->Iterations(8);
 

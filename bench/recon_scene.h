@@ -2,10 +2,14 @@
 // Shared inputs of the reconstruction benchmarks (ours and the Open3D/PCL
 // baselines): a noisy table-like cloud with outliers, and 640x480 depth + mask
 // keyframes of a table seen from a short camera arc.
+#include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <ctime>
 #include <random>
 #include <vector>
 
+#include <benchmark/benchmark.h>
 #include <opencv2/core.hpp>
 
 #include "geometry/camera.h"
@@ -82,6 +86,39 @@ inline std::vector<Keyframe> table_keyframes(int count, double angle_step = 0.08
     frames.push_back(kf);
   }
   return frames;
+}
+
+// Times update(keyframe, world_from_cam) per keyframe, with a 5 mm SLAM pose error, and
+// reports the medians of wall time and of CPU time of all threads (the latter does not
+// depend on the machine's load) as median_ms and median_cpu_ms. warm_up_passes: untimed
+// passes over the frames first. restart: reset() before every pass (each keyframe sees
+// new surface); otherwise one map that keeps revisiting them.
+template <typename Update, typename Reset>
+void time_keyframe_updates(benchmark::State& state, const std::vector<Keyframe>& frames, int warm_up_passes,
+                           bool restart, Update update, Reset reset) {
+  const Pose slam_error = make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.003, -0.003, 0.002));
+  for (std::size_t f = 0; f < static_cast<std::size_t>(warm_up_passes) * frames.size(); ++f) {
+    update(frames[f % frames.size()], slam_error * frames[f % frames.size()].world_from_cam);
+  }
+  std::vector<double> ms, cpu_ms;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    if (restart && i % frames.size() == 0) {
+      state.PauseTiming();
+      reset();
+      state.ResumeTiming();
+    }
+    const Keyframe& kf = frames[i++ % frames.size()];
+    const auto start = std::chrono::steady_clock::now();
+    const std::clock_t cpu_start = std::clock();
+    update(kf, slam_error * kf.world_from_cam);
+    cpu_ms.push_back(1000.0 * static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC);
+    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+  }
+  std::nth_element(cpu_ms.begin(), cpu_ms.begin() + static_cast<std::ptrdiff_t>(cpu_ms.size() / 2), cpu_ms.end());
+  state.counters["median_cpu_ms"] = cpu_ms[cpu_ms.size() / 2];
+  std::nth_element(ms.begin(), ms.begin() + static_cast<std::ptrdiff_t>(ms.size() / 2), ms.end());
+  state.counters["median_ms"] = ms[ms.size() / 2];
 }
 
 // A 2 cm + 3 degree offset for the ICP benchmarks.
