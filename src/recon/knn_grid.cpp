@@ -211,15 +211,15 @@ void for_each_knn(const Points& points, std::size_t k, const KnnVisitor& visit, 
             count = k_eff;
             if (first > 0 && !split) {
               // The nearest_first-th distance shares the k-th's bin (rare): order them here.
-              std::vector<std::pair<float, std::uint32_t>>& all = nearest;
-              all.clear();
-              for (std::size_t q = 0; q < count; ++q) all.emplace_back(neighbour_d2[q], neighbours[q]);
-              std::nth_element(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(first - 1), all.end());
-              for (std::size_t q = 0; q < count; ++q) neighbours[q] = all[q].second, neighbour_d2[q] = all[q].first;
+              nearest.clear();
+              for (std::size_t q = 0; q < count; ++q) nearest.emplace_back(neighbour_d2[q], neighbours[q]);
+              std::nth_element(nearest.begin(), nearest.begin() + static_cast<std::ptrdiff_t>(first - 1), nearest.end());
+              for (std::size_t q = 0; q < count; ++q) neighbours[q] = nearest[q].second, neighbour_d2[q] = nearest[q].first;
             }
           }
         }
         if (!exact) {
+          // The tree's neighbours come sorted by distance: nearest_first holds as well.
           const std::size_t found = fallback_tree().knn(p, k_eff + 1, neighbours.data(), neighbour_d2.data());
           count = 0;
           for (std::size_t q = 0; q < found && count < k_eff; ++q) {
