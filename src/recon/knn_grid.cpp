@@ -17,6 +17,7 @@ namespace {
 
 constexpr int kReach = 2;  // cells searched on each side of a point's cell
 constexpr int kBins = 64;  // histogram bins of the distance selection
+constexpr float kNearReach = 1.25f;  // first search radius, in typical k-th distances
 
 // Median k-th neighbour distance of a few evenly spread samples, by brute force.
 float typical_kth_distance(const Points& points, std::size_t k) {
@@ -80,6 +81,79 @@ Grid build_grid(const Points& points, float cell_size) {
   return grid;
 }
 
+// Selects the k nearest of n candidates whose squared distances all lie in [0, limit),
+// by a histogram of d2: the bin holding the k-th distance is found by counting, only its
+// few entries are sorted. Much cheaper than nth_element over all candidates. With
+// first > 0 the first `first` results are the nearest ones (unordered among themselves).
+class NearestSelector {
+ public:
+  NearestSelector(std::size_t k, std::size_t first) : k_(k), first_(first) {}
+
+  // Writes k ids and squared distances to out_id, out_d2 (n >= k).
+  void select(const float* d2, const std::uint32_t* id, std::size_t n, float limit, std::uint32_t* out_id, float* out_d2) {
+    const float scale = static_cast<float>(kBins) / limit;
+    bins_.resize(n);
+    std::array<std::uint32_t, kBins> histogram{};
+    for (std::size_t q = 0; q < n; ++q) {
+      const int b = std::min(kBins - 1, static_cast<int>(d2[q] * scale));
+      bins_[q] = static_cast<std::uint8_t>(b);
+      ++histogram[static_cast<std::size_t>(b)];
+    }
+    int kth_bin = kBins - 1, first_bin = -1;  // the bins of the k-th and the first-th distance
+    std::size_t below = 0, below_first = 0;
+    for (int b = 0; b < kBins; ++b) {
+      const std::size_t here = histogram[static_cast<std::size_t>(b)];
+      if (first_bin < 0 && first_ > 0 && below + here >= first_) first_bin = b, below_first = below;
+      if (below + here >= k_) {
+        kth_bin = b;
+        break;
+      }
+      below += here;
+    }
+    // Three groups in place: bins before first_bin (all among the first), first_bin's
+    // (partially sorted: its nearest complete them, the rest follow), then the bins up
+    // to the k-th's (whose bin is partially sorted as well).
+    const bool split = first_bin >= 0 && first_bin < kth_bin;
+    const int front_limit = split ? first_bin : kth_bin;
+    std::size_t front = 0, back = split ? below_first + histogram[static_cast<std::size_t>(first_bin)] : 0;
+    partial_.clear();
+    nearest_.clear();
+    for (std::size_t q = 0; q < n; ++q) {
+      const int b = bins_[q];
+      if (b < front_limit) {
+        out_id[front] = id[q], out_d2[front++] = d2[q];
+      } else if (split && b == first_bin) {
+        nearest_.emplace_back(d2[q], id[q]);
+      } else if (b < kth_bin) {
+        out_id[back] = id[q], out_d2[back++] = d2[q];
+      } else if (b == kth_bin) {
+        partial_.emplace_back(d2[q], id[q]);
+      }
+    }
+    if (split) {
+      std::nth_element(nearest_.begin(), nearest_.begin() + static_cast<std::ptrdiff_t>(first_ - front - 1), nearest_.end());
+      for (const auto& [distance, near_id] : nearest_) out_id[front] = near_id, out_d2[front++] = distance;
+    } else {
+      back = front;
+    }
+    const std::size_t need = k_ - back;
+    std::nth_element(partial_.begin(), partial_.begin() + static_cast<std::ptrdiff_t>(need - 1), partial_.end());
+    for (std::size_t q = 0; q < need; ++q) out_id[back] = partial_[q].second, out_d2[back++] = partial_[q].first;
+    if (first_ > 0 && !split) {
+      // The first-th distance shares the k-th's bin (rare): order them here.
+      nearest_.clear();
+      for (std::size_t q = 0; q < k_; ++q) nearest_.emplace_back(out_d2[q], out_id[q]);
+      std::nth_element(nearest_.begin(), nearest_.begin() + static_cast<std::ptrdiff_t>(first_ - 1), nearest_.end());
+      for (std::size_t q = 0; q < k_; ++q) out_id[q] = nearest_[q].second, out_d2[q] = nearest_[q].first;
+    }
+  }
+
+ private:
+  std::size_t k_, first_;
+  std::vector<std::uint8_t> bins_;
+  std::vector<std::pair<float, std::uint32_t>> partial_, nearest_;
+};
+
 }  // namespace
 
 void for_each_knn(const Points& points, std::size_t k, const KnnVisitor& visit, const std::vector<std::uint8_t>* only,
@@ -99,6 +173,7 @@ void for_each_knn(const Points& points, std::size_t k, const KnnVisitor& visit, 
   float cell = 0.7f * (typical_kth > 0.0f ? typical_kth : typical_kth_distance(points, k_eff));
   if (!(cell > 1e-6f)) cell = 1e-3f;  // duplicates everywhere: any cell works, the check below stays exact
   const Grid grid = build_grid(points, cell);
+  const float near_radius = kNearReach * cell / 0.7f;
 
   std::once_flag tree_once;
   std::unique_ptr<KdTree> own_tree;
@@ -109,11 +184,10 @@ void for_each_knn(const Points& points, std::size_t k, const KnnVisitor& visit, 
   };
 
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, grid.cells.size(), 8), [&](const tbb::blocked_range<std::size_t>& range) {
-    std::vector<float> cx, cy, cz, d2;
-    std::vector<std::uint8_t> bins;
-    std::vector<std::pair<float, std::uint32_t>> partial, nearest;
-    std::vector<std::uint32_t> cid, neighbours(k_eff + 1);
+    std::vector<float> cx, cy, cz, d2, inside_d2;
+    std::vector<std::uint32_t> cid, inside_id, neighbours(k_eff + 1);
     std::vector<float> neighbour_d2(k_eff + 1);
+    NearestSelector selector(k_eff, first);
     for (std::size_t c = range.begin(); c != range.end(); ++c) {
       bool any = false;
       for (std::uint32_t j = grid.begin[c]; j < grid.begin[c + 1]; ++j) any = any || wanted(grid.order[j]);
@@ -136,7 +210,8 @@ void for_each_knn(const Points& points, std::size_t k, const KnnVisitor& visit, 
       }
       const std::size_t m = cid.size();
       d2.resize(m);
-      bins.resize(m);
+      inside_d2.resize(m + 1);
+      inside_id.resize(m + 1);
       const Eigen::Vector3f low = (home.array() - kReach).cast<float>() * grid.cell_size;
       const Eigen::Vector3f high = (home.array() + kReach + 1).cast<float>() * grid.cell_size;
       for (std::uint32_t j = grid.begin[c]; j < grid.begin[c + 1]; ++j) {
@@ -150,75 +225,28 @@ void for_each_knn(const Points& points, std::size_t k, const KnnVisitor& visit, 
         // Every point outside the block is at least `coverage` away from this point.
         const Eigen::Vector3f p(px, py, pz);
         const float coverage = std::min((p - low).minCoeff(), (high - p).minCoeff());
-        std::size_t count = 0;
-        bool exact = m >= k_eff + 1;
-        if (exact) {
-          // Selection by a histogram of d2 over [0, coverage^2): the bin holding the
-          // k-th distance is found by counting, only its few entries are sorted. Much
-          // cheaper than nth_element over all candidates; exact when that bin exists.
-          d2[self_offset + (j - grid.begin[c])] = std::numeric_limits<float>::infinity();
-          const float limit = coverage * coverage;
-          const float scale = static_cast<float>(kBins) / limit;
-          std::array<std::uint32_t, kBins + 1> histogram{};
+        d2[self_offset + (j - grid.begin[c])] = std::numeric_limits<float>::infinity();
+        // The candidates within a radius, compacted without branches.
+        const auto gather_within = [&](float radius) {
+          const float limit = radius * radius;
+          std::size_t inside = 0;
           for (std::size_t q = 0; q < m; ++q) {
-            const float d = d2[q];
-            const int b = d < limit ? std::min(kBins - 1, static_cast<int>(d * scale)) : kBins;
-            bins[q] = static_cast<std::uint8_t>(b);
-            ++histogram[static_cast<std::size_t>(b)];
+            inside_d2[inside] = d2[q], inside_id[inside] = cid[q];
+            inside += d2[q] < limit ? 1 : 0;
           }
-          int kth_bin = -1, first_bin = -1;  // the bins of the k-th and the nearest_first-th distance
-          std::size_t below = 0, below_first = 0;
-          for (int b = 0; b < kBins; ++b) {
-            const std::size_t here = histogram[static_cast<std::size_t>(b)];
-            if (first_bin < 0 && first > 0 && below + here >= first) first_bin = b, below_first = below;
-            if (below + here >= k_eff) {
-              kth_bin = b;
-              break;
-            }
-            below += here;
-          }
-          exact = kth_bin >= 0;
-          if (exact) {
-            // Three groups in place: bins before first_bin (all among the nearest_first),
-            // first_bin's (partially sorted: its nearest complete them, the rest follow),
-            // then the bins up to the k-th's (whose bin is partially sorted as well).
-            const bool split = first_bin >= 0 && first_bin < kth_bin;
-            const int front_limit = split ? first_bin : kth_bin;
-            std::size_t front = 0, back = split ? below_first + histogram[static_cast<std::size_t>(first_bin)] : 0;
-            partial.clear();
-            nearest.clear();
-            for (std::size_t q = 0; q < m; ++q) {
-              const int b = bins[q];
-              if (b < front_limit) {
-                neighbours[front] = cid[q], neighbour_d2[front++] = d2[q];
-              } else if (split && b == first_bin) {
-                nearest.emplace_back(d2[q], cid[q]);
-              } else if (b < kth_bin) {
-                neighbours[back] = cid[q], neighbour_d2[back++] = d2[q];
-              } else if (b == kth_bin) {
-                partial.emplace_back(d2[q], cid[q]);
-              }
-            }
-            if (split) {
-              std::nth_element(nearest.begin(), nearest.begin() + static_cast<std::ptrdiff_t>(first - front - 1), nearest.end());
-              for (const auto& [distance, id_near] : nearest) neighbours[front] = id_near, neighbour_d2[front++] = distance;
-            } else {
-              back = front;
-            }
-            const std::size_t need = k_eff - back;
-            std::nth_element(partial.begin(), partial.begin() + static_cast<std::ptrdiff_t>(need - 1), partial.end());
-            for (std::size_t q = 0; q < need; ++q) neighbours[back] = partial[q].second, neighbour_d2[back++] = partial[q].first;
-            count = k_eff;
-            if (first > 0 && !split) {
-              // The nearest_first-th distance shares the k-th's bin (rare): order them here.
-              nearest.clear();
-              for (std::size_t q = 0; q < count; ++q) nearest.emplace_back(neighbour_d2[q], neighbours[q]);
-              std::nth_element(nearest.begin(), nearest.begin() + static_cast<std::ptrdiff_t>(first - 1), nearest.end());
-              for (std::size_t q = 0; q < count; ++q) neighbours[q] = nearest[q].second, neighbour_d2[q] = nearest[q].first;
-            }
-          }
-        }
-        if (!exact) {
+          return inside;
+        };
+        // Every point within the radius is a candidate, so the k nearest among those inside
+        // it are exact once there are k. Most k-th distances lie near the typical one: the
+        // near radius holds about half of the coverage sphere's candidates.
+        float radius = std::min(coverage, near_radius);
+        std::size_t inside = gather_within(radius);
+        if (inside < k_eff && radius < coverage) inside = gather_within(radius = coverage);
+        std::size_t count = 0;
+        if (inside >= k_eff) {
+          selector.select(inside_d2.data(), inside_id.data(), inside, radius * radius, neighbours.data(), neighbour_d2.data());
+          count = k_eff;
+        } else {
           // The tree's neighbours come sorted by distance: nearest_first holds as well.
           const std::size_t found = fallback_tree().knn(p, k_eff + 1, neighbours.data(), neighbour_d2.data());
           count = 0;

@@ -4,6 +4,8 @@
 // typical k-th neighbour distance (estimated by brute force on a few samples); all
 // points of a cell share one candidate list (the 5x5x5 surrounding cells), and a
 // point's result is exact when its k-th distance lies inside the block it searched.
+// Each point selects among the candidates within 1.25 typical k-th distances first
+// (about half of those the block guarantees), widening only when fewer than k lie there.
 // The few points where it does not (sparse outliers) go to a k-d tree. Several
 // times faster than one k-d tree query per point for the k = 100 of the paper.
 #include <cstdint>

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <random>
 
 #include "core/error.h"
@@ -105,6 +106,40 @@ TEST(KnnGrid, NeighboursMatchBruteForceWithDuplicatesAndSmallClouds) {
     ++visited;
   });
   EXPECT_EQ(visited, 3u);
+}
+
+// A voxelized surface like the table's: interior points find their k = 101 within the
+// first radius, edge and corner points (k-th 1.4-2x farther) need the wider one or the tree.
+TEST(KnnGrid, SurfaceNeighboursMatchBruteForceInsideAndAtTheEdges) {
+  Points points;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> jitter(-0.003f, 0.003f);
+  for (int i = 0; i < 50; ++i) {
+    for (int j = 0; j < 40; ++j) {
+      points.emplace_back(0.01f * static_cast<float>(i) + jitter(rng), 0.01f * static_cast<float>(j) + jitter(rng), jitter(rng));
+    }
+  }
+  for (int i = 0; i < 30; ++i) points.emplace_back(0.6f + 0.02f * static_cast<float>(i), 0.2f, 0.1f);  // a sparse line
+  constexpr std::size_t k = 101;
+  std::vector<double> sum(points.size(), -1.0);
+  for_each_knn(points, k, [&](std::uint32_t i, std::span<const std::uint32_t> nb, std::span<const float> d2) {
+    ASSERT_EQ(nb.size(), k);
+    sum[i] = 0.0;
+    for (std::size_t q = 0; q < nb.size(); ++q) {
+      ASSERT_NE(nb[q], i);
+      ASSERT_FLOAT_EQ(d2[q], (points[nb[q]] - points[i]).squaredNorm());
+      sum[i] += std::sqrt(d2[q]);
+    }
+  });
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    std::vector<float> d;
+    for (std::size_t j = 0; j < points.size(); ++j) {
+      if (j != i) d.push_back((points[j] - points[i]).norm());
+    }
+    std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(k - 1), d.end());
+    const double expected = std::accumulate(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(k), 0.0);
+    EXPECT_NEAR(sum[i], expected, 1e-4 * expected) << "point " << i;
+  }
 }
 
 TEST(KnnGrid, NearestFirstPutsTheNearestNeighboursAhead) {
