@@ -6,6 +6,8 @@
 #include <cmath>
 
 #include <fmt/format.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include "core/error.h"
 #include "recon/knn_grid.h"
@@ -96,25 +98,6 @@ std::vector<std::uint8_t> SemanticMap::dirty_voxels(const Points& merged, std::s
     if (id == next) cell_members.emplace_back();
     cell_members[id].push_back(static_cast<std::uint32_t>(q));
   }
-  // Per occupied cell, once: the changes in its 3x3x3 block.
-  VoxelIndex block_index(merged.size() / 8 + 16);
-  std::vector<std::vector<std::uint32_t>> blocks;
-  const auto block_of = [&](const Eigen::Vector3i& home) -> const std::vector<std::uint32_t>& {
-    const auto next = static_cast<std::uint32_t>(blocks.size());
-    const std::uint32_t id = block_index.insert(pack_voxel(home), next);
-    if (id != next) return blocks[id];
-    std::vector<std::uint32_t> block;
-    for (int dx = -1; dx <= 1; ++dx) {
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dz = -1; dz <= 1; ++dz) {
-          const std::uint32_t c = change_cells.find(pack_voxel(home + Eigen::Vector3i(dx, dy, dz)));
-          if (c != VoxelIndex::kNone) block.insert(block.end(), cell_members[c].begin(), cell_members[c].end());
-        }
-      }
-    }
-    blocks.push_back(std::move(block));
-    return blocks.back();
-  };
   // Recomputed: a voxel whose own move plus the bound above exceeds the tolerance (or,
   // when larger, margin_fraction of how far d_i lies below the threshold: far below it,
   // a small error changes nothing), one that may lie above the last threshold (its
@@ -125,19 +108,67 @@ std::vector<std::uint8_t> SemanticMap::dirty_voxels(const Points& merged, std::s
   const auto interval = static_cast<std::size_t>(options_.outlier_refresh_interval);
   const auto margin_fraction = static_cast<float>(options_.outlier_margin_fraction);
   const std::size_t turn = keyframes_integrated_ % interval;
+  // Per occupied cell of the voxels to check, once: the changes in its 3x3x3 block, as
+  // coordinate arrays the bound's loop reads in order.
+  struct Block {
+    std::vector<float> x, y, z;
+  };
+  std::vector<Block> blocks;
+  VoxelIndex block_index(merged.size() / 8 + 16);
+  std::vector<std::uint32_t> block_of(old_size, VoxelIndex::kNone);
   for (std::size_t j = 0; j < old_size; ++j) {
     if (reach_distance_[j] > change_radius_ || j % interval == turn) {
       dirty[j] = 1;
       continue;
     }
-    for (std::uint32_t q : block_of(cell_of(merged[j]))) {
-      drift_[j] += std::max(0.0f, reach_distance_[j] - (created_or_removed[q] - merged[j]).norm()) / k;
+    const Eigen::Vector3i home = cell_of(merged[j]);
+    const auto next = static_cast<std::uint32_t>(blocks.size());
+    block_of[j] = block_index.insert(pack_voxel(home), next);
+    if (block_of[j] != next) continue;
+    Block& block = blocks.emplace_back();
+    for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dz = -1; dz <= 1; ++dz) {
+          const std::uint32_t c = change_cells.find(pack_voxel(home + Eigen::Vector3i(dx, dy, dz)));
+          if (c == VoxelIndex::kNone) continue;
+          for (std::uint32_t q : cell_members[c]) {
+            block.x.push_back(created_or_removed[q].x());
+            block.y.push_back(created_or_removed[q].y());
+            block.z.push_back(created_or_removed[q].z());
+          }
+        }
+      }
     }
-    const float bound = (merged[j] - reference_[j]).norm() + drift_[j];
-    const float margin = outlier_threshold_ - mean_distance_[j];  // how far d_i must move to flip
-    dirty[j] = bound > std::max(tolerance, margin_fraction * margin) ||
-               (bound > 0.0f && mean_distance_[j] + bound > outlier_threshold_ - tolerance);
   }
+  // `allowed` folds the two conditions above into one limit on the bound. The bound only
+  // grows over the changes, so the scan ends at the chunk that makes the voxel dirty.
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, old_size, 512), [&](const tbb::blocked_range<std::size_t>& range) {
+    constexpr std::size_t kChunk = 32;
+    std::array<float, kChunk> excess{};
+    for (std::size_t j = range.begin(); j != range.end(); ++j) {
+      if (block_of[j] == VoxelIndex::kNone) continue;
+      const Block& block = blocks[block_of[j]];
+      const float margin = outlier_threshold_ - mean_distance_[j];  // how far d_i must move to flip
+      const float allowed = std::min(std::max(tolerance, margin_fraction * margin), std::max(0.0f, margin - tolerance));
+      const float own_move = (merged[j] - reference_[j]).norm();
+      const float px = merged[j].x(), py = merged[j].y(), pz = merged[j].z(), reach = reach_distance_[j];
+      float drift = drift_[j];
+      bool too_far = own_move + drift > allowed;
+      for (std::size_t from = 0; from < block.x.size() && !too_far; from += kChunk) {
+        const std::size_t count = std::min(kChunk, block.x.size() - from);
+        for (std::size_t q = 0; q < count; ++q) {
+          const float ex = block.x[from + q] - px, ey = block.y[from + q] - py, ez = block.z[from + q] - pz;
+          excess[q] = std::max(0.0f, reach - std::sqrt(ex * ex + ey * ey + ez * ez));
+        }
+        float sum = 0.0f;
+        for (std::size_t q = 0; q < count; ++q) sum += excess[q];
+        drift += sum / k;
+        too_far = own_move + drift > allowed;
+      }
+      drift_[j] = drift;
+      dirty[j] = too_far;
+    }
+  });
   return dirty;
 }
 
