@@ -28,4 +28,14 @@ std::vector<T> select(const std::vector<T>& values, const std::vector<std::uint8
   return kept;
 }
 
+// The same in place: no new allocation, for the per-keyframe arrays of the maps.
+template <typename T>
+void keep_flagged(std::vector<T>& values, const std::vector<std::uint8_t>& flags) {
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (flags[i]) values[kept++] = values[i];
+  }
+  values.resize(kept);
+}
+
 }  // namespace orslam::recon

@@ -209,13 +209,13 @@ std::size_t SemanticMap::keep_voxels(const std::vector<std::uint8_t>& keep) {
   }
   if (removed == 0) return 0;
   map_.keep(keep);
-  points_ = select(points_, keep);
-  normals_ = select(normals_, keep);
-  mean_distance_ = select(mean_distance_, keep);
-  reach_distance_ = select(reach_distance_, keep);
-  reference_ = select(reference_, keep);
-  drift_ = select(drift_, keep);
-  votes_ = select(votes_, keep);
+  keep_flagged(points_, keep);
+  keep_flagged(normals_, keep);
+  keep_flagged(mean_distance_, keep);
+  keep_flagged(reach_distance_, keep);
+  keep_flagged(reference_, keep);
+  keep_flagged(drift_, keep);
+  keep_flagged(votes_, keep);
   return removed;
 }
 

@@ -58,9 +58,9 @@ void VoxelAccumulator::keep(const std::vector<std::uint8_t>& flags) {
   if (flags.size() != sums_.size()) {
     throw DegenerateInputError(fmt::format("keep: {} flags for {} voxels", flags.size(), sums_.size()));
   }
-  keys_ = select(keys_, flags);
-  sums_ = select(sums_, flags);
-  weights_ = select(weights_, flags);
+  keep_flagged(keys_, flags);
+  keep_flagged(sums_, flags);
+  keep_flagged(weights_, flags);
   index_.clear();
   index_.reserve(keys_.size());
   for (std::size_t i = 0; i < keys_.size(); ++i) index_.insert(keys_[i], static_cast<std::uint32_t>(i));
