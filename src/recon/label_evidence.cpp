@@ -5,7 +5,7 @@
 #include <limits>
 
 #include <fmt/format.h>
-#include <opencv2/imgproc.hpp>
+#include <utility>
 
 #include "core/error.h"
 
@@ -49,21 +49,35 @@ void add_label_votes(const Points& points_world, const Normals& normals_world, c
   }
   // Near the mask's border and at depth edges one pixel decides little: a vote
   // against needs the whole neighbourhood off the mask, and "seen through" needs
-  // even the nearest reading around the pixel behind the voxel.
-  // Both are new images: the caller's mask and depth stay as they are (the fusion
-  // stage votes with the same keyframe views again and again).
-  cv::Mat near_mask, nearest;
-  if (options.mask_margin > 0) {
-    const int k = 2 * options.mask_margin + 1;
-    const cv::Mat square = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(k, k));
-    cv::dilate(mask, near_mask, square);
-    cv::Mat readings = metres.clone();
-    readings.setTo(std::numeric_limits<float>::infinity(), metres <= 0.0f);
-    cv::erode(readings, nearest, square);
-  } else {
-    near_mask = mask;
-    nearest = metres;
-  }
+  // even the nearest reading around the pixel behind the voxel. Only the few voxels
+  // those tests reach look at the neighbourhood (clipped at the image border), and
+  // the caller's mask and depth stay as they are.
+  const int margin = options.mask_margin;
+  const auto rows = [&](int v) { return std::pair{std::max(0, v - margin), std::min(camera.height - 1, v + margin)}; };
+  const auto columns = [&](int u) { return std::pair{std::max(0, u - margin), std::min(camera.width - 1, u + margin)}; };
+  const auto mask_nearby = [&](int u, int v) {
+    const auto [top, bottom] = rows(v);
+    const auto [left, right] = columns(u);
+    for (int y = top; y <= bottom; ++y) {
+      const auto* row = mask.ptr<std::uint8_t>(y);
+      for (int x = left; x <= right; ++x) {
+        if (row[x] != 0) return true;
+      }
+    }
+    return false;
+  };
+  const auto nearest_reading = [&](int u, int v) {
+    float nearest = std::numeric_limits<float>::infinity();
+    const auto [top, bottom] = rows(v);
+    const auto [left, right] = columns(u);
+    for (int y = top; y <= bottom; ++y) {
+      const auto* row = metres.ptr<float>(y);
+      for (int x = left; x <= right; ++x) {
+        if (row[x] > 0.0f) nearest = std::min(nearest, row[x]);
+      }
+    }
+    return nearest;
+  };
   const Eigen::Matrix3d rotation = cam_from_world.rotation();
   const Eigen::Vector3d translation = cam_from_world.translation();
   for (std::size_t i = 0; i < points_world.size(); ++i) {
@@ -84,11 +98,12 @@ void add_label_votes(const Points& points_world, const Normals& normals_world, c
     if (std::abs(measured - p.z()) <= tolerance) {
       if (mask.at<std::uint8_t>(v, u) != 0) {
         add(vote.table);
-      } else if (near_mask.at<std::uint8_t>(v, u) == 0) {
+      } else if (!mask_nearby(u, v)) {
         add(vote.other);
       }
-    } else if (nearest.at<float>(v, u) > p.z() + tolerance && std::isfinite(nearest.at<float>(v, u))) {
-      add(vote.other);
+    } else if (measured > p.z() + tolerance) {
+      const float nearest = nearest_reading(u, v);
+      if (nearest > p.z() + tolerance && std::isfinite(nearest)) add(vote.other);
     }
   }
 }
