@@ -17,8 +17,13 @@ using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<fl
                                                  std::uint32_t>;
 }  // namespace
 
+// Leaves of 24 points: a third faster to build than nanoflann's default 10 on the maps'
+// 40k voxels (rebuilt every keyframe), with 1-NN and k = 102 queries as fast or faster.
+constexpr std::size_t kLeafSize = 24;
+
 struct KdTree::Impl {
-  explicit Impl(const Points& points) : adaptor{points}, tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(10)) {
+  explicit Impl(const Points& points)
+      : adaptor{points}, tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(kLeafSize)) {
     tree.buildIndex();
   }
   PointsAdaptor adaptor;
