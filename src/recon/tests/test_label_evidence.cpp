@@ -43,6 +43,25 @@ TEST(LabelEvidence, VotesFollowTheDepthAndTheMask) {
   EXPECT_EQ(votes[4].table + votes[4].other, 0);
 }
 
+TEST(LabelEvidence, SeenThroughNeedsTheWholeNeighbourhoodBehindTheVoxel) {
+  WallView view;
+  view.depth.at<float>(240, 501) = 0.6f;  // a nearer reading beside pixel (500, 240)
+  view.depth.at<float>(240, 451) = 0.0f;  // no reading beside pixel (450, 240)
+  const Points points = {
+      view.at(500, 240, 0.7),  // in front of the wall, but a neighbour reads nearer: no vote
+      view.at(450, 240, 0.7),  // in front of the wall, the valid neighbours all read it: against
+      view.at(639, 240, 1.0),  // on the wall at the image border, off the mask: against
+      view.at(0, 240, 1.0),    // on the wall at the other border, on the mask: for
+  };
+  const Normals normals(points.size(), Eigen::Vector3f(0.0f, 0.0f, -1.0f));
+  std::vector<LabelVotes> votes(points.size(), LabelVotes{.table = 0, .other = 0});
+  add_label_votes(points, normals, view.camera, Pose::Identity(), view.depth, 1.0, view.mask, {}, votes);
+  EXPECT_EQ(votes[0].table + votes[0].other, 0);
+  EXPECT_EQ(votes[1].other, 1);
+  EXPECT_EQ(votes[2].other, 1);
+  EXPECT_EQ(votes[3].table, 1);
+}
+
 TEST(LabelEvidence, GrazingViewsDoNotVote) {
   const WallView view;
   // On the optical axis, off the mask: a vote against if the view were not edge-on.
