@@ -49,7 +49,8 @@ struct FusionOptions {
   double icp_min_inlier_fraction = 0.2;           // of the source points, to accept the correction
   double icp_max_correction_translation = 0.10;  // metres
   double icp_max_correction_rotation = 0.17;     // radians
-  recon::LabelEvidenceOptions label_evidence;     // ours: the keyframes vote on the fused voxels
+  // Ours: the keyframes vote on the fused voxels, each vote weighted by its view angle.
+  recon::LabelEvidenceOptions label_evidence{.weight_by_view_angle = true};
   // Ours: the table is one object (objects.h). Objects with fewer than
   // min_object_fraction of the largest one's points leave the fused cloud (a patch of
   // floor several views took for table); 0 keeps every object.

@@ -71,6 +71,7 @@ PipelineOptions read_pipeline_options(const std::filesystem::path& file) {
     read_key(f, "object_gap", o.fusion.object_gap, file, "fusion.");
     read_key(f, "min_object_fraction", o.fusion.min_object_fraction, file, "fusion.");
     read_key(f, "label_evidence", o.fusion.label_evidence.enabled, file, "fusion.");
+    read_key(f, "evidence_view_weighting", o.fusion.label_evidence.weight_by_view_angle, file, "fusion.");
   }
   if (const YAML::Node r = root["reprojection"]) {
     read_key(r, "closing_radius", o.reprojection.closing_radius, file, "reprojection.");
@@ -120,6 +121,7 @@ YAML::Node pipeline_options_to_yaml(const PipelineOptions& o) {
   f["object_gap"] = o.fusion.object_gap;
   f["min_object_fraction"] = o.fusion.min_object_fraction;
   f["label_evidence"] = o.fusion.label_evidence.enabled;
+  f["evidence_view_weighting"] = o.fusion.label_evidence.weight_by_view_angle;
   f["every_keyframes"] = o.fusion_every_keyframes;
   root["fusion"] = f;
   root["reprojection"]["closing_radius"] = o.reprojection.closing_radius;

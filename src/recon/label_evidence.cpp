@@ -83,9 +83,12 @@ void add_label_votes(const Points& points_world, const Normals& normals_world, c
   for (std::size_t i = 0; i < points_world.size(); ++i) {
     const Eigen::Vector3d p = rotation * points_world[i].cast<double>() + translation;
     if (p.z() <= 0.05) continue;
+    float weight = 1.0f;
     if (!normals_world.empty()) {
       const Eigen::Vector3d normal = rotation * normals_world[i].cast<double>();
-      if (std::abs(normal.dot(p)) < options.min_view_cos * p.norm()) continue;  // grazing view
+      const double view_cos = std::abs(normal.dot(p)) / p.norm();
+      if (view_cos < options.min_view_cos) continue;  // grazing view
+      if (options.weight_by_view_angle) weight = static_cast<float>(view_cos);
     }
     const Eigen::Vector2d pixel = camera.project(p);
     const int u = static_cast<int>(std::lround(pixel.x())), v = static_cast<int>(std::lround(pixel.y()));
@@ -94,7 +97,7 @@ void add_label_votes(const Points& points_world, const Normals& normals_world, c
     if (!(measured > 0.0f)) continue;
     const double tolerance = options.depth_tolerance + options.depth_tolerance_quadratic * p.z() * p.z();
     LabelVotes& vote = votes[i];
-    const auto add = [](std::uint16_t& count) { count = static_cast<std::uint16_t>(std::min<int>(count + 1, 0xFFFF)); };
+    const auto add = [weight](float& count) { count += weight; };
     if (std::abs(measured - p.z()) <= tolerance) {
       if (mask.at<std::uint8_t>(v, u) != 0) {
         add(vote.table);

@@ -11,7 +11,13 @@
 // A voxel with at least as many votes against as for it leaves the map; a later
 // keyframe that sees table there creates it again. Views at a grazing angle to the
 // voxel's surface do not vote: there the sensor's depth and the network's labels are
-// least reliable, and one pixel spans centimetres of depth.
+// least reliable, and one pixel spans centimetres of depth. With weight_by_view_angle
+// a vote counts |cos| of that angle (a pixel's footprint on the surface grows as
+// 1/|cos|, as in the angle weights of range-image fusion): a camera that sees the
+// table top from above outvotes one that sees it obliquely from the side. The
+// fusion uses it, where every keyframe of every camera votes from the same prior;
+// a camera's own map does not, where the keyframe that creates a voxel casts a full
+// vote and weighted votes against would keep its mistakes longer.
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -32,12 +38,13 @@ struct LabelEvidenceOptions {
   double depth_tolerance_quadratic = 0.004;
   int mask_margin = 1;  // pixels: a vote against needs no mask pixel within this distance
   double min_view_cos = 0.3;  // |cos| of the angle between the view ray and the voxel's normal
+  bool weight_by_view_angle = false;  // a vote counts |cos| of that angle (see above)
   void validate() const;
 };
 
 struct LabelVotes {
-  std::uint16_t table = 1;  // a voxel is created by one keyframe's table pixels
-  std::uint16_t other = 0;
+  float table = 1.0f;  // a voxel is created by one keyframe's table pixels
+  float other = 0.0f;
   bool contradicted() const { return other >= table; }
 };
 

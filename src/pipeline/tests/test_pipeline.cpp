@@ -112,11 +112,15 @@ TEST(Pipeline, SequentialRunsAreReproducible) {
 TEST(PipelineOptions, YamlOverridesAndValidation) {
   std::filesystem::create_directories(kTmp);
   const auto file = kTmp / "options.yaml";
-  std::ofstream(file) << "semantic_map:\n  voxel_size: 0.02\nfusion:\n  every_keyframes: 3\nevaluation:\n  dice_stride: 2\n";
+  EXPECT_TRUE(PipelineOptions{}.fusion.label_evidence.weight_by_view_angle);
+  EXPECT_FALSE(PipelineOptions{}.semantic_map.label_evidence.weight_by_view_angle);
+  std::ofstream(file) << "semantic_map:\n  voxel_size: 0.02\nfusion:\n  every_keyframes: 3\n  evidence_view_weighting: false\n"
+                         "evaluation:\n  dice_stride: 2\n";
   const PipelineOptions o = read_pipeline_options(file);
   EXPECT_DOUBLE_EQ(o.semantic_map.voxel_grid.voxel_size, 0.02);
   EXPECT_DOUBLE_EQ(o.reprojection.point_spacing, 0.02);
   EXPECT_EQ(o.fusion_every_keyframes, 3);
+  EXPECT_FALSE(o.fusion.label_evidence.weight_by_view_angle);
   EXPECT_EQ(o.evaluation.dice_stride, 2);
   std::ofstream(file) << "evaluation:\n  dice_stride: 9\n";
   EXPECT_THROW(read_pipeline_options(file), ConfigError);

@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
 #include "recon/label_evidence.h"
@@ -70,6 +73,28 @@ TEST(LabelEvidence, GrazingViewsDoNotVote) {
   std::vector<LabelVotes> votes(1, LabelVotes{.table = 0, .other = 0});
   add_label_votes(points, along_the_ray, view.camera, Pose::Identity(), view.depth, 1.0, view.mask, {}, votes);
   EXPECT_EQ(votes[0].table + votes[0].other, 0);
+}
+
+// One voxel seen frontally on the mask once and obliquely (|cos| = 0.4) off the mask
+// twice: counted alike, the two oblique views vote it out against its creation and
+// the frontal view; weighted by the view angle, the frontal view prevails.
+TEST(LabelEvidence, ViewWeightingLetsAFrontalViewOutvoteObliqueOnes) {
+  const WallView view;
+  const Points point = {view.at(100, 240, 1.0)};
+  const Eigen::Vector3f towards_camera = -point[0].normalized();
+  const Eigen::Vector3f oblique = Eigen::AngleAxisf(std::acos(0.4f), Eigen::Vector3f::UnitY()) * towards_camera;
+  const cv::Mat no_table = cv::Mat::zeros(480, 640, CV_8UC1);
+  for (const bool weighted : {false, true}) {
+    LabelEvidenceOptions options;
+    options.weight_by_view_angle = weighted;
+    std::vector<LabelVotes> votes(1);  // the creating keyframe's vote
+    add_label_votes(point, {towards_camera}, view.camera, Pose::Identity(), view.depth, 1.0, view.mask, options, votes);
+    add_label_votes(point, {oblique}, view.camera, Pose::Identity(), view.depth, 1.0, no_table, options, votes);
+    EXPECT_NEAR(votes[0].other, weighted ? 0.4f : 1.0f, 1e-5f);
+    add_label_votes(point, {oblique}, view.camera, Pose::Identity(), view.depth, 1.0, no_table, options, votes);
+    EXPECT_FLOAT_EQ(votes[0].table, 2.0f);
+    EXPECT_EQ(uncontradicted(votes)[0], weighted ? 1 : 0) << "weighted " << weighted;
+  }
 }
 
 // The fusion stage votes with the same keyframe images once per fusion: the images
