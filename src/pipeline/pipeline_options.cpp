@@ -53,6 +53,7 @@ PipelineOptions read_pipeline_options(const std::filesystem::path& file) {
     read_key(m, "icp_iterations", o.semantic_map.icp.max_iterations, file, "semantic_map.");
     read_key(m, "pixel_stride", o.semantic_map.back_projection.pixel_stride, file, "semantic_map.");
     read_key(m, "use_icp", o.semantic_map.use_icp, file, "semantic_map.");
+    read_key(m, "icp_min_rmse_reduction", o.semantic_map.icp_min_rmse_reduction, file, "semantic_map.");
     read_key(m, "outlier_statistic_tolerance", o.semantic_map.outlier_statistic_tolerance, file, "semantic_map.");
     read_key(m, "outlier_margin_fraction", o.semantic_map.outlier_margin_fraction, file, "semantic_map.");
     read_key(m, "outlier_refresh_interval", o.semantic_map.outlier_refresh_interval, file, "semantic_map.");
@@ -108,6 +109,7 @@ YAML::Node pipeline_options_to_yaml(const PipelineOptions& o) {
   m["outlier_statistic_tolerance"] = o.semantic_map.outlier_statistic_tolerance;
   m["outlier_margin_fraction"] = o.semantic_map.outlier_margin_fraction;
   m["outlier_refresh_interval"] = o.semantic_map.outlier_refresh_interval;
+  m["icp_min_rmse_reduction"] = o.semantic_map.icp_min_rmse_reduction;
   m["label_evidence"] = o.semantic_map.label_evidence.enabled;
   m["evidence_depth_tolerance"] = o.semantic_map.label_evidence.depth_tolerance;
   m["evidence_depth_tolerance_quadratic"] = o.semantic_map.label_evidence.depth_tolerance_quadratic;

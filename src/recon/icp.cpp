@@ -85,6 +85,7 @@ IcpResult icp_point_to_plane(const Points& source, const Points& target, const N
     result.iterations = iteration + 1;
     result.num_inliers = system.inliers;
     result.rmse = system.inliers > 0 ? std::sqrt(system.squared_error / static_cast<double>(system.inliers)) : 0.0;
+    if (iteration == 0) result.initial_rmse = result.rmse;
     const Matrix6d H = system.H.selfadjointView<Eigen::Upper>();
     result.information = H;
     if (system.inliers < options.min_inliers) return result;

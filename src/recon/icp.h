@@ -28,6 +28,7 @@ struct IcpResult {
   int iterations = 0;
   std::size_t num_inliers = 0;  // pairs within max_correspondence_distance at the last linearization
   double rmse = 0.0;            // point-to-plane RMS residual of those pairs, metres
+  double initial_rmse = 0.0;    // the same at the initial pose (first linearization)
   Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();  // J^T J, [t; omega]
 };
 

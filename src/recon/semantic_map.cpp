@@ -37,6 +37,9 @@ void SemanticMapOptions::validate() const {
   if (outlier_refresh_interval < 1) {
     throw ConfigError(fmt::format("outlier_refresh_interval = {} must be at least 1", outlier_refresh_interval));
   }
+  if (!(icp_min_rmse_reduction >= 0.0 && icp_min_rmse_reduction < 1.0)) {
+    throw ConfigError(fmt::format("icp_min_rmse_reduction = {} must lie in [0, 1)", icp_min_rmse_reduction));
+  }
   if (icp_source_normal_k < 2) throw ConfigError(fmt::format("icp_source_normal_k = {} must be at least 2", icp_source_normal_k));
   if (icp_max_source_points < 1) throw ConfigError("icp_max_source_points must be at least 1");
   if (!(icp_min_inlier_fraction >= 0.0 && icp_min_inlier_fraction <= 1.0)) {
@@ -239,7 +242,8 @@ KeyframeUpdate SemanticMap::integrate_voxels(const VoxelAccumulator& frame, cons
     update.icp_applied = static_cast<double>(update.icp.num_inliers) >=
                              options_.icp_min_inlier_fraction * static_cast<double>(source.size()) &&
                          correction.translation().norm() <= options_.icp_max_correction_translation &&
-                         rotation_angle(correction.rotation()) <= options_.icp_max_correction_rotation;
+                         rotation_angle(correction.rotation()) <= options_.icp_max_correction_rotation &&
+                         update.icp.rmse <= (1.0 - options_.icp_min_rmse_reduction) * update.icp.initial_rmse;
     if (update.icp_applied) {
       update.correction = correction;
       update.world_from_cam_refined = correction * world_from_cam;

@@ -44,6 +44,10 @@ struct SemanticMapOptions {
   double icp_min_inlier_fraction = 0.3;      // of the ICP source points, to accept the correction
   double icp_max_correction_translation = 0.10;  // metres; larger corrections are rejected
   double icp_max_correction_rotation = 0.17;     // radians (~10 degrees)
+  // A correction must lower the point-to-plane RMSE by this fraction: on a table top
+  // seen mostly as one plane, ICP otherwise slides 5-11 mm along it for a 1-6% lower
+  // residual (lowlight seed 92, base camera), shifting the map off the surface.
+  double icp_min_rmse_reduction = 0.1;
   int normal_k = 20;                              // <= outlier_removal.k
   bool incremental_outlier_removal = true;         // false: every voxel, every keyframe
   double outlier_statistic_tolerance = 0.002;      // metres, see above

@@ -44,6 +44,7 @@ TEST(Icp, RecoversKnownOffset) {
   EXPECT_LE(result.iterations, 10);
   EXPECT_GT(result.num_inliers, source.size() * 9 / 10);
   EXPECT_LT(result.rmse, 0.002);
+  EXPECT_GT(result.initial_rmse, 4.0 * result.rmse);  // the 2 cm offset's residual at the start
   EXPECT_GT(result.information.trace(), 0.0);
 }
 

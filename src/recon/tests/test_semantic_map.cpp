@@ -185,6 +185,9 @@ TEST(SemanticMap, ValidatesOptions) {
   options = {};
   options.back_projection.pixel_stride = 0;
   EXPECT_THROW(options.validate(), ConfigError);
+  options = {};
+  options.icp_min_rmse_reduction = 1.0;
+  EXPECT_THROW(options.validate(), ConfigError);
 }
 
 }  // namespace
