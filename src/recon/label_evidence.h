@@ -15,7 +15,9 @@
 // a vote counts |cos| of that angle (a pixel's footprint on the surface grows as
 // 1/|cos|, as in the angle weights of range-image fusion): a camera that sees the
 // table top from above outvotes one that sees it obliquely from the side. The
-// fusion uses it, where every keyframe of every camera votes from the same prior;
+// fusion uses it, where every keyframe of every camera votes on top of one full vote
+// for each voxel (it survived its own camera's votes: a lighter prior, measured, kept
+// less of the table);
 // a camera's own map does not, where the keyframe that creates a voxel casts a full
 // vote and weighted votes against would keep its mistakes longer.
 #include <cstdint>

@@ -88,7 +88,8 @@ TEST(Fusion, IcpCorrectsAHandEyeError) {
 
 TEST(Fusion, ViewsVoteOutOneCamerasMistake) {
   // Camera b's cloud holds the table top and a patch of floor its network took for
-  // table; camera a's view sees the floor there, off its table mask.
+  // table; two keyframes of camera a see the floor there, off their table masks (with
+  // votes weighted by the view angle, one view does not outweigh the cloud's own vote).
   PinholeCamera camera;
   camera.width = 640, camera.height = 480, camera.fx = camera.fy = 525.0, camera.cx = 319.5, camera.cy = 239.5;
   recon::Points top, patch;
@@ -119,7 +120,8 @@ TEST(Fusion, ViewsVoteOutOneCamerasMistake) {
   options.use_icp = false;
   options.min_object_fraction = 0.0;  // the votes alone (the patch is also a detached object)
   const FusionResult plain = fuse_clouds(clouds, options);
-  const FusionResult voted = fuse_clouds(clouds, options, {{0, world_from_a, camera, 1000.0, depth, mask}});
+  const EvidenceView view{0, world_from_a, camera, 1000.0, depth, mask};
+  const FusionResult voted = fuse_clouds(clouds, options, {view, view});
   const auto on_floor = [](const recon::Points& points) {
     return std::count_if(points.begin(), points.end(), [](const Eigen::Vector3f& p) { return p.z() < -0.5f; });
   };
