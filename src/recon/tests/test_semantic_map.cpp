@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "core/error.h"
 #include "recon/depth_points.h"
 #include "recon/semantic_map.h"
@@ -174,6 +176,39 @@ TEST(SemanticMap, MaskMistakesAreVotedOutByLaterKeyframes) {
     } else {
       EXPECT_GT(on_person, 300u);
       EXPECT_EQ(removed, 0u);
+    }
+  }
+}
+
+// An 8 mm offset along a plane's normal is corrected (the residual falls to the
+// noise); a 0.4 mm one, within the noise, lowers the residual by less than the
+// required 10% and the SLAM pose is kept, like the slides along a table top that
+// buy a percent or two.
+TEST(SemanticMap, IcpCorrectionsMustLowerTheResidual) {
+  std::mt19937 rng(5);
+  std::normal_distribution<float> noise(0.0f, 0.001f);
+  // A fresh sample of the plane each time: nothing but the plane itself to align.
+  const auto plane = [&](const Eigen::Vector3f& offset) {
+    Points points;
+    for (int i = 0; i < 120; ++i) {
+      for (int j = 0; j < 60; ++j) {
+        points.push_back(offset + Eigen::Vector3f(0.01f * static_cast<float>(i) + noise(rng),
+                                                  0.01f * static_cast<float>(j) + noise(rng), noise(rng)));
+      }
+    }
+    return points;
+  };
+  const Pose above = testing::look_at({0.6, 0.3, 1.5}, {0.6, 0.3, 0.0}, Eigen::Vector3d::UnitY());
+  for (const auto& [offset, corrected] : {std::pair{Eigen::Vector3f(0.0f, 0.0f, 0.008f), true},
+                                          std::pair{Eigen::Vector3f(0.0f, 0.0f, 0.0004f), false}}) {
+    SemanticMap map(testing::vga_camera(), 1000.0);
+    map.integrate_points(plane(Eigen::Vector3f::Zero()), above);
+    const KeyframeUpdate update = map.integrate_points(plane(offset), above);
+    ASSERT_GT(update.icp.iterations, 0);
+    EXPECT_EQ(update.icp_applied, corrected) << offset.transpose();
+    if (corrected) {
+      EXPECT_NEAR(update.correction.translation().z(), -0.008, 0.002);
+      EXPECT_LT(update.icp.rmse, 0.5 * update.icp.initial_rmse);
     }
   }
 }
