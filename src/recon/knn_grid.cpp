@@ -17,6 +17,7 @@ namespace {
 
 constexpr int kReach = 2;  // cells searched on each side of a point's cell
 constexpr int kBins = 64;  // histogram bins of the distance selection
+constexpr float kCellFactor = 0.7f;  // grid cell, in typical k-th distances
 constexpr float kNearReach = 1.25f;  // first search radius, in typical k-th distances
 
 // Median k-th neighbour distance of a few evenly spread samples, by brute force.
@@ -170,10 +171,10 @@ void for_each_knn(const Points& points, std::size_t k, const KnnVisitor& visit, 
   }
   // Cell of 0.7 times the typical k-th distance: the 5x5x5 block then covers at least 1.4 times
   // it, so only sparse points (edges, outliers) fall back to the k-d tree.
-  float cell = 0.7f * (typical_kth > 0.0f ? typical_kth : typical_kth_distance(points, k_eff));
+  float cell = kCellFactor * (typical_kth > 0.0f ? typical_kth : typical_kth_distance(points, k_eff));
   if (!(cell > 1e-6f)) cell = 1e-3f;  // duplicates everywhere: any cell works, the check below stays exact
   const Grid grid = build_grid(points, cell);
-  const float near_radius = kNearReach * cell / 0.7f;
+  const float near_radius = kNearReach * cell / kCellFactor;
 
   std::once_flag tree_once;
   std::unique_ptr<KdTree> own_tree;
@@ -249,7 +250,6 @@ void for_each_knn(const Points& points, std::size_t k, const KnnVisitor& visit, 
         } else {
           // The tree's neighbours come sorted by distance: nearest_first holds as well.
           const std::size_t found = fallback_tree().knn(p, k_eff + 1, neighbours.data(), neighbour_d2.data());
-          count = 0;
           for (std::size_t q = 0; q < found && count < k_eff; ++q) {
             if (neighbours[q] != id) neighbours[count] = neighbours[q], neighbour_d2[count++] = neighbour_d2[q];
           }

@@ -18,9 +18,9 @@
 
 namespace orslam::recon {
 
-// neighbours: the k nearest other points (fewer only when the cloud has fewer),
-// in no particular order (but see nearest_first), with their squared distances. Called concurrently from
-// several threads, once per visited point.
+// neighbours: the k nearest other points (fewer only when the cloud has fewer), in
+// no particular order (but see nearest_first), with their squared distances. Called
+// concurrently from several threads, once per visited point.
 using KnnVisitor = std::function<void(std::uint32_t point, std::span<const std::uint32_t> neighbours,
                                       std::span<const float> squared_distances)>;
 

@@ -16,10 +16,9 @@
 // 1/|cos|, as in the angle weights of range-image fusion): a camera that sees the
 // table top from above outvotes one that sees it obliquely from the side. The
 // fusion uses it, where every keyframe of every camera votes on top of one full vote
-// for each voxel (it survived its own camera's votes: a lighter prior, measured, kept
-// less of the table);
-// a camera's own map does not, where the keyframe that creates a voxel casts a full
-// vote and weighted votes against would keep its mistakes longer.
+// for each voxel (it survived its own camera's votes; a lighter prior, measured, kept
+// less of the table). A camera's own map does not: there the keyframe that creates a
+// voxel casts a full vote, and weighted votes against would keep its mistakes longer.
 #include <cstdint>
 #include <span>
 #include <vector>

@@ -20,7 +20,6 @@ struct NormalOptions {
 // Unit normal of the neighbourhood (centre + neighbours), from the 3x3 covariance.
 Eigen::Vector3f neighbourhood_normal(const Points& points, std::uint32_t centre, std::span<const std::uint32_t> neighbours);
 
-
 Normals estimate_normals(const Points& points, const NormalOptions& options = {});
 
 }  // namespace orslam::recon

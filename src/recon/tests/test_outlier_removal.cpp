@@ -146,7 +146,7 @@ TEST(KnnGrid, NearestFirstPutsTheNearestNeighboursAhead) {
   Points points = testing::random_cloud(3000, 4, 0.2f);
   for (int i = 0; i < 30; ++i) points.push_back(points[static_cast<std::size_t>(i)]);  // ties at distance 0
   points.emplace_back(3.0f, 3.0f, 3.0f);                                              // found by the k-d tree
-  for (const auto [k, first] : {std::pair<std::size_t, std::size_t>{101, 20}, {50, 1}, {30, 29}}) {
+  for (const auto& [k, first] : {std::pair<std::size_t, std::size_t>{101, 20}, {50, 1}, {30, 29}}) {
     std::vector<std::uint8_t> ordered(points.size(), 0);
     for_each_knn(
         points, k,
