@@ -15,7 +15,8 @@
 namespace orslam::recon {
 namespace {
 
-constexpr int kReach = 2;  // cells searched on each side of a point's cell
+constexpr int kReach = 2;     // cells searched on each side of a point's cell
+constexpr int kMaxReach = 4;  // the most for points near edges, before the k-d tree
 constexpr int kBins = 64;  // histogram bins of the distance selection
 constexpr float kCellFactor = 0.7f;  // grid cell, in typical k-th distances
 constexpr float kNearReach = 1.25f;  // first search radius, in typical k-th distances
@@ -186,7 +187,7 @@ void for_each_knn(const Points& points, std::size_t k, const KnnVisitor& visit, 
 
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, grid.cells.size(), 8), [&](const tbb::blocked_range<std::size_t>& range) {
     std::vector<float> cx, cy, cz, d2, inside_d2;
-    std::vector<std::uint32_t> cid, inside_id, neighbours(k_eff + 1);
+    std::vector<std::uint32_t> cid, inside_id, pending, neighbours(k_eff + 1);
     std::vector<float> neighbour_d2(k_eff + 1);
     NearestSelector selector(k_eff, first);
     for (std::size_t c = range.begin(); c != range.end(); ++c) {
@@ -196,28 +197,30 @@ void for_each_knn(const Points& points, std::size_t k, const KnnVisitor& visit, 
       cx.clear(), cy.clear(), cz.clear(), cid.clear();
       std::size_t self_offset = 0;  // where this cell's own points start among the candidates
       const Eigen::Vector3i& home = grid.cells[c];
-      for (int dx = -kReach; dx <= kReach; ++dx) {
-        for (int dy = -kReach; dy <= kReach; ++dy) {
-          for (int dz = -kReach; dz <= kReach; ++dz) {
-            const std::uint32_t other = grid.index.find(pack_voxel(home + Eigen::Vector3i(dx, dy, dz)));
-            if (other == VoxelIndex::kNone) continue;
-            if (other == c) self_offset = cid.size();
-            for (std::uint32_t j = grid.begin[other]; j < grid.begin[other + 1]; ++j) {
-              cx.push_back(grid.xs[j]), cy.push_back(grid.ys[j]), cz.push_back(grid.zs[j]);
-              cid.push_back(grid.order[j]);
+      // Appends the candidates of the cells at Chebyshev distance `from`..`to` from home.
+      const auto add_cells = [&](int from, int to) {
+        for (int dx = -to; dx <= to; ++dx) {
+          for (int dy = -to; dy <= to; ++dy) {
+            for (int dz = -to; dz <= to; ++dz) {
+              if (std::max({std::abs(dx), std::abs(dy), std::abs(dz)}) < from) continue;
+              const std::uint32_t other = grid.index.find(pack_voxel(home + Eigen::Vector3i(dx, dy, dz)));
+              if (other == VoxelIndex::kNone) continue;
+              if (other == c) self_offset = cid.size();
+              for (std::uint32_t j = grid.begin[other]; j < grid.begin[other + 1]; ++j) {
+                cx.push_back(grid.xs[j]), cy.push_back(grid.ys[j]), cz.push_back(grid.zs[j]);
+                cid.push_back(grid.order[j]);
+              }
             }
           }
         }
-      }
-      const std::size_t m = cid.size();
-      d2.resize(m);
-      inside_d2.resize(m + 1);
-      inside_id.resize(m + 1);
-      const Eigen::Vector3f low = (home.array() - kReach).cast<float>() * grid.cell_size;
-      const Eigen::Vector3f high = (home.array() + kReach + 1).cast<float>() * grid.cell_size;
-      for (std::uint32_t j = grid.begin[c]; j < grid.begin[c + 1]; ++j) {
-        const std::uint32_t id = grid.order[j];
-        if (!wanted(id)) continue;
+      };
+      // Finds point j's k nearest among the candidates of the block `reach` cells around
+      // home and visits it; false when its k-th neighbour may lie outside the block.
+      const auto solve = [&](std::uint32_t j, int reach) {
+        const std::size_t m = cid.size();
+        d2.resize(m);
+        inside_d2.resize(m + 1);
+        inside_id.resize(m + 1);
         const float px = grid.xs[j], py = grid.ys[j], pz = grid.zs[j];
         for (std::size_t q = 0; q < m; ++q) {
           const float ex = cx[q] - px, ey = cy[q] - py, ez = cz[q] - pz;
@@ -225,6 +228,8 @@ void for_each_knn(const Points& points, std::size_t k, const KnnVisitor& visit, 
         }
         // Every point outside the block is at least `coverage` away from this point.
         const Eigen::Vector3f p(px, py, pz);
+        const Eigen::Vector3f low = (home.array() - reach).cast<float>() * grid.cell_size;
+        const Eigen::Vector3f high = (home.array() + reach + 1).cast<float>() * grid.cell_size;
         const float coverage = std::min((p - low).minCoeff(), (high - p).minCoeff());
         d2[self_offset + (j - grid.begin[c])] = std::numeric_limits<float>::infinity();
         // The candidates within a radius, compacted without branches.
@@ -243,16 +248,31 @@ void for_each_knn(const Points& points, std::size_t k, const KnnVisitor& visit, 
         float radius = std::min(coverage, near_radius);
         std::size_t inside = gather_within(radius);
         if (inside < k_eff && radius < coverage) inside = gather_within(radius = coverage);
+        if (inside < k_eff) return false;
+        selector.select(inside_d2.data(), inside_id.data(), inside, radius * radius, neighbours.data(), neighbour_d2.data());
+        visit(grid.order[j], std::span<const std::uint32_t>(neighbours.data(), k_eff),
+              std::span<const float>(neighbour_d2.data(), k_eff));
+        return true;
+      };
+      add_cells(0, kReach);
+      pending.clear();
+      for (std::uint32_t j = grid.begin[c]; j < grid.begin[c + 1]; ++j) {
+        if (wanted(grid.order[j]) && !solve(j, kReach)) pending.push_back(j);
+      }
+      // Points near the cloud's edges reach further: the cell's block grows ring by ring
+      // for them (still one candidate list for the cell) before the k-d tree takes over.
+      for (int reach = kReach + 1; reach <= kMaxReach && !pending.empty(); ++reach) {
+        add_cells(reach, reach);
+        std::erase_if(pending, [&](std::uint32_t j) { return solve(j, reach); });
+      }
+      for (std::uint32_t j : pending) {
+        // The tree's neighbours come sorted by distance: nearest_first holds as well.
+        const std::uint32_t id = grid.order[j];
+        const Eigen::Vector3f p(grid.xs[j], grid.ys[j], grid.zs[j]);
+        const std::size_t found = fallback_tree().knn(p, k_eff + 1, neighbours.data(), neighbour_d2.data());
         std::size_t count = 0;
-        if (inside >= k_eff) {
-          selector.select(inside_d2.data(), inside_id.data(), inside, radius * radius, neighbours.data(), neighbour_d2.data());
-          count = k_eff;
-        } else {
-          // The tree's neighbours come sorted by distance: nearest_first holds as well.
-          const std::size_t found = fallback_tree().knn(p, k_eff + 1, neighbours.data(), neighbour_d2.data());
-          for (std::size_t q = 0; q < found && count < k_eff; ++q) {
-            if (neighbours[q] != id) neighbours[count] = neighbours[q], neighbour_d2[count++] = neighbour_d2[q];
-          }
+        for (std::size_t q = 0; q < found && count < k_eff; ++q) {
+          if (neighbours[q] != id) neighbours[count] = neighbours[q], neighbour_d2[count++] = neighbour_d2[q];
         }
         visit(id, std::span<const std::uint32_t>(neighbours.data(), count),
               std::span<const float>(neighbour_d2.data(), count));

@@ -6,8 +6,10 @@
 // point's result is exact when its k-th distance lies inside the block it searched.
 // Each point selects among the candidates within 1.25 typical k-th distances first
 // (about half of those the block guarantees), widening only when fewer than k lie there.
-// The few points where it does not (sparse outliers) go to a k-d tree. Several
-// times faster than one k-d tree query per point for the k = 100 of the paper.
+// Points whose k-th neighbour may lie outside the block (edges and corners of a
+// surface) grow their cell's block ring by ring, up to 9x9x9 cells; only the few
+// beyond that (sparse outliers) go to a k-d tree. Several times faster than one
+// k-d tree query per point for the k = 100 of the paper.
 #include <cstdint>
 #include <functional>
 #include <span>
