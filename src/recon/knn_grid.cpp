@@ -159,7 +159,7 @@ class NearestSelector {
 }  // namespace
 
 void for_each_knn(const Points& points, std::size_t k, const KnnVisitor& visit, const std::vector<std::uint8_t>* only,
-                  const KdTree* tree, float typical_kth, std::size_t nearest_first) {
+                  const TreeProvider& tree, float typical_kth, std::size_t nearest_first) {
   const std::size_t n = points.size();
   const auto wanted = [&](std::size_t i) { return only == nullptr || (*only)[i] != 0; };
   const std::size_t k_eff = n == 0 ? 0 : std::min(k, n - 1);
@@ -177,13 +177,9 @@ void for_each_knn(const Points& points, std::size_t k, const KnnVisitor& visit, 
   const Grid grid = build_grid(points, cell);
   const float near_radius = kNearReach * cell / kCellFactor;
 
-  std::once_flag tree_once;
-  std::unique_ptr<KdTree> own_tree;
-  const auto fallback_tree = [&]() -> const KdTree& {
-    if (tree != nullptr) return *tree;
-    std::call_once(tree_once, [&] { own_tree = std::make_unique<KdTree>(points); });
-    return *own_tree;
-  };
+  // Points the grid cannot settle (sparse outliers), for the k-d tree after the grid pass.
+  std::mutex pending_mutex;
+  std::vector<std::uint32_t> tree_pending;  // positions in grid order
 
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, grid.cells.size(), 8), [&](const tbb::blocked_range<std::size_t>& range) {
     std::vector<float> cx, cy, cz, d2, inside_d2;
@@ -265,18 +261,28 @@ void for_each_knn(const Points& points, std::size_t k, const KnnVisitor& visit, 
         add_cells(reach, reach);
         std::erase_if(pending, [&](std::uint32_t j) { return solve(j, reach); });
       }
-      for (std::uint32_t j : pending) {
-        // The tree's neighbours come sorted by distance: nearest_first holds as well.
-        const std::uint32_t id = grid.order[j];
-        const Eigen::Vector3f p(grid.xs[j], grid.ys[j], grid.zs[j]);
-        const std::size_t found = fallback_tree().knn(p, k_eff + 1, neighbours.data(), neighbour_d2.data());
-        std::size_t count = 0;
-        for (std::size_t q = 0; q < found && count < k_eff; ++q) {
-          if (neighbours[q] != id) neighbours[count] = neighbours[q], neighbour_d2[count++] = neighbour_d2[q];
-        }
-        visit(id, std::span<const std::uint32_t>(neighbours.data(), count),
-              std::span<const float>(neighbour_d2.data(), count));
+      if (!pending.empty()) {
+        std::lock_guard lock(pending_mutex);
+        tree_pending.insert(tree_pending.end(), pending.begin(), pending.end());
       }
+    }
+  });
+  if (tree_pending.empty()) return;
+  std::unique_ptr<KdTree> own_tree;
+  const KdTree& kd = tree ? tree() : *(own_tree = std::make_unique<KdTree>(points));
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tree_pending.size(), 16), [&](const tbb::blocked_range<std::size_t>& range) {
+    std::vector<std::uint32_t> neighbours(k_eff + 1);
+    std::vector<float> neighbour_d2(k_eff + 1);
+    for (std::size_t t = range.begin(); t != range.end(); ++t) {
+      // The tree's neighbours come sorted by distance: nearest_first holds as well.
+      const std::uint32_t j = tree_pending[t], id = grid.order[j];
+      const Eigen::Vector3f p(grid.xs[j], grid.ys[j], grid.zs[j]);
+      const std::size_t found = kd.knn(p, k_eff + 1, neighbours.data(), neighbour_d2.data());
+      std::size_t count = 0;
+      for (std::size_t q = 0; q < found && count < k_eff; ++q) {
+        if (neighbours[q] != id) neighbours[count] = neighbours[q], neighbour_d2[count++] = neighbour_d2[q];
+      }
+      visit(id, std::span<const std::uint32_t>(neighbours.data(), count), std::span<const float>(neighbour_d2.data(), count));
     }
   });
 }

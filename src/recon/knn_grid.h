@@ -26,15 +26,19 @@ namespace orslam::recon {
 using KnnVisitor = std::function<void(std::uint32_t point, std::span<const std::uint32_t> neighbours,
                                       std::span<const float> squared_distances)>;
 
-// Visits every point, or only those whose flag in `only` is non-zero. tree: a k-d tree
-// over `points` when the caller has one (else one is built if a sparse point needs it).
+// The caller's k-d tree over the points, asked for only once the grid pass is done and
+// only when a sparse point needs it: the caller may still be building it meanwhile.
+using TreeProvider = std::function<const KdTree&()>;
+
+// Visits every point, or only those whose flag in `only` is non-zero. tree: gives a k-d
+// tree over `points` when the caller has one (empty: one is built if a sparse point needs it).
 // typical_kth: the median k-th neighbour distance when the caller knows it (0: it is
 // estimated from a few points by brute force); it sizes the grid, results do not depend on it.
 // nearest_first: the first nearest_first neighbours passed to visit are the nearest
 // ones (in no particular order among themselves), e.g. for normals from a smaller
 // neighbourhood; the selection reuses the histogram of the k-th distance's.
 void for_each_knn(const Points& points, std::size_t k, const KnnVisitor& visit,
-                  const std::vector<std::uint8_t>* only = nullptr, const KdTree* tree = nullptr,
+                  const std::vector<std::uint8_t>* only = nullptr, const TreeProvider& tree = {},
                   float typical_kth = 0.0f, std::size_t nearest_first = 0);
 
 }  // namespace orslam::recon

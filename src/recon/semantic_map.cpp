@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_group.h>
 
 #include "core/error.h"
 #include "recon/knn_grid.h"
@@ -263,11 +264,17 @@ KeyframeUpdate SemanticMap::integrate_voxels(const VoxelAccumulator& frame, cons
   const std::size_t old_size = map_.size();
   for (std::size_t i = 0; i < frame_world.size(); ++i) map_.add(frame_world[i], frame.weight(i));
   // The merged cloud is also the next ICP's target: one k-d tree serves the outlier
-  // removal's sparse points now and the ICP later.
+  // removal's sparse points now and the ICP later. Its build (sequential, ~6 ms) runs
+  // as a task beside the outlier removal's parallel work.
   tree_.reset();
   icp_target_ = map_.centroids();
   const Points& merged = icp_target_;
-  tree_ = std::make_unique<KdTree>(icp_target_);
+  tbb::task_group tree_build;
+  tree_build.run([&] { tree_ = std::make_unique<KdTree>(icp_target_); });
+  const auto built_tree = [&]() -> const KdTree& {
+    tree_build.wait();
+    return *tree_;
+  };
   votes_.resize(merged.size());
   update.merge_ms = ms_since(merge_start);
 
@@ -300,7 +307,8 @@ KeyframeUpdate SemanticMap::integrate_voxels(const VoxelAccumulator& frame, cons
         if (neighbours.size() < 2) return;
         normals_[i] = neighbourhood_normal(merged, i, neighbours.first(std::min(normal_k, neighbours.size())));
       },
-      &dirty, tree_.get(), typical_reach_, normal_k);
+      &dirty, built_tree, typical_reach_, normal_k);
+  tree_build.wait();
   icp_target_normals_ = normals_;
   for (std::uint8_t d : dirty) update.outlier_recomputed += d;
   const OutlierRemovalResult outliers = classify_outliers(mean_distance_, options_.outlier_removal.std_ratio);

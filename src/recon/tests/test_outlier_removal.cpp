@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numeric>
 #include <random>
 
@@ -140,6 +141,41 @@ TEST(KnnGrid, SurfaceNeighboursMatchBruteForceInsideAndAtTheEdges) {
     const double expected = std::accumulate(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(k), 0.0);
     EXPECT_NEAR(sum[i], expected, 1e-4 * expected) << "point " << i;
   }
+}
+
+// The caller's tree is asked for after the grid pass, and only when a sparse point needs it.
+TEST(KnnGrid, AsksForTheCallersTreeOnlyForSparsePoints) {
+  Points points = testing::random_cloud(2000, 6, 0.2f);
+  int asked = 0;
+  std::unique_ptr<KdTree> tree;
+  const TreeProvider provider = [&]() -> const KdTree& {
+    ++asked;
+    if (!tree) tree = std::make_unique<KdTree>(points);
+    return *tree;
+  };
+  std::vector<std::uint8_t> interior(points.size(), 0);
+  for (std::size_t i = 0; i < points.size(); ++i) interior[i] = points[i].norm() < 0.1f;
+  std::size_t visited = 0;
+  for_each_knn(points, 20, [&](std::uint32_t, std::span<const std::uint32_t> nb, std::span<const float>) {
+    EXPECT_EQ(nb.size(), 20u);
+    ++visited;
+  }, &interior, provider);
+  EXPECT_EQ(asked, 0);
+  EXPECT_GT(visited, 50u);
+  EXPECT_EQ(visited, static_cast<std::size_t>(std::count(interior.begin(), interior.end(), 1)));
+
+  points.emplace_back(4.0f, 4.0f, 4.0f);  // isolated: its 20 nearest lie far outside any block
+  tree.reset();
+  float farthest_kth = 0.0f;
+  for_each_knn(points, 20, [&](std::uint32_t i, std::span<const std::uint32_t> nb, std::span<const float> d2) {
+    ASSERT_EQ(nb.size(), 20u);
+    if (i + 1 == points.size()) farthest_kth = *std::max_element(d2.begin(), d2.end());
+  }, nullptr, provider);
+  EXPECT_EQ(asked, 1);
+  std::vector<float> d2;
+  for (std::size_t j = 0; j + 1 < points.size(); ++j) d2.push_back((points[j] - points.back()).squaredNorm());
+  std::nth_element(d2.begin(), d2.begin() + 19, d2.end());
+  EXPECT_FLOAT_EQ(farthest_kth, d2[19]);
 }
 
 TEST(KnnGrid, NearestFirstPutsTheNearestNeighboursAhead) {
