@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <memory>
 #include <numeric>
@@ -101,12 +102,12 @@ TEST(KnnGrid, NeighboursMatchBruteForceWithDuplicatesAndSmallClouds) {
     }
   }
   const Points three = testing::random_cloud(3, 1);
-  std::size_t visited = 0;
+  std::atomic<std::size_t> visited = 0;  // the visitor runs on several threads
   for_each_knn(three, 100, [&](std::uint32_t, std::span<const std::uint32_t> nb, std::span<const float>) {
     EXPECT_EQ(nb.size(), 2u);
     ++visited;
   });
-  EXPECT_EQ(visited, 3u);
+  EXPECT_EQ(visited.load(), 3u);
 }
 
 // A voxelized surface like the table's: interior points find their k = 101 within the
@@ -155,14 +156,14 @@ TEST(KnnGrid, AsksForTheCallersTreeOnlyForSparsePoints) {
   };
   std::vector<std::uint8_t> interior(points.size(), 0);
   for (std::size_t i = 0; i < points.size(); ++i) interior[i] = points[i].norm() < 0.1f;
-  std::size_t visited = 0;
+  std::atomic<std::size_t> visited = 0;  // the visitor runs on several threads
   for_each_knn(points, 20, [&](std::uint32_t, std::span<const std::uint32_t> nb, std::span<const float>) {
     EXPECT_EQ(nb.size(), 20u);
     ++visited;
   }, &interior, provider);
   EXPECT_EQ(asked, 0);
-  EXPECT_GT(visited, 50u);
-  EXPECT_EQ(visited, static_cast<std::size_t>(std::count(interior.begin(), interior.end(), 1)));
+  EXPECT_GT(visited.load(), 50u);
+  EXPECT_EQ(visited.load(), static_cast<std::size_t>(std::count(interior.begin(), interior.end(), 1)));
 
   points.emplace_back(4.0f, 4.0f, 4.0f);  // isolated: its 20 nearest lie far outside any block
   tree.reset();
