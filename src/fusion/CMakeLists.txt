@@ -1,5 +1,5 @@
 orslam_add_module(fusion
-  SOURCES rig_frames.cpp fusion.cpp objects.cpp table_geometry.cpp
+  SOURCES rig_frames.cpp fusion.cpp table_geometry.cpp
   DEPS orslam_recon orslam_io orslam_geometry)
 orslam_add_test(fusion
   SOURCES tests/test_rig_frames.cpp tests/test_fusion.cpp tests/test_table_geometry.cpp

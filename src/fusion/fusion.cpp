@@ -6,10 +6,10 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
-#include "fusion/objects.h"
 #include "recon/kdtree.h"
 #include "recon/knn_grid.h"
 #include "recon/normals.h"
+#include "recon/objects.h"
 
 namespace orslam::fusion {
 
@@ -124,7 +124,7 @@ FusionResult fuse_clouds(const std::vector<CameraCloud>& clouds, const FusionOpt
   if (options.min_object_fraction > 0.0 && !result.points.empty()) {
     const std::size_t before = result.points.size();
     result.points = recon::select(result.points,
-                                  object_sizes_at_least(result.points, options.object_gap, options.min_object_fraction));
+                                  recon::object_sizes_at_least(result.points, options.object_gap, options.min_object_fraction));
     result.detached_removed = before - result.points.size();
   }
   result.total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

@@ -11,7 +11,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
-#include "fusion/objects.h"
+#include "recon/objects.h"
 
 namespace orslam::fusion {
 namespace {
@@ -97,7 +97,7 @@ TableGeometry estimate_table_geometry(const recon::Points& cloud, const TableGeo
   if (cloud.size() < options.min_plane_points) {
     throw DegenerateInputError(fmt::format("table geometry: {} points, need at least {}", cloud.size(), options.min_plane_points));
   }
-  const recon::Points points = largest_object(cloud, options.object_gap);
+  const recon::Points points = recon::largest_object(cloud, options.object_gap);
   if (points.size() < options.min_plane_points) {
     throw DegenerateInputError(fmt::format("table geometry: {} points, need at least {}", points.size(), options.min_plane_points));
   }

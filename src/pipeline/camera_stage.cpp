@@ -72,11 +72,6 @@ bool needs_labels(const std::string& dynamic_mode) { return dynamic_mode.find("s
 
 }  // namespace
 
-const recon::Points& CameraResult::cloud() const {
-  static const recon::Points kEmpty;
-  return steps.empty() ? kEmpty : *steps.back().cloud;
-}
-
 slam::FrameInput load_slam_frame(const RgbdFrame& f, std::uint64_t index, int width, int height, bool with_labels) {
   slam::FrameInput in;
   in.index = index;
@@ -169,6 +164,7 @@ class KeyframeIntegrator {
     recon_ms_ += ms_since(start);
   }
   double recon_ms() const { return recon_ms_; }
+  recon::Points table_points() const { return map_.table_points(); }
 
  private:
   const RigCameraStream& stream_;
@@ -311,6 +307,7 @@ CameraResult run_camera(const RigCameraStream& stream, const PipelineOptions& op
   result.slam_stats = system.stats();
   result.slam_s = ms_since(slam_start) / 1000.0;
   result.recon_s = integrator.recon_ms() / 1000.0;
+  result.table = integrator.table_points();
   return result;
 }
 

@@ -57,6 +57,8 @@ PipelineOptions read_pipeline_options(const std::filesystem::path& file) {
     read_key(m, "outlier_statistic_tolerance", o.semantic_map.outlier_statistic_tolerance, file, "semantic_map.");
     read_key(m, "outlier_margin_fraction", o.semantic_map.outlier_margin_fraction, file, "semantic_map.");
     read_key(m, "outlier_refresh_interval", o.semantic_map.outlier_refresh_interval, file, "semantic_map.");
+    read_key(m, "object_gap", o.semantic_map.object_gap, file, "semantic_map.");
+    read_key(m, "min_object_fraction", o.semantic_map.min_object_fraction, file, "semantic_map.");
     read_key(m, "label_evidence", o.semantic_map.label_evidence.enabled, file, "semantic_map.");
     read_key(m, "evidence_depth_tolerance", o.semantic_map.label_evidence.depth_tolerance, file, "semantic_map.");
     read_key(m, "evidence_depth_tolerance_quadratic", o.semantic_map.label_evidence.depth_tolerance_quadratic, file,
@@ -110,6 +112,8 @@ YAML::Node pipeline_options_to_yaml(const PipelineOptions& o) {
   m["outlier_margin_fraction"] = o.semantic_map.outlier_margin_fraction;
   m["outlier_refresh_interval"] = o.semantic_map.outlier_refresh_interval;
   m["icp_min_rmse_reduction"] = o.semantic_map.icp_min_rmse_reduction;
+  m["object_gap"] = o.semantic_map.object_gap;
+  m["min_object_fraction"] = o.semantic_map.min_object_fraction;
   m["label_evidence"] = o.semantic_map.label_evidence.enabled;
   m["evidence_depth_tolerance"] = o.semantic_map.label_evidence.depth_tolerance;
   m["evidence_depth_tolerance_quadratic"] = o.semantic_map.label_evidence.depth_tolerance_quadratic;

@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "recon/knn_grid.h"
 #include "recon/normals.h"
+#include "recon/objects.h"
 
 namespace orslam::recon {
 namespace {
@@ -40,6 +41,10 @@ void SemanticMapOptions::validate() const {
   }
   if (!(icp_min_rmse_reduction >= 0.0 && icp_min_rmse_reduction < 1.0)) {
     throw ConfigError(fmt::format("icp_min_rmse_reduction = {} must lie in [0, 1)", icp_min_rmse_reduction));
+  }
+  if (!(object_gap > 0.0)) throw ConfigError(fmt::format("object_gap = {} must be positive", object_gap));
+  if (!(min_object_fraction >= 0.0 && min_object_fraction <= 1.0)) {
+    throw ConfigError(fmt::format("min_object_fraction = {} must lie in [0, 1]", min_object_fraction));
   }
   if (icp_source_normal_k < 2) throw ConfigError(fmt::format("icp_source_normal_k = {} must be at least 2", icp_source_normal_k));
   if (icp_max_source_points < 1) throw ConfigError("icp_max_source_points must be at least 1");
@@ -196,6 +201,11 @@ KeyframeUpdate SemanticMap::integrate_points(const Points& points_world, const P
   frame.add(transform_points(world_from_cam.inverse(), points_world));
   update.back_project_ms = ms_since(start);
   return integrate_voxels(frame, world_from_cam, update, cv::Mat(), cv::Mat());
+}
+
+Points SemanticMap::table_points() const {
+  if (options_.min_object_fraction <= 0.0) return points_;
+  return select(points_, object_sizes_at_least(points_, options_.object_gap, options_.min_object_fraction));
 }
 
 std::size_t SemanticMap::remove_contradicted(const cv::Mat& depth, const cv::Mat& mask, const Pose& world_from_cam) {

@@ -2,8 +2,8 @@
 
 #include "box_cloud.h"
 #include "fusion/fusion.h"
-#include "fusion/objects.h"
 #include "fusion/rig_frames.h"
+#include "recon/objects.h"
 
 namespace orslam::fusion {
 namespace {
@@ -150,10 +150,10 @@ TEST(Fusion, SmallObjectsApartFromTheTableLeave) {
   const auto count_where = [](const recon::Points& points, auto predicate) {
     return std::count_if(points.begin(), points.end(), predicate);
   };
-  const std::vector<std::uint8_t> keep = object_sizes_at_least(cloud, 0.05, 0.2);
+  const std::vector<std::uint8_t> keep = recon::object_sizes_at_least(cloud, 0.05, 0.2);
   EXPECT_EQ(std::count(keep.begin(), keep.end(), 1), static_cast<std::ptrdiff_t>(left.size() + right.size()));
-  EXPECT_EQ(largest_object(cloud, 0.05).size(), left.size() + right.size());  // a tie: both halves
-  EXPECT_EQ(largest_object(cloud, 0.2).size(), cloud.size() - patch.size());  // a wider gap joins the halves
+  EXPECT_EQ(recon::largest_object(cloud, 0.05).size(), left.size() + right.size());  // a tie: both halves
+  EXPECT_EQ(recon::largest_object(cloud, 0.2).size(), cloud.size() - patch.size());  // a wider gap joins the halves
 
   FusionOptions options;
   options.use_icp = false;

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "core/error.h"
@@ -213,6 +214,35 @@ TEST(SemanticMap, IcpCorrectionsMustLowerTheResidual) {
   }
 }
 
+// A 20 x 20 cm patch of floor 0.9 m below the table top, dense enough to pass the
+// outlier removal: a mistake of one keyframe's mask. It is its own object, left out of
+// table_points() but kept in the map.
+TEST(SemanticMap, TablePointsLeaveOutObjectsDetachedFromTheTable) {
+  Points points;
+  for (int i = 0; i < 150; ++i) {
+    for (int j = 0; j < 80; ++j) points.emplace_back(0.01f * static_cast<float>(i), 0.01f * static_cast<float>(j), 0.9f);
+  }
+  for (int i = 0; i < 20; ++i) {  // about 4% of the table's voxels
+    for (int j = 0; j < 20; ++j) points.emplace_back(1.7f + 0.01f * static_cast<float>(i), 0.01f * static_cast<float>(j), 0.0f);
+  }
+  const Pose above = testing::look_at({1.0, 0.4, 3.0}, {1.0, 0.4, 0.0}, Eigen::Vector3d::UnitY());
+  const auto on_floor = [](const Points& cloud) {
+    return static_cast<std::size_t>(std::count_if(cloud.begin(), cloud.end(), [](const Eigen::Vector3f& p) { return p.z() < 0.5f; }));
+  };
+  SemanticMap map(testing::vga_camera(), 1000.0);
+  map.integrate_points(points, above);
+  EXPECT_GT(on_floor(map.points()), 100u);  // the outlier removal keeps the dense patch
+  const Points table = map.table_points();
+  EXPECT_EQ(on_floor(table), 0u);
+  EXPECT_EQ(table.size(), map.size() - on_floor(map.points()));
+
+  SemanticMapOptions keep_all;
+  keep_all.min_object_fraction = 0.0;
+  SemanticMap unfiltered(testing::vga_camera(), 1000.0, keep_all);
+  unfiltered.integrate_points(points, above);
+  EXPECT_EQ(unfiltered.table_points().size(), unfiltered.size());
+}
+
 TEST(SemanticMap, ValidatesOptions) {
   SemanticMapOptions options;
   options.normal_k = 200;
@@ -222,6 +252,9 @@ TEST(SemanticMap, ValidatesOptions) {
   EXPECT_THROW(options.validate(), ConfigError);
   options = {};
   options.icp_min_rmse_reduction = 1.0;
+  EXPECT_THROW(options.validate(), ConfigError);
+  options = {};
+  options.min_object_fraction = 1.5;
   EXPECT_THROW(options.validate(), ConfigError);
 }
 

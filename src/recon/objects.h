@@ -8,12 +8,12 @@
 
 #include "recon/point_cloud.h"
 
-namespace orslam::fusion {
+namespace orslam::recon {
 
 // Per point: 1 when its object has at least min_fraction times the points of the largest.
-std::vector<std::uint8_t> object_sizes_at_least(const recon::Points& points, double gap, double min_fraction);
+std::vector<std::uint8_t> object_sizes_at_least(const Points& points, double gap, double min_fraction);
 
 // The points of the largest object (of all of them on a tie).
-recon::Points largest_object(const recon::Points& points, double gap);
+Points largest_object(const Points& points, double gap);
 
-}  // namespace orslam::fusion
+}  // namespace orslam::recon
