@@ -44,10 +44,9 @@ struct CameraResult {
   std::vector<double> read_ms;  // per frame, image decoding
   double slam_s = 0.0, recon_s = 0.0;
   // The final P_c without objects detached from the table (SemanticMap::table_points):
-  // the camera's own masks and table.ply. The fusion takes the steps' whole clouds.
+  // the camera's own masks and table.ply; empty when no keyframe had a table. The
+  // fusion takes the steps' whole clouds.
   recon::Points table;
-
-  const recon::Points& cloud() const { return table; }  // empty when no keyframe had a table
 };
 
 // Reads the images SLAM needs; a missing or broken file becomes the frame's problem.

@@ -58,8 +58,8 @@ std::vector<FrameMasks> reproject_camera(const RigCameraStream& stream, const Ca
         depth.release();  // no occlusion test without depth
       }
       const Pose cam_from_world = world_from_cam->inverse();
-      if (!camera.cloud().empty()) {
-        m.slam = recon::reproject(camera.cloud(), intrinsics.camera, cam_from_world, ro, depth, intrinsics.depth_scale).mask;
+      if (!camera.table.empty()) {
+        m.slam = recon::reproject(camera.table, intrinsics.camera, cam_from_world, ro, depth, intrinsics.depth_scale).mask;
       }
       if (!fused_world.empty()) {
         m.fused = recon::reproject(fused_world, intrinsics.camera, cam_from_world, ro, depth, intrinsics.depth_scale).mask;

@@ -157,9 +157,9 @@ json run_pipeline(const RunRequest& request) {
   cv::setNumThreads(opencv_threads);
   for (const CameraResult& c : cameras) {
     log.info(fmt::format("{}: {} of {} frames tracked, {} keyframes, table cloud {} points (slam {:.2f} s, recon {:.2f} s)",
-                         c.name, c.slam_stats.tracked, c.slam_stats.frames, c.keyframes.size(), c.cloud().size(),
+                         c.name, c.slam_stats.tracked, c.slam_stats.frames, c.keyframes.size(), c.table.size(),
                          c.slam_s, c.recon_s));
-    if (c.cloud().empty()) log.warn(c.name + ": no table points were reconstructed");
+    if (c.table.empty()) log.warn(c.name + ": no table points were reconstructed");
   }
 
   // Fusion in the robot-base frame.
@@ -206,14 +206,14 @@ json run_pipeline(const RunRequest& request) {
     std::filesystem::create_directories(dir);
     write_trajectory(dir / "trajectory.txt", cam.trajectory, "orslam run: world_from_cam of every tracked frame");
     write_trajectory(dir / "keyframes.txt", cam.keyframes, "orslam run: world_from_cam of the keyframes");
-    write_ply(dir / "table.ply", PointCloudData{cam.cloud(), {}, {}});
+    write_ply(dir / "table.ply", PointCloudData{cam.table, {}, {}});
     json j;
     j["frames"] = cam.slam_stats.frames;
     j["tracked"] = cam.slam_stats.tracked;
     j["lost"] = cam.slam_stats.lost;
     j["keyframes"] = cam.keyframes.size();
     j["loops_closed"] = cam.slam_stats.loops_closed;
-    j["table_points"] = cam.cloud().size();
+    j["table_points"] = cam.table.size();
     if (!stream.ground_truth.empty() && cam.trajectory.size() >= 3) {
       try {
         j["ate"] = ate_to_json(compute_ate(stream.ground_truth, cam.trajectory), false);
@@ -298,7 +298,7 @@ json run_pipeline(const RunRequest& request) {
       for (std::size_t c = 0; c < cameras.size(); ++c) {
         if (!fused.global_from_world[c]) continue;
         const recon::Points cam_room =
-            recon::transform_points(*room_from_base * *fused.global_from_world[c], cameras[c].cloud());
+            recon::transform_points(*room_from_base * *fused.global_from_world[c], cameras[c].table);
         metrics["accuracy"]["cameras"][cameras[c].name] =
             fraction_within(cam_room, *truth, options.evaluation.truth_tolerance);
       }
