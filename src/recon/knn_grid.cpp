@@ -15,10 +15,19 @@
 namespace orslam::recon {
 namespace {
 
-constexpr int kReach = 2;     // cells searched on each side of a point's cell
-constexpr int kMaxReach = 4;  // the most for points near edges, before the k-d tree
+// Cells searched on each side of a point's cell, first and at most (for points near
+// edges, before the k-d tree), and the cell in typical k-th distances: both blocks cover
+// 1.4 typical k-th distances. A cell holds about 0.16 k points of a surface in the fine
+// block and 0.6 k in the coarse one; below kFineFrom the fine block's 125 hash look-ups
+// per cell (80 per point at k = 10) cost more than the coarse block's extra candidates.
+struct BlockShape {
+  int reach, max_reach;
+  float cell_factor;
+};
+constexpr BlockShape kFine{2, 4, 0.7f};
+constexpr BlockShape kCoarse{1, 2, 1.4f};
+constexpr std::size_t kFineFrom = 32;
 constexpr int kBins = 64;  // histogram bins of the distance selection
-constexpr float kCellFactor = 0.7f;  // grid cell, in typical k-th distances
 constexpr float kNearReach = 1.25f;  // first search radius, in typical k-th distances
 
 // Median k-th neighbour distance of a few evenly spread samples, by brute force.
@@ -170,12 +179,13 @@ void for_each_knn(const Points& points, std::size_t k, const KnnVisitor& visit, 
     }
     return;
   }
-  // Cell of 0.7 times the typical k-th distance: the 5x5x5 block then covers at least 1.4 times
-  // it, so only sparse points (edges, outliers) fall back to the k-d tree.
-  float cell = kCellFactor * (typical_kth > 0.0f ? typical_kth : typical_kth_distance(points, k_eff));
+  // Either block covers at least 1.4 times the typical k-th distance, so only sparse points
+  // (edges, outliers) grow it or fall back to the k-d tree.
+  const BlockShape shape = k_eff >= kFineFrom ? kFine : kCoarse;
+  float cell = shape.cell_factor * (typical_kth > 0.0f ? typical_kth : typical_kth_distance(points, k_eff));
   if (!(cell > 1e-6f)) cell = 1e-3f;  // duplicates everywhere: any cell works, the check below stays exact
   const Grid grid = build_grid(points, cell);
-  const float near_radius = kNearReach * cell / kCellFactor;
+  const float near_radius = kNearReach * cell / shape.cell_factor;
 
   // Points the grid cannot settle (sparse outliers), for the k-d tree after the grid pass.
   std::mutex pending_mutex;
@@ -250,14 +260,14 @@ void for_each_knn(const Points& points, std::size_t k, const KnnVisitor& visit, 
               std::span<const float>(neighbour_d2.data(), k_eff));
         return true;
       };
-      add_cells(0, kReach);
+      add_cells(0, shape.reach);
       pending.clear();
       for (std::uint32_t j = grid.begin[c]; j < grid.begin[c + 1]; ++j) {
-        if (wanted(grid.order[j]) && !solve(j, kReach)) pending.push_back(j);
+        if (wanted(grid.order[j]) && !solve(j, shape.reach)) pending.push_back(j);
       }
       // Points near the cloud's edges reach further: the cell's block grows ring by ring
       // for them (still one candidate list for the cell) before the k-d tree takes over.
-      for (int reach = kReach + 1; reach <= kMaxReach && !pending.empty(); ++reach) {
+      for (int reach = shape.reach + 1; reach <= shape.max_reach && !pending.empty(); ++reach) {
         add_cells(reach, reach);
         std::erase_if(pending, [&](std::uint32_t j) { return solve(j, reach); });
       }

@@ -2,12 +2,13 @@
 // Exact k nearest neighbours of every point of a cloud (the point itself excluded),
 // in parallel. Points are bucketed in a hashed grid whose cell is about half the
 // typical k-th neighbour distance (estimated by brute force on a few samples); all
-// points of a cell share one candidate list (the 5x5x5 surrounding cells), and a
-// point's result is exact when its k-th distance lies inside the block it searched.
+// points of a cell share one candidate list (the 5x5x5 surrounding cells; for k < 32,
+// cells twice as large and the 3x3x3 block), and a point's result is exact when its
+// k-th distance lies inside the block it searched.
 // Each point selects among the candidates within 1.25 typical k-th distances first
 // (about half of those the block guarantees), widening only when fewer than k lie there.
 // Points whose k-th neighbour may lie outside the block (edges and corners of a
-// surface) grow their cell's block ring by ring, up to 9x9x9 cells; only the few
+// surface) grow their cell's block ring by ring, up to 9x9x9 (5x5x5) cells; only the few
 // beyond that (sparse outliers) go to a k-d tree. Several times faster than one
 // k-d tree query per point for the k = 100 of the paper.
 #include <cstdint>

@@ -110,8 +110,9 @@ TEST(KnnGrid, NeighboursMatchBruteForceWithDuplicatesAndSmallClouds) {
   EXPECT_EQ(visited.load(), 3u);
 }
 
-// A voxelized surface like the table's: interior points find their k = 101 within the
+// A voxelized surface like the table's: interior points find their k nearest within the
 // first radius, edge and corner points (k-th 1.4-2x farther) need the wider one or the tree.
+// k = 101 searches the fine block, k = 10 (the ICP's source normals) the coarse one.
 TEST(KnnGrid, SurfaceNeighboursMatchBruteForceInsideAndAtTheEdges) {
   Points points;
   std::mt19937 rng(3);
@@ -122,25 +123,26 @@ TEST(KnnGrid, SurfaceNeighboursMatchBruteForceInsideAndAtTheEdges) {
     }
   }
   for (int i = 0; i < 30; ++i) points.emplace_back(0.6f + 0.02f * static_cast<float>(i), 0.2f, 0.1f);  // a sparse line
-  constexpr std::size_t k = 101;
-  std::vector<double> sum(points.size(), -1.0);
-  for_each_knn(points, k, [&](std::uint32_t i, std::span<const std::uint32_t> nb, std::span<const float> d2) {
-    ASSERT_EQ(nb.size(), k);
-    sum[i] = 0.0;
-    for (std::size_t q = 0; q < nb.size(); ++q) {
-      ASSERT_NE(nb[q], i);
-      ASSERT_FLOAT_EQ(d2[q], (points[nb[q]] - points[i]).squaredNorm());
-      sum[i] += std::sqrt(d2[q]);
+  for (const std::size_t k : {std::size_t{101}, std::size_t{10}}) {
+    std::vector<double> sum(points.size(), -1.0);
+    for_each_knn(points, k, [&](std::uint32_t i, std::span<const std::uint32_t> nb, std::span<const float> d2) {
+      ASSERT_EQ(nb.size(), k);
+      sum[i] = 0.0;
+      for (std::size_t q = 0; q < nb.size(); ++q) {
+        ASSERT_NE(nb[q], i);
+        ASSERT_FLOAT_EQ(d2[q], (points[nb[q]] - points[i]).squaredNorm());
+        sum[i] += std::sqrt(d2[q]);
+      }
+    });
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      std::vector<float> d;
+      for (std::size_t j = 0; j < points.size(); ++j) {
+        if (j != i) d.push_back((points[j] - points[i]).norm());
+      }
+      std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(k - 1), d.end());
+      const double expected = std::accumulate(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(k), 0.0);
+      EXPECT_NEAR(sum[i], expected, 1e-4 * expected) << "k " << k << ", point " << i;
     }
-  });
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    std::vector<float> d;
-    for (std::size_t j = 0; j < points.size(); ++j) {
-      if (j != i) d.push_back((points[j] - points[i]).norm());
-    }
-    std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(k - 1), d.end());
-    const double expected = std::accumulate(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(k), 0.0);
-    EXPECT_NEAR(sum[i], expected, 1e-4 * expected) << "point " << i;
   }
 }
 
