@@ -36,7 +36,7 @@ void IcpOptions::validate() const {
     throw ConfigError(fmt::format("icp max_normal_angle = {} must lie in (0, pi/2]", max_normal_angle));
   }
   if (!(damping >= 0.0)) throw ConfigError(fmt::format("icp damping = {} must be non-negative", damping));
-  if (!(translation_tolerance >= 0.0) || !(rotation_tolerance >= 0.0)) {
+  if (!(translation_tolerance >= 0.0) || !(rotation_tolerance >= 0.0) || !(relative_tolerance >= 0.0)) {
     throw ConfigError("icp tolerances must be non-negative");
   }
 }
@@ -82,10 +82,14 @@ IcpResult icp_point_to_plane(const Points& source, const Points& target, const N
           return sum;
         },
         std::plus<LinearSystem>());
+    const double previous_rmse = result.rmse;
+    const auto previous_inliers = static_cast<double>(result.num_inliers);
     result.iterations = iteration + 1;
     result.num_inliers = system.inliers;
     result.rmse = system.inliers > 0 ? std::sqrt(system.squared_error / static_cast<double>(system.inliers)) : 0.0;
     if (iteration == 0) result.initial_rmse = result.rmse;
+    const bool settled = iteration > 0 && std::abs(result.rmse - previous_rmse) <= options.relative_tolerance * previous_rmse &&
+                         std::abs(static_cast<double>(system.inliers) - previous_inliers) <= options.relative_tolerance * previous_inliers;
     const Matrix6d H = system.H.selfadjointView<Eigen::Upper>();
     result.information = H;
     if (system.inliers < options.min_inliers) return result;
@@ -98,7 +102,7 @@ IcpResult icp_point_to_plane(const Points& source, const Points& target, const N
     if (!delta.allFinite()) return result;
     result.target_from_source =
         make_pose(so3_exp(delta.tail<3>()), delta.head<3>()) * result.target_from_source;
-    if (delta.head<3>().norm() < options.translation_tolerance && delta.tail<3>().norm() < options.rotation_tolerance) {
+    if (settled || (delta.head<3>().norm() < options.translation_tolerance && delta.tail<3>().norm() < options.rotation_tolerance)) {
       result.converged = true;
       return result;
     }

@@ -15,6 +15,10 @@ struct IcpOptions {
   double max_correspondence_distance = 0.05;  // metres
   double translation_tolerance = 1e-5;        // metres: converged when the update is smaller
   double rotation_tolerance = 1e-5;           // radians
+  // Also converged when an iteration changes the RMSE and the number of pairs by less
+  // than this fraction (Open3D's relative_rmse and relative_fitness): on a map the SLAM
+  // pose already fits to a few mm, the remaining iterations slide by microns.
+  double relative_tolerance = 1e-3;
   std::size_t min_inliers = 20;               // fewer pairs: stop, not converged
   double max_normal_angle = 0.52;             // radians (30 deg): pairs with less parallel normals are
                                               // rejected when source normals are given

@@ -48,6 +48,28 @@ TEST(Icp, RecoversKnownOffset) {
   EXPECT_GT(result.information.trace(), 0.0);
 }
 
+// A source the target already fits to the noise: the fit stops changing after the first
+// step, and the relative tolerance ends the iterations there instead of at the cap.
+TEST(Icp, StopsWhenAnIterationNoLongerChangesTheFit) {
+  const Points target = corner_scene(0.01f);
+  const Normals normals = estimate_normals(target, {.k = 10, .viewpoint = Eigen::Vector3f(1.0f, 1.0f, 1.0f)});
+  std::mt19937 rng(5);
+  std::normal_distribution<float> noise(0.0f, 0.002f);
+  Points source = target;
+  for (auto& p : source) p += Eigen::Vector3f(noise(rng), noise(rng), noise(rng));
+  const IcpOptions settle{.max_iterations = 10, .translation_tolerance = 0.0, .rotation_tolerance = 0.0};
+  const IcpResult settled = icp_point_to_plane(source, target, normals, Pose::Identity(), settle);
+  EXPECT_TRUE(settled.converged);
+  EXPECT_LE(settled.iterations, 3);
+  EXPECT_LT(settled.target_from_source.translation().norm(), 0.001);
+  IcpOptions never = settle;
+  never.relative_tolerance = 0.0;
+  const IcpResult capped = icp_point_to_plane(source, target, normals, Pose::Identity(), never);
+  EXPECT_FALSE(capped.converged);
+  EXPECT_EQ(capped.iterations, 10);
+  EXPECT_LT((capped.target_from_source.translation() - settled.target_from_source.translation()).norm(), 0.0005);
+}
+
 TEST(Icp, ReportsFailureWithoutCorrespondences) {
   const Points target = corner_scene(0.02f);
   const Normals normals = estimate_normals(target, NormalOptions{.k = 8, .viewpoint = std::nullopt});
@@ -62,6 +84,8 @@ TEST(Icp, RejectsBadInput) {
   const Points target = corner_scene(0.05f);
   EXPECT_THROW(icp_point_to_plane(target, target, Normals(3), Pose::Identity()), DegenerateInputError);
   EXPECT_THROW(icp_point_to_plane(target, target, estimate_normals(target), Pose::Identity(), {.max_iterations = 0}),
+               ConfigError);
+  EXPECT_THROW(icp_point_to_plane(target, target, estimate_normals(target), Pose::Identity(), {.relative_tolerance = -1.0}),
                ConfigError);
 }
 
