@@ -26,6 +26,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Ceres REQUIRED)
 find_package(TBB REQUIRED)
 find_package(PNG REQUIRED)
+find_package(ZLIB REQUIRED)  # stored_png.cpp checks Adler-32 and CRC with it
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 

@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
+#include "io/stored_png.h"
 
 namespace orslam {
 namespace {
@@ -22,13 +23,27 @@ std::string depth_name(int depth) {
   }
 }
 
-cv::Mat read_checked(const std::filesystem::path& path, int width, int height) {
+// The image with colours in BGR order; in the file's order when rgb_order is given,
+// set to whether that is RGB (a stored PNG) rather than BGR.
+cv::Mat read_checked(const std::filesystem::path& path, int width, int height, bool* rgb_order = nullptr) {
   if (!std::filesystem::exists(path)) throw InputError(path, "image not found");
-  cv::Mat image = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
-  if (image.empty()) throw InputError(path, "not a readable image");
+  cv::Mat image;
+  bool rgb = false;
+  if (std::optional<cv::Mat> stored = read_stored_png(path)) {
+    image = std::move(*stored);
+    rgb = image.channels() == 3;
+  } else {
+    image = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
+    if (image.empty()) throw InputError(path, "not a readable image");
+  }
   if ((width > 0 && image.cols != width) || (height > 0 && image.rows != height)) {
     throw InputError(path, fmt::format("image is {}x{}, expected {}x{}", image.cols, image.rows, width, height));
   }
+  if (rgb && rgb_order == nullptr) {
+    cv::cvtColor(image, image, cv::COLOR_RGB2BGR);
+    rgb = false;
+  }
+  if (rgb_order != nullptr) *rgb_order = rgb;
   return image;
 }
 
@@ -52,11 +67,12 @@ cv::Mat read_color_image(const std::filesystem::path& path, int width, int heigh
 }
 
 cv::Mat read_gray_image(const std::filesystem::path& path, int width, int height) {
-  cv::Mat image = read_checked(path, width, height);
+  bool rgb = false;
+  cv::Mat image = read_checked(path, width, height, &rgb);
   if (image.depth() != CV_8U) {
     throw InputError(path, fmt::format("image must be 8-bit, found {}", depth_name(image.depth())));
   }
-  if (image.channels() == 3) cv::cvtColor(image, image, cv::COLOR_BGR2GRAY);
+  if (image.channels() == 3) cv::cvtColor(image, image, rgb ? cv::COLOR_RGB2GRAY : cv::COLOR_BGR2GRAY);
   if (image.channels() == 4) cv::cvtColor(image, image, cv::COLOR_BGRA2GRAY);
   return image;
 }

@@ -1,11 +1,15 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
 #include "io/images.h"
+#include "io/stored_png.h"
 #include "test_util.h"
 
 namespace orslam {
@@ -49,6 +53,64 @@ TEST(Images, UncompressedPngsRoundTripExactly) {
   write_png(dir / "region.png", region, PngCompression::none);
   EXPECT_EQ(cv::norm(cv::imread((dir / "region.png").string(), cv::IMREAD_UNCHANGED), region, cv::NORM_INF), 0.0);
   EXPECT_THROW(write_png(dir / "no_such_dir_file" / "", grey, PngCompression::none), InputError);
+}
+
+// 300x200 RGB is 180 kB: several stored blocks (64 kB at most each) spread over many
+// IDAT chunks, whose boundaries fall inside block headers and rows.
+TEST(StoredPng, ReadsWhatWritePngStoresAsOpenCvDoes) {
+  const auto dir = test::scratch_dir("stored_png");
+  cv::RNG rng(5);
+  cv::Mat grey(200, 300, CV_8UC1), colour(200, 300, CV_8UC3), depth(200, 300, CV_16UC1);
+  for (cv::Mat* m : {&grey, &colour, &depth}) rng.fill(*m, cv::RNG::UNIFORM, 0, m->depth() == CV_16U ? 65536 : 256);
+  for (const cv::Mat& image : {grey, colour, depth}) {
+    write_png(dir / "stored.png", image, PngCompression::none);
+    const std::optional<cv::Mat> read = read_stored_png(dir / "stored.png");
+    ASSERT_TRUE(read.has_value());
+    cv::Mat expected = image;
+    if (image.channels() == 3) cv::cvtColor(image, expected, cv::COLOR_BGR2RGB);  // the file's order
+    ASSERT_EQ(read->type(), expected.type());
+    EXPECT_EQ(cv::norm(*read, expected, cv::NORM_INF), 0.0);
+  }
+  // The readers give what OpenCV's decoder gives.
+  write_png(dir / "colour.png", colour, PngCompression::none);
+  EXPECT_EQ(cv::norm(read_color_image(dir / "colour.png"), colour, cv::NORM_INF), 0.0);
+  cv::Mat colour_as_grey;
+  cv::cvtColor(colour, colour_as_grey, cv::COLOR_BGR2GRAY);
+  EXPECT_EQ(cv::norm(read_gray_image(dir / "colour.png"), colour_as_grey, cv::NORM_INF), 0.0);
+  write_png(dir / "depth.png", depth, PngCompression::none);
+  EXPECT_EQ(cv::norm(read_depth_image(dir / "depth.png", 300, 200), depth, cv::NORM_INF), 0.0);
+}
+
+TEST(StoredPng, LeavesOtherImagesToOpenCv) {
+  const auto dir = test::scratch_dir("stored_png_other");
+  cv::Mat labels(40, 60, CV_8UC1, cv::Scalar(2));
+  labels(cv::Rect(10, 10, 20, 20)).setTo(1);
+  write_png(dir / "compressed.png", labels, PngCompression::fast);
+  EXPECT_FALSE(read_stored_png(dir / "compressed.png").has_value());
+  EXPECT_EQ(cv::norm(read_label_image(dir / "compressed.png"), labels, cv::NORM_INF), 0.0);
+  // OpenCV's own level-0 writer filters its rows.
+  cv::imwrite((dir / "filtered.png").string(), labels, {cv::IMWRITE_PNG_COMPRESSION, 0});
+  EXPECT_FALSE(read_stored_png(dir / "filtered.png").has_value());
+  EXPECT_EQ(cv::norm(read_label_image(dir / "filtered.png"), labels, cv::NORM_INF), 0.0);
+  test::write_file(dir / "text.png", "not an image at all, but long enough to look at");
+  EXPECT_FALSE(read_stored_png(dir / "text.png").has_value());
+}
+
+TEST(StoredPng, CorruptFilesAreErrorsNamingTheFile) {
+  const auto dir = test::scratch_dir("stored_png_corrupt");
+  cv::Mat depth(48, 64, CV_16UC1);
+  cv::RNG(7).fill(depth, cv::RNG::UNIFORM, 0, 65536);
+  write_png(dir / "depth.png", depth, PngCompression::none);
+  std::ifstream in(dir / "depth.png", std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string flipped = bytes;
+  flipped[bytes.size() / 2] = static_cast<char>(flipped[bytes.size() / 2] ^ 0x10);  // one sample's bit
+  test::write_file(dir / "flipped.png", flipped);
+  EXPECT_NE(test::input_error_of([&] { read_depth_image(dir / "flipped.png"); }).find("flipped.png: corrupt PNG: image data checksum"),
+            std::string::npos);
+  test::write_file(dir / "truncated.png", bytes.substr(0, bytes.size() / 2));
+  EXPECT_NE(test::input_error_of([&] { read_depth_image(dir / "truncated.png"); }).find("truncated.png: corrupt PNG: truncated"),
+            std::string::npos);
 }
 
 }  // namespace

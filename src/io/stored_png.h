@@ -1,0 +1,21 @@
+#pragma once
+// Fast reader for the PNGs write_png(..., PngCompression::none) writes (and any PNG of
+// the same kind): 8-bit grey or RGB, or 16-bit grey, not interlaced, every zlib block
+// stored and every row unfiltered. Such a file holds the samples as they are, so they
+// are copied out directly (one read, one pass) instead of through libpng's
+// per-row machinery: 640x480 depth 0.8 -> ~0.3 ms, a cost every frame of a sequence pays.
+// The zlib stream's Adler-32 is checked (it covers every sample); the IDAT chunks' CRCs,
+// which cover the same bytes, are not.
+#include <filesystem>
+#include <optional>
+
+#include <opencv2/core.hpp>
+
+namespace orslam {
+
+// The image (CV_8UC1, CV_8UC3 in the file's RGB order, or CV_16UC1), or nullopt when
+// the file is not such a PNG (compressed, filtered, another format: read it otherwise).
+// Throws InputError naming the file when it is such a PNG but truncated or corrupt.
+std::optional<cv::Mat> read_stored_png(const std::filesystem::path& path);
+
+}  // namespace orslam
