@@ -3,7 +3,8 @@
 // the same kind): 8-bit grey or RGB, or 16-bit grey, not interlaced, every zlib block
 // stored and every row unfiltered. Such a file holds the samples as they are, so they
 // are copied out directly (one read, one pass) instead of through libpng's
-// per-row machinery: 640x480 depth 0.8 -> ~0.3 ms, a cost every frame of a sequence pays.
+// per-row machinery: a 640x480 frame's RGB (as grey) and depth took 2.6-3.8 ms per frame
+// in threaded demo runs through OpenCV, 1.2-1.3 ms this way.
 // The zlib stream's Adler-32 is checked (it covers every sample); the IDAT chunks' CRCs,
 // which cover the same bytes, are not.
 #include <filesystem>
