@@ -23,24 +23,34 @@ std::string depth_name(int depth) {
   }
 }
 
+// cv::cvtColor into a new image. In place (src == dst), a loop of reads of a TUM 640x480
+// colour PNG as grey took 11-14 ms per read instead of 6 (the freed source's pages).
+cv::Mat converted(const cv::Mat& image, int code) {
+  cv::Mat out;
+  cv::cvtColor(image, out, code);
+  return out;
+}
+
 // The image with colours in BGR order; in the file's order when rgb_order is given,
 // set to whether that is RGB (a stored PNG) rather than BGR.
 cv::Mat read_checked(const std::filesystem::path& path, int width, int height, bool* rgb_order = nullptr) {
   if (!std::filesystem::exists(path)) throw InputError(path, "image not found");
+  thread_local std::vector<unsigned char> bytes;
+  if (!read_file_bytes(path, bytes)) throw InputError(path, "cannot be read");
   cv::Mat image;
   bool rgb = false;
-  if (std::optional<cv::Mat> stored = read_stored_png(path)) {
+  if (std::optional<cv::Mat> stored = decode_stored_png(bytes, path)) {
     image = std::move(*stored);
     rgb = image.channels() == 3;
   } else {
-    image = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
+    image = bytes.empty() ? cv::Mat() : cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8UC1, bytes.data()), cv::IMREAD_UNCHANGED);
     if (image.empty()) throw InputError(path, "not a readable image");
   }
   if ((width > 0 && image.cols != width) || (height > 0 && image.rows != height)) {
     throw InputError(path, fmt::format("image is {}x{}, expected {}x{}", image.cols, image.rows, width, height));
   }
   if (rgb && rgb_order == nullptr) {
-    cv::cvtColor(image, image, cv::COLOR_RGB2BGR);
+    image = converted(image, cv::COLOR_RGB2BGR);
     rgb = false;
   }
   if (rgb_order != nullptr) *rgb_order = rgb;
@@ -61,8 +71,8 @@ cv::Mat read_color_image(const std::filesystem::path& path, int width, int heigh
   if (image.depth() != CV_8U) {
     throw InputError(path, fmt::format("colour image must be 8-bit, found {}", depth_name(image.depth())));
   }
-  if (image.channels() == 1) cv::cvtColor(image, image, cv::COLOR_GRAY2BGR);
-  if (image.channels() == 4) cv::cvtColor(image, image, cv::COLOR_BGRA2BGR);
+  if (image.channels() == 1) image = converted(image, cv::COLOR_GRAY2BGR);
+  if (image.channels() == 4) image = converted(image, cv::COLOR_BGRA2BGR);
   return image;
 }
 
@@ -72,8 +82,8 @@ cv::Mat read_gray_image(const std::filesystem::path& path, int width, int height
   if (image.depth() != CV_8U) {
     throw InputError(path, fmt::format("image must be 8-bit, found {}", depth_name(image.depth())));
   }
-  if (image.channels() == 3) cv::cvtColor(image, image, rgb ? cv::COLOR_RGB2GRAY : cv::COLOR_BGR2GRAY);
-  if (image.channels() == 4) cv::cvtColor(image, image, cv::COLOR_BGRA2GRAY);
+  if (image.channels() == 3) image = converted(image, rgb ? cv::COLOR_RGB2GRAY : cv::COLOR_BGR2GRAY);
+  if (image.channels() == 4) image = converted(image, cv::COLOR_BGRA2GRAY);
   return image;
 }
 

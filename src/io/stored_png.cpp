@@ -18,22 +18,6 @@ std::uint32_t big_endian_32(const unsigned char* p) {
   return (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) | p[3];
 }
 
-// Reads a whole file into a reused buffer: a fresh allocation per frame would cost
-// page faults on every megabyte.
-bool read_file(const std::filesystem::path& path, std::vector<unsigned char>& bytes) {
-  std::FILE* file = std::fopen(path.c_str(), "rb");
-  if (file == nullptr) return false;
-  bool ok = std::fseek(file, 0, SEEK_END) == 0;
-  const long size = ok ? std::ftell(file) : -1;
-  ok = size >= 0 && std::fseek(file, 0, SEEK_SET) == 0;
-  if (ok) {
-    bytes.resize(static_cast<std::size_t>(size));
-    ok = std::fread(bytes.data(), 1, bytes.size(), file) == bytes.size();
-  }
-  std::fclose(file);
-  return ok;
-}
-
 // The zlib stream, spread over the IDAT chunks, read in order.
 class ChunkedStream {
  public:
@@ -58,9 +42,21 @@ class ChunkedStream {
 
 }  // namespace
 
-std::optional<cv::Mat> read_stored_png(const std::filesystem::path& path) {
-  thread_local std::vector<unsigned char> bytes, rows;
-  if (!read_file(path, bytes)) return std::nullopt;
+bool read_file_bytes(const std::filesystem::path& path, std::vector<unsigned char>& bytes) {
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error)) return false;
+  const std::uintmax_t size = std::filesystem::file_size(path, error);
+  if (error) return false;
+  std::FILE* file = std::fopen(path.c_str(), "rb");
+  if (file == nullptr) return false;
+  bytes.resize(static_cast<std::size_t>(size));
+  const bool ok = std::fread(bytes.data(), 1, bytes.size(), file) == bytes.size();
+  std::fclose(file);
+  return ok;
+}
+
+std::optional<cv::Mat> decode_stored_png(std::span<const unsigned char> bytes, const std::filesystem::path& path) {
+  thread_local std::vector<unsigned char> rows;
   static constexpr unsigned char kSignature[8] = {137, 80, 78, 71, 13, 10, 26, 10};
   if (bytes.size() < 8 + 25 || std::memcmp(bytes.data(), kSignature, 8) != 0) return std::nullopt;
   const auto corrupt = [&](const std::string& what) { return InputError(path, "corrupt PNG: " + what); };

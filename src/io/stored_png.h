@@ -9,14 +9,21 @@
 // which cover the same bytes, are not.
 #include <filesystem>
 #include <optional>
+#include <span>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
 namespace orslam {
 
-// The image (CV_8UC1, CV_8UC3 in the file's RGB order, or CV_16UC1), or nullopt when
-// the file is not such a PNG (compressed, filtered, another format: read it otherwise).
-// Throws InputError naming the file when it is such a PNG but truncated or corrupt.
-std::optional<cv::Mat> read_stored_png(const std::filesystem::path& path);
+// The whole file into `bytes` (callers reuse one buffer: a fresh allocation per frame
+// costs page faults on every megabyte); false when it is not a readable regular file.
+bool read_file_bytes(const std::filesystem::path& path, std::vector<unsigned char>& bytes);
+
+// The image (CV_8UC1, CV_8UC3 in the file's RGB order, or CV_16UC1) from a file's bytes,
+// or nullopt when they are not such a PNG (compressed, filtered, another format: decode
+// them otherwise). Throws InputError naming `path` when they are such a PNG but
+// truncated or corrupt.
+std::optional<cv::Mat> decode_stored_png(std::span<const unsigned char> bytes, const std::filesystem::path& path);
 
 }  // namespace orslam

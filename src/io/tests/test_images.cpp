@@ -30,6 +30,7 @@ TEST(Images, ChecksSizeAndBitDepth) {
             std::string::npos);
   EXPECT_NE(test::input_error_of([&] { read_label_image(dir / "nope.png"); }).find("nope.png: image not found"),
             std::string::npos);
+  EXPECT_NE(test::input_error_of([&] { read_label_image(dir); }).find("cannot be read"), std::string::npos);
   test::write_file(dir / "text.png", "not an image");
   EXPECT_NE(test::input_error_of([&] { read_ir_image(dir / "text.png"); }).find("not a readable image"),
             std::string::npos);
@@ -55,6 +56,12 @@ TEST(Images, UncompressedPngsRoundTripExactly) {
   EXPECT_THROW(write_png(dir / "no_such_dir_file" / "", grey, PngCompression::none), InputError);
 }
 
+std::optional<cv::Mat> stored_png_of(const std::filesystem::path& path) {
+  std::vector<unsigned char> bytes;
+  EXPECT_TRUE(read_file_bytes(path, bytes)) << path;
+  return decode_stored_png(bytes, path);
+}
+
 // 300x200 RGB is 180 kB: several stored blocks (64 kB at most each) spread over many
 // IDAT chunks, whose boundaries fall inside block headers and rows.
 TEST(StoredPng, ReadsWhatWritePngStoresAsOpenCvDoes) {
@@ -64,7 +71,7 @@ TEST(StoredPng, ReadsWhatWritePngStoresAsOpenCvDoes) {
   for (cv::Mat* m : {&grey, &colour, &depth}) rng.fill(*m, cv::RNG::UNIFORM, 0, m->depth() == CV_16U ? 65536 : 256);
   for (const cv::Mat& image : {grey, colour, depth}) {
     write_png(dir / "stored.png", image, PngCompression::none);
-    const std::optional<cv::Mat> read = read_stored_png(dir / "stored.png");
+    const std::optional<cv::Mat> read = stored_png_of(dir / "stored.png");
     ASSERT_TRUE(read.has_value());
     cv::Mat expected = image;
     if (image.channels() == 3) cv::cvtColor(image, expected, cv::COLOR_BGR2RGB);  // the file's order
@@ -86,14 +93,14 @@ TEST(StoredPng, LeavesOtherImagesToOpenCv) {
   cv::Mat labels(40, 60, CV_8UC1, cv::Scalar(2));
   labels(cv::Rect(10, 10, 20, 20)).setTo(1);
   write_png(dir / "compressed.png", labels, PngCompression::fast);
-  EXPECT_FALSE(read_stored_png(dir / "compressed.png").has_value());
+  EXPECT_FALSE(stored_png_of(dir / "compressed.png").has_value());
   EXPECT_EQ(cv::norm(read_label_image(dir / "compressed.png"), labels, cv::NORM_INF), 0.0);
   // OpenCV's own level-0 writer filters its rows.
   cv::imwrite((dir / "filtered.png").string(), labels, {cv::IMWRITE_PNG_COMPRESSION, 0});
-  EXPECT_FALSE(read_stored_png(dir / "filtered.png").has_value());
+  EXPECT_FALSE(stored_png_of(dir / "filtered.png").has_value());
   EXPECT_EQ(cv::norm(read_label_image(dir / "filtered.png"), labels, cv::NORM_INF), 0.0);
   test::write_file(dir / "text.png", "not an image at all, but long enough to look at");
-  EXPECT_FALSE(read_stored_png(dir / "text.png").has_value());
+  EXPECT_FALSE(stored_png_of(dir / "text.png").has_value());
 }
 
 TEST(StoredPng, CorruptFilesAreErrorsNamingTheFile) {
