@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <array>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -36,11 +37,17 @@ TEST(Images, ChecksSizeAndBitDepth) {
             std::string::npos);
 }
 
+// Noise images of the three kinds write_png stores: grey, colour (BGR), 16-bit depth.
+std::array<cv::Mat, 3> noise_images(int rows, int cols, std::uint64_t seed) {
+  cv::RNG rng(seed);
+  std::array<cv::Mat, 3> images{cv::Mat(rows, cols, CV_8UC1), cv::Mat(rows, cols, CV_8UC3), cv::Mat(rows, cols, CV_16UC1)};
+  for (cv::Mat& m : images) rng.fill(m, cv::RNG::UNIFORM, 0, m.depth() == CV_16U ? 65536 : 256);
+  return images;
+}
+
 TEST(Images, UncompressedPngsRoundTripExactly) {
   const auto dir = test::scratch_dir("images_stored");
-  cv::RNG rng(3);
-  cv::Mat grey(37, 53, CV_8UC1), colour(37, 53, CV_8UC3), depth(37, 53, CV_16UC1);
-  for (cv::Mat* m : {&grey, &colour, &depth}) rng.fill(*m, cv::RNG::UNIFORM, 0, m->depth() == CV_16U ? 65536 : 256);
+  const auto [grey, colour, depth] = noise_images(37, 53, 3);
   for (const cv::Mat& image : {grey, colour, depth}) {
     write_png(dir / "stored.png", image, PngCompression::none);
     const cv::Mat back = cv::imread((dir / "stored.png").string(), cv::IMREAD_UNCHANGED);
@@ -62,13 +69,11 @@ std::optional<cv::Mat> stored_png_of(const std::filesystem::path& path) {
   return decode_stored_png(bytes, path);
 }
 
-// 300x200 RGB is 180 kB: several stored blocks (64 kB at most each) spread over many
-// IDAT chunks, whose boundaries fall inside block headers and rows.
+// 300x200 depth is 120 kB: 4 stored blocks spread over 15 IDAT chunks, which the reader
+// follows across the chunk boundaries.
 TEST(StoredPng, ReadsWhatWritePngStoresAsOpenCvDoes) {
   const auto dir = test::scratch_dir("stored_png");
-  cv::RNG rng(5);
-  cv::Mat grey(200, 300, CV_8UC1), colour(200, 300, CV_8UC3), depth(200, 300, CV_16UC1);
-  for (cv::Mat* m : {&grey, &colour, &depth}) rng.fill(*m, cv::RNG::UNIFORM, 0, m->depth() == CV_16U ? 65536 : 256);
+  const auto [grey, colour, depth] = noise_images(200, 300, 5);
   for (const cv::Mat& image : {grey, colour, depth}) {
     write_png(dir / "stored.png", image, PngCompression::none);
     const std::optional<cv::Mat> read = stored_png_of(dir / "stored.png");
