@@ -99,7 +99,6 @@ std::optional<cv::Mat> decode_stored_png(std::span<const unsigned char> bytes, c
   // byte-aligned since every block before is stored) up to the final one, then Adler-32.
   const std::size_t channels = colour_type == 2 ? 3 : 1, sample_bytes = static_cast<std::size_t>(bit_depth / 8);
   const std::size_t row_bytes = width * channels * sample_bytes, total = (row_bytes + 1) * height;
-  rows.resize(total);
   ChunkedStream stream(std::move(idat));
   unsigned char header[5];
   if (!stream.read(header, 2)) throw corrupt("truncated image data");
@@ -110,6 +109,10 @@ std::optional<cv::Mat> decode_stored_png(std::span<const unsigned char> bytes, c
   for (bool final_block = false; !final_block;) {
     if (!stream.read(header, 1)) throw corrupt("truncated image data");
     if ((header[0] & 0x06) != 0) return std::nullopt;  // a compressed block: not this kind of PNG
+    // Stored blocks hold every byte of the rows, so the file must be larger than them
+    // (checked before a forged size could allocate gigabytes).
+    if (filled == 0 && total > bytes.size()) throw corrupt("truncated image data");
+    if (filled == 0) rows.resize(total);
     final_block = (header[0] & 0x01) != 0;
     if (!stream.read(header + 1, 4)) throw corrupt("truncated image data");
     const std::uint32_t length = header[1] | (header[2] << 8), complement = header[3] | (header[4] << 8);
@@ -121,7 +124,7 @@ std::optional<cv::Mat> decode_stored_png(std::span<const unsigned char> bytes, c
   if (filled != total) throw corrupt("less image data than the header says");
   unsigned char adler[4];
   if (!stream.read(adler, 4)) throw corrupt("truncated image data");
-  if (static_cast<std::uint32_t>(adler32(1, rows.data(), static_cast<uInt>(total))) != big_endian_32(adler)) {
+  if (static_cast<std::uint32_t>(adler32_z(1, rows.data(), total)) != big_endian_32(adler)) {
     throw corrupt("image data checksum mismatch");
   }
 

@@ -7,6 +7,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <zlib.h>
 
 #include "core/error.h"
 #include "io/images.h"
@@ -119,6 +120,15 @@ TEST(StoredPng, CorruptFilesAreErrorsNamingTheFile) {
   flipped[bytes.size() / 2] = static_cast<char>(flipped[bytes.size() / 2] ^ 0x10);  // one sample's bit
   test::write_file(dir / "flipped.png", flipped);
   EXPECT_NE(test::input_error_of([&] { read_depth_image(dir / "flipped.png"); }).find("flipped.png: corrupt PNG: image data checksum"),
+            std::string::npos);
+  // A header claiming 60000 x 60000 pixels (CRC fixed up): truncated, not a 7 GB buffer.
+  std::string forged = bytes;
+  const unsigned char huge[8] = {0, 0, 0xEA, 0x60, 0, 0, 0xEA, 0x60};
+  std::copy(huge, huge + 8, forged.begin() + 16);
+  const auto crc = static_cast<std::uint32_t>(crc32(0, reinterpret_cast<const unsigned char*>(forged.data()) + 12, 17));
+  for (int b = 0; b < 4; ++b) forged[29 + b] = static_cast<char>((crc >> (24 - 8 * b)) & 0xFF);
+  test::write_file(dir / "forged.png", forged);
+  EXPECT_NE(test::input_error_of([&] { read_depth_image(dir / "forged.png"); }).find("forged.png: corrupt PNG: truncated"),
             std::string::npos);
   test::write_file(dir / "truncated.png", bytes.substr(0, bytes.size() / 2));
   EXPECT_NE(test::input_error_of([&] { read_depth_image(dir / "truncated.png"); }).find("truncated.png: corrupt PNG: truncated"),
