@@ -1,12 +1,12 @@
 #include "io/stored_png.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <span>
 #include <vector>
 
-#include <fmt/format.h>
 #include <zlib.h>
 
 #include "core/error.h"
