@@ -5,4 +5,5 @@ target_compile_options(orslam_warnings INTERFACE
   -Woverloaded-virtual -Wimplicit-fallthrough
   -Wno-maybe-uninitialized)
 add_library(orslam_optimize INTERFACE)
-target_compile_options(orslam_optimize INTERFACE $<$<CONFIG:Release>:-O3 -march=x86-64-v2>)
+# -fno-math-errno: no code reads errno after a math call; it lets sqrt vectorize (kNN sums).
+target_compile_options(orslam_optimize INTERFACE $<$<CONFIG:Release>:-O3 -march=x86-64-v2 -fno-math-errno>)

@@ -92,15 +92,14 @@ FusionResult fuse_clouds(const std::vector<CameraCloud>& clouds, const FusionOpt
   recon::Normals normals(centroids.size(), Eigen::Vector3f::UnitZ());
   const bool want_normals = options.label_evidence.enabled && !views.empty();
   const auto normal_k = static_cast<std::size_t>(options.normal_k);
-  recon::for_each_knn(
-      centroids, static_cast<std::size_t>(options.outlier_removal.k),
-      [&](std::uint32_t i, std::span<const std::uint32_t> neighbours, std::span<const float> d2) {
-        mean_distances[i] = recon::mean_neighbour_distance(d2);
-        if (want_normals && neighbours.size() >= 2) {
-          normals[i] = recon::neighbourhood_normal(centroids, i, neighbours.first(std::min(normal_k, neighbours.size())));
+  recon::for_each_knn_summary(
+      centroids, static_cast<std::size_t>(options.outlier_removal.k), want_normals ? normal_k : 0,
+      [&](std::uint32_t i, const recon::KnnSummary& neighbourhood) {
+        mean_distances[i] = recon::mean_neighbour_distance(neighbourhood);
+        if (want_normals && neighbourhood.nearest.size() >= 2) {
+          normals[i] = recon::neighbourhood_normal(centroids, i, neighbourhood.nearest);
         }
-      },
-      nullptr, nullptr, 0.0f, want_normals ? normal_k : 0);
+      });
   const recon::OutlierRemovalResult outliers =
       recon::classify_outliers(std::move(mean_distances), options.outlier_removal.std_ratio);
   result.points = recon::select(centroids, outliers.inlier);

@@ -102,31 +102,14 @@ class NearestSelector {
 
   // Writes k ids and squared distances to out_id, out_d2 (n >= k).
   void select(const float* d2, const std::uint32_t* id, std::size_t n, float limit, std::uint32_t* out_id, float* out_d2) {
-    const float scale = static_cast<float>(kBins) / limit;
-    bins_.resize(n);
-    std::array<std::uint32_t, kBins> histogram{};
-    for (std::size_t q = 0; q < n; ++q) {
-      const int b = std::min(kBins - 1, static_cast<int>(d2[q] * scale));
-      bins_[q] = static_cast<std::uint8_t>(b);
-      ++histogram[static_cast<std::size_t>(b)];
-    }
-    int kth_bin = kBins - 1, first_bin = -1;  // the bins of the k-th and the first-th distance
-    std::size_t below = 0, below_first = 0;
-    for (int b = 0; b < kBins; ++b) {
-      const std::size_t here = histogram[static_cast<std::size_t>(b)];
-      if (first_bin < 0 && first_ > 0 && below + here >= first_) first_bin = b, below_first = below;
-      if (below + here >= k_) {
-        kth_bin = b;
-        break;
-      }
-      below += here;
-    }
+    const Bins bins = count_bins(d2, n, limit);
+    const int kth_bin = bins.kth, first_bin = bins.first;
     // Three groups in place: bins before first_bin (all among the first), first_bin's
     // (partially sorted: its nearest complete them, the rest follow), then the bins up
     // to the k-th's (whose bin is partially sorted as well).
     const bool split = first_bin >= 0 && first_bin < kth_bin;
     const int front_limit = split ? first_bin : kth_bin;
-    std::size_t front = 0, back = split ? below_first + histogram[static_cast<std::size_t>(first_bin)] : 0;
+    std::size_t front = 0, back = split ? bins.below_first + bins.histogram[static_cast<std::size_t>(first_bin)] : 0;
     partial_.clear();
     nearest_.clear();
     for (std::size_t q = 0; q < n; ++q) {
@@ -159,23 +142,157 @@ class NearestSelector {
     }
   }
 
+  // The same selection reduced to what the k = 100 users need (KnnSummary): no list of
+  // k ids is built. The distances below the k-th's bin are summed in one branch-free
+  // pass, and one more pass picks out the few candidates still to be sorted.
+  KnnSummary summarize(const float* d2, const std::uint32_t* id, std::size_t n, float limit) {
+    const Bins bins = count_bins(d2, n, limit);
+    // d2 * scale < kth_bin is exactly "in a bin before the k-th's" (bins truncate d2 * scale).
+    const float scale = static_cast<float>(kBins) / limit, edge = static_cast<float>(bins.kth);
+    constexpr std::size_t kLanes = 8;  // independent sums, so the compiler vectorizes the loop
+    std::array<float, kLanes> lanes{};
+    std::size_t q = 0;
+    for (; q + kLanes <= n; q += kLanes) {
+      for (std::size_t l = 0; l < kLanes; ++l) lanes[l] += d2[q + l] * scale < edge ? std::sqrt(d2[q + l]) : 0.0f;
+    }
+    for (; q < n; ++q) lanes[0] += d2[q] * scale < edge ? std::sqrt(d2[q]) : 0.0f;
+    double sum = 0.0;
+    for (float lane : lanes) sum += lane;
+
+    // Without branches: the ids before the first-th's bin, the entries of its bin (when it
+    // lies before the k-th's) and of the k-th's bin.
+    const bool split = bins.first >= 0 && bins.first < bins.kth;
+    const int first_bin = split ? bins.first : bins.kth;  // the nearest come from bins before it, then from it
+    nearest_ids_.resize(n + 1);
+    nearest_.resize(n + 1);
+    partial_.resize(n + 1);
+    std::size_t near_count = 0, first_count = 0, kth_count = 0;
+    for (q = 0; q < n; ++q) {
+      const int b = bins_[q];
+      nearest_ids_[near_count] = id[q];
+      near_count += b < first_bin ? 1 : 0;
+      nearest_[first_count] = {d2[q], id[q]};
+      first_count += split && b == first_bin ? 1 : 0;
+      partial_[kth_count] = {d2[q], id[q]};
+      kth_count += b == bins.kth ? 1 : 0;
+    }
+    const std::size_t need = k_ - bins.below;  // >= 1: the k-th's bin holds the k-th
+    const auto kth_entries = partial_.begin();
+    std::nth_element(kth_entries, kth_entries + static_cast<std::ptrdiff_t>(need - 1), kth_entries + static_cast<std::ptrdiff_t>(kth_count));
+    const float farthest = partial_[need - 1].first;
+    for (std::size_t e = 0; e < need; ++e) sum += std::sqrt(partial_[e].first);
+    if (first_ > 0) {
+      // The nearest still missing come from first_bin: its own entries, or the k-th's chosen ones.
+      const auto from = split ? nearest_.begin() : kth_entries;
+      const std::size_t available = split ? first_count : need, take = first_ - near_count;
+      std::nth_element(from, from + static_cast<std::ptrdiff_t>(take - 1), from + static_cast<std::ptrdiff_t>(available));
+      for (std::size_t e = 0; e < take; ++e) nearest_ids_[near_count++] = from[static_cast<std::ptrdiff_t>(e)].second;
+    }
+    return {.count = k_, .distance_sum = sum, .farthest_squared = farthest,
+            .nearest = std::span<const std::uint32_t>(nearest_ids_.data(), first_)};
+  }
+
  private:
+  struct Bins {
+    std::array<std::uint32_t, kBins> histogram{};
+    int kth = kBins - 1, first = -1;  // the bins of the k-th and the first-th distance (-1: first = 0)
+    std::size_t below = 0, below_first = 0;  // candidates in the bins before them
+  };
+
+  // Fills bins_ (one bin per candidate) and finds the bins of the k-th and first-th distance.
+  Bins count_bins(const float* d2, std::size_t n, float limit) {
+    Bins bins;
+    const float scale = static_cast<float>(kBins) / limit;
+    bins_.resize(n);
+    for (std::size_t q = 0; q < n; ++q) {
+      const int b = std::min(kBins - 1, static_cast<int>(d2[q] * scale));
+      bins_[q] = static_cast<std::uint8_t>(b);
+      ++bins.histogram[static_cast<std::size_t>(b)];
+    }
+    std::size_t below = 0;
+    for (int b = 0; b < kBins; ++b) {
+      const std::size_t here = bins.histogram[static_cast<std::size_t>(b)];
+      if (bins.first < 0 && first_ > 0 && below + here >= first_) bins.first = b, bins.below_first = below;
+      if (below + here >= k_) {
+        bins.kth = b;
+        break;
+      }
+      below += here;
+    }
+    bins.below = below;
+    return bins;
+  }
+
   std::size_t k_, first_;
   std::vector<std::uint8_t> bins_;
+  std::vector<std::uint32_t> nearest_ids_;
   std::vector<std::pair<float, std::uint32_t>> partial_, nearest_;
 };
 
-}  // namespace
+// One cell's points: a run of positions in grid order.
+struct Run {
+  std::uint32_t begin, end;
+};
 
-void for_each_knn(const Points& points, std::size_t k, const KnnVisitor& visit, const std::vector<std::uint8_t>* only,
-                  const TreeProvider& tree, float typical_kth, std::size_t nearest_first) {
+// The candidates of a cell's block in coordinate arrays, with where the cell's own points
+// (the run starting at home_begin) start among them.
+struct Candidates {
+  std::vector<float> x, y, z;
+  std::vector<std::uint32_t> id;
+  std::size_t self = 0;
+
+  void clear() { x.clear(), y.clear(), z.clear(), id.clear(), self = 0; }
+  // Appends every point of the runs.
+  void append(const Grid& grid, std::span<const Run> runs, std::uint32_t home_begin) {
+    for (const Run& run : runs) {
+      if (run.begin == home_begin) self = id.size();
+      x.insert(x.end(), grid.xs.begin() + run.begin, grid.xs.begin() + run.end);
+      y.insert(y.end(), grid.ys.begin() + run.begin, grid.ys.begin() + run.end);
+      z.insert(z.end(), grid.zs.begin() + run.begin, grid.zs.begin() + run.end);
+      id.insert(id.end(), grid.order.begin() + run.begin, grid.order.begin() + run.end);
+    }
+  }
+  // Replaces the candidates by the points of the runs within `radius` of the box [low,
+  // high], in order (compacted without branches). The box's own points lie in it.
+  void assign_within_of_box(const Grid& grid, std::span<const Run> runs, std::uint32_t home_begin, const Eigen::Vector3f& low,
+                            const Eigen::Vector3f& high, float radius) {
+    std::size_t total = 0;
+    for (const Run& run : runs) total += run.end - run.begin;
+    x.resize(total), y.resize(total), z.resize(total), id.resize(total);
+    const float limit = radius * radius;
+    std::size_t kept = 0;
+    for (const Run& run : runs) {
+      if (run.begin == home_begin) self = kept;
+      for (std::uint32_t j = run.begin; j < run.end; ++j) {
+        const float px = grid.xs[j], py = grid.ys[j], pz = grid.zs[j];
+        const float ex = std::max(0.0f, std::max(low.x() - px, px - high.x()));
+        const float ey = std::max(0.0f, std::max(low.y() - py, py - high.y()));
+        const float ez = std::max(0.0f, std::max(low.z() - pz, pz - high.z()));
+        x[kept] = px, y[kept] = py, z[kept] = pz, id[kept] = grid.order[j];
+        kept += ex * ex + ey * ey + ez * ez < limit ? 1 : 0;
+      }
+    }
+    x.resize(kept), y.resize(kept), z.resize(kept), id.resize(kept);
+  }
+};
+
+// The grid search behind both entry points. make_output(k_eff, first) makes what a
+// worker thread does with a point's neighbours, an object with
+//   from_candidates(point, d2, ids, n, limit): n >= k candidates, all d2 < limit, every
+//     point nearer than sqrt(limit) among them;
+//   from_sorted(point, ids, d2): the k-d tree's neighbours, nearest first;
+//   none(point): a point with no neighbours (a cloud of one).
+template <class MakeOutput>
+void search(const Points& points, std::size_t k, std::size_t nearest_first, const std::vector<std::uint8_t>* only,
+            const TreeProvider& tree, float typical_kth, const MakeOutput& make_output) {
   const std::size_t n = points.size();
   const auto wanted = [&](std::size_t i) { return only == nullptr || (*only)[i] != 0; };
   const std::size_t k_eff = n == 0 ? 0 : std::min(k, n - 1);
-  const std::size_t first = nearest_first < k_eff ? nearest_first : 0;  // 0: no order needed
+  const std::size_t first = std::min(nearest_first, k_eff);
   if (k_eff == 0) {
+    auto output = make_output(0, 0);
     for (std::size_t i = 0; i < n; ++i) {
-      if (wanted(i)) visit(static_cast<std::uint32_t>(i), {}, {});
+      if (wanted(i)) output.none(static_cast<std::uint32_t>(i));
     }
     return;
   }
@@ -192,84 +309,87 @@ void for_each_knn(const Points& points, std::size_t k, const KnnVisitor& visit, 
   std::vector<std::uint32_t> tree_pending;  // positions in grid order
 
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, grid.cells.size(), 8), [&](const tbb::blocked_range<std::size_t>& range) {
-    std::vector<float> cx, cy, cz, d2, inside_d2;
-    std::vector<std::uint32_t> cid, inside_id, pending, neighbours(k_eff + 1);
-    std::vector<float> neighbour_d2(k_eff + 1);
-    NearestSelector selector(k_eff, first);
+    Candidates block, near;
+    std::vector<Run> runs;
+    std::vector<float> d2, inside_d2;
+    std::vector<std::uint32_t> inside_id, pending;
+    auto output = make_output(k_eff, first);
     for (std::size_t c = range.begin(); c != range.end(); ++c) {
       bool any = false;
       for (std::uint32_t j = grid.begin[c]; j < grid.begin[c + 1]; ++j) any = any || wanted(grid.order[j]);
       if (!any) continue;
-      cx.clear(), cy.clear(), cz.clear(), cid.clear();
-      std::size_t self_offset = 0;  // where this cell's own points start among the candidates
+      runs.clear();
       const Eigen::Vector3i& home = grid.cells[c];
-      // Appends the candidates of the cells at Chebyshev distance `from`..`to` from home.
+      // Appends the runs of the cells at Chebyshev distance `from`..`to` from home.
       const auto add_cells = [&](int from, int to) {
         for (int dx = -to; dx <= to; ++dx) {
           for (int dy = -to; dy <= to; ++dy) {
             for (int dz = -to; dz <= to; ++dz) {
               if (std::max({std::abs(dx), std::abs(dy), std::abs(dz)}) < from) continue;
               const std::uint32_t other = grid.index.find(pack_voxel(home + Eigen::Vector3i(dx, dy, dz)));
-              if (other == VoxelIndex::kNone) continue;
-              if (other == c) self_offset = cid.size();
-              for (std::uint32_t j = grid.begin[other]; j < grid.begin[other + 1]; ++j) {
-                cx.push_back(grid.xs[j]), cy.push_back(grid.ys[j]), cz.push_back(grid.zs[j]);
-                cid.push_back(grid.order[j]);
-              }
+              if (other != VoxelIndex::kNone) runs.push_back({grid.begin[other], grid.begin[other + 1]});
             }
           }
         }
       };
-      // Finds point j's k nearest among the candidates of the block `reach` cells around
-      // home and visits it; false when its k-th neighbour may lie outside the block.
-      const auto solve = [&](std::uint32_t j, int reach) {
-        const std::size_t m = cid.size();
+      // The whole block's candidates, copied only for the points that need them.
+      bool block_copied = false;
+      const auto whole_block = [&]() -> const Candidates& {
+        if (!block_copied) block.clear(), block.append(grid, runs, grid.begin[c]), block_copied = true;
+        return block;
+      };
+      // Point j's k nearest among the candidates within `radius` of it, when there are k;
+      // false otherwise. Exact when every point within the radius is a candidate.
+      const auto solve_within = [&](const Candidates& candidates, std::uint32_t j, float radius) {
+        const std::size_t m = candidates.id.size();
         d2.resize(m);
         inside_d2.resize(m + 1);
         inside_id.resize(m + 1);
         const float px = grid.xs[j], py = grid.ys[j], pz = grid.zs[j];
         for (std::size_t q = 0; q < m; ++q) {
-          const float ex = cx[q] - px, ey = cy[q] - py, ez = cz[q] - pz;
+          const float ex = candidates.x[q] - px, ey = candidates.y[q] - py, ez = candidates.z[q] - pz;
           d2[q] = ex * ex + ey * ey + ez * ez;
         }
-        // Every point outside the block is at least `coverage` away from this point.
-        const Eigen::Vector3f p(px, py, pz);
-        const Eigen::Vector3f low = (home.array() - reach).cast<float>() * grid.cell_size;
-        const Eigen::Vector3f high = (home.array() + reach + 1).cast<float>() * grid.cell_size;
-        const float coverage = std::min((p - low).minCoeff(), (high - p).minCoeff());
-        d2[self_offset + (j - grid.begin[c])] = std::numeric_limits<float>::infinity();
-        // The candidates within a radius, compacted without branches.
-        const auto gather_within = [&](float radius) {
-          const float limit = radius * radius;
-          std::size_t inside = 0;
-          for (std::size_t q = 0; q < m; ++q) {
-            inside_d2[inside] = d2[q], inside_id[inside] = cid[q];
-            inside += d2[q] < limit ? 1 : 0;
-          }
-          return inside;
-        };
-        // Every point within the radius is a candidate, so the k nearest among those inside
-        // it are exact once there are k. Most k-th distances lie near the typical one: the
-        // near radius holds about half of the coverage sphere's candidates.
-        float radius = std::min(coverage, near_radius);
-        std::size_t inside = gather_within(radius);
-        if (inside < k_eff && radius < coverage) inside = gather_within(radius = coverage);
+        d2[candidates.self + (j - grid.begin[c])] = std::numeric_limits<float>::infinity();
+        // The candidates within the radius, compacted without branches.
+        const float limit = radius * radius;
+        std::size_t inside = 0;
+        for (std::size_t q = 0; q < m; ++q) {
+          inside_d2[inside] = d2[q], inside_id[inside] = candidates.id[q];
+          inside += d2[q] < limit ? 1 : 0;
+        }
         if (inside < k_eff) return false;
-        selector.select(inside_d2.data(), inside_id.data(), inside, radius * radius, neighbours.data(), neighbour_d2.data());
-        visit(grid.order[j], std::span<const std::uint32_t>(neighbours.data(), k_eff),
-              std::span<const float>(neighbour_d2.data(), k_eff));
+        output.from_candidates(grid.order[j], inside_d2.data(), inside_id.data(), inside, limit);
         return true;
       };
+      // Every point outside the block `reach` cells around home is at least this far from j.
+      const auto coverage = [&](std::uint32_t j, int reach) {
+        const Eigen::Vector3f p(grid.xs[j], grid.ys[j], grid.zs[j]);
+        const Eigen::Vector3f low = (home.array() - reach).cast<float>() * grid.cell_size;
+        const Eigen::Vector3f high = (home.array() + reach + 1).cast<float>() * grid.cell_size;
+        return std::min((p - low).minCoeff(), (high - p).minCoeff());
+      };
       add_cells(0, shape.reach);
+      // Most k-th distances lie near the typical one, so each point first looks within the
+      // near radius (inside the block's coverage), among the candidates that lie within it
+      // of the home cell: about 70% of the block's on a surface.
+      const Eigen::Vector3f cell_low = home.cast<float>() * grid.cell_size;
+      near.assign_within_of_box(grid, runs, grid.begin[c], cell_low, cell_low + Eigen::Vector3f::Constant(grid.cell_size), near_radius);
       pending.clear();
       for (std::uint32_t j = grid.begin[c]; j < grid.begin[c + 1]; ++j) {
-        if (wanted(grid.order[j]) && !solve(j, shape.reach)) pending.push_back(j);
+        if (!wanted(grid.order[j])) continue;
+        const float covered = coverage(j, shape.reach);
+        const bool solved = (near_radius < covered && solve_within(near, j, near_radius)) || solve_within(whole_block(), j, covered);
+        if (!solved) pending.push_back(j);
       }
       // Points near the cloud's edges reach further: the cell's block grows ring by ring
       // for them (still one candidate list for the cell) before the k-d tree takes over.
       for (int reach = shape.reach + 1; reach <= shape.max_reach && !pending.empty(); ++reach) {
+        whole_block();
+        const std::size_t old_runs = runs.size();
         add_cells(reach, reach);
-        std::erase_if(pending, [&](std::uint32_t j) { return solve(j, reach); });
+        block.append(grid, std::span<const Run>(runs).subspan(old_runs), grid.begin[c]);
+        std::erase_if(pending, [&](std::uint32_t j) { return solve_within(block, j, coverage(j, reach)); });
       }
       if (!pending.empty()) {
         std::lock_guard lock(pending_mutex);
@@ -281,10 +401,10 @@ void for_each_knn(const Points& points, std::size_t k, const KnnVisitor& visit, 
   std::unique_ptr<KdTree> own_tree;
   const KdTree& kd = tree ? tree() : *(own_tree = std::make_unique<KdTree>(points));
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tree_pending.size(), 16), [&](const tbb::blocked_range<std::size_t>& range) {
+    auto output = make_output(k_eff, first);
     std::vector<std::uint32_t> neighbours(k_eff + 1);
     std::vector<float> neighbour_d2(k_eff + 1);
     for (std::size_t t = range.begin(); t != range.end(); ++t) {
-      // The tree's neighbours come sorted by distance: nearest_first holds as well.
       const std::uint32_t j = tree_pending[t], id = grid.order[j];
       const Eigen::Vector3f p(grid.xs[j], grid.ys[j], grid.zs[j]);
       const std::size_t found = kd.knn(p, k_eff + 1, neighbours.data(), neighbour_d2.data());
@@ -292,9 +412,65 @@ void for_each_knn(const Points& points, std::size_t k, const KnnVisitor& visit, 
       for (std::size_t q = 0; q < found && count < k_eff; ++q) {
         if (neighbours[q] != id) neighbours[count] = neighbours[q], neighbour_d2[count++] = neighbour_d2[q];
       }
-      visit(id, std::span<const std::uint32_t>(neighbours.data(), count), std::span<const float>(neighbour_d2.data(), count));
+      output.from_sorted(id, std::span<const std::uint32_t>(neighbours.data(), count),
+                         std::span<const float>(neighbour_d2.data(), count));
     }
   });
+}
+
+// Full lists: the visitor gets the k ids and squared distances.
+class ListOutput {
+ public:
+  ListOutput(const KnnVisitor& visit, std::size_t k, std::size_t first)
+      : visit_(visit), k_(k), selector_(k, first < k ? first : 0), ids_(k + 1), d2_(k + 1) {}  // all k: no order needed
+  void from_candidates(std::uint32_t point, const float* d2, const std::uint32_t* ids, std::size_t n, float limit) {
+    selector_.select(d2, ids, n, limit, ids_.data(), d2_.data());
+    visit_(point, std::span<const std::uint32_t>(ids_.data(), k_), std::span<const float>(d2_.data(), k_));
+  }
+  // The tree's neighbours come sorted by distance: nearest_first holds as well.
+  void from_sorted(std::uint32_t point, std::span<const std::uint32_t> ids, std::span<const float> d2) { visit_(point, ids, d2); }
+  void none(std::uint32_t point) { visit_(point, {}, {}); }
+
+ private:
+  const KnnVisitor& visit_;
+  std::size_t k_;
+  NearestSelector selector_;
+  std::vector<std::uint32_t> ids_;
+  std::vector<float> d2_;
+};
+
+class SummaryOutput {
+ public:
+  SummaryOutput(const KnnSummaryVisitor& visit, std::size_t k, std::size_t first) : visit_(visit), first_(first), selector_(k, first) {}
+  void from_candidates(std::uint32_t point, const float* d2, const std::uint32_t* ids, std::size_t n, float limit) {
+    visit_(point, selector_.summarize(d2, ids, n, limit));
+  }
+  void from_sorted(std::uint32_t point, std::span<const std::uint32_t> ids, std::span<const float> d2) {
+    KnnSummary summary{.count = ids.size(), .farthest_squared = d2.empty() ? 0.0f : d2.back(),
+                       .nearest = ids.first(std::min(first_, ids.size()))};
+    for (float v : d2) summary.distance_sum += std::sqrt(v);
+    visit_(point, summary);
+  }
+  void none(std::uint32_t point) { visit_(point, KnnSummary{}); }
+
+ private:
+  const KnnSummaryVisitor& visit_;
+  std::size_t first_;
+  NearestSelector selector_;
+};
+
+}  // namespace
+
+void for_each_knn(const Points& points, std::size_t k, const KnnVisitor& visit, const std::vector<std::uint8_t>* only,
+                  const TreeProvider& tree, float typical_kth, std::size_t nearest_first) {
+  search(points, k, nearest_first, only, tree, typical_kth,
+                     [&](std::size_t k_eff, std::size_t first) { return ListOutput(visit, k_eff, first); });
+}
+
+void for_each_knn_summary(const Points& points, std::size_t k, std::size_t nearest_first, const KnnSummaryVisitor& visit,
+                          const std::vector<std::uint8_t>* only, const TreeProvider& tree, float typical_kth) {
+  search(points, k, nearest_first, only, tree, typical_kth,
+                        [&](std::size_t k_eff, std::size_t first) { return SummaryOutput(visit, k_eff, first); });
 }
 
 }  // namespace orslam::recon

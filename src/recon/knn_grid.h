@@ -6,7 +6,8 @@
 // cells twice as large and the 3x3x3 block), and a point's result is exact when its
 // k-th distance lies inside the block it searched.
 // Each point selects among the candidates within 1.25 typical k-th distances first
-// (about half of those the block guarantees), widening only when fewer than k lie there.
+// (about half of those the block guarantees), widening only when fewer than k lie there;
+// the cell's candidates within that radius of the cell are picked out once for all its points.
 // Points whose k-th neighbour may lie outside the block (edges and corners of a
 // surface) grow their cell's block ring by ring, up to 9x9x9 (5x5x5) cells; only the few
 // beyond that (sparse outliers) go to a k-d tree. Several times faster than one
@@ -41,5 +42,20 @@ using TreeProvider = std::function<const KdTree&()>;
 void for_each_knn(const Points& points, std::size_t k, const KnnVisitor& visit,
                   const std::vector<std::uint8_t>* only = nullptr, const TreeProvider& tree = {},
                   float typical_kth = 0.0f, std::size_t nearest_first = 0);
+
+// What the outlier removal and the normals need of a k = 100 neighbourhood, without
+// the list of k ids (selecting that list costs more than the rest of the search).
+struct KnnSummary {
+  std::size_t count = 0;          // neighbours summarized: k, fewer only when the cloud has fewer others
+  double distance_sum = 0.0;      // the sum of their distances
+  float farthest_squared = 0.0f;  // the largest of their squared distances (the k-th's)
+  std::span<const std::uint32_t> nearest;  // the nearest_first nearest, in no particular order
+};
+using KnnSummaryVisitor = std::function<void(std::uint32_t point, const KnnSummary& summary)>;
+
+// The same search as for_each_knn, visiting each point with its neighbourhood's summary.
+void for_each_knn_summary(const Points& points, std::size_t k, std::size_t nearest_first, const KnnSummaryVisitor& visit,
+                          const std::vector<std::uint8_t>* only = nullptr, const TreeProvider& tree = {},
+                          float typical_kth = 0.0f);
 
 }  // namespace orslam::recon

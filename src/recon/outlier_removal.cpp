@@ -16,11 +16,9 @@ void OutlierRemovalOptions::validate() const {
   }
 }
 
-float mean_neighbour_distance(std::span<const float> squared_distances) {
-  if (squared_distances.empty()) return 0.0f;
-  double sum = 0.0;
-  for (float d2 : squared_distances) sum += std::sqrt(d2);
-  return static_cast<float>(sum / static_cast<double>(squared_distances.size()));
+float mean_neighbour_distance(const KnnSummary& neighbourhood) {
+  if (neighbourhood.count == 0) return 0.0f;
+  return static_cast<float>(neighbourhood.distance_sum / static_cast<double>(neighbourhood.count));
 }
 
 OutlierRemovalResult classify_outliers(std::vector<float> mean_distances, double std_ratio) {
@@ -46,10 +44,9 @@ OutlierRemovalResult classify_outliers(std::vector<float> mean_distances, double
 OutlierRemovalResult statistical_outliers(const Points& points, const OutlierRemovalOptions& options) {
   options.validate();
   std::vector<float> mean_distances(points.size(), 0.0f);
-  for_each_knn(points, static_cast<std::size_t>(options.k),
-               [&](std::uint32_t i, std::span<const std::uint32_t>, std::span<const float> squared_distances) {
-                 mean_distances[i] = mean_neighbour_distance(squared_distances);
-               });
+  for_each_knn_summary(points, static_cast<std::size_t>(options.k), 0, [&](std::uint32_t i, const KnnSummary& neighbourhood) {
+    mean_distances[i] = mean_neighbour_distance(neighbourhood);
+  });
   return classify_outliers(std::move(mean_distances), options.std_ratio);
 }
 

@@ -4,9 +4,9 @@
 // point i to its k nearest other points; threshold = mean(d) + std_ratio *
 // stddev(d) (sample deviation, n - 1); point i is an outlier when d_i > threshold.
 #include <cstdint>
-#include <span>
 #include <vector>
 
+#include "recon/knn_grid.h"
 #include "recon/point_cloud.h"
 
 namespace orslam::recon {
@@ -24,8 +24,8 @@ struct OutlierRemovalResult {
   double threshold = 0.0;
 };
 
-// d_i of one point from the squared distances to its k nearest (0 when there are none).
-float mean_neighbour_distance(std::span<const float> squared_distances);
+// d_i of one point from its k nearest's summary (0 when there are none).
+float mean_neighbour_distance(const KnnSummary& neighbourhood);
 
 // mean_distances must hold d_i of every point; returns the inlier flags and threshold.
 OutlierRemovalResult classify_outliers(std::vector<float> mean_distances, double std_ratio);

@@ -299,25 +299,22 @@ KeyframeUpdate SemanticMap::integrate_voxels(const VoxelAccumulator& frame, cons
   normals_.resize(merged.size(), Eigen::Vector3f::UnitZ());
   const auto normal_k = static_cast<std::size_t>(options_.normal_k);
   // k + 1 neighbours: d_i over the nearest k, the (k+1)-th bounds the next changes (dirty_voxels).
-  for_each_knn(
-      merged, static_cast<std::size_t>(options_.outlier_removal.k) + 1,
-      [&](std::uint32_t i, std::span<const std::uint32_t> neighbours, std::span<const float> d2) {
+  for_each_knn_summary(
+      merged, static_cast<std::size_t>(options_.outlier_removal.k) + 1, normal_k,
+      [&](std::uint32_t i, const KnnSummary& neighbourhood) {
         reference_[i] = merged[i];
         drift_[i] = 0.0f;
-        if (neighbours.empty()) return;
-        double sum = 0.0;
-        float farthest = 0.0f;
-        for (float v : d2) sum += std::sqrt(v), farthest = std::max(farthest, v);
-        farthest = std::sqrt(farthest);
+        if (neighbourhood.count == 0) return;
+        const float farthest = std::sqrt(neighbourhood.farthest_squared);
         // The k nearest: all but the farthest, unless the cloud has no more than k others.
-        const bool extra = d2.size() > static_cast<std::size_t>(options_.outlier_removal.k);
-        if (extra) sum -= farthest;
-        mean_distance_[i] = static_cast<float>(sum / static_cast<double>(d2.size() - (extra ? 1 : 0)));
+        const bool extra = neighbourhood.count > static_cast<std::size_t>(options_.outlier_removal.k);
+        const double sum = neighbourhood.distance_sum - (extra ? farthest : 0.0f);
+        mean_distance_[i] = static_cast<float>(sum / static_cast<double>(neighbourhood.count - (extra ? 1 : 0)));
         reach_distance_[i] = farthest;
-        if (neighbours.size() < 2) return;
-        normals_[i] = neighbourhood_normal(merged, i, neighbours.first(std::min(normal_k, neighbours.size())));
+        if (neighbourhood.nearest.size() < 2) return;
+        normals_[i] = neighbourhood_normal(merged, i, neighbourhood.nearest);
       },
-      &dirty, built_tree, typical_reach_, normal_k);
+      &dirty, built_tree, typical_reach_);
   tree_build.wait();
   icp_target_normals_ = normals_;
   for (std::uint8_t d : dirty) update.outlier_recomputed += d;

@@ -200,6 +200,59 @@ TEST(KnnGrid, NearestFirstPutsTheNearestNeighboursAhead) {
   }
 }
 
+// The summary of a neighbourhood against brute force: a voxelized surface (interior,
+// edges, a sparse line for the k-d tree), exact duplicates (ties), and clouds with fewer
+// points than k.
+TEST(KnnGrid, SummaryMatchesBruteForce) {
+  Points surface;
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<float> jitter(-0.003f, 0.003f);
+  for (int i = 0; i < 45; ++i) {
+    for (int j = 0; j < 35; ++j) {
+      surface.emplace_back(0.01f * static_cast<float>(i) + jitter(rng), 0.01f * static_cast<float>(j) + jitter(rng), jitter(rng));
+    }
+  }
+  for (int i = 0; i < 20; ++i) surface.emplace_back(0.5f + 0.03f * static_cast<float>(i), 0.1f, 0.2f);
+  Points duplicates = testing::random_cloud(600, 2, 0.1f);
+  for (int i = 0; i < 40; ++i) duplicates.push_back(duplicates[static_cast<std::size_t>(i)]);
+  const Points clouds[] = {surface, duplicates, testing::random_cloud(5, 3)};
+  for (const Points& points : clouds) {
+    for (const auto& [k, first] : {std::pair<std::size_t, std::size_t>{101, 20}, {100, 0}, {40, 40}, {7, 3}}) {
+      std::vector<KnnSummary> summaries(points.size());
+      std::vector<std::vector<std::uint32_t>> nearest(points.size());
+      std::vector<int> visits(points.size(), 0);
+      for_each_knn_summary(points, k, first, [&](std::uint32_t i, const KnnSummary& summary) {
+        summaries[i] = summary;
+        nearest[i].assign(summary.nearest.begin(), summary.nearest.end());  // the span lives only during the visit
+        ++visits[i];
+      });
+      for (std::size_t i = 0; i < points.size(); ++i) {
+        ASSERT_EQ(visits[i], 1);
+        std::vector<float> d2;
+        for (std::size_t j = 0; j < points.size(); ++j) {
+          if (j != i) d2.push_back((points[j] - points[i]).squaredNorm());
+        }
+        std::sort(d2.begin(), d2.end());
+        const std::size_t count = std::min(k, d2.size());
+        ASSERT_EQ(summaries[i].count, count) << "k " << k << ", point " << i;
+        double expected_sum = 0.0;
+        for (std::size_t q = 0; q < count; ++q) expected_sum += std::sqrt(d2[q]);
+        EXPECT_NEAR(summaries[i].distance_sum, expected_sum, 1e-5 * expected_sum + 1e-9) << "k " << k << ", point " << i;
+        EXPECT_FLOAT_EQ(summaries[i].farthest_squared, d2[count - 1]) << "k " << k << ", point " << i;
+        ASSERT_EQ(nearest[i].size(), std::min(first, count));
+        std::vector<std::uint32_t> unique = nearest[i];
+        std::sort(unique.begin(), unique.end());
+        EXPECT_EQ(std::unique(unique.begin(), unique.end()), unique.end());
+        for (std::uint32_t j : nearest[i]) {
+          ASSERT_NE(j, i);
+          // Among the nearest: no farther than the first-th distance.
+          EXPECT_LE((points[j] - points[i]).squaredNorm(), d2[nearest[i].size() - 1]) << "k " << k << ", point " << i;
+        }
+      }
+    }
+  }
+}
+
 TEST(Normals, PlaneNormalsFaceTheViewpoint) {
   Points points;
   for (int i = 0; i < 40; ++i) {
