@@ -81,6 +81,31 @@ double span_area(const recon::Points& points, const std::vector<std::uint32_t>& 
   return area;
 }
 
+// Extent of the points along one axis, from the outermost slabs (`slab` thick) that
+// hold at least min_fraction of the densest slab's points, and the slab beyond each
+// (the faces' last sliver). The table's faces fill whole slabs; a small blob joined to
+// it (points over the table that the network took for table) adds a few points to each
+// slab it spans and no extent.
+std::pair<double, double> solid_extent(const std::vector<Eigen::Vector3d>& points, int axis, double slab, double min_fraction) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const auto& p : points) lo = std::min(lo, p[axis]), hi = std::max(hi, p[axis]);
+  const auto slab_of = [&](const Eigen::Vector3d& p) { return static_cast<std::size_t>((p[axis] - lo) / slab); };
+  std::vector<std::size_t> count(static_cast<std::size_t>((hi - lo) / slab) + 1, 0);
+  for (const auto& p : points) ++count[slab_of(p)];
+  const double need = min_fraction * static_cast<double>(*std::max_element(count.begin(), count.end()));
+  std::size_t first = 0, last = count.size() - 1;
+  while (static_cast<double>(count[first]) < need) ++first;  // the densest slab stops both scans
+  while (static_cast<double>(count[last]) < need) --last;
+  first = first > 0 ? first - 1 : 0;
+  last = std::min(last + 1, count.size() - 1);
+  double low = std::numeric_limits<double>::infinity(), high = -low;
+  for (const auto& p : points) {
+    const std::size_t at = slab_of(p);
+    if (at >= first && at <= last) low = std::min(low, p[axis]), high = std::max(high, p[axis]);
+  }
+  return {low, high};
+}
+
 }  // namespace
 
 void TableGeometryOptions::validate() const {
@@ -90,6 +115,9 @@ void TableGeometryOptions::validate() const {
   if (up && !(up->norm() > 0.0)) throw ConfigError("the up direction must be non-zero");
   if (min_plane_points < 3) throw ConfigError("min_plane_points must be at least 3");
   if (!(object_gap > 0.0)) throw ConfigError(fmt::format("object_gap = {} must be positive", object_gap));
+  if (!(extent_min_fraction >= 0.0 && extent_min_fraction <= 1.0)) {
+    throw ConfigError(fmt::format("extent_min_fraction = {} must lie in [0, 1]", extent_min_fraction));
+  }
 }
 
 TableGeometry estimate_table_geometry(const recon::Points& cloud, const TableGeometryOptions& options) {
@@ -206,7 +234,7 @@ TableGeometry estimate_table_geometry(const recon::Points& cloud, const TableGeo
 
   // In-plane axes from the PCA of the object's points projected onto the plane (the
   // top may be partly covered, e.g. by a draped patient); extents along the normal
-  // and in the plane from all of them.
+  // and in the plane from all of them, less sparse blobs at the ends (solid_extent).
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (const auto& p : points) mean += p.cast<double>();
   mean /= static_cast<double>(points.size());
@@ -222,13 +250,16 @@ TableGeometry estimate_table_geometry(const recon::Points& cloud, const TableGeo
   const Eigen::Vector2d major = solver2.eigenvectors().col(1);  // largest eigenvalue
   const Eigen::Vector3d x_axis = (major.x() * e1 + major.y() * e2).normalized();
   const Eigen::Vector3d y_axis = best.normal.cross(x_axis);
-  Eigen::Vector3d low = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
-  Eigen::Vector3d high = -low;
+  std::vector<Eigen::Vector3d> local;
+  local.reserve(points.size());
   for (const auto& p : points) {
     const Eigen::Vector3d d = p.cast<double>() - mean;
-    const Eigen::Vector3d q(d.dot(x_axis), d.dot(y_axis), d.dot(best.normal));
-    low = low.cwiseMin(q);
-    high = high.cwiseMax(q);
+    local.emplace_back(d.dot(x_axis), d.dot(y_axis), d.dot(best.normal));
+  }
+  Eigen::Vector3d low, high;
+  for (int axis = 0; axis < 3; ++axis) {
+    const auto [lo, hi] = solid_extent(local, axis, options.plane_threshold, options.extent_min_fraction);
+    low[axis] = lo, high[axis] = hi;
   }
   const Eigen::Vector3d centre = 0.5 * (low + high);
   const Eigen::Vector3d top_centre = mean + centre.x() * x_axis + centre.y() * y_axis;

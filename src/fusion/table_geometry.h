@@ -6,7 +6,7 @@
 // of heights; without: RANSAC; then a least-squares refit on its inliers), an
 // oriented bounding box aligned with the plane (PCA of the object's points projected
 // onto it gives the long axis; extents from all of them, so drapes and a patient on
-// the table count), and the table's pose base_from_table (origin on the top plane
+// the table count, except sparse blobs at the ends: see extent_min_fraction), and the table's pose base_from_table (origin on the top plane
 // above the box centre, z up along the plane normal, x along the long side).
 #include <cstdint>
 #include <optional>
@@ -29,6 +29,11 @@ struct TableGeometryOptions {
   double max_up_angle = 0.17;  // radians (~10 deg)
   std::size_t min_plane_points = 50;
   double object_gap = 0.05;  // metres: points closer than about this belong to one object
+  // The box ends where slabs (plane_threshold thick) along each axis hold fewer than
+  // this fraction of the densest slab's points: 51 points 10-15 cm above the patient
+  // that the network took for table (dynamic, seed 31) stretched the height from 0.67
+  // to 0.82 m.
+  double extent_min_fraction = 0.01;
   void validate() const;
 };
 

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "box_cloud.h"
 #include "core/error.h"
 #include "fusion/table_geometry.h"
@@ -46,6 +48,26 @@ TEST(TableGeometry, StrayPatchesDoNotStretchTheBox) {
   EXPECT_NEAR(table.size.y(), 0.6, 0.02);
   EXPECT_NEAR(table.size.z(), 0.9, 0.02);
   EXPECT_LT(table.base_from_table.translation().head<2>().norm(), 0.01);
+}
+
+// 60 points rising 2-17 cm above the top's edge, each within the object gap of the
+// next (false table labels on something held over the table): part of the table
+// object, but too sparse to extend its box.
+TEST(TableGeometry, SparseBlobsJoinedToTheTableDoNotStretchTheBox) {
+  const unsigned faces = testing::kTop | testing::kMinusX | testing::kPlusX | testing::kMinusY | testing::kPlusY;
+  recon::Points points = recon::transform_points(make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.0, 0.0, 0.9)),
+                                                 testing::box_faces(2.0, 0.6, 0.5, faces, 0.01, 0.002f));
+  for (int i = 0; i < 60; ++i) {
+    const float t = static_cast<float>(i) / 60.0f;
+    points.emplace_back(0.95f + 0.02f * std::sin(20.0f * t), -0.1f + 0.03f * t, 0.92f + 0.15f * t);
+  }
+  TableGeometryOptions options;
+  const TableGeometry table = estimate_table_geometry(points, options);
+  EXPECT_GT(table.size.z(), 0.49);
+  EXPECT_LT(table.size.z(), 0.5 + 0.035);  // at most the slab beyond the top's (and noise)
+  EXPECT_NEAR(table.size.x(), 2.0, 0.02);
+  options.extent_min_fraction = 0.0;  // every point counts
+  EXPECT_NEAR(estimate_table_geometry(points, options).size.z(), 0.67, 0.01);
 }
 
 TEST(TableGeometry, TheTopIsTheBroadestLevelNotTheMostPopulated) {
