@@ -49,11 +49,13 @@ struct KnnSummary {
   std::size_t count = 0;          // neighbours summarized: k, fewer only when the cloud has fewer others
   double distance_sum = 0.0;      // the sum of their distances
   float farthest_squared = 0.0f;  // the largest of their squared distances (the k-th's)
-  std::span<const std::uint32_t> nearest;  // the nearest_first nearest, in no particular order
+  // The min(nearest_first, count) nearest, in no particular order; valid during the visit.
+  std::span<const std::uint32_t> nearest;
 };
 using KnnSummaryVisitor = std::function<void(std::uint32_t point, const KnnSummary& summary)>;
 
-// The same search as for_each_knn, visiting each point with its neighbourhood's summary.
+// The same search as for_each_knn, visiting each point with its neighbourhood's summary
+// (concurrently from several threads).
 void for_each_knn_summary(const Points& points, std::size_t k, std::size_t nearest_first, const KnnSummaryVisitor& visit,
                           const std::vector<std::uint8_t>* only = nullptr, const TreeProvider& tree = {},
                           float typical_kth = 0.0f);
