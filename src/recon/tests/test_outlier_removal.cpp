@@ -110,18 +110,25 @@ TEST(KnnGrid, NeighboursMatchBruteForceWithDuplicatesAndSmallClouds) {
   EXPECT_EQ(visited.load(), 3u);
 }
 
+// A flat patch like a voxelized table top: a 1 cm grid of nx x ny points, each jittered by
+// up to 3 mm on every axis.
+Points voxelized_patch(int nx, int ny, unsigned seed) {
+  Points points;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> jitter(-0.003f, 0.003f);
+  for (int i = 0; i < nx; ++i) {
+    for (int j = 0; j < ny; ++j) {
+      points.emplace_back(0.01f * static_cast<float>(i) + jitter(rng), 0.01f * static_cast<float>(j) + jitter(rng), jitter(rng));
+    }
+  }
+  return points;
+}
+
 // A voxelized surface like the table's: interior points find their k nearest within the
 // first radius, edge and corner points (k-th 1.4-2x farther) need the wider one or the tree.
 // k = 101 searches the fine block, k = 10 (the ICP's source normals) the coarse one.
 TEST(KnnGrid, SurfaceNeighboursMatchBruteForceInsideAndAtTheEdges) {
-  Points points;
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<float> jitter(-0.003f, 0.003f);
-  for (int i = 0; i < 50; ++i) {
-    for (int j = 0; j < 40; ++j) {
-      points.emplace_back(0.01f * static_cast<float>(i) + jitter(rng), 0.01f * static_cast<float>(j) + jitter(rng), jitter(rng));
-    }
-  }
+  Points points = voxelized_patch(50, 40, 3);
   for (int i = 0; i < 30; ++i) points.emplace_back(0.6f + 0.02f * static_cast<float>(i), 0.2f, 0.1f);  // a sparse line
   for (const std::size_t k : {std::size_t{101}, std::size_t{10}}) {
     std::vector<double> sum(points.size(), -1.0);
@@ -204,14 +211,7 @@ TEST(KnnGrid, NearestFirstPutsTheNearestNeighboursAhead) {
 // edges, a sparse line for the k-d tree), exact duplicates (ties), and clouds with fewer
 // points than k.
 TEST(KnnGrid, SummaryMatchesBruteForce) {
-  Points surface;
-  std::mt19937 rng(8);
-  std::uniform_real_distribution<float> jitter(-0.003f, 0.003f);
-  for (int i = 0; i < 45; ++i) {
-    for (int j = 0; j < 35; ++j) {
-      surface.emplace_back(0.01f * static_cast<float>(i) + jitter(rng), 0.01f * static_cast<float>(j) + jitter(rng), jitter(rng));
-    }
-  }
+  Points surface = voxelized_patch(45, 35, 8);
   for (int i = 0; i < 20; ++i) surface.emplace_back(0.5f + 0.03f * static_cast<float>(i), 0.1f, 0.2f);
   Points duplicates = testing::random_cloud(600, 2, 0.1f);
   for (int i = 0; i < 40; ++i) duplicates.push_back(duplicates[static_cast<std::size_t>(i)]);
