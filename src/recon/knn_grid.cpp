@@ -373,8 +373,12 @@ void search(const Points& points, std::size_t k, std::size_t nearest_first, cons
       // Most k-th distances lie near the typical one, so each point first looks within the
       // near radius (inside the block's coverage), among the candidates that lie within it
       // of the home cell: about 70% of the block's on a surface.
+      // (The box is padded by a thousandth of a cell: a point on the cell's border may lie a
+      // rounding error outside it.)
       const Eigen::Vector3f cell_low = home.cast<float>() * grid.cell_size;
-      near.assign_within_of_box(grid, runs, grid.begin[c], cell_low, cell_low + Eigen::Vector3f::Constant(grid.cell_size), near_radius);
+      const Eigen::Vector3f pad = Eigen::Vector3f::Constant(1e-3f * grid.cell_size);
+      near.assign_within_of_box(grid, runs, grid.begin[c], cell_low - pad, cell_low + Eigen::Vector3f::Constant(grid.cell_size) + pad,
+                                near_radius);
       pending.clear();
       for (std::uint32_t j = grid.begin[c]; j < grid.begin[c + 1]; ++j) {
         if (!wanted(grid.order[j])) continue;
