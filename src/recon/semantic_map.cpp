@@ -17,6 +17,7 @@
 
 namespace orslam::recon {
 namespace {
+constexpr int kRefreshRegion = 16;  // voxels: the side of the regions refreshed together
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
@@ -110,13 +111,22 @@ std::vector<std::uint8_t> SemanticMap::dirty_voxels(const Points& merged, std::s
   // Recomputed: a voxel whose own move plus the bound above exceeds the tolerance (or,
   // when larger, margin_fraction of how far d_i lies below the threshold: far below it,
   // a small error changes nothing), one that may lie above the last threshold (its
-  // classification must be exact), and every
-  // refresh_interval-th voxel in turn: the neighbours' small moves (re-observed centroids
-  // drift a little every keyframe) are left to the refresh, not tracked one by one.
+  // classification must be exact), and every voxel of the regions whose turn it is
+  // to be refreshed: the neighbours' small moves (re-observed centroids drift a little
+  // every keyframe) are left to the refresh, not tracked one by one.
   const auto tolerance = static_cast<float>(options_.outlier_statistic_tolerance);
   const auto interval = static_cast<std::size_t>(options_.outlier_refresh_interval);
   const auto margin_fraction = static_cast<float>(options_.outlier_margin_fraction);
   const std::size_t turn = keyframes_integrated_ % interval;
+  // Regions of kRefreshRegion voxels a side take turns, one in refresh_interval each
+  // keyframe (by a hash of the region). The voxels refreshed together share their kNN
+  // cells, whose candidates cost as much to gather as a few searches: taking every
+  // refresh_interval-th voxel by index, spread over all cells, cost twice as much per voxel.
+  const float region_inverse = 1.0f / (static_cast<float>(kRefreshRegion) * static_cast<float>(options_.voxel_grid.voxel_size));
+  const auto refresh_turn = [&](const Eigen::Vector3f& p) {
+    const VoxelKey region = pack_voxel(voxel_coordinates(p, region_inverse));
+    return ((region * 0x9E3779B97F4A7C15ull) >> 40) % interval == turn;
+  };
   // Per occupied cell of the voxels to check, once: the changes in its 3x3x3 block, as
   // coordinate arrays the bound's loop reads in order.
   struct Block {
@@ -126,7 +136,7 @@ std::vector<std::uint8_t> SemanticMap::dirty_voxels(const Points& merged, std::s
   VoxelIndex block_index(merged.size() / 8 + 16);
   std::vector<std::uint32_t> block_of(old_size, VoxelIndex::kNone);
   for (std::size_t j = 0; j < old_size; ++j) {
-    if (reach_distance_[j] > change_radius_ || j % interval == turn) {
+    if (reach_distance_[j] > change_radius_ || refresh_turn(merged[j])) {
       dirty[j] = 1;
       continue;
     }

@@ -16,8 +16,9 @@
 // recomputed when it was created, when its own move plus a bound on what creations and
 // removals within its neighbourhood did to d_i exceeds outlier_statistic_tolerance (or
 // outlier_margin_fraction of its distance below the last threshold, if larger), when
-// it may lie above the last threshold, and for every outlier_refresh_interval-th voxel
-// in turn (neighbours' sub-millimetre drift is caught by that refresh); see
+// it may lie above the last threshold, and for every voxel of the regions (16 voxels a
+// side) whose turn it is, one in outlier_refresh_interval each keyframe (neighbours'
+// sub-millimetre drift is caught by that refresh); see
 // dirty_voxels(). The threshold mean + 3 sigma is recomputed over all d_i each
 // keyframe. Interval 1 recomputes every voxel every keyframe.
 #include <opencv2/core.hpp>
