@@ -6,8 +6,9 @@
 // of heights; without: RANSAC; then a least-squares refit on its inliers), an
 // oriented bounding box aligned with the plane (PCA of the object's points projected
 // onto it gives the long axis; extents from all of them, so drapes and a patient on
-// the table count, except sparse blobs at the ends: see extent_min_fraction), and the table's pose base_from_table (origin on the top plane
-// above the box centre, z up along the plane normal, x along the long side).
+// the table count, except sparse blobs at the ends: see extent_min_fraction), and the
+// table's pose base_from_table (origin on the top plane above the box centre, z up
+// along the plane normal, x along the long side).
 #include <cstdint>
 #include <optional>
 

@@ -148,7 +148,7 @@ class NearestSelector {
   KnnSummary summarize(const float* d2, const std::uint32_t* id, std::size_t n, float limit) {
     const Bins bins = count_bins(d2, n, limit);
     // d2 * scale < kth_bin is exactly "in a bin before the k-th's" (bins truncate d2 * scale).
-    const float scale = static_cast<float>(kBins) / limit, edge = static_cast<float>(bins.kth);
+    const float scale = bins.scale, edge = static_cast<float>(bins.kth);
     constexpr std::size_t kLanes = 8;  // independent sums, so the compiler vectorizes the loop
     std::array<float, kLanes> lanes{};
     std::size_t q = 0;
@@ -194,6 +194,7 @@ class NearestSelector {
 
  private:
   struct Bins {
+    float scale = 0.0f;  // bin of a candidate: d2 * scale, truncated
     std::array<std::uint32_t, kBins> histogram{};
     int kth = kBins - 1, first = -1;  // the bins of the k-th and the first-th distance (-1: first = 0)
     std::size_t below = 0, below_first = 0;  // candidates in the bins before them
@@ -202,10 +203,10 @@ class NearestSelector {
   // Fills bins_ (one bin per candidate) and finds the bins of the k-th and first-th distance.
   Bins count_bins(const float* d2, std::size_t n, float limit) {
     Bins bins;
-    const float scale = static_cast<float>(kBins) / limit;
+    bins.scale = static_cast<float>(kBins) / limit;
     bins_.resize(n);
     for (std::size_t q = 0; q < n; ++q) {
-      const int b = std::min(kBins - 1, static_cast<int>(d2[q] * scale));
+      const int b = std::min(kBins - 1, static_cast<int>(d2[q] * bins.scale));
       bins_[q] = static_cast<std::uint8_t>(b);
       ++bins.histogram[static_cast<std::size_t>(b)];
     }
