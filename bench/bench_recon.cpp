@@ -44,8 +44,8 @@ void BM_Orslam_Icp(benchmark::State& state) {
   const recon::Points source = recon::transform_points(icp_offset().inverse(), target);
   double error = 0.0;
   for (auto _ : state) {
-    const recon::KdTree tree(target);  // building the target index is part of the cost
-    const recon::IcpResult r = recon::icp_point_to_plane(source, target, normals, tree, Pose::Identity(),
+    // Building the target index (the grid) is part of the cost.
+    const recon::IcpResult r = recon::icp_point_to_plane(source, target, normals, Pose::Identity(),
                                                          {.max_iterations = 10, .max_correspondence_distance = 0.05});
     error = (r.target_from_source.inverse() * icp_offset()).translation().norm();
   }

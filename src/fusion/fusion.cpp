@@ -6,7 +6,6 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
-#include "recon/kdtree.h"
 #include "recon/knn_grid.h"
 #include "recon/normals.h"
 #include "recon/objects.h"
@@ -60,13 +59,11 @@ FusionResult fuse_clouds(const std::vector<CameraCloud>& clouds, const FusionOpt
       }
       const recon::Points& target = aligned_have_normals ? aligned_points : estimated_points;
       const recon::Normals& target_normals = aligned_have_normals ? aligned_normals : estimated_normals;
-      const recon::KdTree tree(target);
       const std::size_t stride = (points_base.size() + options.icp_max_source_points - 1) / options.icp_max_source_points;
       recon::Points source;
       for (std::size_t i = 0; i < points_base.size(); i += stride) source.push_back(points_base[i]);
       const recon::Normals source_normals = recon::estimate_normals(source, {.k = 10, .viewpoint = std::nullopt});
-      alignment.icp = recon::icp_point_to_plane(source, target, target_normals, tree, Pose::Identity(), options.icp,
-                                                source_normals);
+      alignment.icp = recon::icp_point_to_plane(source, target, target_normals, Pose::Identity(), options.icp, source_normals);
       const Pose& correction = alignment.icp.target_from_source;
       alignment.icp_applied =
           static_cast<double>(alignment.icp.num_inliers) >= options.icp_min_inlier_fraction * static_cast<double>(source.size()) &&

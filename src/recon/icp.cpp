@@ -42,7 +42,7 @@ void IcpOptions::validate() const {
 }
 
 IcpResult icp_point_to_plane(const Points& source, const Points& target, const Normals& target_normals,
-                             const KdTree& target_tree, const Pose& initial_target_from_source,
+                             const PointGrid& target_grid, const Pose& initial_target_from_source,
                              const IcpOptions& options, const Normals& source_normals) {
   options.validate();
   if (!source_normals.empty() && source_normals.size() != source.size()) {
@@ -50,13 +50,13 @@ IcpResult icp_point_to_plane(const Points& source, const Points& target, const N
   }
   const bool check_normals = !source_normals.empty();
   const auto min_normal_cos = static_cast<float>(std::cos(options.max_normal_angle));
-  if (target_normals.size() != target.size() || target_tree.size() != target.size()) {
-    throw DegenerateInputError(fmt::format("icp: target has {} points, {} normals, tree of {}", target.size(),
-                                           target_normals.size(), target_tree.size()));
+  if (target_normals.size() != target.size() || target_grid.size() != target.size()) {
+    throw DegenerateInputError(fmt::format("icp: target has {} points, {} normals, grid of {}", target.size(),
+                                           target_normals.size(), target_grid.size()));
   }
   IcpResult result;
   result.target_from_source = initial_target_from_source;
-  const float max_d2 = static_cast<float>(options.max_correspondence_distance * options.max_correspondence_distance);
+  const auto max_distance = static_cast<float>(options.max_correspondence_distance);
   for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
     const Eigen::Matrix3f rotation = result.target_from_source.rotation().cast<float>();
     const Eigen::Vector3f translation = result.target_from_source.translation().cast<float>();
@@ -67,7 +67,7 @@ IcpResult icp_point_to_plane(const Points& source, const Points& target, const N
             const Eigen::Vector3f p = rotation * source[i] + translation;
             std::uint32_t j = 0;
             float d2 = 0.0f;
-            if (!target_tree.nearest(p, j, d2) || d2 > max_d2) continue;
+            if (!target_grid.nearest(p, max_distance, j, d2)) continue;
             if (check_normals && std::abs((rotation * source_normals[i]).dot(target_normals[j])) < min_normal_cos) continue;
             const Eigen::Vector3d n = target_normals[j].cast<double>();
             const Eigen::Vector3d pd = p.cast<double>();
@@ -111,9 +111,15 @@ IcpResult icp_point_to_plane(const Points& source, const Points& target, const N
 }
 
 IcpResult icp_point_to_plane(const Points& source, const Points& target, const Normals& target_normals,
-                             const Pose& initial_target_from_source, const IcpOptions& options) {
-  const KdTree tree(target);
-  return icp_point_to_plane(source, target, target_normals, tree, initial_target_from_source, options);
+                             const Pose& initial_target_from_source, const IcpOptions& options, const Normals& source_normals) {
+  options.validate();
+  return icp_point_to_plane(source, target, target_normals, icp_target_grid(target, options), initial_target_from_source,
+                            options, source_normals);
+}
+
+PointGrid icp_target_grid(const Points& target, const IcpOptions& options) {
+  options.validate();
+  return PointGrid(target, static_cast<float>(options.max_correspondence_distance));
 }
 
 }  // namespace orslam::recon

@@ -9,15 +9,14 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
-#include "recon/kdtree.h"
-#include "recon/voxel_hash.h"
+#include "recon/point_grid.h"
 
 namespace orslam::recon {
 namespace {
 
 // Cells searched on each side of a point's cell, first and at most (for points near
-// edges, before the k-d tree), and the cell in typical k-th distances: both blocks cover
-// 1.4 typical k-th distances. A cell holds about 0.16 k points of a surface in the fine
+// edges, before PointGrid::knn), and the cell in typical k-th distances: both blocks
+// cover 1.4 typical k-th distances. A cell holds about 0.16 k points of a surface in the fine
 // block and 0.6 k in the coarse one; below kFineFrom the fine block's 125 hash look-ups
 // per cell (80 per point at k = 10) cost more than the coarse block's extra candidates.
 struct BlockShape {
@@ -45,51 +44,6 @@ float typical_kth_distance(const Points& points, std::size_t k) {
   }
   std::nth_element(kth.begin(), kth.begin() + static_cast<std::ptrdiff_t>(kth.size() / 2), kth.end());
   return kth[kth.size() / 2];
-}
-
-struct Grid {
-  float cell_size = 0.0f;
-  VoxelIndex index;
-  std::vector<Eigen::Vector3i> cells;       // cell coordinates per cell id
-  std::vector<std::uint32_t> begin;         // CSR offsets into order, size cells + 1
-  std::vector<std::uint32_t> order;         // point ids sorted by cell
-  std::vector<float> xs, ys, zs;            // coordinates in `order`
-};
-
-Grid build_grid(const Points& points, float cell_size) {
-  Grid grid;
-  grid.cell_size = cell_size;
-  const float inverse = 1.0f / cell_size;
-  const std::size_t n = points.size();
-  grid.index.reserve(n / 4);
-  std::vector<std::uint32_t> cell_of(n);
-  std::vector<std::uint32_t> counts;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3i c = voxel_coordinates(points[i], inverse);
-    const auto next = static_cast<std::uint32_t>(grid.cells.size());
-    const std::uint32_t id = grid.index.insert(pack_voxel(c), next);
-    if (id == next) {
-      grid.cells.push_back(c);
-      counts.push_back(0);
-    }
-    ++counts[id];
-    cell_of[i] = id;
-  }
-  grid.begin.assign(grid.cells.size() + 1, 0);
-  for (std::size_t c = 0; c < counts.size(); ++c) grid.begin[c + 1] = grid.begin[c] + counts[c];
-  std::vector<std::uint32_t> fill(grid.begin.begin(), grid.begin.end() - 1);
-  grid.order.resize(n);
-  for (std::size_t i = 0; i < n; ++i) grid.order[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
-  grid.xs.resize(n);
-  grid.ys.resize(n);
-  grid.zs.resize(n);
-  for (std::size_t j = 0; j < n; ++j) {
-    const Eigen::Vector3f& p = points[grid.order[j]];
-    grid.xs[j] = p.x();
-    grid.ys[j] = p.y();
-    grid.zs[j] = p.z();
-  }
-  return grid;
 }
 
 // Selects the k nearest of n candidates whose squared distances all lie in [0, limit),
@@ -244,7 +198,7 @@ struct Candidates {
 
   void clear() { x.clear(), y.clear(), z.clear(), id.clear(), self = 0; }
   // Appends every point of the runs.
-  void append(const Grid& grid, std::span<const Run> runs, std::uint32_t home_begin) {
+  void append(const PointGrid& grid, std::span<const Run> runs, std::uint32_t home_begin) {
     for (const Run& run : runs) {
       if (run.begin == home_begin) self = id.size();
       x.insert(x.end(), grid.xs.begin() + run.begin, grid.xs.begin() + run.end);
@@ -255,7 +209,7 @@ struct Candidates {
   }
   // Replaces the candidates by the points of the runs within `radius` of the box [low,
   // high], in order (compacted without branches). The box's own points lie in it.
-  void assign_within_of_box(const Grid& grid, std::span<const Run> runs, std::uint32_t home_begin, const Eigen::Vector3f& low,
+  void assign_within_of_box(const PointGrid& grid, std::span<const Run> runs, std::uint32_t home_begin, const Eigen::Vector3f& low,
                             const Eigen::Vector3f& high, float radius) {
     std::size_t total = 0;
     for (const Run& run : runs) total += run.end - run.begin;
@@ -281,11 +235,11 @@ struct Candidates {
 // worker thread does with a point's neighbours, an object with
 //   from_candidates(point, d2, ids, n, limit): n >= k candidates, all d2 < limit, every
 //     point nearer than sqrt(limit) among them;
-//   from_sorted(point, ids, d2): the k-d tree's neighbours, nearest first;
+//   from_sorted(point, ids, d2): the k neighbours of PointGrid::knn, nearest first;
 //   none(point): a point with no neighbours (a cloud of one).
 template <class MakeOutput>
 void search(const Points& points, std::size_t k, std::size_t nearest_first, const std::vector<std::uint8_t>* only,
-            const TreeProvider& tree, float typical_kth, const MakeOutput& make_output) {
+            float typical_kth, const MakeOutput& make_output) {
   const std::size_t n = points.size();
   const auto wanted = [&](std::size_t i) { return only == nullptr || (*only)[i] != 0; };
   const std::size_t k_eff = n == 0 ? 0 : std::min(k, n - 1);
@@ -298,16 +252,16 @@ void search(const Points& points, std::size_t k, std::size_t nearest_first, cons
     return;
   }
   // Either block covers at least 1.4 times the typical k-th distance, so only sparse points
-  // (edges, outliers) grow it or fall back to the k-d tree.
+  // (edges, outliers) grow it or fall back to PointGrid::knn.
   const BlockShape shape = k_eff >= kFineFrom ? kFine : kCoarse;
   float cell = shape.cell_factor * (typical_kth > 0.0f ? typical_kth : typical_kth_distance(points, k_eff));
   if (!(cell > 1e-6f)) cell = 1e-3f;  // duplicates everywhere: any cell works, the check below stays exact
-  const Grid grid = build_grid(points, cell);
+  const PointGrid grid(points, cell);
   const float near_radius = kNearReach * cell / shape.cell_factor;
 
-  // Points the grid cannot settle (sparse outliers), for the k-d tree after the grid pass.
+  // Points the block cannot settle (sparse outliers), for PointGrid::knn after the grid pass.
   std::mutex pending_mutex;
-  std::vector<std::uint32_t> tree_pending;  // positions in grid order
+  std::vector<std::uint32_t> far_pending;  // positions in grid order
 
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, grid.cells.size(), 8), [&](const tbb::blocked_range<std::size_t>& range) {
     Candidates block, near;
@@ -388,7 +342,7 @@ void search(const Points& points, std::size_t k, std::size_t nearest_first, cons
         if (!solved) pending.push_back(j);
       }
       // Points near the cloud's edges reach further: the cell's block grows ring by ring
-      // for them (still one candidate list for the cell) before the k-d tree takes over.
+      // for them (still one candidate list for the cell) before PointGrid::knn takes over.
       for (int reach = shape.reach + 1; reach <= shape.max_reach && !pending.empty(); ++reach) {
         whole_block();
         const std::size_t old_runs = runs.size();
@@ -398,21 +352,19 @@ void search(const Points& points, std::size_t k, std::size_t nearest_first, cons
       }
       if (!pending.empty()) {
         std::lock_guard lock(pending_mutex);
-        tree_pending.insert(tree_pending.end(), pending.begin(), pending.end());
+        far_pending.insert(far_pending.end(), pending.begin(), pending.end());
       }
     }
   });
-  if (tree_pending.empty()) return;
-  std::unique_ptr<KdTree> own_tree;
-  const KdTree& kd = tree ? tree() : *(own_tree = std::make_unique<KdTree>(points));
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tree_pending.size(), 16), [&](const tbb::blocked_range<std::size_t>& range) {
+  if (far_pending.empty()) return;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, far_pending.size(), 16), [&](const tbb::blocked_range<std::size_t>& range) {
     auto output = make_output(k_eff, first);
     std::vector<std::uint32_t> neighbours(k_eff + 1);
     std::vector<float> neighbour_d2(k_eff + 1);
     for (std::size_t t = range.begin(); t != range.end(); ++t) {
-      const std::uint32_t j = tree_pending[t], id = grid.order[j];
+      const std::uint32_t j = far_pending[t], id = grid.order[j];
       const Eigen::Vector3f p(grid.xs[j], grid.ys[j], grid.zs[j]);
-      const std::size_t found = kd.knn(p, k_eff + 1, neighbours.data(), neighbour_d2.data());
+      const std::size_t found = grid.knn(p, k_eff + 1, neighbours.data(), neighbour_d2.data());
       std::size_t count = 0;
       for (std::size_t q = 0; q < found && count < k_eff; ++q) {
         if (neighbours[q] != id) neighbours[count] = neighbours[q], neighbour_d2[count++] = neighbour_d2[q];
@@ -432,7 +384,7 @@ class ListOutput {
     selector_.select(d2, ids, n, limit, ids_.data(), d2_.data());
     visit_(point, std::span<const std::uint32_t>(ids_.data(), k_), std::span<const float>(d2_.data(), k_));
   }
-  // The tree's neighbours come sorted by distance: nearest_first holds as well.
+  // PointGrid::knn's neighbours come sorted by distance: nearest_first holds as well.
   void from_sorted(std::uint32_t point, std::span<const std::uint32_t> ids, std::span<const float> d2) { visit_(point, ids, d2); }
   void none(std::uint32_t point) { visit_(point, {}, {}); }
 
@@ -467,14 +419,14 @@ class SummaryOutput {
 }  // namespace
 
 void for_each_knn(const Points& points, std::size_t k, const KnnVisitor& visit, const std::vector<std::uint8_t>* only,
-                  const TreeProvider& tree, float typical_kth, std::size_t nearest_first) {
-  search(points, k, nearest_first, only, tree, typical_kth,
+                  float typical_kth, std::size_t nearest_first) {
+  search(points, k, nearest_first, only, typical_kth,
                      [&](std::size_t k_eff, std::size_t first) { return ListOutput(visit, k_eff, first); });
 }
 
 void for_each_knn_summary(const Points& points, std::size_t k, std::size_t nearest_first, const KnnSummaryVisitor& visit,
-                          const std::vector<std::uint8_t>* only, const TreeProvider& tree, float typical_kth) {
-  search(points, k, nearest_first, only, tree, typical_kth,
+                          const std::vector<std::uint8_t>* only, float typical_kth) {
+  search(points, k, nearest_first, only, typical_kth,
                         [&](std::size_t k_eff, std::size_t first) { return SummaryOutput(visit, k_eff, first); });
 }
 

@@ -1,0 +1,150 @@
+#include "recon/point_grid.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace orslam::recon {
+namespace {
+
+// Cell bounds are widened by this fraction of a cell: a point on a cell's border may lie
+// a rounding error outside it, and a lower bound must never exceed the true distance.
+constexpr float kPad = 1e-3f;
+// Beyond this many cells on each side, nearest() hands over to knn(): the block's hash
+// look-ups would cost more than a pass over the occupied cells.
+constexpr int kMaxNearestReach = 4;
+constexpr std::size_t kCellBatch = 64;  // cells ordered per step of knn()
+
+// Squared distance from p to the cell box [low, low + size], padded.
+float box_squared_distance(const Eigen::Vector3f& p, const Eigen::Vector3f& low, float size) {
+  const float pad = kPad * size;
+  float sum = 0.0f;
+  for (int a = 0; a < 3; ++a) {
+    const float e = std::max(0.0f, std::max(low[a] - pad - p[a], p[a] - (low[a] + size + pad)));
+    sum += e * e;
+  }
+  return sum;
+}
+
+}  // namespace
+
+PointGrid::PointGrid(const Points& points, float cell_size_) : cell_size(cell_size_) {
+  const float inverse = 1.0f / cell_size;
+  const std::size_t n = points.size();
+  index.reserve(n / 4);
+  std::vector<std::uint32_t> cell_of(n);
+  std::vector<std::uint32_t> counts;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3i c = voxel_coordinates(points[i], inverse);
+    const auto next = static_cast<std::uint32_t>(cells.size());
+    const std::uint32_t id = index.insert(pack_voxel(c), next);
+    if (id == next) {
+      cells.push_back(c);
+      counts.push_back(0);
+    }
+    ++counts[id];
+    cell_of[i] = id;
+  }
+  begin.assign(cells.size() + 1, 0);
+  for (std::size_t c = 0; c < counts.size(); ++c) begin[c + 1] = begin[c] + counts[c];
+  std::vector<std::uint32_t> fill(begin.begin(), begin.end() - 1);
+  order.resize(n);
+  for (std::size_t i = 0; i < n; ++i) order[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
+  xs.resize(n);
+  ys.resize(n);
+  zs.resize(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    const Eigen::Vector3f& p = points[order[j]];
+    xs[j] = p.x();
+    ys[j] = p.y();
+    zs[j] = p.z();
+  }
+}
+
+bool PointGrid::nearest(const Eigen::Vector3f& query, float max_distance, std::uint32_t& nearest_index,
+                        float& squared_distance) const {
+  if (order.empty() || !(max_distance >= 0.0f)) return false;
+  const float inverse = 1.0f / cell_size;
+  const float reach_cells = std::ceil(max_distance * inverse);
+  if (!(reach_cells <= static_cast<float>(kMaxNearestReach))) {
+    std::uint32_t id = 0;
+    float d2 = 0.0f;
+    if (knn(query, 1, &id, &d2) == 0 || d2 > max_distance * max_distance) return false;
+    nearest_index = id, squared_distance = d2;
+    return true;
+  }
+  const int reach = static_cast<int>(reach_cells);
+  const Eigen::Vector3i home = voxel_coordinates(query, inverse);
+  // Per axis and offset, the distance from the query to that slab of cells: with the
+  // query's own cell read first, most other cells lie farther than its best match.
+  std::array<std::array<float, 2 * kMaxNearestReach + 1>, 3> slab{};
+  for (int a = 0; a < 3; ++a) {
+    const float f = std::clamp(query[a] * inverse - static_cast<float>(home[a]), 0.0f, 1.0f);
+    for (int d = -reach; d <= reach; ++d) {
+      const float gap = d > 0 ? static_cast<float>(d) - f : d < 0 ? static_cast<float>(-d - 1) + f : 0.0f;
+      const float e = std::max(0.0f, gap - kPad) * cell_size;
+      slab[a][d + reach] = e * e;
+    }
+  }
+  float best = max_distance * max_distance;
+  bool found = false;
+  const auto scan = [&](const Eigen::Vector3i& cell) {
+    const std::uint32_t c = index.find(pack_voxel(cell));
+    if (c == VoxelIndex::kNone) return;
+    for (std::uint32_t j = begin[c]; j < begin[c + 1]; ++j) {
+      const float ex = xs[j] - query.x(), ey = ys[j] - query.y(), ez = zs[j] - query.z();
+      const float d2 = ex * ex + ey * ey + ez * ez;
+      if (d2 <= best) best = d2, nearest_index = order[j], found = true;
+    }
+  };
+  scan(home);
+  for (int dx = -reach; dx <= reach; ++dx) {
+    for (int dy = -reach; dy <= reach; ++dy) {
+      const float partial = slab[0][dx + reach] + slab[1][dy + reach];
+      if (partial > best) continue;
+      for (int dz = -reach; dz <= reach; ++dz) {
+        if ((dx | dy | dz) == 0 || partial + slab[2][dz + reach] > best) continue;
+        scan(home + Eigen::Vector3i(dx, dy, dz));
+      }
+    }
+  }
+  if (found) squared_distance = best;
+  return found;
+}
+
+std::size_t PointGrid::knn(const Eigen::Vector3f& query, std::size_t k, std::uint32_t* indices, float* squared_distances) const {
+  if (k == 0 || order.empty()) return 0;
+  std::vector<std::pair<float, std::uint32_t>> by_distance(cells.size());
+  for (std::size_t c = 0; c < cells.size(); ++c) {
+    by_distance[c] = {box_squared_distance(query, cells[c].cast<float>() * cell_size, cell_size), static_cast<std::uint32_t>(c)};
+  }
+  // A max-heap of the k best so far; cells are taken in order of distance, a batch at a
+  // time, until the next cell lies beyond the k-th best.
+  std::vector<std::pair<float, std::uint32_t>> best;
+  best.reserve(k + 1);
+  bool settled = false;
+  for (std::size_t from = 0; from < by_distance.size() && !settled; from += kCellBatch) {
+    const auto batch_end = by_distance.begin() + static_cast<std::ptrdiff_t>(std::min(by_distance.size(), from + kCellBatch));
+    std::partial_sort(by_distance.begin() + static_cast<std::ptrdiff_t>(from), batch_end, by_distance.end());
+    for (auto cell = by_distance.begin() + static_cast<std::ptrdiff_t>(from); cell != batch_end; ++cell) {
+      settled = best.size() == k && cell->first > best.front().first;
+      if (settled) break;
+      for (std::uint32_t j = begin[cell->second]; j < begin[cell->second + 1]; ++j) {
+        const float ex = xs[j] - query.x(), ey = ys[j] - query.y(), ez = zs[j] - query.z();
+        const float d2 = ex * ex + ey * ey + ez * ez;
+        if (best.size() == k && !(d2 < best.front().first)) continue;
+        best.emplace_back(d2, order[j]);
+        std::push_heap(best.begin(), best.end());
+        if (best.size() > k) {
+          std::pop_heap(best.begin(), best.end());
+          best.pop_back();
+        }
+      }
+    }
+  }
+  std::sort_heap(best.begin(), best.end());
+  for (std::size_t i = 0; i < best.size(); ++i) indices[i] = best[i].second, squared_distances[i] = best[i].first;
+  return best.size();
+}
+
+}  // namespace orslam::recon
