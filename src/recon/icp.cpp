@@ -41,22 +41,25 @@ void IcpOptions::validate() const {
   }
 }
 
-IcpResult icp_point_to_plane(const Points& source, const Points& target, const Normals& target_normals,
-                             const PointGrid& target_grid, const Pose& initial_target_from_source,
-                             const IcpOptions& options, const Normals& source_normals) {
-  options.validate();
+namespace {
+
+// find_nearest(p, j, d2): the target point nearest to p within the correspondence
+// distance, from whichever index the caller has.
+template <class FindNearest>
+IcpResult solve_icp(const Points& source, const Points& target, const Normals& target_normals, std::size_t index_size,
+                    const FindNearest& find_nearest, const Pose& initial_target_from_source, const IcpOptions& options,
+                    const Normals& source_normals) {
   if (!source_normals.empty() && source_normals.size() != source.size()) {
     throw DegenerateInputError(fmt::format("icp: {} source normals for {} points", source_normals.size(), source.size()));
   }
   const bool check_normals = !source_normals.empty();
   const auto min_normal_cos = static_cast<float>(std::cos(options.max_normal_angle));
-  if (target_normals.size() != target.size() || target_grid.size() != target.size()) {
-    throw DegenerateInputError(fmt::format("icp: target has {} points, {} normals, grid of {}", target.size(),
-                                           target_normals.size(), target_grid.size()));
+  if (target_normals.size() != target.size() || index_size != target.size()) {
+    throw DegenerateInputError(fmt::format("icp: target has {} points, {} normals, an index of {}", target.size(),
+                                           target_normals.size(), index_size));
   }
   IcpResult result;
   result.target_from_source = initial_target_from_source;
-  const auto max_distance = static_cast<float>(options.max_correspondence_distance);
   for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
     const Eigen::Matrix3f rotation = result.target_from_source.rotation().cast<float>();
     const Eigen::Vector3f translation = result.target_from_source.translation().cast<float>();
@@ -67,7 +70,7 @@ IcpResult icp_point_to_plane(const Points& source, const Points& target, const N
             const Eigen::Vector3f p = rotation * source[i] + translation;
             std::uint32_t j = 0;
             float d2 = 0.0f;
-            if (!target_grid.nearest(p, max_distance, j, d2)) continue;
+            if (!find_nearest(p, j, d2)) continue;
             if (check_normals && std::abs((rotation * source_normals[i]).dot(target_normals[j])) < min_normal_cos) continue;
             const Eigen::Vector3d n = target_normals[j].cast<double>();
             const Eigen::Vector3d pd = p.cast<double>();
@@ -108,6 +111,32 @@ IcpResult icp_point_to_plane(const Points& source, const Points& target, const N
     }
   }
   return result;
+}
+
+}  // namespace
+
+IcpResult icp_point_to_plane(const Points& source, const Points& target, const Normals& target_normals,
+                             const KdTree& target_tree, const Pose& initial_target_from_source,
+                             const IcpOptions& options, const Normals& source_normals) {
+  options.validate();
+  const float max_d2 = static_cast<float>(options.max_correspondence_distance * options.max_correspondence_distance);
+  const auto find_nearest = [&](const Eigen::Vector3f& p, std::uint32_t& j, float& d2) {
+    return target_tree.nearest(p, j, d2) && d2 <= max_d2;
+  };
+  return solve_icp(source, target, target_normals, target_tree.size(), find_nearest, initial_target_from_source, options,
+                   source_normals);
+}
+
+IcpResult icp_point_to_plane(const Points& source, const Points& target, const Normals& target_normals,
+                             const PointGrid& target_grid, const Pose& initial_target_from_source,
+                             const IcpOptions& options, const Normals& source_normals) {
+  options.validate();
+  const auto max_distance = static_cast<float>(options.max_correspondence_distance);
+  const auto find_nearest = [&](const Eigen::Vector3f& p, std::uint32_t& j, float& d2) {
+    return target_grid.nearest(p, max_distance, j, d2);
+  };
+  return solve_icp(source, target, target_normals, target_grid.size(), find_nearest, initial_target_from_source, options,
+                   source_normals);
 }
 
 IcpResult icp_point_to_plane(const Points& source, const Points& target, const Normals& target_normals,

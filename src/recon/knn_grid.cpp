@@ -9,14 +9,15 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "recon/kdtree.h"
 #include "recon/point_grid.h"
 
 namespace orslam::recon {
 namespace {
 
 // Cells searched on each side of a point's cell, first and at most (for points near
-// edges, before PointGrid::knn), and the cell in typical k-th distances: both blocks
-// cover 1.4 typical k-th distances. A cell holds about 0.16 k points of a surface in the fine
+// edges, before the k-d tree), and the cell in typical k-th distances: both blocks cover
+// 1.4 typical k-th distances. A cell holds about 0.16 k points of a surface in the fine
 // block and 0.6 k in the coarse one; below kFineFrom the fine block's 125 hash look-ups
 // per cell (80 per point at k = 10) cost more than the coarse block's extra candidates.
 struct BlockShape {
@@ -235,11 +236,11 @@ struct Candidates {
 // worker thread does with a point's neighbours, an object with
 //   from_candidates(point, d2, ids, n, limit): n >= k candidates, all d2 < limit, every
 //     point nearer than sqrt(limit) among them;
-//   from_sorted(point, ids, d2): the k neighbours of PointGrid::knn, nearest first;
+//   from_sorted(point, ids, d2): the k-d tree's neighbours, nearest first;
 //   none(point): a point with no neighbours (a cloud of one).
 template <class MakeOutput>
 void search(const Points& points, std::size_t k, std::size_t nearest_first, const std::vector<std::uint8_t>* only,
-            float typical_kth, const MakeOutput& make_output) {
+            const TreeProvider& tree, float typical_kth, const MakeOutput& make_output) {
   const std::size_t n = points.size();
   const auto wanted = [&](std::size_t i) { return only == nullptr || (*only)[i] != 0; };
   const std::size_t k_eff = n == 0 ? 0 : std::min(k, n - 1);
@@ -252,16 +253,16 @@ void search(const Points& points, std::size_t k, std::size_t nearest_first, cons
     return;
   }
   // Either block covers at least 1.4 times the typical k-th distance, so only sparse points
-  // (edges, outliers) grow it or fall back to PointGrid::knn.
+  // (edges, outliers) grow it or fall back to the k-d tree.
   const BlockShape shape = k_eff >= kFineFrom ? kFine : kCoarse;
   float cell = shape.cell_factor * (typical_kth > 0.0f ? typical_kth : typical_kth_distance(points, k_eff));
   if (!(cell > 1e-6f)) cell = 1e-3f;  // duplicates everywhere: any cell works, the check below stays exact
   const PointGrid grid(points, cell);
   const float near_radius = kNearReach * cell / shape.cell_factor;
 
-  // Points the block cannot settle (sparse outliers), for PointGrid::knn after the grid pass.
+  // Points the grid cannot settle (sparse outliers), for the k-d tree after the grid pass.
   std::mutex pending_mutex;
-  std::vector<std::uint32_t> far_pending;  // positions in grid order
+  std::vector<std::uint32_t> tree_pending;  // positions in grid order
 
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, grid.cells.size(), 8), [&](const tbb::blocked_range<std::size_t>& range) {
     Candidates block, near;
@@ -342,7 +343,7 @@ void search(const Points& points, std::size_t k, std::size_t nearest_first, cons
         if (!solved) pending.push_back(j);
       }
       // Points near the cloud's edges reach further: the cell's block grows ring by ring
-      // for them (still one candidate list for the cell) before PointGrid::knn takes over.
+      // for them (still one candidate list for the cell) before the k-d tree takes over.
       for (int reach = shape.reach + 1; reach <= shape.max_reach && !pending.empty(); ++reach) {
         whole_block();
         const std::size_t old_runs = runs.size();
@@ -352,19 +353,21 @@ void search(const Points& points, std::size_t k, std::size_t nearest_first, cons
       }
       if (!pending.empty()) {
         std::lock_guard lock(pending_mutex);
-        far_pending.insert(far_pending.end(), pending.begin(), pending.end());
+        tree_pending.insert(tree_pending.end(), pending.begin(), pending.end());
       }
     }
   });
-  if (far_pending.empty()) return;
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, far_pending.size(), 16), [&](const tbb::blocked_range<std::size_t>& range) {
+  if (tree_pending.empty()) return;
+  std::unique_ptr<KdTree> own_tree;
+  const KdTree& kd = tree ? tree() : *(own_tree = std::make_unique<KdTree>(points));
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tree_pending.size(), 16), [&](const tbb::blocked_range<std::size_t>& range) {
     auto output = make_output(k_eff, first);
     std::vector<std::uint32_t> neighbours(k_eff + 1);
     std::vector<float> neighbour_d2(k_eff + 1);
     for (std::size_t t = range.begin(); t != range.end(); ++t) {
-      const std::uint32_t j = far_pending[t], id = grid.order[j];
+      const std::uint32_t j = tree_pending[t], id = grid.order[j];
       const Eigen::Vector3f p(grid.xs[j], grid.ys[j], grid.zs[j]);
-      const std::size_t found = grid.knn(p, k_eff + 1, neighbours.data(), neighbour_d2.data());
+      const std::size_t found = kd.knn(p, k_eff + 1, neighbours.data(), neighbour_d2.data());
       std::size_t count = 0;
       for (std::size_t q = 0; q < found && count < k_eff; ++q) {
         if (neighbours[q] != id) neighbours[count] = neighbours[q], neighbour_d2[count++] = neighbour_d2[q];
@@ -384,7 +387,7 @@ class ListOutput {
     selector_.select(d2, ids, n, limit, ids_.data(), d2_.data());
     visit_(point, std::span<const std::uint32_t>(ids_.data(), k_), std::span<const float>(d2_.data(), k_));
   }
-  // PointGrid::knn's neighbours come sorted by distance: nearest_first holds as well.
+  // The tree's neighbours come sorted by distance: nearest_first holds as well.
   void from_sorted(std::uint32_t point, std::span<const std::uint32_t> ids, std::span<const float> d2) { visit_(point, ids, d2); }
   void none(std::uint32_t point) { visit_(point, {}, {}); }
 
@@ -419,14 +422,14 @@ class SummaryOutput {
 }  // namespace
 
 void for_each_knn(const Points& points, std::size_t k, const KnnVisitor& visit, const std::vector<std::uint8_t>* only,
-                  float typical_kth, std::size_t nearest_first) {
-  search(points, k, nearest_first, only, typical_kth,
+                  const TreeProvider& tree, float typical_kth, std::size_t nearest_first) {
+  search(points, k, nearest_first, only, tree, typical_kth,
                      [&](std::size_t k_eff, std::size_t first) { return ListOutput(visit, k_eff, first); });
 }
 
 void for_each_knn_summary(const Points& points, std::size_t k, std::size_t nearest_first, const KnnSummaryVisitor& visit,
-                          const std::vector<std::uint8_t>* only, float typical_kth) {
-  search(points, k, nearest_first, only, typical_kth,
+                          const std::vector<std::uint8_t>* only, const TreeProvider& tree, float typical_kth) {
+  search(points, k, nearest_first, only, tree, typical_kth,
                         [&](std::size_t k_eff, std::size_t first) { return SummaryOutput(visit, k_eff, first); });
 }
 

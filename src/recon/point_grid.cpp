@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
 
 namespace orslam::recon {
 namespace {
@@ -10,21 +13,8 @@ namespace {
 // Cell bounds are widened by this fraction of a cell: a point on a cell's border may lie
 // a rounding error outside it, and a lower bound must never exceed the true distance.
 constexpr float kPad = 1e-3f;
-// Beyond this many cells on each side, nearest() hands over to knn(): the block's hash
-// look-ups would cost more than a pass over the occupied cells.
-constexpr int kMaxNearestReach = 4;
-constexpr std::size_t kCellBatch = 64;  // cells ordered per step of knn()
-
-// Squared distance from p to the cell box [low, low + size], padded.
-float box_squared_distance(const Eigen::Vector3f& p, const Eigen::Vector3f& low, float size) {
-  const float pad = kPad * size;
-  float sum = 0.0f;
-  for (int a = 0; a < 3; ++a) {
-    const float e = std::max(0.0f, std::max(low[a] - pad - p[a], p[a] - (low[a] + size + pad)));
-    sum += e * e;
-  }
-  return sum;
-}
+// nearest() reads up to (2 reach + 1)^3 cells: wider searches want larger cells.
+constexpr int kMaxNearestReach = 8;
 
 }  // namespace
 
@@ -63,16 +53,13 @@ PointGrid::PointGrid(const Points& points, float cell_size_) : cell_size(cell_si
 
 bool PointGrid::nearest(const Eigen::Vector3f& query, float max_distance, std::uint32_t& nearest_index,
                         float& squared_distance) const {
-  if (order.empty() || !(max_distance >= 0.0f)) return false;
   const float inverse = 1.0f / cell_size;
   const float reach_cells = std::ceil(max_distance * inverse);
   if (!(reach_cells <= static_cast<float>(kMaxNearestReach))) {
-    std::uint32_t id = 0;
-    float d2 = 0.0f;
-    if (knn(query, 1, &id, &d2) == 0 || d2 > max_distance * max_distance) return false;
-    nearest_index = id, squared_distance = d2;
-    return true;
+    throw std::invalid_argument(fmt::format("PointGrid::nearest: max_distance {} spans more than {} cells of {}", max_distance,
+                                            kMaxNearestReach, cell_size));
   }
+  if (order.empty() || !(max_distance >= 0.0f)) return false;
   const int reach = static_cast<int>(reach_cells);
   const Eigen::Vector3i home = voxel_coordinates(query, inverse);
   // Per axis and offset, the distance from the query to that slab of cells: with the
@@ -110,41 +97,6 @@ bool PointGrid::nearest(const Eigen::Vector3f& query, float max_distance, std::u
   }
   if (found) squared_distance = best;
   return found;
-}
-
-std::size_t PointGrid::knn(const Eigen::Vector3f& query, std::size_t k, std::uint32_t* indices, float* squared_distances) const {
-  if (k == 0 || order.empty()) return 0;
-  std::vector<std::pair<float, std::uint32_t>> by_distance(cells.size());
-  for (std::size_t c = 0; c < cells.size(); ++c) {
-    by_distance[c] = {box_squared_distance(query, cells[c].cast<float>() * cell_size, cell_size), static_cast<std::uint32_t>(c)};
-  }
-  // A max-heap of the k best so far; cells are taken in order of distance, a batch at a
-  // time, until the next cell lies beyond the k-th best.
-  std::vector<std::pair<float, std::uint32_t>> best;
-  best.reserve(k + 1);
-  bool settled = false;
-  for (std::size_t from = 0; from < by_distance.size() && !settled; from += kCellBatch) {
-    const auto batch_end = by_distance.begin() + static_cast<std::ptrdiff_t>(std::min(by_distance.size(), from + kCellBatch));
-    std::partial_sort(by_distance.begin() + static_cast<std::ptrdiff_t>(from), batch_end, by_distance.end());
-    for (auto cell = by_distance.begin() + static_cast<std::ptrdiff_t>(from); cell != batch_end; ++cell) {
-      settled = best.size() == k && cell->first > best.front().first;
-      if (settled) break;
-      for (std::uint32_t j = begin[cell->second]; j < begin[cell->second + 1]; ++j) {
-        const float ex = xs[j] - query.x(), ey = ys[j] - query.y(), ez = zs[j] - query.z();
-        const float d2 = ex * ex + ey * ey + ez * ez;
-        if (best.size() == k && !(d2 < best.front().first)) continue;
-        best.emplace_back(d2, order[j]);
-        std::push_heap(best.begin(), best.end());
-        if (best.size() > k) {
-          std::pop_heap(best.begin(), best.end());
-          best.pop_back();
-        }
-      }
-    }
-  }
-  std::sort_heap(best.begin(), best.end());
-  for (std::size_t i = 0; i < best.size(); ++i) indices[i] = best[i].second, squared_distances[i] = best[i].first;
-  return best.size();
 }
 
 }  // namespace orslam::recon

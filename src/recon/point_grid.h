@@ -1,8 +1,9 @@
 #pragma once
 // A hashed grid of cubic cells over a point vector, the points sorted by cell (CSR) with
 // their coordinates copied in that order: the search structure of the kNN grid
-// (knn_grid.h) and of the ICP's correspondences. Built in one pass over the points (a
-// tenth of a k-d tree's build on the maps), read-only and thread-safe afterwards.
+// (knn_grid.h) and of ICP correspondences where no k-d tree exists. Built in one pass
+// over the points (a tenth of a k-d tree's build on the maps), read-only and thread-safe
+// afterwards.
 #include <cstdint>
 #include <vector>
 
@@ -19,15 +20,9 @@ struct PointGrid {
   // squared distance; false when none lies that near. Visits the cells that reach within
   // max_distance, the query's own first, skipping those farther than the best so far:
   // with cells about max_distance wide, a query near the cloud reads one or two cells and
-  // one far from it 27 empty hash slots.
+  // one far from it 27 empty hash slots. Throws std::invalid_argument when max_distance
+  // spans more than 8 cells.
   bool nearest(const Eigen::Vector3f& query, float max_distance, std::uint32_t& index, float& squared_distance) const;
-
-  // The k nearest points to query (fewer when the cloud is smaller), sorted by distance;
-  // returns the count written to indices and squared_distances (each of size >= k).
-  // Visits the occupied cells by their distance to the query until the k-th point is
-  // nearer than the next cell: for the few points a local search cannot settle (sparse
-  // outliers far from the rest), it costs a pass over the cells, not a k-d tree build.
-  std::size_t knn(const Eigen::Vector3f& query, std::size_t k, std::uint32_t* indices, float* squared_distances) const;
 
   std::size_t size() const { return order.size(); }
 

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_group.h>
 
 #include "core/error.h"
 #include "recon/knn_grid.h"
@@ -65,6 +66,7 @@ void SemanticMap::clear() {
   map_.clear();
   points_.clear();
   normals_.clear();
+  tree_.reset();
   icp_target_.clear();
   icp_target_normals_.clear();
   mean_distance_.clear();
@@ -256,7 +258,7 @@ KeyframeUpdate SemanticMap::integrate_voxels(const VoxelAccumulator& frame, cons
     source.reserve(frame_world.size() / stride + 1);
     for (std::size_t i = 0; i < frame_world.size(); i += stride) source.push_back(frame_world[i]);
     const Normals source_normals = estimate_normals(source, {.k = options_.icp_source_normal_k, .viewpoint = std::nullopt});
-    update.icp = icp_point_to_plane(source, icp_target_, icp_target_normals_, Pose::Identity(), options_.icp, source_normals);
+    update.icp = icp_point_to_plane(source, icp_target_, icp_target_normals_, *tree_, Pose::Identity(), options_.icp, source_normals);
     const Pose& correction = update.icp.target_from_source;
     update.icp_applied = static_cast<double>(update.icp.num_inliers) >=
                              options_.icp_min_inlier_fraction * static_cast<double>(source.size()) &&
@@ -281,9 +283,18 @@ KeyframeUpdate SemanticMap::integrate_voxels(const VoxelAccumulator& frame, cons
   const auto merge_start = Clock::now();
   const std::size_t old_size = map_.size();
   for (std::size_t i = 0; i < frame_world.size(); ++i) map_.add(frame_world[i], frame.weight(i));
-  // The merged cloud is also the next ICP's target.
+  // The merged cloud is also the next ICP's target: one k-d tree serves the outlier
+  // removal's sparse points now and the ICP later. Its build (sequential, ~6 ms) runs
+  // as a task beside the outlier removal's parallel work.
+  tree_.reset();
   icp_target_ = map_.centroids();
   const Points& merged = icp_target_;
+  tbb::task_group tree_build;
+  tree_build.run([&] { tree_ = std::make_unique<KdTree>(icp_target_); });
+  const auto built_tree = [&]() -> const KdTree& {
+    tree_build.wait();
+    return *tree_;
+  };
   votes_.resize(merged.size());
   update.merge_ms = ms_since(merge_start);
 
@@ -313,7 +324,8 @@ KeyframeUpdate SemanticMap::integrate_voxels(const VoxelAccumulator& frame, cons
         if (neighbourhood.nearest.size() < 2) return;
         normals_[i] = neighbourhood_normal(merged, i, neighbourhood.nearest);
       },
-      &dirty, typical_reach_);
+      &dirty, built_tree, typical_reach_);
+  tree_build.wait();
   icp_target_normals_ = normals_;
   for (std::uint8_t d : dirty) update.outlier_recomputed += d;
   const OutlierRemovalResult outliers = classify_outliers(mean_distance_, options_.outlier_removal.std_ratio);

@@ -125,8 +125,7 @@ Points voxelized_patch(int nx, int ny, unsigned seed) {
 }
 
 // A voxelized surface like the table's: interior points find their k nearest within the
-// first radius, edge and corner points (k-th 1.4-2x farther) need the wider one or the
-// search over the cells by distance.
+// first radius, edge and corner points (k-th 1.4-2x farther) need the wider one or the tree.
 // k = 101 searches the fine block, k = 10 (the ICP's source normals) the coarse one.
 TEST(KnnGrid, SurfaceNeighboursMatchBruteForceInsideAndAtTheEdges) {
   Points points = voxelized_patch(50, 40, 3);
@@ -154,36 +153,45 @@ TEST(KnnGrid, SurfaceNeighboursMatchBruteForceInsideAndAtTheEdges) {
   }
 }
 
-// `only` limits the visits to the flagged points; an isolated point, whose neighbours lie
-// far outside any block, gets them from the search over the cells by distance.
-TEST(KnnGrid, VisitsOnlyFlaggedPointsAndSettlesIsolatedOnes) {
+// The caller's tree is asked for after the grid pass, and only when a sparse point needs it.
+TEST(KnnGrid, AsksForTheCallersTreeOnlyForSparsePoints) {
   Points points = testing::random_cloud(2000, 6, 0.2f);
+  int asked = 0;
+  std::unique_ptr<KdTree> tree;
+  const TreeProvider provider = [&]() -> const KdTree& {
+    ++asked;
+    if (!tree) tree = std::make_unique<KdTree>(points);
+    return *tree;
+  };
   std::vector<std::uint8_t> interior(points.size(), 0);
   for (std::size_t i = 0; i < points.size(); ++i) interior[i] = points[i].norm() < 0.1f;
   std::atomic<std::size_t> visited = 0;  // the visitor runs on several threads
   for_each_knn(points, 20, [&](std::uint32_t, std::span<const std::uint32_t> nb, std::span<const float>) {
     EXPECT_EQ(nb.size(), 20u);
     ++visited;
-  }, &interior);
+  }, &interior, provider);
+  EXPECT_EQ(asked, 0);
   EXPECT_GT(visited.load(), 50u);
   EXPECT_EQ(visited.load(), static_cast<std::size_t>(std::count(interior.begin(), interior.end(), 1)));
 
-  points.emplace_back(4.0f, 4.0f, 4.0f);
-  std::vector<float> kth(points.size(), 0.0f);
+  points.emplace_back(4.0f, 4.0f, 4.0f);  // isolated: its 20 nearest lie far outside any block
+  tree.reset();
+  float farthest_kth = 0.0f;
   for_each_knn(points, 20, [&](std::uint32_t i, std::span<const std::uint32_t> nb, std::span<const float> d2) {
     ASSERT_EQ(nb.size(), 20u);
-    kth[i] = *std::max_element(d2.begin(), d2.end());
-  });
+    if (i + 1 == points.size()) farthest_kth = *std::max_element(d2.begin(), d2.end());
+  }, nullptr, provider);
+  EXPECT_EQ(asked, 1);
   std::vector<float> d2;
   for (std::size_t j = 0; j + 1 < points.size(); ++j) d2.push_back((points[j] - points.back()).squaredNorm());
   std::nth_element(d2.begin(), d2.begin() + 19, d2.end());
-  EXPECT_FLOAT_EQ(kth.back(), d2[19]);
+  EXPECT_FLOAT_EQ(farthest_kth, d2[19]);
 }
 
 TEST(KnnGrid, NearestFirstPutsTheNearestNeighboursAhead) {
   Points points = testing::random_cloud(3000, 4, 0.2f);
   for (int i = 0; i < 30; ++i) points.push_back(points[static_cast<std::size_t>(i)]);  // ties at distance 0
-  points.emplace_back(3.0f, 3.0f, 3.0f);                                              // isolated
+  points.emplace_back(3.0f, 3.0f, 3.0f);                                              // found by the k-d tree
   for (const auto& [k, first] : {std::pair<std::size_t, std::size_t>{101, 20}, {50, 1}, {30, 29}}) {
     std::vector<std::uint8_t> ordered(points.size(), 0);
     for_each_knn(
@@ -194,13 +202,13 @@ TEST(KnnGrid, NearestFirstPutsTheNearestNeighboursAhead) {
           const float rest_min = *std::min_element(d2.begin() + static_cast<std::ptrdiff_t>(first), d2.end());
           ordered[i] = nearest_max <= rest_min;
         },
-        nullptr, 0.0f, first);
+        nullptr, nullptr, 0.0f, first);
     EXPECT_EQ(std::count(ordered.begin(), ordered.end(), 1), static_cast<std::ptrdiff_t>(points.size())) << k << " " << first;
   }
 }
 
 // The summary of a neighbourhood against brute force: a voxelized surface (interior,
-// edges, a sparse line beyond the blocks), exact duplicates (ties), and clouds with fewer
+// edges, a sparse line for the k-d tree), exact duplicates (ties), and clouds with fewer
 // points than k.
 TEST(KnnGrid, SummaryMatchesBruteForce) {
   Points surface = voxelized_patch(45, 35, 8);

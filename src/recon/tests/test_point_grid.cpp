@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 #include <random>
+#include <stdexcept>
 
 #include "recon/point_grid.h"
 #include "synthetic.h"
@@ -10,7 +11,7 @@
 namespace orslam::recon {
 namespace {
 
-// A clustered cloud (a plane patch on the lattice of the cell sizes below, a blob, a few
+// A clustered cloud (a plane patch on the lattice of the cell sizes below, a blob, two
 // isolated points) and queries near it, on cell borders and far from it.
 Points clustered_cloud() {
   Points points;
@@ -43,8 +44,7 @@ TEST(PointGrid, NearestWithinADistanceMatchesBruteForce) {
   for (const float cell : {0.01f, 0.05f, 0.2f}) {
     const PointGrid grid(points, cell);
     ASSERT_EQ(grid.size(), points.size());
-    // 0.3 m at 1 cm cells lies beyond the block search: the cells-by-distance path.
-    for (const float max_distance : {0.0f, 0.01f, 0.05f, 0.3f, std::numeric_limits<float>::infinity()}) {
+    for (const float max_distance : {0.0f, 0.6f * cell, cell, 2.5f * cell, 8.0f * cell}) {
       for (const Eigen::Vector3f& q : queries()) {
         const float best = sorted_squared_distances(points, q).front();
         std::uint32_t index = 0;
@@ -60,40 +60,15 @@ TEST(PointGrid, NearestWithinADistanceMatchesBruteForce) {
   }
 }
 
-TEST(PointGrid, KnnMatchesBruteForceNearAndFar) {
-  const Points points = clustered_cloud();
-  for (const float cell : {0.01f, 0.2f}) {
-    const PointGrid grid(points, cell);
-    for (const std::size_t k : {std::size_t{1}, std::size_t{7}, std::size_t{101}}) {
-      std::vector<std::uint32_t> ids(k);
-      std::vector<float> d2(k);
-      for (const Eigen::Vector3f& q : queries()) {
-        const std::vector<float> expected = sorted_squared_distances(points, q);
-        ASSERT_EQ(grid.knn(q, k, ids.data(), d2.data()), k);
-        for (std::size_t i = 0; i < k; ++i) {
-          EXPECT_FLOAT_EQ(d2[i], expected[i]) << "cell " << cell << " k " << k << " rank " << i;
-          EXPECT_FLOAT_EQ((points[ids[i]] - q).squaredNorm(), d2[i]);
-        }
-      }
-    }
-  }
-}
-
-TEST(PointGrid, SmallAndEmptyClouds) {
-  const Points three = {Eigen::Vector3f(0.0f, 0.0f, 0.0f), Eigen::Vector3f(1.0f, 0.0f, 0.0f), Eigen::Vector3f(0.0f, 2.0f, 0.0f)};
-  const PointGrid grid(three, 0.1f);
-  std::vector<std::uint32_t> ids(5);
-  std::vector<float> d2(5);
-  ASSERT_EQ(grid.knn(Eigen::Vector3f(0.9f, 0.0f, 0.0f), 5, ids.data(), d2.data()), 3u);
-  EXPECT_EQ(ids[0], 1u);
-  EXPECT_EQ(ids[1], 0u);
-  EXPECT_EQ(ids[2], 2u);
-
+TEST(PointGrid, EmptyCloudsAndTooWideSearches) {
   const PointGrid empty(Points{}, 0.1f);
   std::uint32_t index = 0;
   float squared = 0.0f;
-  EXPECT_FALSE(empty.nearest(Eigen::Vector3f::Zero(), 1.0f, index, squared));
-  EXPECT_EQ(empty.knn(Eigen::Vector3f::Zero(), 3, ids.data(), d2.data()), 0u);
+  EXPECT_FALSE(empty.nearest(Eigen::Vector3f::Zero(), 0.5f, index, squared));
+  const PointGrid grid(clustered_cloud(), 0.01f);
+  EXPECT_THROW(grid.nearest(Eigen::Vector3f::Zero(), 0.2f, index, squared), std::invalid_argument);
+  EXPECT_THROW(grid.nearest(Eigen::Vector3f::Zero(), std::numeric_limits<float>::infinity(), index, squared),
+               std::invalid_argument);
 }
 
 }  // namespace
