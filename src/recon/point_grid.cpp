@@ -3,9 +3,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <stdexcept>
 
 #include <fmt/format.h>
+
+#include "core/error.h"
 
 namespace orslam::recon {
 namespace {
@@ -56,8 +57,8 @@ bool PointGrid::nearest(const Eigen::Vector3f& query, float max_distance, std::u
   const float inverse = 1.0f / cell_size;
   const float reach_cells = std::ceil(max_distance * inverse);
   if (!(reach_cells <= static_cast<float>(kMaxNearestReach))) {
-    throw std::invalid_argument(fmt::format("PointGrid::nearest: max_distance {} spans more than {} cells of {}", max_distance,
-                                            kMaxNearestReach, cell_size));
+    throw DegenerateInputError(fmt::format("PointGrid::nearest: max_distance {} spans more than {} cells of {}", max_distance,
+                                           kMaxNearestReach, cell_size));
   }
   if (order.empty() || !(max_distance >= 0.0f)) return false;
   const int reach = static_cast<int>(reach_cells);

@@ -20,7 +20,7 @@ struct PointGrid {
   // squared distance; false when none lies that near. Visits the cells that reach within
   // max_distance, the query's own first, skipping those farther than the best so far:
   // with cells about max_distance wide, a query near the cloud reads one or two cells and
-  // one far from it 27 empty hash slots. Throws std::invalid_argument when max_distance
+  // one far from it 27 empty hash slots. Throws DegenerateInputError when max_distance
   // spans more than 8 cells.
   bool nearest(const Eigen::Vector3f& query, float max_distance, std::uint32_t& index, float& squared_distance) const;
 

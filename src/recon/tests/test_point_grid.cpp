@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <limits>
 #include <random>
-#include <stdexcept>
 
+#include "core/error.h"
 #include "recon/point_grid.h"
 #include "synthetic.h"
 
@@ -66,9 +66,9 @@ TEST(PointGrid, EmptyCloudsAndTooWideSearches) {
   float squared = 0.0f;
   EXPECT_FALSE(empty.nearest(Eigen::Vector3f::Zero(), 0.5f, index, squared));
   const PointGrid grid(clustered_cloud(), 0.01f);
-  EXPECT_THROW(grid.nearest(Eigen::Vector3f::Zero(), 0.2f, index, squared), std::invalid_argument);
+  EXPECT_THROW(grid.nearest(Eigen::Vector3f::Zero(), 0.2f, index, squared), DegenerateInputError);
   EXPECT_THROW(grid.nearest(Eigen::Vector3f::Zero(), std::numeric_limits<float>::infinity(), index, squared),
-               std::invalid_argument);
+               DegenerateInputError);
 }
 
 }  // namespace
