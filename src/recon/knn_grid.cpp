@@ -332,7 +332,7 @@ void search(const Points& points, std::size_t k, std::size_t nearest_first, cons
       // (The box is padded by a thousandth of a cell: a point on the cell's border may lie a
       // rounding error outside it.)
       const Eigen::Vector3f cell_low = home.cast<float>() * grid.cell_size;
-      const Eigen::Vector3f pad = Eigen::Vector3f::Constant(1e-3f * grid.cell_size);
+      const Eigen::Vector3f pad = Eigen::Vector3f::Constant(PointGrid::kBorderPad * grid.cell_size);
       near.assign_within_of_box(grid, runs, grid.begin[c], cell_low - pad, cell_low + Eigen::Vector3f::Constant(grid.cell_size) + pad,
                                 near_radius);
       pending.clear();

@@ -11,9 +11,6 @@
 namespace orslam::recon {
 namespace {
 
-// Cell bounds are widened by this fraction of a cell: a point on a cell's border may lie
-// a rounding error outside it, and a lower bound must never exceed the true distance.
-constexpr float kPad = 1e-3f;
 // nearest() reads up to (2 reach + 1)^3 cells: wider searches want larger cells.
 constexpr int kMaxNearestReach = 8;
 
@@ -70,7 +67,7 @@ bool PointGrid::nearest(const Eigen::Vector3f& query, float max_distance, std::u
     const float f = std::clamp(query[a] * inverse - static_cast<float>(home[a]), 0.0f, 1.0f);
     for (int d = -reach; d <= reach; ++d) {
       const float gap = d > 0 ? static_cast<float>(d) - f : d < 0 ? static_cast<float>(-d - 1) + f : 0.0f;
-      const float e = std::max(0.0f, gap - kPad) * cell_size;
+      const float e = std::max(0.0f, gap - kBorderPad) * cell_size;
       slab[a][d + reach] = e * e;
     }
   }

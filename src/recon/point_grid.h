@@ -26,6 +26,11 @@ struct PointGrid {
 
   std::size_t size() const { return order.size(); }
 
+  // Slack, as a fraction of a cell, for bounds from a cell's box: a point on the box's
+  // border may lie a rounding error outside it, and a lower bound must never exceed the
+  // true distance.
+  static constexpr float kBorderPad = 1e-3f;
+
   float cell_size = 0.0f;
   VoxelIndex index;                    // packed cell coordinates -> cell id
   std::vector<Eigen::Vector3i> cells;  // cell coordinates per cell id
