@@ -141,7 +141,6 @@ IcpResult icp_point_to_plane(const Points& source, const Points& target, const N
 
 IcpResult icp_point_to_plane(const Points& source, const Points& target, const Normals& target_normals,
                              const Pose& initial_target_from_source, const IcpOptions& options, const Normals& source_normals) {
-  options.validate();
   return icp_point_to_plane(source, target, target_normals, icp_target_grid(target, options), initial_target_from_source,
                             options, source_normals);
 }
