@@ -41,12 +41,14 @@ void add_label_votes(const Points& points_world, const Normals& normals_world, c
     throw DegenerateInputError(fmt::format("label evidence: depth {}x{} and mask {}x{} must be {}x{}", depth.cols,
                                            depth.rows, mask.cols, mask.rows, camera.width, camera.height));
   }
-  cv::Mat metres;
-  if (depth.type() == CV_16UC1) {
-    depth.convertTo(metres, CV_32FC1, 1.0 / depth_scale);
-  } else {
-    metres = depth;
-  }
+  // Readings in metres, read in place: a converted copy of the image took 0.06 ms, but
+  // 2-3 ms in a third of the keyframes (page faults of a fresh 1.2 MB buffer), more
+  // than the votes themselves.
+  const bool scaled = depth.type() == CV_16UC1;
+  const auto scale = static_cast<float>(1.0 / depth_scale);
+  const auto metres_at = [&](int u, int v) {
+    return scaled ? static_cast<float>(depth.ptr<std::uint16_t>(v)[u]) * scale : depth.ptr<float>(v)[u];
+  };
   // Near the mask's border and at depth edges one pixel decides little: a vote
   // against needs the whole neighbourhood off the mask, and "seen through" needs
   // even the nearest reading around the pixel behind the voxel. Only the few voxels
@@ -71,9 +73,9 @@ void add_label_votes(const Points& points_world, const Normals& normals_world, c
     const auto [top, bottom] = rows(v);
     const auto [left, right] = columns(u);
     for (int y = top; y <= bottom; ++y) {
-      const auto* row = metres.ptr<float>(y);
       for (int x = left; x <= right; ++x) {
-        if (row[x] > 0.0f) nearest = std::min(nearest, row[x]);
+        const float reading = metres_at(x, y);
+        if (reading > 0.0f) nearest = std::min(nearest, reading);
       }
     }
     return nearest;
@@ -93,7 +95,7 @@ void add_label_votes(const Points& points_world, const Normals& normals_world, c
     const Eigen::Vector2d pixel = camera.project(p);
     const int u = static_cast<int>(std::lround(pixel.x())), v = static_cast<int>(std::lround(pixel.y()));
     if (u < 0 || v < 0 || u >= camera.width || v >= camera.height) continue;
-    const float measured = metres.at<float>(v, u);
+    const float measured = metres_at(u, v);
     if (!(measured > 0.0f)) continue;
     const double tolerance = options.depth_tolerance + options.depth_tolerance_quadratic * p.z() * p.z();
     LabelVotes& vote = votes[i];
