@@ -93,7 +93,8 @@ std::vector<std::uint8_t> SemanticMap::dirty_voxels(const Points& merged, std::s
   // distance d < reach_i replaces a neighbour no nearer than d, changing d_i by at most
   // (reach_i - d) / k; a removed one at d lets the (k+1)-th in, at most (reach_i - d) / k
   // as well (reach_i: the (k+1)-th distance). They are bucketed in cells of size R,
-  // and a voxel reads the 3x3x3 cells around its own, which hold every change within R.
+  // and a voxel reads the 3x3x3 cells around its own, which hold every change within R
+  // (the 5x5x5 cells, within 2R, when its reach exceeds R).
   const float k = static_cast<float>(options_.outlier_removal.k);
   const float inverse = 1.0f / change_radius_;
   const auto cell_of = [&](const Eigen::Vector3f& p) { return voxel_coordinates(p, inverse); };
@@ -127,27 +128,31 @@ std::vector<std::uint8_t> SemanticMap::dirty_voxels(const Points& merged, std::s
     const VoxelKey region = pack_voxel(voxel_coordinates(p, region_inverse));
     return ((region * 0x9E3779B97F4A7C15ull) >> 40) % interval == turn;
   };
-  // Per occupied cell of the voxels to check, once: the changes in its 3x3x3 block, as
-  // coordinate arrays the bound's loop reads in order.
+  // Per occupied cell of the voxels to check, once: the changes in the block of cells
+  // around it, as coordinate arrays the bound's loop reads in order. A voxel whose reach
+  // is at most R reads the 3x3x3 block, one whose reach is at most 2R (edges of the
+  // surface) the 5x5x5 block, which holds every change within 2R; farther reaches are
+  // recomputed.
   struct Block {
     std::vector<float> x, y, z;
   };
   std::vector<Block> blocks;
-  VoxelIndex block_index(merged.size() / 8 + 16);
+  VoxelIndex block_index(merged.size() / 8 + 16), wide_block_index(merged.size() / 64 + 16);
   std::vector<std::uint32_t> block_of(old_size, VoxelIndex::kNone);
   for (std::size_t j = 0; j < old_size; ++j) {
-    if (reach_distance_[j] > change_radius_ || refresh_turn(merged[j])) {
+    if (reach_distance_[j] > 2.0f * change_radius_ || refresh_turn(merged[j])) {
       dirty[j] = 1;
       continue;
     }
+    const int side = reach_distance_[j] > change_radius_ ? 2 : 1;
     const Eigen::Vector3i home = cell_of(merged[j]);
     const auto next = static_cast<std::uint32_t>(blocks.size());
-    block_of[j] = block_index.insert(pack_voxel(home), next);
+    block_of[j] = (side == 2 ? wide_block_index : block_index).insert(pack_voxel(home), next);
     if (block_of[j] != next) continue;
     Block& block = blocks.emplace_back();
-    for (int dx = -1; dx <= 1; ++dx) {
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dz = -1; dz <= 1; ++dz) {
+    for (int dx = -side; dx <= side; ++dx) {
+      for (int dy = -side; dy <= side; ++dy) {
+        for (int dz = -side; dz <= side; ++dz) {
           const std::uint32_t c = change_cells.find(pack_voxel(home + Eigen::Vector3i(dx, dy, dz)));
           if (c == VoxelIndex::kNone) continue;
           for (std::uint32_t q : cell_members[c]) {
@@ -332,7 +337,7 @@ KeyframeUpdate SemanticMap::integrate_voxels(const VoxelAccumulator& frame, cons
   outlier_threshold_ = static_cast<float>(outliers.threshold);
   points_ = merged;
   update.outliers_removed = keep_voxels(outliers.inlier);
-  // R: the 95th percentile of the (k+1)-th distances; the few larger ones are recomputed every time.
+  // R: the 95th percentile of the (k+1)-th distances; reaches beyond 2R are recomputed every time.
   if (!reach_distance_.empty()) {
     std::vector<float> sorted = reach_distance_;
     const std::size_t at = sorted.size() * 95 / 100;
