@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
+#include "core/testing/process_scratch.h"
 #include "io/ply.h"
 #include "pipeline/pipeline.h"
 #include "pipeline/pipeline_options.h"
@@ -15,12 +16,13 @@
 namespace orslam::pipeline {
 namespace {
 
-const std::filesystem::path kTmp = std::filesystem::path(ORSLAM_TEST_TMP) / "pipeline";
+// Each test process simulates the sequence below into a folder of its own.
+const std::filesystem::path& scratch() { return test::process_scratch("pipeline"); }
 
 // One simulated sequence shared by the tests of this file.
 const std::filesystem::path& sequence() {
   static const std::filesystem::path dir = [] {
-    const std::filesystem::path d = kTmp / "dynamic_seq";
+    const std::filesystem::path d = scratch() / "dynamic_seq";
     std::filesystem::remove_all(d);
     sim::SimOptions o;
     o.preset = "dynamic";
@@ -39,7 +41,7 @@ const std::filesystem::path& sequence() {
 TEST(Pipeline, EndToEndOnSimulatedDynamicSequence) {
   RunRequest request;
   request.rig = sequence();
-  request.out = kTmp / "run";
+  request.out = scratch() / "run";
   request.options.sequential = true;
   request.options.segmenter.kind = SegmenterKind::ground_truth;
   request.quiet = true;
@@ -88,7 +90,7 @@ TEST(Pipeline, SequentialRunsAreReproducible) {
   for (const char* name : {"run_a", "run_b"}) {
     RunRequest request;
     request.rig = sequence();
-    request.out = kTmp / name;
+    request.out = scratch() / name;
     request.options.sequential = true;
     request.options.fusion_every_keyframes = 1;
     request.options.segmenter.kind = SegmenterKind::ground_truth;
@@ -96,7 +98,7 @@ TEST(Pipeline, SequentialRunsAreReproducible) {
     std::filesystem::remove_all(request.out);
     metrics.push_back(run_pipeline(request));
   }
-  const auto cloud = [](const char* run, const std::filesystem::path& file) { return read_ply(kTmp / run / file).points; };
+  const auto cloud = [](const char* run, const std::filesystem::path& file) { return read_ply(scratch() / run / file).points; };
   for (const char* cam : {"base", "op"}) {
     SCOPED_TRACE(cam);
     for (const char* kind : {"network", "slam", "fused"}) {
@@ -110,8 +112,8 @@ TEST(Pipeline, SequentialRunsAreReproducible) {
 }
 
 TEST(PipelineOptions, YamlOverridesAndValidation) {
-  std::filesystem::create_directories(kTmp);
-  const auto file = kTmp / "options.yaml";
+  std::filesystem::create_directories(scratch());
+  const auto file = scratch() / "options.yaml";
   EXPECT_TRUE(PipelineOptions{}.fusion.label_evidence.weight_by_view_angle);
   EXPECT_FALSE(PipelineOptions{}.semantic_map.label_evidence.weight_by_view_angle);
   std::ofstream(file) << "semantic_map:\n  voxel_size: 0.02\n  min_object_fraction: 0.3\nfusion:\n  every_keyframes: 3\n"
@@ -134,8 +136,8 @@ TEST(PipelineOptions, YamlOverridesAndValidation) {
 
 TEST(Pipeline, MissingSequenceIsAnInputError) {
   RunRequest request;
-  request.rig = kTmp / "no_such_sequence";
-  request.out = kTmp / "run_missing";
+  request.rig = scratch() / "no_such_sequence";
+  request.out = scratch() / "run_missing";
   request.quiet = true;
   EXPECT_THROW(run_pipeline(request), Error);
 }

@@ -4,8 +4,7 @@
 #include <map>
 #include <string>
 
-#include <unistd.h>
-
+#include "core/testing/process_scratch.h"
 #include "sim/simulate.h"
 
 namespace orslam::sim::testing {
@@ -25,13 +24,12 @@ inline SimOptions small_options(const std::string& preset, int frames, int width
 }
 
 // Simulates the first time it is asked for in this process, into a folder of this
-// process's own (CTest runs each test in its own process, several at once).
+// process's own (core/testing/process_scratch.h).
 inline const std::filesystem::path& simulated(const std::string& name, const SimOptions& options) {
   static std::map<std::string, std::filesystem::path> done;
   auto it = done.find(name);
   if (it != done.end()) return it->second;
-  const auto dir = test_dir(name + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
+  const std::filesystem::path& dir = test::process_scratch("sim/" + name);
   simulate(options, dir);
   return done[name] = dir;
 }

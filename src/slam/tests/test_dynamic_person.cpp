@@ -9,10 +9,9 @@
 #include <map>
 #include <string>
 
-#include <unistd.h>
-
 #include <opencv2/imgproc.hpp>
 
+#include "core/testing/process_scratch.h"
 #include "eval/ate.h"
 #include "io/images.h"
 #include "io/rig.h"
@@ -37,8 +36,7 @@ const std::filesystem::path& sequence() {
     o.seed = 11;
     o.quiet = true;
     o.texture_dir = std::filesystem::path(ORSLAM_SHARED_DATA) / "textures";
-    const auto out = std::filesystem::path(ORSLAM_TEST_TMP) / ("dynamic_person_" + std::to_string(::getpid()));
-    std::filesystem::remove_all(out);
+    const std::filesystem::path& out = test::process_scratch("dynamic_person");
     sim::simulate(o, out);
     return out;
   }();
