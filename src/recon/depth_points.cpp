@@ -38,8 +38,7 @@ Points DepthBackProjector::back_project(const cv::Mat& depth, const cv::Mat& mas
     throw DegenerateInputError(fmt::format("mask {}x{} type {}: expected {}x{} CV_8UC1", mask.cols, mask.rows,
                                            mask.type(), depth.cols, depth.rows));
   }
-  const bool millimetres = depth.type() == CV_16UC1;
-  const float scale = millimetres ? static_cast<float>(1.0 / depth_scale_) : 1.0f;
+  const DepthInMetres metres_at(depth, depth_scale_);
   const auto min_depth = static_cast<float>(options.min_depth), max_depth = static_cast<float>(options.max_depth);
   Points points;
   points.reserve(static_cast<std::size_t>(depth.total()) / static_cast<std::size_t>(options.pixel_stride * options.pixel_stride) / 4);
@@ -48,7 +47,7 @@ Points DepthBackProjector::back_project(const cv::Mat& depth, const cv::Mat& mas
     const Eigen::Vector2f* ray_row = rays_.data() + static_cast<std::size_t>(v) * static_cast<std::size_t>(depth.cols);
     for (int u = 0; u < depth.cols; u += options.pixel_stride) {
       if (mask_row != nullptr && mask_row[u] == 0) continue;
-      const float z = millimetres ? static_cast<float>(depth.ptr<std::uint16_t>(v)[u]) * scale : depth.ptr<float>(v)[u];
+      const float z = metres_at(u, v);
       if (!(z >= min_depth && z <= max_depth)) continue;
       points.emplace_back(ray_row[u].x() * z, ray_row[u].y() * z, z);
     }

@@ -2,12 +2,30 @@
 // Back-projection of a depth image (under a mask) to points in the camera frame.
 // The undistorted ray of every pixel is computed once per camera, so a frame costs
 // one multiply per pixel even with lens distortion.
+#include <cstdint>
+
 #include <opencv2/core.hpp>
 
 #include "geometry/camera.h"
 #include "recon/point_cloud.h"
 
 namespace orslam::recon {
+
+// A depth image's reading at a pixel in metres, read in place: CV_16UC1 in units of
+// 1/depth_scale metres, or CV_32FC1 in metres (the caller checks the type).
+class DepthInMetres {
+ public:
+  DepthInMetres(const cv::Mat& depth, double depth_scale)
+      : depth_(depth), scaled_(depth.type() == CV_16UC1), scale_(static_cast<float>(1.0 / depth_scale)) {}
+  float operator()(int u, int v) const {
+    return scaled_ ? static_cast<float>(depth_.ptr<std::uint16_t>(v)[u]) * scale_ : depth_.ptr<float>(v)[u];
+  }
+
+ private:
+  const cv::Mat& depth_;
+  bool scaled_;
+  float scale_;
+};
 
 struct BackProjectionOptions {
   int pixel_stride = 1;     // use every n-th row and column

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "recon/depth_points.h"
 
 namespace orslam::recon {
 
@@ -41,14 +42,9 @@ void add_label_votes(const Points& points_world, const Normals& normals_world, c
     throw DegenerateInputError(fmt::format("label evidence: depth {}x{} and mask {}x{} must be {}x{}", depth.cols,
                                            depth.rows, mask.cols, mask.rows, camera.width, camera.height));
   }
-  // Readings in metres, read in place: a converted copy of the image took 0.06 ms, but
-  // 2-3 ms in a third of the keyframes (page faults of a fresh 1.2 MB buffer), more
-  // than the votes themselves.
-  const bool scaled = depth.type() == CV_16UC1;
-  const auto scale = static_cast<float>(1.0 / depth_scale);
-  const auto metres_at = [&](int u, int v) {
-    return scaled ? static_cast<float>(depth.ptr<std::uint16_t>(v)[u]) * scale : depth.ptr<float>(v)[u];
-  };
+  // Read in place: a converted copy of the image took 0.06 ms, but 2-3 ms in a third of
+  // the keyframes (page faults of a fresh 1.2 MB buffer), more than the votes themselves.
+  const DepthInMetres metres_at(depth, depth_scale);
   // Near the mask's border and at depth edges one pixel decides little: a vote
   // against needs the whole neighbourhood off the mask, and "seen through" needs
   // even the nearest reading around the pixel behind the voxel. Only the few voxels

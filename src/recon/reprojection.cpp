@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
+#include "recon/depth_points.h"
 
 namespace orslam::recon {
 
@@ -36,11 +37,7 @@ Reprojection reproject(const Points& points_world, const PinholeCamera& camera, 
   out.depth = cv::Mat::zeros(camera.height, camera.width, CV_32FC1);
   cv::Mat confirmed = cv::Mat::zeros(camera.height, camera.width, CV_8UC1);
   cv::Mat unmeasured = cv::Mat::zeros(camera.height, camera.width, CV_8UC1);
-  const bool millimetres = depth.type() == CV_16UC1;
-  const auto scale = static_cast<float>(1.0 / depth_scale);
-  const auto measured_at = [&](int u, int v) {
-    return millimetres ? static_cast<float>(depth.ptr<std::uint16_t>(v)[u]) * scale : depth.ptr<float>(v)[u];
-  };
+  const DepthInMetres measured_at(depth, depth_scale);
   const Eigen::Matrix3d rotation = cam_from_world.rotation();
   const Eigen::Vector3d translation = cam_from_world.translation();
   const double half_patch = 0.5 * options.point_spacing * std::max(camera.fx, camera.fy);
