@@ -23,7 +23,6 @@ const std::filesystem::path& scratch() { return test::process_scratch("pipeline"
 const std::filesystem::path& sequence() {
   static const std::filesystem::path dir = [] {
     const std::filesystem::path d = scratch() / "dynamic_seq";
-    std::filesystem::remove_all(d);
     sim::SimOptions o;
     o.preset = "dynamic";
     o.frames = 60;
@@ -112,7 +111,6 @@ TEST(Pipeline, SequentialRunsAreReproducible) {
 }
 
 TEST(PipelineOptions, YamlOverridesAndValidation) {
-  std::filesystem::create_directories(scratch());
   const auto file = scratch() / "options.yaml";
   EXPECT_TRUE(PipelineOptions{}.fusion.label_evidence.weight_by_view_angle);
   EXPECT_FALSE(PipelineOptions{}.semantic_map.label_evidence.weight_by_view_angle);

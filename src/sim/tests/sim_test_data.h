@@ -1,7 +1,7 @@
 #pragma once
 // Sequences simulated once per test binary run, shared by the tests.
 #include <filesystem>
-#include <map>
+#include <set>
 #include <string>
 
 #include "core/testing/process_scratch.h"
@@ -26,12 +26,10 @@ inline SimOptions small_options(const std::string& preset, int frames, int width
 // Simulates the first time it is asked for in this process, into a folder of this
 // process's own (core/testing/process_scratch.h).
 inline const std::filesystem::path& simulated(const std::string& name, const SimOptions& options) {
-  static std::map<std::string, std::filesystem::path> done;
-  auto it = done.find(name);
-  if (it != done.end()) return it->second;
+  static std::set<std::string> done;
   const std::filesystem::path& dir = test::process_scratch("sim/" + name);
-  simulate(options, dir);
-  return done[name] = dir;
+  if (done.insert(name).second) simulate(options, dir);
+  return dir;
 }
 
 }  // namespace orslam::sim::testing
