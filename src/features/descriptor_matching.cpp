@@ -7,46 +7,68 @@
 
 namespace orslam::features {
 
-std::vector<DescriptorMatch> match_brute_force(const cv::Mat& query, const cv::Mat& train, int max_distance,
-                                               double ratio, const std::vector<int>& query_rows,
-                                               const std::vector<int>& train_rows) {
-  std::vector<int> qrows = query_rows, trows = train_rows;
-  if (qrows.empty()) {
-    qrows.resize(static_cast<std::size_t>(query.rows));
-    std::iota(qrows.begin(), qrows.end(), 0);
-  }
-  if (trows.empty()) {
-    trows.resize(static_cast<std::size_t>(train.rows));
-    std::iota(trows.begin(), trows.end(), 0);
-  }
-  // best query per train row, to keep each train row at most once
-  std::vector<DescriptorMatch> best_for_train(static_cast<std::size_t>(train.rows));
-  for (int q : qrows) {
-    int best = std::numeric_limits<int>::max(), second = std::numeric_limits<int>::max(), best_t = -1;
-    const std::uint8_t* dq = query.ptr<std::uint8_t>(q);
-    for (int t : trows) {
-      const int d = descriptor_distance(dq, train.ptr<std::uint8_t>(t));
-      if (d < best) {
-        second = best;
-        best = d;
-        best_t = t;
-      } else if (d < second) {
-        second = d;
-      }
+namespace {
+
+// Best and second-best train row of `q` among `train_rows`; keeps the match in
+// best_for_train when it passes the distance and ratio tests and beats the train
+// row's previous query.
+void match_query(const cv::Mat& query, const cv::Mat& train, int q, const std::vector<int>& train_rows,
+                 int max_distance, double ratio, std::vector<DescriptorMatch>& best_for_train) {
+  int best = std::numeric_limits<int>::max(), second = std::numeric_limits<int>::max(), best_t = -1;
+  const std::uint8_t* dq = query.ptr<std::uint8_t>(q);
+  for (int t : train_rows) {
+    const int d = descriptor_distance(dq, train.ptr<std::uint8_t>(t));
+    if (d < best) {
+      second = best;
+      best = d;
+      best_t = t;
+    } else if (d < second) {
+      second = d;
     }
-    if (best_t < 0 || best > max_distance) continue;
-    if (second != std::numeric_limits<int>::max() && static_cast<double>(best) >= ratio * static_cast<double>(second)) {
-      continue;
-    }
-    auto& slot = best_for_train[static_cast<std::size_t>(best_t)];
-    if (slot.query < 0 || best < slot.distance) slot = {q, best_t, best};
   }
+  if (best_t < 0 || best > max_distance) return;
+  if (second != std::numeric_limits<int>::max() && static_cast<double>(best) >= ratio * static_cast<double>(second)) {
+    return;
+  }
+  auto& slot = best_for_train[static_cast<std::size_t>(best_t)];
+  if (slot.query < 0 || best < slot.distance) slot = {q, best_t, best};
+}
+
+std::vector<DescriptorMatch> matches_by_query(const std::vector<DescriptorMatch>& best_for_train) {
   std::vector<DescriptorMatch> matches;
   for (const auto& m : best_for_train) {
     if (m.query >= 0) matches.push_back(m);
   }
   std::sort(matches.begin(), matches.end(), [](const auto& a, const auto& b) { return a.query < b.query; });
   return matches;
+}
+
+std::vector<int> all_rows(const cv::Mat& m) {
+  std::vector<int> rows(static_cast<std::size_t>(m.rows));
+  std::iota(rows.begin(), rows.end(), 0);
+  return rows;
+}
+
+}  // namespace
+
+std::vector<DescriptorMatch> match_brute_force(const cv::Mat& query, const cv::Mat& train, int max_distance,
+                                               double ratio, const std::vector<int>& query_rows,
+                                               const std::vector<int>& train_rows) {
+  const std::vector<int> qrows = query_rows.empty() ? all_rows(query) : query_rows;
+  const std::vector<int> trows = train_rows.empty() ? all_rows(train) : train_rows;
+  // best query per train row, to keep each train row at most once
+  std::vector<DescriptorMatch> best_for_train(static_cast<std::size_t>(train.rows));
+  for (int q : qrows) match_query(query, train, q, trows, max_distance, ratio, best_for_train);
+  return matches_by_query(best_for_train);
+}
+
+std::vector<DescriptorMatch> match_within_groups(const cv::Mat& query, const cv::Mat& train, int max_distance,
+                                                 double ratio, const std::vector<RowGroup>& groups) {
+  std::vector<DescriptorMatch> best_for_train(static_cast<std::size_t>(train.rows));
+  for (const RowGroup& group : groups) {
+    for (int q : group.query_rows) match_query(query, train, q, group.train_rows, max_distance, ratio, best_for_train);
+  }
+  return matches_by_query(best_for_train);
 }
 
 std::vector<int> rotation_inconsistent(const std::vector<float>& angle_differences, int bins) {

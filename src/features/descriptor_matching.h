@@ -43,6 +43,18 @@ std::vector<DescriptorMatch> match_brute_force(const cv::Mat& query, const cv::M
                                                double ratio, const std::vector<int>& query_rows = {},
                                                const std::vector<int>& train_rows = {});
 
+// Row groups to compare: query rows against train rows, e.g. the descriptors under
+// one vocabulary node in each image (ORB-SLAM's SearchByBoW).
+struct RowGroup {
+  std::vector<int> query_rows, train_rows;
+};
+
+// match_brute_force within each group only: a query row's best and second best are
+// taken among its group's train rows. Every train row should lie in at most one
+// group; a train row is used once over all groups.
+std::vector<DescriptorMatch> match_within_groups(const cv::Mat& query, const cv::Mat& train, int max_distance,
+                                                 double ratio, const std::vector<RowGroup>& groups);
+
 // Rotation consistency (ORB-SLAM): histogram of angle differences (degrees) with
 // `bins` bins; returns the indices into `angle_differences` whose bin is not one of
 // the three most populated (a bin counts only when it has > 10% of the largest).

@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
+#include "bow/bow_vector.h"
 #include "features/orb_extractor.h"
 #include "geometry/camera.h"
 #include "geometry/se3.h"
@@ -75,6 +76,9 @@ struct Frame {
   std::vector<char> on_person;        // per feature, on a person's pixels (semantic labels)
   Pose cam_from_world = Pose::Identity();
   cv::Mat labels;  // optional CV_8UC1 semantic labels
+  // Vocabulary node -> feature indices (the direct index), filled by the tracker when
+  // it has a vocabulary and matches the frame against a keyframe; empty otherwise.
+  bow::FeatureVector bow_features;
 
   void reset_matches();
   int tracked_count() const;  // matched, inlier, static features

@@ -132,8 +132,26 @@ int match_keyframe(Frame& current, const Keyframe& keyframe, const Map& map, dou
     if (keyframe.landmarks[i] != kNoId && map.has_landmark(keyframe.landmarks[i])) kf_rows.push_back(static_cast<int>(i));
   }
   if (kf_rows.empty()) return 0;
-  const auto matches = features::match_brute_force(keyframe.features.descriptors, current.features.descriptors,
-                                                   kMatchThresholdLow, ratio, kf_rows, {});
+  std::vector<features::DescriptorMatch> matches;
+  if (!keyframe.bow_features.empty() && !current.bow_features.empty()) {
+    std::vector<char> has_landmark(keyframe.landmarks.size(), 0);
+    for (int i : kf_rows) has_landmark[static_cast<std::size_t>(i)] = 1;
+    std::vector<features::RowGroup> groups;
+    for (const auto& [node, kf_features] : keyframe.bow_features) {
+      const auto frame_node = current.bow_features.find(node);
+      if (frame_node == current.bow_features.end()) continue;
+      features::RowGroup& group = groups.emplace_back();
+      for (std::uint32_t i : kf_features) {
+        if (has_landmark[i]) group.query_rows.push_back(static_cast<int>(i));
+      }
+      group.train_rows.assign(frame_node->second.begin(), frame_node->second.end());
+    }
+    matches = features::match_within_groups(keyframe.features.descriptors, current.features.descriptors,
+                                            kMatchThresholdLow, ratio, groups);
+  } else {
+    matches = features::match_brute_force(keyframe.features.descriptors, current.features.descriptors,
+                                          kMatchThresholdLow, ratio, kf_rows, {});
+  }
   std::vector<int> matched;
   std::vector<float> diffs;
   for (const auto& m : matches) {

@@ -31,8 +31,10 @@ bool project_into_frame(const Landmark& lm, const Pose& cam_from_world, const Fr
 int search_local_landmarks(Frame& current, const std::vector<ProjectedLandmark>& projected, const Map& map,
                            const FrameGeometry& g, double radius_factor);
 
-// Descriptor matching of a keyframe's landmarks against all features of `current`
-// (ratio test and rotation consistency); writes current.landmarks.
+// Descriptor matching of a keyframe's landmarks against the features of `current`
+// (ratio test and rotation consistency); writes current.landmarks. When both have a
+// direct index (bow_features), only descriptors under the same vocabulary node are
+// compared (ORB-SLAM's SearchByBoW); otherwise all pairs.
 int match_keyframe(Frame& current, const Keyframe& keyframe, const Map& map, double ratio);
 
 // Feature pairs (index in a, index in b) of unmatched features consistent with the

@@ -16,6 +16,13 @@ void PlaceRecognition::add(Keyframe& keyframe) {
   database_.add(keyframe.id, keyframe.bow);
 }
 
+bow::FeatureVector PlaceRecognition::feature_vector(const cv::Mat& descriptors) const {
+  bow::BowVector bow;
+  bow::FeatureVector features;
+  vocabulary_.transform(descriptors, bow, features);
+  return features;
+}
+
 std::vector<KeyframeId> PlaceRecognition::relocalization_candidates(const Frame& frame, const Map& map,
                                                                     std::size_t max) const {
   bow::BowVector bow;

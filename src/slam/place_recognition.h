@@ -16,6 +16,8 @@ class PlaceRecognition {
 
   // Fills keyframe.bow / bow_features and adds it to the database.
   void add(Keyframe& keyframe);
+  // The direct index of a frame's descriptors, at the depth of the keyframes' bow_features.
+  bow::FeatureVector feature_vector(const cv::Mat& descriptors) const;
   // Relocalization: best-scoring live keyframes for the frame's descriptors.
   std::vector<KeyframeId> relocalization_candidates(const Frame& frame, const Map& map, std::size_t max = 10) const;
   // Loop detection (ORB-SLAM's DetectLoop; the consistency groups are LoopConsistency): keyframes

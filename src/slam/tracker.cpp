@@ -217,9 +217,16 @@ bool Tracker::track_motion_model(Frame& frame, Map& map) {
   return discard_outliers(frame, map) >= 10;
 }
 
+void Tracker::index_features(Frame& frame) const {
+  if (indexer_ && frame.bow_features.empty() && frame.features.size() > 0) {
+    frame.bow_features = indexer_(frame.features.descriptors);
+  }
+}
+
 bool Tracker::track_reference_keyframe(Frame& frame, Map& map) {
   const Keyframe* ref = map.find_keyframe(reference_);
   if (ref == nullptr || !last_) return false;
+  index_features(frame);
   frame.reset_matches();
   if (match_keyframe(frame, *ref, map, 0.7) < 15) return false;
   frame.cam_from_world = last_->cam_from_world;
@@ -239,6 +246,7 @@ bool Tracker::relocalize(Frame& frame, Map& map) {
     }
   }
   const cv::Matx33d K(g_.camera.fx, 0, g_.camera.cx, 0, g_.camera.fy, g_.camera.cy, 0, 0, 1);
+  index_features(frame);
   for (KeyframeId kf_id : candidates) {
     const Keyframe* kf = map.find_keyframe(kf_id);
     if (kf == nullptr) continue;

@@ -31,6 +31,9 @@ struct TrackOutcome {
 
 // Keyframes worth trying for relocalization of a frame, best first.
 using CandidateSource = std::function<std::vector<KeyframeId>(const Frame&, const Map&)>;
+// The direct index of a frame's descriptors (vocabulary node -> feature indices), at
+// the node depth of the keyframes' bow_features.
+using FeatureIndexer = std::function<bow::FeatureVector(const cv::Mat& descriptors)>;
 // Marks frame.dynamic for the matched features (dynamic landmark rejection hook).
 using DynamicClassifier = std::function<int(Frame&, const Map&)>;
 
@@ -44,6 +47,9 @@ class Tracker {
   TrackingState state() const { return state_; }
   KeyframeId reference_keyframe() const { return reference_; }
   void set_candidate_source(CandidateSource source) { candidates_ = std::move(source); }
+  // With an indexer, keyframe matching compares only descriptors under the same
+  // vocabulary node (ORB-SLAM's SearchByBoW); without one, all pairs.
+  void set_feature_indexer(FeatureIndexer indexer) { indexer_ = std::move(indexer); }
   void set_dynamic_classifier(DynamicClassifier classifier) { dynamic_ = std::move(classifier); }
   // Runs on a frame about to become a keyframe, before its landmarks are made (it may
   // set frame.dynamic to keep features out of them).
@@ -73,6 +79,8 @@ class Tracker {
   bool need_keyframe(const Frame& frame, const Map& map, std::size_t mapping_queue) const;
   KeyframeId create_keyframe(Frame& frame, Map& map);
   int classify_dynamic(Frame& frame, const Map& map);
+  // Fills frame.bow_features once, when there is an indexer.
+  void index_features(Frame& frame) const;
 
   SlamOptions options_;
   FrameGeometry g_;
@@ -90,6 +98,7 @@ class Tracker {
   std::vector<KeyframeId> local_keyframes_;
   std::vector<LandmarkId> local_landmarks_;
   CandidateSource candidates_;
+  FeatureIndexer indexer_;
   DynamicClassifier dynamic_;
   std::function<void(Frame&, const Map&)> keyframe_labeller_;
   int last_dynamic_rejected_ = 0;
