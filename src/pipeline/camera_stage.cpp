@@ -152,7 +152,14 @@ class KeyframeIntegrator {
     }
     s.table_mask = refine_mask(kf.labels, options_.segmenter.refinement) == kOrTable;
     s.segment_ms = ms_since(seg_start);
-    s.update = map_.integrate(s.depth, s.table_mask, kf.world_from_cam);
+    const double person_fraction =
+        static_cast<double>(cv::countNonZero(kf.labels == kHuman)) / static_cast<double>(kf.labels.total());
+    s.crowded = person_fraction > options_.keyframe_max_person_fraction;
+    if (s.crowded) {
+      s.update.world_from_cam_refined = kf.world_from_cam;
+    } else {
+      s.update = map_.integrate(s.depth, s.table_mask, kf.world_from_cam);
+    }
     if (s.update.frame_points > 0 || !cloud_) {
       cloud_ = std::make_shared<const recon::Points>(map_.points());
       normals_ = std::make_shared<const recon::Normals>(map_.normals());

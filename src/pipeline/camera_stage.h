@@ -31,6 +31,7 @@ struct KeyframeStep {
   // world_from_cam: as tracked when the keyframe was made (the map corrects it by ICP).
   recon::KeyframeUpdate update;
   double segment_ms = 0.0;  // network + refinement
+  bool crowded = false;     // people covered too much of the view: the map left it out
   cv::Mat depth, table_mask;  // the keyframe's view, for the fusion's label evidence
 };
 

@@ -214,6 +214,7 @@ json run_pipeline(const RunRequest& request) {
     j["keyframes"] = cam.keyframes.size();
     j["loops_closed"] = cam.slam_stats.loops_closed;
     j["table_points"] = cam.table.size();
+    j["keyframes_crowded"] = std::count_if(cam.steps.begin(), cam.steps.end(), [](const KeyframeStep& s) { return s.crowded; });
     if (!stream.ground_truth.empty() && cam.trajectory.size() >= 3) {
       try {
         j["ate"] = ate_to_json(compute_ate(stream.ground_truth, cam.trajectory), false);
@@ -233,6 +234,7 @@ json run_pipeline(const RunRequest& request) {
     tracking_ms.push_back(cam.slam_stats.tracking_ms_median);
     for (const KeyframeStep& s : cam.steps) {
       segment_ms.push_back(s.segment_ms);
+      if (s.crowded) continue;
       recon_ms.push_back(s.update.total_ms);
       recon_step_ms["back_project"].push_back(s.update.back_project_ms);
       recon_step_ms["icp"].push_back(s.update.icp_ms);

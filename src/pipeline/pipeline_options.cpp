@@ -1,5 +1,7 @@
 #include "pipeline/pipeline_options.h"
 
+#include <fmt/format.h>
+
 #include "core/error.h"
 #include "io/yaml_util.h"
 
@@ -36,6 +38,9 @@ void PipelineOptions::validate() const {
   fusion.validate();
   if (fusion_every_keyframes < 1) throw ConfigError("fusion.every_keyframes must be >= 1");
   if (semantic_label_stride < 0) throw ConfigError("semantic_label_stride must be >= 0 (0: keyframes only)");
+  if (!(keyframe_max_person_fraction >= 0.0 && keyframe_max_person_fraction <= 1.0)) {
+    throw ConfigError(fmt::format("keyframe_max_person_fraction = {} must lie in [0, 1]", keyframe_max_person_fraction));
+  }
   table.validate();
   reprojection.validate();
   evaluation.validate();
@@ -88,6 +93,7 @@ PipelineOptions read_pipeline_options(const std::filesystem::path& file) {
     read_key(e, "truth_frame_stride", o.evaluation.truth_frame_stride, file, "evaluation.");
   }
   read_key(root, "semantic_label_stride", o.semantic_label_stride, file, "");
+  read_key(root, "keyframe_max_person_fraction", o.keyframe_max_person_fraction, file, "");
   read_key(root, "sequential", o.sequential, file, "");
   o.reprojection.point_spacing = o.semantic_map.voxel_grid.voxel_size;
   try {
@@ -138,6 +144,7 @@ YAML::Node pipeline_options_to_yaml(const PipelineOptions& o) {
   root["evaluation"]["truth_tolerance"] = o.evaluation.truth_tolerance;
   root["evaluation"]["truth_frame_stride"] = o.evaluation.truth_frame_stride;
   root["semantic_label_stride"] = o.semantic_label_stride;
+  root["keyframe_max_person_fraction"] = o.keyframe_max_person_fraction;
   root["sequential"] = o.sequential;
   return root;
 }

@@ -12,6 +12,7 @@
 //   reprojection: {closing_radius, occlusion_tolerance, occlusion_tolerance_quadratic, reject_seen_through}
 //   evaluation: {dice_stride, truth_tolerance}
 //   semantic_label_stride: 0 (keyframes only; n: also every n-th frame)
+//   keyframe_max_person_fraction: 0.5 (1: every keyframe enters its camera's map)
 //   sequential: false
 #include <filesystem>
 
@@ -50,6 +51,15 @@ struct PipelineOptions {
   // (before that, a person filling a moving camera's view pulled its pose in about one
   // threaded run in eight). Lost frames get the network too (their mask is its mask).
   int semantic_label_stride = 0;
+  // A keyframe whose network labels are more than this fraction person does not enter
+  // its camera's table map (1 keeps all); its votes still count in the fusion. Next to
+  // people the network's table labels are least reliable: with a person filling the
+  // OP camera's view in its last keyframes, it took the floor around the person's feet
+  // for table, and no later keyframe voted that out. Sequential runs, 16 seeds: OP's
+  // SLAM DICE on dynamic 344 0.913 -> 0.960, on lowlight 443 0.927 -> 0.968, mean
+  // +0.005, fused mean +0.0004; 0.3 also mended lowlight 312 but cost up to 0.012
+  // fused DICE elsewhere (keyframes with a person beside the table).
+  double keyframe_max_person_fraction = 0.5;
   fusion::TableGeometryOptions table;
   recon::ReprojectionOptions reprojection;
   EvaluationOptions evaluation;

@@ -110,6 +110,37 @@ TEST(Pipeline, SequentialRunsAreReproducible) {
   EXPECT_GT(metrics[0]["completeness"]["per_keyframe"].size(), 2u);
 }
 
+// Keyframes with more person than keyframe_max_person_fraction stay out of their
+// camera's map. With 0, every keyframe that sees a person is left out (the dynamic
+// preset's people walk through both views).
+TEST(Pipeline, CrowdedKeyframesStayOutOfTheCameraMaps) {
+  const auto run = [](double max_person_fraction, const char* name) {
+    RunRequest request;
+    request.rig = sequence();
+    request.out = scratch() / name;
+    request.options.sequential = true;
+    request.options.segmenter.kind = SegmenterKind::ground_truth;
+    request.options.keyframe_max_person_fraction = max_person_fraction;
+    request.quiet = true;
+    return run_pipeline(request);
+  };
+  const nlohmann::json all = run(1.0, "all_keyframes"), uncrowded = run(0.0, "uncrowded_keyframes");
+  int crowded = 0;
+  for (const char* cam : {"base", "op"}) {
+    SCOPED_TRACE(cam);
+    EXPECT_EQ(all["cameras"][cam]["keyframes_crowded"].get<int>(), 0);
+    const int left_out = uncrowded["cameras"][cam]["keyframes_crowded"].get<int>();
+    crowded += left_out;
+    const auto points = [cam](const nlohmann::json& m) { return m["cameras"][cam]["table_points"].get<std::size_t>(); };
+    if (left_out > 0) {
+      EXPECT_LT(points(uncrowded), points(all));
+    } else {
+      EXPECT_EQ(points(uncrowded), points(all));
+    }
+  }
+  EXPECT_GT(crowded, 0);
+}
+
 TEST(PipelineOptions, YamlOverridesAndValidation) {
   const auto file = scratch() / "options.yaml";
   EXPECT_TRUE(PipelineOptions{}.fusion.label_evidence.weight_by_view_angle);
@@ -127,6 +158,8 @@ TEST(PipelineOptions, YamlOverridesAndValidation) {
   std::ofstream(file) << "evaluation:\n  dice_stride: 9\n";
   EXPECT_THROW(read_pipeline_options(file), ConfigError);
   std::ofstream(file) << "semantic_map:\n  min_object_fraction: 2\n";
+  EXPECT_THROW(read_pipeline_options(file), ConfigError);
+  std::ofstream(file) << "keyframe_max_person_fraction: 1.5\n";
   EXPECT_THROW(read_pipeline_options(file), ConfigError);
   std::ofstream(file) << "fusion:\n  use_icp: maybe\n";
   EXPECT_THROW(read_pipeline_options(file), InputError);
