@@ -31,8 +31,12 @@ struct TrackingOptions {
   // A tracked pose this far from the constant-velocity prediction (per 1/30 s of frame
   // interval) is a wrong match set, not motion: with a person filling the view, matching
   // against the reference keyframe once converged 1.3 m and 40 deg away on 34 matches.
-  double max_prediction_error_m = 0.15;
-  double max_prediction_error_deg = 15.0;
+  // Real motion departs from the prediction by millimetres a frame (1 m/s^2 of
+  // acceleration: 0.6 mm in 1/30 s). 0.15 m and 15 deg let 2-15 cm jumps through
+  // (OP camera, dynamic seeds 7 and 344: ATE 3.0 and 7.3 mm; 1.8 and 2.9 mm with 3 cm
+  // and 3 deg, 14 other seeds and TUM fr1 xyz / fr3 teddy unchanged).
+  double max_prediction_error_m = 0.03;
+  double max_prediction_error_deg = 3.0;
   std::string dynamic_mode = "crf+semantic";  // none | semantic | crf | crf+semantic (issue 7)
 
   void validate() const;
