@@ -44,7 +44,6 @@ TEST(Pipeline, EndToEndOnSimulatedDynamicSequence) {
   request.options.sequential = true;
   request.options.segmenter.kind = SegmenterKind::ground_truth;
   request.quiet = true;
-  std::filesystem::remove_all(request.out);
   const nlohmann::json m = run_pipeline(request);
 
   for (const char* cam : {"base", "op"}) {
@@ -94,7 +93,6 @@ TEST(Pipeline, SequentialRunsAreReproducible) {
     request.options.fusion_every_keyframes = 1;
     request.options.segmenter.kind = SegmenterKind::ground_truth;
     request.quiet = true;
-    std::filesystem::remove_all(request.out);
     metrics.push_back(run_pipeline(request));
   }
   const auto cloud = [](const char* run, const std::filesystem::path& file) { return read_ply(scratch() / run / file).points; };
