@@ -71,6 +71,7 @@ TrackOutcome Tracker::track(Frame& frame, Map& map, std::size_t mapping_queue) {
   commit_sightings(map);
   out.dynamic_rejected = last_dynamic_rejected_;
   if (!ok) {
+    if (state_ == TrackingState::ok && last_) lost_from_.emplace(corrected_last_pose(map), last_->timestamp);
     state_ = TrackingState::lost;
     velocity_.reset();
     if (out.note.empty()) {
@@ -300,7 +301,9 @@ bool Tracker::relocalize(Frame& frame, Map& map) {
       optimize_frame(frame, map);
       good = discard_outliers(frame, map);
     }
-    if (good >= options_.tracking.min_inliers_after_relocalization) {
+    const bool plausible = !lost_from_ || frame.timestamp - lost_from_->second > options_.tracking.time_jump ||
+                           near_prediction(frame.cam_from_world, lost_from_->first, frame.timestamp - lost_from_->second);
+    if (good >= options_.tracking.min_inliers_after_relocalization && plausible) {
       reference_ = kf_id;
       return true;
     }

@@ -88,6 +88,11 @@ class Tracker {
   TrackingState state_ = TrackingState::not_initialized;
   std::optional<Frame> last_;
   std::optional<Pose> velocity_;  // cam_from_last_cam
+  // The last tracked pose before tracking was lost, and its time: a relocalization within
+  // time_jump of it must lie within the prediction bound of it (near_prediction, over the
+  // time since), as a camera on a robot does not jump. With a person filling the view,
+  // relocalization once matched 48 cm away 5 frames later (OP camera, dynamic seed 344).
+  std::optional<std::pair<Pose, double>> lost_from_;
   KeyframeId reference_ = kNoId;
   std::uint64_t last_keyframe_frame_ = 0;
   std::uint64_t last_relocalization_frame_ = 0;

@@ -94,5 +94,29 @@ TEST(BadInput, PoseFarFromTheMotionPredictionIsRejected) {
   EXPECT_GE(system.stats().relocalizations, 1);
 }
 
+// Tracking lost on a shifted frame, and the next frame shifted as well: relocalization
+// would put it 20 degrees off, within 1/15 s of the last tracked pose. A camera cannot
+// turn that fast, so the frame stays lost; the next good one relocalizes.
+TEST(BadInput, RelocalizationFarFromWhereTrackingWasLostIsRejected) {
+  const TumSequence& seq = fr1_xyz();
+  ASSERT_GE(seq.frames.size(), 24u);
+  System system(sequential_options(), kFr1);
+  for (std::size_t i = 0; i < 24; ++i) {
+    FrameInput in = frame_input(seq, i);
+    if (i == 15 || i == 16) {
+      const cv::Mat shift = (cv::Mat_<double>(2, 3) << 1, 0, 200, 0, 1, 0);
+      cv::warpAffine(in.gray, in.gray, shift, in.gray.size(), cv::INTER_NEAREST);
+      cv::warpAffine(in.depth, in.depth, shift, in.depth.size(), cv::INTER_NEAREST);
+    }
+    system.process(in);
+  }
+  system.finish();
+  const auto records = system.records();
+  ASSERT_EQ(records.size(), 24u);
+  EXPECT_FALSE(records[15].tracked);
+  EXPECT_FALSE(records[16].tracked);
+  for (std::size_t i = 18; i < 24; ++i) EXPECT_TRUE(records[i].tracked) << i;
+}
+
 }  // namespace
 }  // namespace orslam::slam
