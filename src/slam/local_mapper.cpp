@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -97,6 +98,34 @@ BaResult solve_ba(BaJob& job) {
     job.problem.pose_fixed[0] = 1;
   }
   return bundle_adjust(job.problem, job.options);
+}
+
+int solve_local_ba(BaJob& job, const MappingOptions& options, BaResult& result) {
+  const std::vector<Pose> poses = job.problem.cam_from_world;
+  const std::vector<Eigen::Vector3d> points = job.problem.points;
+  const double max_shift_rad = options.max_ba_shift_deg * M_PI / 180.0;
+  for (int held = 0;; ++held) {
+    result = solve_ba(job);
+    // The keyframe moved furthest beyond the bound (as a multiple of it) is held, one
+    // per solve: a keyframe far off pulls its neighbours along in the same solve.
+    std::optional<std::size_t> worst;
+    double worst_excess = 1.0;
+    for (std::size_t p = 0; p < poses.size(); ++p) {
+      if (job.problem.pose_fixed[p]) continue;
+      const Pose& after = job.problem.cam_from_world[p];
+      const double shift = (after.inverse().translation() - poses[p].inverse().translation()).norm();
+      const double turn = rotation_angle((after * poses[p].inverse()).rotation());
+      const double excess = std::max(shift / options.max_ba_shift_m, turn / max_shift_rad);
+      if (excess > worst_excess) {
+        worst_excess = excess;
+        worst = p;
+      }
+    }
+    if (!worst || held == 2) return held;
+    job.problem.pose_fixed[*worst] = 1;
+    job.problem.cam_from_world = poses;
+    job.problem.points = points;
+  }
 }
 
 void apply_ba(Map& map, const BaJob& job, const BaResult& result, const FrameGeometry& g) {

@@ -26,6 +26,10 @@ BaJob prepare_local_ba(const Map& map, KeyframeId keyframe, const FrameGeometry&
 // Global BA over the whole map (the first keyframe fixed).
 BaJob prepare_global_ba(const Map& map, const FrameGeometry& g, int iterations);
 BaResult solve_ba(BaJob& job);
+// Local BA with a bound on how far it may move a keyframe: the keyframe it moves
+// furthest beyond options.max_ba_shift_m / max_ba_shift_deg is held at its pose and the
+// BA solved again from the start (at most two keyframes held). Returns how many were held.
+int solve_local_ba(BaJob& job, const MappingOptions& options, BaResult& result);
 // Writes poses and points back (skipping what disappeared meanwhile) and erases outlier observations.
 void apply_ba(Map& map, const BaJob& job, const BaResult& result, const FrameGeometry& g);
 
@@ -34,6 +38,7 @@ struct MappingStats {
   int triangulated = 0;
   int fused = 0;
   int culled_keyframes = 0;
+  int held_keyframes = 0;  // local BA moves refused (solve_local_ba)
 };
 
 class LocalMapper {
@@ -45,6 +50,7 @@ class LocalMapper {
   // Keyframe culling after the BA.
   void cull_keyframes(Map& map, KeyframeId keyframe);
 
+  void count_held_keyframes(int held) { stats_.held_keyframes += held; }
   const MappingStats& stats() const { return stats_; }
 
  private:

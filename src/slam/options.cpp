@@ -44,6 +44,7 @@ void MappingOptions::validate() const {
   require(ba_iterations_first >= 1 && ba_iterations_second >= 0, "mapping BA iterations");
   require(keyframe_redundancy > 0 && keyframe_redundancy <= 1, "mapping.keyframe_redundancy must be in (0, 1]");
   require(max_new_depth_landmarks >= 0, "mapping.max_new_depth_landmarks must be >= 0");
+  require(max_ba_shift_m > 0 && max_ba_shift_deg > 0, "mapping.max_ba_shift_* must be > 0");
 }
 
 void LoopOptions::validate() const {
@@ -89,6 +90,8 @@ SlamOptions read_slam_options(const std::filesystem::path& path) {
   read_field(mapping, "ba_iterations_second", o.mapping.ba_iterations_second, path);
   read_field(mapping, "keyframe_redundancy", o.mapping.keyframe_redundancy, path);
   read_field(mapping, "max_new_depth_landmarks", o.mapping.max_new_depth_landmarks, path);
+  read_field(mapping, "max_ba_shift_m", o.mapping.max_ba_shift_m, path);
+  read_field(mapping, "max_ba_shift_deg", o.mapping.max_ba_shift_deg, path);
   read_field(loop, "enabled", o.loop.enabled, path);
   std::string vocabulary;
   read_field(loop, "vocabulary", vocabulary, path);
@@ -130,6 +133,8 @@ YAML::Node slam_options_to_yaml(const SlamOptions& o) {
   root["mapping"]["ba_iterations_second"] = o.mapping.ba_iterations_second;
   root["mapping"]["keyframe_redundancy"] = o.mapping.keyframe_redundancy;
   root["mapping"]["max_new_depth_landmarks"] = o.mapping.max_new_depth_landmarks;
+  root["mapping"]["max_ba_shift_m"] = o.mapping.max_ba_shift_m;
+  root["mapping"]["max_ba_shift_deg"] = o.mapping.max_ba_shift_deg;
   root["loop"]["enabled"] = o.loop.enabled;
   root["loop"]["vocabulary"] = o.loop.vocabulary.string();
   root["loop"]["min_keyframes"] = o.loop.min_keyframes;

@@ -49,6 +49,14 @@ struct MappingOptions {
   int ba_iterations_second = 10;
   double keyframe_redundancy = 0.9;  // keyframe culling: fraction of landmarks seen elsewhere
   int max_new_depth_landmarks = 100;   // new close landmarks per keyframe (beyond the depth threshold)
+  // Ours: the most a local BA may move a keyframe. A keyframe made while a person fills
+  // the view is tied to the map by few landmarks, seen from nearly the same viewpoint
+  // by the keyframe before it: along its viewing direction the BA then slides it, with
+  // its new landmarks, by centimetres (OP camera, dynamic seed 344: 155 mm, pulled by
+  // 14 landmarks on the person that the network missed). On TUM fr1 xyz / fr3 teddy and
+  // 8 synthetic seeds, local BA moved keyframes by at most 17 mm and 0.9 deg.
+  double max_ba_shift_m = 0.03;
+  double max_ba_shift_deg = 3.0;
 
   void validate() const;
 };

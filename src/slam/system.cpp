@@ -183,9 +183,11 @@ void System::map_keyframe(KeyframeId id) {
     mapper_.process_keyframe(map_, id);
     job = prepare_local_ba(map_, id, geometry_, options_.mapping);
   }
-  const BaResult result = solve_ba(job);
+  BaResult result;
+  const int held = solve_local_ba(job, options_.mapping, result);
   {
     std::lock_guard lock(map_mutex_);
+    mapper_.count_held_keyframes(held);
     apply_ba(map_, job, result, geometry_);
     if (map_.has_keyframe(id)) mapper_.cull_keyframes(map_, id);
   }

@@ -3,6 +3,7 @@
 #include <random>
 
 #include "slam/bundle_adjustment.h"
+#include "slam/local_mapper.h"
 #include "slam/pose_graph.h"
 
 namespace orslam::slam {
@@ -51,6 +52,68 @@ TEST(BundleAdjustment, RecoversPerturbedPosesAndPoints) {
   }
   for (std::size_t k = 0; k < points.size(); ++k) EXPECT_LT((problem.points[k] - points[k]).norm(), 1e-3);
   for (char c : r.inlier) EXPECT_TRUE(c);
+}
+
+// Poses 0-3 on an arc see 200 points (exact pixels); pose 0 is fixed, 1-3 start 2 mm
+// off. Pose 4, at its true pose, sees 30 points of its own and 10 of the 200 with
+// pixels of a pose `pull` metres away along x (landmarks on a person who moved): only
+// those 10 tie it to the others, as for a keyframe made while a person fills the view.
+BaJob weakly_tied_job(double pull, std::vector<Pose>& truth) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  BaJob job;
+  job.problem.intrinsics = kK;
+  for (int i = 0; i < 5; ++i) {
+    truth.push_back(pose_on_arc(i).inverse());
+    const double start_error = i == 0 || i == 4 ? 0.0 : 0.002;
+    job.problem.cam_from_world.push_back(make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(start_error, 0, 0)) *
+                                         truth.back());
+    job.problem.pose_fixed.push_back(i == 0 ? 1 : 0);
+  }
+  const Pose pulled = make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(pull, 0, 0)) * truth[4];
+  const auto observe = [&](int pose, int point, const Pose& cam_from_world) {
+    const Eigen::Vector3d pred = project_stereo(kK, cam_from_world * job.problem.points[static_cast<std::size_t>(point)]);
+    job.problem.observations.push_back({pose, point, pred.head<2>(), pred.z(), 1.0});
+  };
+  for (int k = 0; k < 230; ++k) {
+    job.problem.points.emplace_back(u(rng) * 1.5, u(rng), 2.5 + u(rng));
+    if (k < 200) {
+      for (int i = 0; i < 4; ++i) observe(i, k, truth[static_cast<std::size_t>(i)]);
+    } else {
+      observe(4, k, truth[4]);
+    }
+    if (k < 10) observe(4, k, pulled);
+  }
+  job.options = {.iterations_first = 20, .iterations_second = 10};
+  return job;
+}
+
+double centre_error(const Pose& a, const Pose& b) { return (a.inverse().translation() - b.inverse().translation()).norm(); }
+
+TEST(LocalBundleAdjustment, PullsAWeaklyTiedKeyframeWithoutTheBound) {
+  std::vector<Pose> truth;
+  BaJob job = weakly_tied_job(0.10, truth);
+  BaResult result;
+  EXPECT_EQ(solve_local_ba(job, MappingOptions{.max_ba_shift_m = 1.0}, result), 0);
+  EXPECT_GT(centre_error(job.problem.cam_from_world[4], truth[4]), 0.05);
+}
+
+TEST(LocalBundleAdjustment, HoldsAKeyframeItWouldMoveTooFar) {
+  std::vector<Pose> truth;
+  BaJob job = weakly_tied_job(0.10, truth);
+  BaResult result;
+  EXPECT_EQ(solve_local_ba(job, MappingOptions{.max_ba_shift_m = 0.03}, result), 1);
+  EXPECT_TRUE(job.problem.pose_fixed[4]);
+  EXPECT_LT(centre_error(job.problem.cam_from_world[4], truth[4]), 1e-9);
+  for (std::size_t i = 1; i < 4; ++i) EXPECT_LT(centre_error(job.problem.cam_from_world[i], truth[i]), 1e-4);
+}
+
+TEST(LocalBundleAdjustment, MovesKeyframesWithinTheBound) {
+  std::vector<Pose> truth;
+  BaJob job = weakly_tied_job(0.0, truth);
+  BaResult result;
+  EXPECT_EQ(solve_local_ba(job, MappingOptions{.max_ba_shift_m = 0.03}, result), 0);
+  for (std::size_t i = 0; i < 5; ++i) EXPECT_LT(centre_error(job.problem.cam_from_world[i], truth[i]), 1e-4);
 }
 
 TEST(PoseGraph, ClosesAKnownLoop) {
