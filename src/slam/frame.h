@@ -76,8 +76,10 @@ struct Frame {
   std::vector<char> on_person;        // per feature, on a person's pixels (semantic labels)
   Pose cam_from_world = Pose::Identity();
   cv::Mat labels;  // optional CV_8UC1 semantic labels
-  // Vocabulary node -> feature indices (the direct index), filled by the tracker when
-  // it has a vocabulary and matches the frame against a keyframe; empty otherwise.
+  // The bag-of-words vector and the direct index (vocabulary node -> feature indices),
+  // filled once by the tracker when it has a vocabulary and matches the frame against a
+  // keyframe or relocalizes it; a keyframe made of the frame takes both. Empty otherwise.
+  bow::BowVector bow;
   bow::FeatureVector bow_features;
 
   void reset_matches();

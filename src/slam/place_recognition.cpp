@@ -10,23 +10,21 @@ PlaceRecognition::PlaceRecognition(bow::Vocabulary vocabulary) : vocabulary_(std
 std::filesystem::path default_vocabulary_path() { return ORSLAM_DEFAULT_VOCABULARY; }
 
 void PlaceRecognition::add(Keyframe& keyframe) {
-  bow::FeatureVector features;
-  vocabulary_.transform(keyframe.features.descriptors, keyframe.bow, features);
-  keyframe.bow_features = std::move(features);
+  if (keyframe.bow_features.empty()) {
+    vocabulary_.transform(keyframe.features.descriptors, keyframe.bow, keyframe.bow_features);
+  }
   database_.add(keyframe.id, keyframe.bow);
 }
 
-bow::FeatureVector PlaceRecognition::feature_vector(const cv::Mat& descriptors) const {
-  bow::BowVector bow;
-  bow::FeatureVector features;
-  vocabulary_.transform(descriptors, bow, features);
-  return features;
+void PlaceRecognition::index(Frame& frame) const {
+  vocabulary_.transform(frame.features.descriptors, frame.bow, frame.bow_features);
 }
 
 std::vector<KeyframeId> PlaceRecognition::relocalization_candidates(const Frame& frame, const Map& map,
                                                                     std::size_t max) const {
-  bow::BowVector bow;
-  vocabulary_.transform(frame.features.descriptors, bow);
+  bow::BowVector computed;
+  if (frame.bow.empty()) vocabulary_.transform(frame.features.descriptors, computed);
+  const bow::BowVector& bow = frame.bow.empty() ? computed : frame.bow;
   std::vector<KeyframeId> out;
   for (const auto& [id, score] : database_.query(bow, 4 * max)) {
     if (map.has_keyframe(id)) out.push_back(id);

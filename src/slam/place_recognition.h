@@ -14,11 +14,13 @@ class PlaceRecognition {
  public:
   explicit PlaceRecognition(bow::Vocabulary vocabulary);
 
-  // Fills keyframe.bow / bow_features and adds it to the database.
+  // Adds the keyframe to the database, filling keyframe.bow / bow_features unless its
+  // frame already had them.
   void add(Keyframe& keyframe);
-  // The direct index of a frame's descriptors, at the depth of the keyframes' bow_features.
-  bow::FeatureVector feature_vector(const cv::Mat& descriptors) const;
-  // Relocalization: best-scoring live keyframes for the frame's descriptors.
+  // Fills frame.bow and frame.bow_features (the direct index at the keyframes' depth).
+  void index(Frame& frame) const;
+  // Relocalization: best-scoring live keyframes for the frame's BoW vector (computed here
+  // when the frame has none).
   std::vector<KeyframeId> relocalization_candidates(const Frame& frame, const Map& map, std::size_t max = 10) const;
   // Loop detection (ORB-SLAM's DetectLoop; the consistency groups are LoopConsistency): keyframes
   // that score at least the weakest covisible neighbour, are not connected to the

@@ -96,7 +96,7 @@ System::System(const SlamOptions& options, const CameraIntrinsics& intrinsics)
       options_.loop.vocabulary.empty() ? default_vocabulary_path() : options_.loop.vocabulary;
   if (std::filesystem::exists(vocabulary)) {
     places_ = std::make_unique<PlaceRecognition>(bow::Vocabulary::load(vocabulary));
-    tracker_.set_feature_indexer([this](const cv::Mat& descriptors) { return places_->feature_vector(descriptors); });
+    tracker_.set_feature_indexer([this](Frame& frame) { places_->index(frame); });
     tracker_.set_candidate_source([this](const Frame& frame, const Map& map) {
       return places_->relocalization_candidates(frame, map);
     });

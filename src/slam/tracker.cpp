@@ -123,6 +123,8 @@ bool Tracker::initialize(Frame& frame, Map& map) {
   kf.features = frame.features;
   kf.cam_from_world = frame.cam_from_world;
   kf.excluded = frame.on_person;
+  kf.bow = frame.bow;
+  kf.bow_features = frame.bow_features;
   kf.fixed = true;
   const KeyframeId id = map.add_keyframe(std::move(kf));
   create_depth_landmarks(map, id, g_, std::numeric_limits<int>::max(), frame.dynamic);
@@ -219,9 +221,7 @@ bool Tracker::track_motion_model(Frame& frame, Map& map) {
 }
 
 void Tracker::index_features(Frame& frame) const {
-  if (indexer_ && frame.bow_features.empty() && frame.features.size() > 0) {
-    frame.bow_features = indexer_(frame.features.descriptors);
-  }
+  if (indexer_ && frame.bow_features.empty() && frame.features.size() > 0) indexer_(frame);
 }
 
 bool Tracker::track_reference_keyframe(Frame& frame, Map& map) {
@@ -237,6 +237,7 @@ bool Tracker::track_reference_keyframe(Frame& frame, Map& map) {
 
 bool Tracker::relocalize(Frame& frame, Map& map) {
   if (frame.features.size() < 50) return false;
+  index_features(frame);
   std::vector<KeyframeId> candidates;
   if (candidates_) {
     candidates = candidates_(frame, map);
@@ -247,7 +248,6 @@ bool Tracker::relocalize(Frame& frame, Map& map) {
     }
   }
   const cv::Matx33d K(g_.camera.fx, 0, g_.camera.cx, 0, g_.camera.fy, g_.camera.cy, 0, 0, 1);
-  index_features(frame);
   for (KeyframeId kf_id : candidates) {
     const Keyframe* kf = map.find_keyframe(kf_id);
     if (kf == nullptr) continue;
@@ -460,6 +460,8 @@ KeyframeId Tracker::create_keyframe(Frame& frame, Map& map) {
   kf.features = frame.features;
   kf.cam_from_world = frame.cam_from_world;
   kf.excluded = frame.on_person;
+  kf.bow = frame.bow;
+  kf.bow_features = frame.bow_features;
   const KeyframeId id = map.add_keyframe(std::move(kf));
   for (std::size_t i = 0; i < frame.landmarks.size(); ++i) {
     const LandmarkId lm = frame.landmarks[i];

@@ -31,9 +31,9 @@ struct TrackOutcome {
 
 // Keyframes worth trying for relocalization of a frame, best first.
 using CandidateSource = std::function<std::vector<KeyframeId>(const Frame&, const Map&)>;
-// The direct index of a frame's descriptors (vocabulary node -> feature indices), at
+// Fills a frame's BoW vector and direct index (vocabulary node -> feature indices), at
 // the node depth of the keyframes' bow_features.
-using FeatureIndexer = std::function<bow::FeatureVector(const cv::Mat& descriptors)>;
+using FeatureIndexer = std::function<void(Frame& frame)>;
 // Marks frame.dynamic for the matched features (dynamic landmark rejection hook).
 using DynamicClassifier = std::function<int(Frame&, const Map&)>;
 
@@ -79,7 +79,7 @@ class Tracker {
   bool need_keyframe(const Frame& frame, const Map& map, std::size_t mapping_queue) const;
   KeyframeId create_keyframe(Frame& frame, Map& map);
   int classify_dynamic(Frame& frame, const Map& map);
-  // Fills frame.bow_features once, when there is an indexer.
+  // Fills frame.bow and frame.bow_features once, when there is an indexer.
   void index_features(Frame& frame) const;
 
   SlamOptions options_;
