@@ -5,6 +5,7 @@
 #include "bow/training_images.h"
 #include "core/error.h"
 #include "texture_data.h"
+#include "core/testing/process_scratch.h"
 
 namespace orslam::bow {
 namespace {
@@ -13,8 +14,7 @@ TEST(TrainingImages, ListsImageFilesSortedAndRejectsEmptyFolders) {
   const auto paths = list_images(testing::texture_folder());
   EXPECT_EQ(paths.size(), 12u);
   EXPECT_TRUE(std::is_sorted(paths.begin(), paths.end()));
-  const auto empty = std::filesystem::path(ORSLAM_TEST_TMP) / "bow" / "no_images";
-  std::filesystem::create_directories(empty);
+  const std::filesystem::path& empty = test::process_scratch("bow/no_images");
   std::ofstream(empty / "notes.txt") << "not an image\n";
   EXPECT_THROW(list_images(empty), InputError);
   EXPECT_THROW(list_images(empty / "missing"), InputError);

@@ -13,6 +13,7 @@
 
 #include "bow/vocabulary.h"
 #include "texture_data.h"
+#include "core/testing/process_scratch.h"
 
 namespace orslam::bow {
 namespace {
@@ -25,8 +26,7 @@ class VocabCli : public ::testing::Test {
  protected:
   void SetUp() override {
     if (!std::filesystem::exists(ORSLAM_BINARY)) GTEST_SKIP() << "orslam binary not built";
-    dir_ = std::filesystem::path(ORSLAM_TEST_TMP) / "bow_cli";
-    std::filesystem::create_directories(dir_);
+    dir_ = test::process_scratch("bow_cli");
   }
   std::filesystem::path dir_;
 };

@@ -10,6 +10,7 @@
 #include "bow/vocabulary.h"
 #include "core/error.h"
 #include "texture_data.h"
+#include "core/testing/process_scratch.h"
 
 namespace orslam::bow {
 namespace {
@@ -18,11 +19,7 @@ using testing::texture_images;
 using testing::tiny_vocabulary;
 using testing::training_descriptors;
 
-std::filesystem::path scratch(const std::string& name) {
-  const auto dir = std::filesystem::path(ORSLAM_TEST_TMP) / "bow";
-  std::filesystem::create_directories(dir);
-  return dir / name;
-}
+std::filesystem::path scratch(const std::string& name) { return test::process_scratch("bow") / name; }
 
 std::vector<char> file_bytes(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);

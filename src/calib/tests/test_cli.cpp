@@ -11,11 +11,12 @@
 #include "calib/synthetic.h"
 #include "io/rig.h"
 #include "synthetic_rig.h"
+#include "core/testing/process_scratch.h"
 
 namespace orslam::calib {
 namespace {
 
-const std::filesystem::path kTmp = std::filesystem::path(ORSLAM_TEST_TMP) / "calib_cli";
+const std::filesystem::path& tmp() { return test::process_scratch("calib_cli"); }
 const std::string kFranka = std::string(ORSLAM_SHARED_DATA) + "/handeye_franka_eye_in_hand";
 
 struct CliRun {
@@ -24,9 +25,8 @@ struct CliRun {
 };
 
 CliRun run(const std::string& args) {
-  std::filesystem::create_directories(kTmp);
   // One log per test: CTest may run this file's tests in parallel processes.
-  const auto log = kTmp / (std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + ".out.txt");
+  const auto log = tmp() / (std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + ".out.txt");
   const int status = std::system(fmt::format("{} {} > {} 2>&1", ORSLAM_BINARY, args, log.string()).c_str());
   std::ifstream in(log);
   std::stringstream s;
@@ -68,9 +68,9 @@ TEST(CalibrateCli, FrankaJson) {
 TEST(CalibrateCli, PairsRecoverTheTruthAndRefine) {
   std::mt19937 rng(21);
   const SyntheticHandEye s = simulate_hand_eye(rng, 10, nullptr);
-  write_pairs(kTmp / "pairs.txt", s.data);
+  write_pairs(tmp() / "pairs.txt", s.data);
   for (const char* extra : {"", "--refine", "--method all"}) {
-    const CliRun r = run(fmt::format("calibrate handeye --pairs {} --json {}", (kTmp / "pairs.txt").string(), extra));
+    const CliRun r = run(fmt::format("calibrate handeye --pairs {} --json {}", (tmp() / "pairs.txt").string(), extra));
     ASSERT_EQ(r.code, 0) << r.out;
     const PoseResidual e = pose_error(pose_of(json_of(r)["flange_from_cam"]), s.cam_from_hand.inverse());
     EXPECT_LT(e.translation_mm, 1e-4) << extra;
@@ -89,8 +89,8 @@ TEST(CalibrateCli, EyeToHandPairs) {
     data.hand_from_base.push_back(flange_from_base);
     data.board_from_cam.push_back((base_from_cam.inverse() * flange_from_base.inverse() * flange_from_board).inverse());
   }
-  write_pairs(kTmp / "pairs_to_hand.txt", data);
-  const CliRun r = run(fmt::format("calibrate handeye --eye-to-hand --pairs {} --json", (kTmp / "pairs_to_hand.txt").string()));
+  write_pairs(tmp() / "pairs_to_hand.txt", data);
+  const CliRun r = run(fmt::format("calibrate handeye --eye-to-hand --pairs {} --json", (tmp() / "pairs_to_hand.txt").string()));
   ASSERT_EQ(r.code, 0) << r.out;
   const nlohmann::json j = json_of(r);
   EXPECT_EQ(j["mode"], "eye_to_hand");
@@ -99,17 +99,17 @@ TEST(CalibrateCli, EyeToHandPairs) {
 }
 
 TEST(CalibrateCli, RigWritesCalibrationAndResiduals) {
-  const auto dir = kTmp / "rig";
+  const auto dir = tmp() / "rig";
   const testing::SyntheticRigTruth truth = testing::write_synthetic_rig(dir, {.captures = 6});
-  const CliRun r = run(fmt::format("calibrate --rig {} --method all --out {}", dir.string(), (kTmp / "out_rig.yaml").string()));
+  const CliRun r = run(fmt::format("calibrate --rig {} --method all --out {}", dir.string(), (tmp() / "out_rig.yaml").string()));
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("error against ground truth"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("daniilidis"), std::string::npos) << r.out;
-  const RigConfig out = read_rig_yaml(kTmp / "out_rig.yaml");
+  const RigConfig out = read_rig_yaml(tmp() / "out_rig.yaml");
   ASSERT_TRUE(out.calibration.X_cam_op_from_op && out.calibration.Y_cam_base_from_base);
   EXPECT_LT(pose_error(*out.calibration.X_cam_op_from_op, truth.X_cam_op_from_op).translation_mm, 1.0);
   EXPECT_LT(pose_error(*out.calibration.Y_cam_base_from_base, truth.Y_cam_base_from_base).translation_mm, 1.5);
-  std::ifstream residuals(kTmp / "out_rig_residuals.json");
+  std::ifstream residuals(tmp() / "out_rig_residuals.json");
   const nlohmann::json j = nlohmann::json::parse(residuals);
   EXPECT_EQ(j["captures"].size(), 6u);
   EXPECT_EQ(j["methods"].size(), 6u);
@@ -117,15 +117,14 @@ TEST(CalibrateCli, RigWritesCalibrationAndResiduals) {
 }
 
 TEST(CalibrateCli, BadInputMessages) {
-  std::filesystem::create_directories(kTmp);
   struct Case {
     std::string args, message;
   };
   {
-    std::ofstream(kTmp / "short.txt") << "0 0 0 0 0 0 1\n";
+    std::ofstream(tmp() / "short.txt") << "0 0 0 0 0 0 1\n";
   }
   std::mt19937 rng(3);
-  write_pairs(kTmp / "two_pairs.txt", simulate_hand_eye(rng, 2, nullptr).data);
+  write_pairs(tmp() / "two_pairs.txt", simulate_hand_eye(rng, 2, nullptr).data);
   const std::vector<Case> cases = {
       {"calibrate", "needs --rig DIR"},
       {"calibrate --rig /nonexistent/rig --out x.yaml", "/nonexistent/rig/rig.yaml: file not found"},
@@ -133,9 +132,9 @@ TEST(CalibrateCli, BadInputMessages) {
       {fmt::format("calibrate handeye --captures {0} --intrinsics {0}/franka_camera.xml --board 9by6", kFranka),
        "COLSxROWS"},
       {fmt::format("calibrate handeye --captures {}", kFranka), "needs --intrinsics FILE"},
-      {"calibrate handeye --pairs " + (kTmp / "short.txt").string(), "short.txt:1: expected 14 numbers"},
-      {"calibrate handeye --pairs " + (kTmp / "two_pairs.txt").string(), "at least 3 usable captures"},
-      {fmt::format("calibrate handeye --pairs {} --method kabsch", (kTmp / "two_pairs.txt").string()),
+      {"calibrate handeye --pairs " + (tmp() / "short.txt").string(), "short.txt:1: expected 14 numbers"},
+      {"calibrate handeye --pairs " + (tmp() / "two_pairs.txt").string(), "at least 3 usable captures"},
+      {fmt::format("calibrate handeye --pairs {} --method kabsch", (tmp() / "two_pairs.txt").string()),
        "unknown hand-eye method 'kabsch'"},
       {fmt::format("calibrate handeye --captures {0} --intrinsics {0}/franka_camera.xml --board 7x5", kFranka),
        "at least 3 usable captures, got 0"},

@@ -7,6 +7,7 @@
 #include "calib/captures.h"
 #include "calib/handeye_io.h"
 #include "core/error.h"
+#include "core/testing/process_scratch.h"
 
 namespace orslam::calib {
 namespace {
@@ -79,8 +80,7 @@ TEST(Franka, AgreesWithOpenCVMethods) {
 
 TEST(Franka, CaptureListMatchesViSPLayout) {
   const Franka f = load();
-  const auto dir = std::filesystem::path(ORSLAM_TEST_TMP) / "calib";
-  std::filesystem::create_directories(dir);
+  const std::filesystem::path& dir = test::process_scratch("calib");
   std::ofstream list(dir / "franka_list.txt");
   list << "# image tx ty tz qx qy qz qw (base_from_flange)\n";
   for (const RobotCapture& c : f.captures) {

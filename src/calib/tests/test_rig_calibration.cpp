@@ -4,11 +4,12 @@
 #include "calib/rig_calibration.h"
 #include "core/error.h"
 #include "synthetic_rig.h"
+#include "core/testing/process_scratch.h"
 
 namespace orslam::calib {
 namespace {
 
-const std::filesystem::path kTmp = std::filesystem::path(ORSLAM_TEST_TMP) / "calib";
+const std::filesystem::path& tmp() { return test::process_scratch("calib"); }
 
 RigCalibrationOptions options_for(const testing::SyntheticRigTruth& truth, bool refine) {
   RigCalibrationOptions o;
@@ -18,7 +19,7 @@ RigCalibrationOptions options_for(const testing::SyntheticRigTruth& truth, bool 
 }
 
 TEST(RigCalibration, NoiseFreeRendersGiveXAndYWithin1mmAnd005deg) {
-  const auto dir = kTmp / "rig_clean";
+  const auto dir = tmp() / "rig_clean";
   const testing::SyntheticRigTruth truth = testing::write_synthetic_rig(dir, {});
   const RigConfig config = read_rig_yaml(dir / "rig.yaml");
   for (bool refine : {false, true}) {
@@ -38,7 +39,7 @@ TEST(RigCalibration, NoiseFreeRendersGiveXAndYWithin1mmAnd005deg) {
 }
 
 TEST(RigCalibration, SensorNoiseGivesXAndYWithin3mmAnd02deg) {
-  const auto dir = kTmp / "rig_noisy";
+  const auto dir = tmp() / "rig_noisy";
   testing::SyntheticRigOptions o;
   o.pixel_noise = 6.0;
   o.blur_sigma = 0.8;
@@ -57,7 +58,7 @@ TEST(RigCalibration, SensorNoiseGivesXAndYWithin3mmAnd02deg) {
 }
 
 TEST(RigCalibration, ReportsAndSkipsBadCaptures) {
-  const auto dir = kTmp / "rig_bad";
+  const auto dir = tmp() / "rig_bad";
   const testing::SyntheticRigTruth truth = testing::write_synthetic_rig(dir, {.captures = 5});
   cv::imwrite((dir / "calibration" / "op" / "001.png").string(), cv::Mat(480, 640, CV_8U, cv::Scalar(128)));
   std::filesystem::remove(dir / "calibration" / "op" / "002.png");

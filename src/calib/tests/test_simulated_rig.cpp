@@ -7,6 +7,7 @@
 
 #include "calib/rig_calibration.h"
 #include "sim/simulate.h"
+#include "core/testing/process_scratch.h"
 
 namespace orslam::calib {
 namespace {
@@ -19,8 +20,7 @@ struct Bounds {
 // A small preset (15 captures at 640x480, one frame per camera) so that the test stays
 // short; its board squares are half as many pixels as at 1280x720, a harder case.
 void check_simulated_calibration(const std::string& name, bool noise, std::uint64_t seed, Bounds bounds) {
-  const auto dir = std::filesystem::path(ORSLAM_TEST_TMP) / "calib_sim" / name;
-  std::filesystem::remove_all(dir);
+  const std::filesystem::path& dir = test::process_scratch("calib_sim/" + name);
   sim::SimOptions sim;
   sim.preset = "calibration";
   sim.frames = 1;

@@ -6,13 +6,13 @@
 
 #include "core/error.h"
 #include "core/text_parse.h"
+#include "core/testing/process_scratch.h"
 
 namespace orslam {
 namespace {
 
 std::filesystem::path write_temp(const std::string& name, const std::string& text) {
-  std::filesystem::create_directories(ORSLAM_TEST_TMP);
-  const auto path = std::filesystem::path(ORSLAM_TEST_TMP) / name;
+  const auto path = test::process_scratch("core") / name;
   std::ofstream(path) << text;
   return path;
 }

@@ -3,15 +3,12 @@
 #include <fstream>
 #include <string>
 
+#include "core/testing/process_scratch.h"
+
 namespace orslam::test {
 
-// A fresh scratch folder for one test.
-inline std::filesystem::path scratch_dir(const std::string& name) {
-  const auto dir = std::filesystem::path(ORSLAM_TEST_TMP) / name;
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
+// A fresh scratch folder for one test (core/testing/process_scratch.h).
+inline std::filesystem::path scratch_dir(const std::string& name) { return process_scratch(name); }
 
 inline std::filesystem::path write_file(const std::filesystem::path& path, const std::string& text) {
   std::filesystem::create_directories(path.parent_path());

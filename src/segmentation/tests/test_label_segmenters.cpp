@@ -6,16 +6,12 @@
 #include "io/frame_list.h"
 #include "io/images.h"
 #include "segmentation/label_segmenters.h"
+#include "core/testing/process_scratch.h"
 
 namespace orslam {
 namespace {
 
-std::filesystem::path fresh_dir(const std::string& name) {
-  const auto dir = std::filesystem::path(ORSLAM_TEST_TMP) / "segmentation" / name;
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
+std::filesystem::path fresh_dir(const std::string& name) { return test::process_scratch("segmentation/" + name); }
 
 TEST(LabelFileSegmenter, ReadsByTimestampExactOrNearest) {
   const auto dir = fresh_dir("labels_dir");

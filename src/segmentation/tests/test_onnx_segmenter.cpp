@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "segmentation/onnx_segmenter.h"
+#include "core/testing/process_scratch.h"
 
 namespace orslam {
 namespace {
@@ -118,8 +119,7 @@ TEST(OnnxSegmenter, MissingModelIsAnInputError) {
 }
 
 TEST(OnnxSegmenter, UnreadableModelIsAnInputError) {
-  const std::filesystem::path dir = std::filesystem::path(ORSLAM_TEST_TMP) / "segmentation";
-  std::filesystem::create_directories(dir);
+  const std::filesystem::path& dir = test::process_scratch("segmentation");
   const auto garbage = dir / "garbage.onnx";
   std::ofstream(garbage) << "this is not a protobuf";
   OnnxSegmenterOptions options = gray_options();

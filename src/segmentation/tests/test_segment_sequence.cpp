@@ -8,6 +8,7 @@
 #include "io/images.h"
 #include "segmentation/label_segmenters.h"
 #include "segmentation/segment_sequence.h"
+#include "core/testing/process_scratch.h"
 
 namespace orslam {
 namespace {
@@ -15,8 +16,7 @@ namespace {
 // Two frames whose ground truth has a 40x40 table; the "network" (label files)
 // predicts it shifted by 10 px plus a speck the opening removes.
 TEST(SegmentSequence, WritesRawAndRefinedAndScoresDice) {
-  const auto dir = std::filesystem::path(ORSLAM_TEST_TMP) / "segmentation" / "sequence";
-  std::filesystem::remove_all(dir);
+  const std::filesystem::path& dir = test::process_scratch("segmentation/sequence");
   RigCameraStream stream;
   stream.camera.name = "base";
   stream.camera.intrinsics.camera.width = 100;
@@ -51,8 +51,7 @@ TEST(SegmentSequence, WritesRawAndRefinedAndScoresDice) {
 }
 
 TEST(SegmentSequence, UnreadableFrameIsSkippedNotFatal) {
-  const auto dir = std::filesystem::path(ORSLAM_TEST_TMP) / "segmentation" / "sequence_skip";
-  std::filesystem::remove_all(dir);
+  const std::filesystem::path& dir = test::process_scratch("segmentation/sequence_skip");
   RigCameraStream stream;
   stream.camera.intrinsics.camera.width = 10;
   stream.camera.intrinsics.camera.height = 10;

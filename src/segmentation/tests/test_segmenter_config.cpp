@@ -7,17 +7,14 @@
 #include "io/frame_list.h"
 #include "io/images.h"
 #include "segmentation/segmenter_config.h"
+#include "core/testing/process_scratch.h"
 
 namespace orslam {
 namespace {
 
 const std::filesystem::path kData = ORSLAM_SEGMENTATION_TEST_DATA;
 
-std::filesystem::path scratch() {
-  const auto dir = std::filesystem::path(ORSLAM_TEST_TMP) / "segmentation" / "config";
-  std::filesystem::create_directories(dir);
-  return dir;
-}
+std::filesystem::path scratch() { return test::process_scratch("segmentation/config"); }
 
 TEST(SegmenterConfig, DefaultsValidateAndMatchThePaper) {
   const SegmenterConfig config;

@@ -9,8 +9,6 @@
 
 namespace orslam::sim::testing {
 
-inline std::filesystem::path test_dir(const std::string& name) { return std::filesystem::path(ORSLAM_TEST_TMP) / "sim" / name; }
-
 inline SimOptions small_options(const std::string& preset, int frames, int width, int height) {
   SimOptions o;
   o.preset = preset;

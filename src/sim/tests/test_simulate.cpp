@@ -311,8 +311,7 @@ namespace orslam::sim {
 namespace {
 
 TEST(Options, YamlOverridesFieldsAndRejectsUnknownKeys) {
-  const auto dir = testing::test_dir("options");
-  std::filesystem::create_directories(dir);
+  const std::filesystem::path& dir = test::process_scratch("sim/options");
   {
     std::ofstream(dir / "good.yaml") << "preset: lowlight\nframes: 12\npeople: 5\nsensor:\n  depth_sigma_k: 0.002\n";
     std::ofstream(dir / "bad.yaml") << "frames: 12\nframez: 3\n";
