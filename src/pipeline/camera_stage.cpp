@@ -24,19 +24,29 @@ double ms_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
-// Decodes frames ahead of tracking on its own thread, through a bounded queue.
+// A decoded frame, its decoding time, and when it arrived (live runs; else when decoded).
+struct ReadFrame {
+  slam::FrameInput input;
+  double read_ms = 0.0;
+  std::chrono::steady_clock::time_point arrival;
+};
+
+// Decodes frames ahead of tracking on its own thread, through a bounded queue; in a
+// live run a decoded frame waits for its arrival time before tracking may take it.
 class FrameReader {
  public:
-  FrameReader(const std::vector<RgbdFrame>& frames, int width, int height, bool with_labels)
-      : thread_([this, &frames, width, height, with_labels] {
+  FrameReader(const std::vector<RgbdFrame>& frames, int width, int height, bool with_labels, const LiveClock* live)
+      : thread_([this, &frames, width, height, with_labels, live] {
           for (std::size_t i = 0; i < frames.size(); ++i) {
             const auto start = std::chrono::steady_clock::now();
-            slam::FrameInput in = load_slam_frame(frames[i], i, width, height, with_labels);
-            const double ms = ms_since(start);
+            ReadFrame frame{load_slam_frame(frames[i], i, width, height, with_labels), 0.0, {}};
+            frame.read_ms = ms_since(start);
+            if (live) std::this_thread::sleep_until(live->arrival(frames[i].timestamp));
+            frame.arrival = live ? live->arrival(frames[i].timestamp) : std::chrono::steady_clock::now();
             std::unique_lock lock(mutex_);
             cv_.wait(lock, [this] { return queue_.size() < 4 || stop_; });
             if (stop_) return;
-            queue_.emplace_back(std::move(in), ms);
+            queue_.push_back(std::move(frame));
             cv_.notify_all();
           }
         }) {}
@@ -51,7 +61,7 @@ class FrameReader {
   FrameReader(const FrameReader&) = delete;
   FrameReader& operator=(const FrameReader&) = delete;
 
-  std::pair<slam::FrameInput, double> next() {
+  ReadFrame next() {
     std::unique_lock lock(mutex_);
     cv_.wait(lock, [this] { return !queue_.empty(); });
     auto item = std::move(queue_.front());
@@ -63,7 +73,7 @@ class FrameReader {
  private:
   std::mutex mutex_;
   std::condition_variable cv_;
-  std::deque<std::pair<slam::FrameInput, double>> queue_;
+  std::deque<ReadFrame> queue_;
   bool stop_ = false;
   std::thread thread_;
 };
@@ -238,7 +248,7 @@ class KeyframeWorker {
 }  // namespace
 
 CameraResult run_camera(const RigCameraStream& stream, const PipelineOptions& options, Segmenter& segmenter,
-                        const std::function<void()>& step) {
+                        const std::function<void()>& step, const LiveClock* live) {
   CameraResult result;
   result.name = stream.camera.name;
   const CameraIntrinsics& intrinsics = stream.camera.intrinsics;
@@ -263,29 +273,30 @@ CameraResult run_camera(const RigCameraStream& stream, const PipelineOptions& op
   if (!slam_options.sequential) worker.emplace(integrator);
   const auto stride = static_cast<std::uint64_t>(options.semantic_label_stride);
   std::map<std::size_t, cv::Mat> lost_labels;  // this thread's; the worker writes network_labels
-  auto feed = [&](std::pair<slam::FrameInput, double> item) {
-    result.read_ms.push_back(item.second);
+  auto feed = [&](ReadFrame item) {
+    result.read_ms.push_back(item.read_ms);
     cv::Mat keyframe_labels;  // the network's labels when SLAM asked for them (a new keyframe)
-    if (labels_from_segmenter && item.first.problem.empty()) {
-      const RgbdFrame& f = stream.frames[item.first.index];
-      if (stride > 0 && item.first.index % stride == 0) {
-        item.first.labels = shared_segmenter.segment(f, size);
+    if (labels_from_segmenter && item.input.problem.empty()) {
+      const RgbdFrame& f = stream.frames[item.input.index];
+      if (stride > 0 && item.input.index % stride == 0) {
+        item.input.labels = shared_segmenter.segment(f, size);
       } else {
-        item.first.keyframe_labels = [&] { return keyframe_labels = shared_segmenter.segment(f, size); };
+        item.input.keyframe_labels = [&] { return keyframe_labels = shared_segmenter.segment(f, size); };
       }
     }
-    const slam::FrameRecord& record = system.process(item.first);
-    if (!record.tracked && item.first.problem.empty()) {
+    const slam::FrameRecord& record = system.process(item.input);
+    if (live) result.latency_ms.push_back(ms_since(item.arrival));
+    if (!record.tracked && item.input.problem.empty()) {
       // Lost: without a pose the map cannot be reprojected, so the frame's own
       // segmentation is the mask the pipeline hands on (evaluation.cpp).
-      cv::Mat labels = item.first.labels;
-      if (labels.empty()) labels = shared_segmenter.segment(stream.frames[item.first.index], size);
-      lost_labels[static_cast<std::size_t>(item.first.index)] = labels;
+      cv::Mat labels = item.input.labels;
+      if (labels.empty()) labels = shared_segmenter.segment(stream.frames[item.input.index], size);
+      lost_labels[static_cast<std::size_t>(item.input.index)] = labels;
     }
     if (record.tracked && record.new_keyframe) {
-      if (!item.first.labels.empty()) keyframe_labels = item.first.labels;
-      NewKeyframe kf{static_cast<std::size_t>(item.first.index), record.world_from_cam,
-                     labels_from_segmenter ? keyframe_labels : cv::Mat(), item.first.depth};
+      if (!item.input.labels.empty()) keyframe_labels = item.input.labels;
+      NewKeyframe kf{static_cast<std::size_t>(item.input.index), record.world_from_cam,
+                     labels_from_segmenter ? keyframe_labels : cv::Mat(), item.input.depth};
       if (worker) {
         worker->push(std::move(kf));
       } else {
@@ -298,10 +309,11 @@ CameraResult run_camera(const RigCameraStream& stream, const PipelineOptions& op
     for (std::size_t i = 0; i < stream.frames.size(); ++i) {
       const auto start = std::chrono::steady_clock::now();
       slam::FrameInput in = load_slam_frame(stream.frames[i], i, width, height, labels_from_files);
-      feed({std::move(in), ms_since(start)});
+      const double read_ms = ms_since(start);
+      feed({std::move(in), read_ms, std::chrono::steady_clock::now()});
     }
   } else {
-    FrameReader reader(stream.frames, width, height, labels_from_files);
+    FrameReader reader(stream.frames, width, height, labels_from_files, live);
     for (std::size_t i = 0; i < stream.frames.size(); ++i) feed(reader.next());
   }
   system.finish();

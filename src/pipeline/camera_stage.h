@@ -5,6 +5,7 @@
 // semantic map (Algorithm 1) with the tracked pose, on a worker thread (in the
 // caller's thread when sequential). The map is thus live: it never waits for the end
 // of the sequence. Runs on the caller's thread; the pipeline runs one per camera.
+#include <chrono>
 #include <functional>
 #include <map>
 #include <memory>
@@ -43,6 +44,7 @@ struct CameraResult {
   std::vector<KeyframeStep> steps;  // every keyframe tracking made (SLAM may cull some later)
   std::map<std::size_t, cv::Mat> network_labels;  // frame index -> raw segmenter output, at keyframes and lost frames
   std::vector<double> read_ms;  // per frame, image decoding
+  std::vector<double> latency_ms;  // live runs, per frame: from its arrival to its tracking result
   double slam_s = 0.0, recon_s = 0.0;
   // The final P_c without objects detached from the table (SemanticMap::table_points):
   // the camera's own masks and table.ply; empty when no keyframe had a table. The
@@ -54,8 +56,19 @@ struct CameraResult {
 slam::FrameInput load_slam_frame(const RgbdFrame& frame, std::uint64_t index, int width, int height,
                                  bool with_labels);
 
+// The rig's clock in a live run: a frame arrives at start + (its timestamp - first_timestamp).
+struct LiveClock {
+  std::chrono::steady_clock::time_point start;
+  double first_timestamp = 0.0;  // the rig's earliest frame
+  std::chrono::steady_clock::time_point arrival(double timestamp) const {
+    return start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                       std::chrono::duration<double>(timestamp - first_timestamp));
+  }
+};
+
 // step(): called once per frame tracked (for progress; may be called from this thread only).
+// live: frames go to tracking no earlier than their arrival (nullptr: as fast as they decode).
 CameraResult run_camera(const RigCameraStream& stream, const PipelineOptions& options, Segmenter& segmenter,
-                        const std::function<void()>& step);
+                        const std::function<void()>& step, const LiveClock* live = nullptr);
 
 }  // namespace orslam::pipeline

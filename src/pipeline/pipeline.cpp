@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <exception>
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include <fmt/format.h>
@@ -36,6 +38,15 @@ using nlohmann::json;
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
 double median_of(std::vector<double> values) { return values.empty() ? 0.0 : compute_statistics(std::move(values)).median; }
+
+// The value below which a fraction q of the sample lies (nearest rank); 0 when empty.
+double percentile_of(std::vector<double> values, double q) {
+  if (values.empty()) return 0.0;
+  const auto rank = static_cast<std::size_t>(std::ceil(q * static_cast<double>(values.size())));
+  const auto it = values.begin() + static_cast<std::ptrdiff_t>(std::clamp<std::size_t>(rank, 1, values.size()) - 1);
+  std::nth_element(values.begin(), it, values.end());
+  return *it;
+}
 
 json pose_json(const Pose& pose) {
   const auto tq = pose_to_tq(pose);
@@ -114,8 +125,9 @@ json run_pipeline(const RunRequest& request) {
     check_segmenter_inputs(*segmenters.back(), s);
   }
   save_yaml_file(request.out / "config.yaml", pipeline_options_to_yaml(options));
+  const std::string mode = options.sequential ? "sequential" : options.live ? "live" : "threaded";
   log.info(fmt::format("{}: {} cameras, segmenter {}, {} mode", request.rig.string(), sequence.streams.size(),
-                       segmenters.front()->name(), options.sequential ? "sequential" : "threaded"));
+                       segmenters.front()->name(), mode));
 
   // Per camera: SLAM, segmentation at keyframes, semantic map; one thread each.
   // The cameras' threads already fill the cores; OpenCV's own worker threads (network,
@@ -123,6 +135,13 @@ json run_pipeline(const RunRequest& request) {
   const int opencv_threads = cv::getNumThreads();
   if (!options.sequential) cv::setNumThreads(1);
   const auto pipeline_start = Clock::now();
+  std::optional<LiveClock> live;
+  if (options.live) {
+    live.emplace(LiveClock{pipeline_start, sequence.streams.front().frames.front().timestamp});
+    for (const RigCameraStream& s : sequence.streams) {
+      live->first_timestamp = std::min(live->first_timestamp, s.frames.front().timestamp);
+    }
+  }
   std::size_t total_frames = 0;
   for (const RigCameraStream& s : sequence.streams) total_frames += s.frames.size();
   std::vector<CameraResult> cameras(sequence.streams.size());
@@ -136,7 +155,7 @@ json run_pipeline(const RunRequest& request) {
     std::vector<std::exception_ptr> errors(cameras.size());
     auto work = [&](std::size_t c) {
       try {
-        cameras[c] = run_camera(sequence.streams[c], options, *segmenters[c], step);
+        cameras[c] = run_camera(sequence.streams[c], options, *segmenters[c], step, live ? &*live : nullptr);
       } catch (...) {
         errors[c] = std::current_exception();
       }
@@ -194,9 +213,9 @@ json run_pipeline(const RunRequest& request) {
   json metrics;
   metrics["sequence"] = request.rig.string();
   metrics["segmenter"] = segmenters.front()->name();
-  metrics["mode"] = options.sequential ? "sequential" : "threaded";
+  metrics["mode"] = mode;
   metrics["dynamic_mode"] = options.slam.tracking.dynamic_mode;
-  std::vector<double> read_ms, tracking_ms, segment_ms, recon_ms, reproject_ms, network_eval_ms;
+  std::vector<double> read_ms, tracking_ms, segment_ms, recon_ms, reproject_ms, network_eval_ms, latency_ms;
   std::map<std::string, std::vector<double>> recon_step_ms;  // Algorithm 1's steps
   std::vector<double> recon_recomputed;                      // voxels whose outlier statistics were recomputed
   for (std::size_t c = 0; c < cameras.size(); ++c) {
@@ -231,6 +250,7 @@ json run_pipeline(const RunRequest& request) {
     }
     metrics["cameras"][cam.name] = j;
     read_ms.insert(read_ms.end(), cam.read_ms.begin(), cam.read_ms.end());
+    latency_ms.insert(latency_ms.end(), cam.latency_ms.begin(), cam.latency_ms.end());
     tracking_ms.push_back(cam.slam_stats.tracking_ms_median);
     for (const KeyframeStep& s : cam.steps) {
       segment_ms.push_back(s.segment_ms);
@@ -323,6 +343,11 @@ json run_pipeline(const RunRequest& request) {
                        {"total_s", seconds_since(total_start)}};
   for (const auto& [step, ms] : recon_step_ms) metrics["timing"]["recon_steps_ms"][step] = median_of(ms);
   metrics["timing"]["recon_outlier_recomputed"] = median_of(recon_recomputed);
+  if (!latency_ms.empty()) {
+    // A live run keeps up when frames are tracked within about one frame interval.
+    metrics["timing"]["latency_ms"] = median_of(latency_ms);
+    metrics["timing"]["latency_p95_ms"] = percentile_of(latency_ms, 0.95);
+  }
   std::ofstream(request.out / "metrics.json") << metrics.dump(2) << "\n";
   log.info(fmt::format("done: pipeline {:.2f} s, total {:.2f} s -> {}", pipeline_s, seconds_since(total_start),
                        request.out.string()));

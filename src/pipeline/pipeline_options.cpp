@@ -41,6 +41,7 @@ void PipelineOptions::validate() const {
   if (!(keyframe_max_person_fraction >= 0.0 && keyframe_max_person_fraction <= 1.0)) {
     throw ConfigError(fmt::format("keyframe_max_person_fraction = {} must lie in [0, 1]", keyframe_max_person_fraction));
   }
+  if (live && sequential) throw ConfigError("live and sequential exclude each other (live runs the cameras threaded)");
   table.validate();
   reprojection.validate();
   evaluation.validate();
@@ -95,6 +96,7 @@ PipelineOptions read_pipeline_options(const std::filesystem::path& file) {
   read_key(root, "semantic_label_stride", o.semantic_label_stride, file, "");
   read_key(root, "keyframe_max_person_fraction", o.keyframe_max_person_fraction, file, "");
   read_key(root, "sequential", o.sequential, file, "");
+  read_key(root, "live", o.live, file, "");
   o.reprojection.point_spacing = o.semantic_map.voxel_grid.voxel_size;
   try {
     o.validate();
@@ -146,6 +148,7 @@ YAML::Node pipeline_options_to_yaml(const PipelineOptions& o) {
   root["semantic_label_stride"] = o.semantic_label_stride;
   root["keyframe_max_person_fraction"] = o.keyframe_max_person_fraction;
   root["sequential"] = o.sequential;
+  root["live"] = o.live;
   return root;
 }
 

@@ -14,6 +14,7 @@
 //   semantic_label_stride: 0 (keyframes only; n: also every n-th frame)
 //   keyframe_max_person_fraction: 0.5 (1: every keyframe enters its camera's map)
 //   sequential: false
+//   live: false
 #include <filesystem>
 
 #include <yaml-cpp/yaml.h>
@@ -64,6 +65,10 @@ struct PipelineOptions {
   recon::ReprojectionOptions reprojection;
   EvaluationOptions evaluation;
   bool sequential = false;  // cameras one after another, SLAM sequential: deterministic
+  // Threaded, with each frame handed to tracking no earlier than its timestamp (from the
+  // first frame of the rig), as a live camera would: stage times and frame latencies as
+  // on the robot, not while the cameras' threads race through recorded frames.
+  bool live = false;
 
   void validate() const;
 };

@@ -39,6 +39,10 @@ std::string format_run_summary(const nlohmann::json& m) {
   const auto& t = m["timing"];
   // Stage medians are wall clock on threads that share the cores (threaded mode), not CPU time.
   const bool threaded = m.value("mode", "") == "threaded";
+  if (t.contains("latency_ms")) {
+    s += fmt::format("  live: frames tracked {:.1f} ms after they arrived (median; 95% within {:.1f} ms)\n",
+                     t["latency_ms"].get<double>(), t["latency_p95_ms"].get<double>());
+  }
   s += fmt::format("  time: pipeline {:.2f} s, total {:.2f} s (wall medians{}: tracking {:.1f} ms/frame, "
                    "reconstruction {:.1f} ms/keyframe)\n",
                    t["pipeline_s"].get<double>(), t["total_s"].get<double>(),

@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "core/testing/process_scratch.h"
 #include "io/ply.h"
+#include "io/rig.h"
 #include "pipeline/pipeline.h"
 #include "pipeline/pipeline_options.h"
 #include "sim/simulate.h"
@@ -139,6 +140,31 @@ TEST(Pipeline, CrowdedKeyframesStayOutOfTheCameraMaps) {
   EXPECT_GT(crowded, 0);
 }
 
+// A live run hands each frame to tracking at its timestamp: the cameras cannot finish
+// before the sequence's last frame arrives, and every frame's latency is measured.
+TEST(Pipeline, LiveRunTakesFramesAtTheirTimestamps) {
+  RunRequest request;
+  request.rig = sequence();
+  request.out = scratch() / "run_live";
+  request.options.live = true;
+  request.options.segmenter.kind = SegmenterKind::ground_truth;
+  request.quiet = true;
+  const nlohmann::json m = run_pipeline(request);
+  EXPECT_EQ(m["mode"], "live");
+  const RigSequence rig = open_rig_sequence(request.rig);
+  double first = rig.streams.front().frames.front().timestamp, last = first;
+  for (const RigCameraStream& s : rig.streams) {
+    first = std::min(first, s.frames.front().timestamp);
+    last = std::max(last, s.frames.back().timestamp);
+  }
+  const auto& t = m["timing"];
+  EXPECT_GE(t["cameras_s"].get<double>(), last - first);
+  EXPECT_GT(t["latency_ms"].get<double>(), 0.0);
+  EXPECT_GE(t["latency_p95_ms"].get<double>(), t["latency_ms"].get<double>());
+  for (const char* cam : {"base", "op"}) EXPECT_GE(m["cameras"][cam]["tracked"].get<int>(), 55) << cam;
+  EXPECT_TRUE(read_pipeline_options(request.out / "config.yaml").live);
+}
+
 TEST(PipelineOptions, YamlOverridesAndValidation) {
   const auto file = scratch() / "options.yaml";
   EXPECT_TRUE(PipelineOptions{}.fusion.label_evidence.weight_by_view_angle);
@@ -158,6 +184,8 @@ TEST(PipelineOptions, YamlOverridesAndValidation) {
   std::ofstream(file) << "semantic_map:\n  min_object_fraction: 2\n";
   EXPECT_THROW(read_pipeline_options(file), ConfigError);
   std::ofstream(file) << "keyframe_max_person_fraction: 1.5\n";
+  EXPECT_THROW(read_pipeline_options(file), ConfigError);
+  std::ofstream(file) << "live: true\nsequential: true\n";
   EXPECT_THROW(read_pipeline_options(file), ConfigError);
   std::ofstream(file) << "fusion:\n  use_icp: maybe\n";
   EXPECT_THROW(read_pipeline_options(file), InputError);
