@@ -38,13 +38,19 @@ const std::filesystem::path& sequence() {
   return dir;
 }
 
-TEST(Pipeline, EndToEndOnSimulatedDynamicSequence) {
+// A quiet sequential run of sequence() with the ground-truth segmenter into scratch()/out.
+RunRequest sequential_request(const char* out) {
   RunRequest request;
   request.rig = sequence();
-  request.out = scratch() / "run";
+  request.out = scratch() / out;
   request.options.sequential = true;
   request.options.segmenter.kind = SegmenterKind::ground_truth;
   request.quiet = true;
+  return request;
+}
+
+TEST(Pipeline, EndToEndOnSimulatedDynamicSequence) {
+  const RunRequest request = sequential_request("run");
   const nlohmann::json m = run_pipeline(request);
 
   for (const char* cam : {"base", "op"}) {
@@ -87,13 +93,8 @@ TEST(Pipeline, EndToEndOnSimulatedDynamicSequence) {
 TEST(Pipeline, SequentialRunsAreReproducible) {
   std::vector<nlohmann::json> metrics;
   for (const char* name : {"run_a", "run_b"}) {
-    RunRequest request;
-    request.rig = sequence();
-    request.out = scratch() / name;
-    request.options.sequential = true;
+    RunRequest request = sequential_request(name);
     request.options.fusion_every_keyframes = 1;
-    request.options.segmenter.kind = SegmenterKind::ground_truth;
-    request.quiet = true;
     metrics.push_back(run_pipeline(request));
   }
   const auto cloud = [](const char* run, const std::filesystem::path& file) { return read_ply(scratch() / run / file).points; };
@@ -114,13 +115,8 @@ TEST(Pipeline, SequentialRunsAreReproducible) {
 // preset's people walk through both views).
 TEST(Pipeline, CrowdedKeyframesStayOutOfTheCameraMaps) {
   const auto run = [](double max_person_fraction, const char* name) {
-    RunRequest request;
-    request.rig = sequence();
-    request.out = scratch() / name;
-    request.options.sequential = true;
-    request.options.segmenter.kind = SegmenterKind::ground_truth;
+    RunRequest request = sequential_request(name);
     request.options.keyframe_max_person_fraction = max_person_fraction;
-    request.quiet = true;
     return run_pipeline(request);
   };
   const nlohmann::json all = run(1.0, "all_keyframes"), uncrowded = run(0.0, "uncrowded_keyframes");
@@ -143,12 +139,9 @@ TEST(Pipeline, CrowdedKeyframesStayOutOfTheCameraMaps) {
 // A live run hands each frame to tracking at its timestamp: the cameras cannot finish
 // before the sequence's last frame arrives, and every frame's latency is measured.
 TEST(Pipeline, LiveRunTakesFramesAtTheirTimestamps) {
-  RunRequest request;
-  request.rig = sequence();
-  request.out = scratch() / "run_live";
+  RunRequest request = sequential_request("run_live");
+  request.options.sequential = false;
   request.options.live = true;
-  request.options.segmenter.kind = SegmenterKind::ground_truth;
-  request.quiet = true;
   const nlohmann::json m = run_pipeline(request);
   EXPECT_EQ(m["mode"], "live");
   const RigSequence rig = open_rig_sequence(request.rig);

@@ -2,7 +2,9 @@
 // in time): reported per frame, nothing crashes, tracking recovers by relocalization.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <set>
 
 #include <opencv2/imgproc.hpp>
 
@@ -67,17 +69,20 @@ TEST(BadInput, IsReportedAndTrackingRecovers) {
   EXPECT_EQ(system.trajectory().size(), system.stats().tracked);
 }
 
-// A frame whose image and depth are shifted 200 px sideways looks like a 20-degree turn
-// within 1/30 s: a wrong match set, not motion. Tracking refuses that pose, says why, and
-// relocalizes on the next good frame.
-TEST(BadInput, PoseFarFromTheMotionPredictionIsRejected) {
+// The first `frames` frames of fr1 xyz, sequential, with the image and depth of the
+// `shifted` frames moved 200 px sideways: that looks like a 20-degree turn within
+// 1/30 s, a wrong match set, not motion.
+struct ShiftedRun {
+  std::vector<FrameRecord> records;
+  int relocalizations = 0;
+};
+ShiftedRun run_with_shifted_frames(std::size_t frames, const std::set<std::size_t>& shifted) {
   const TumSequence& seq = fr1_xyz();
-  ASSERT_GE(seq.frames.size(), 24u);
+  EXPECT_GE(seq.frames.size(), frames);
   System system(sequential_options(), kFr1);
-  constexpr std::size_t kShifted = 15;
-  for (std::size_t i = 0; i < 24; ++i) {
+  for (std::size_t i = 0; i < std::min(frames, seq.frames.size()); ++i) {
     FrameInput in = frame_input(seq, i);
-    if (i == kShifted) {
+    if (shifted.contains(i)) {
       const cv::Mat shift = (cv::Mat_<double>(2, 3) << 1, 0, 200, 0, 1, 0);
       cv::warpAffine(in.gray, in.gray, shift, in.gray.size(), cv::INTER_NEAREST);
       cv::warpAffine(in.depth, in.depth, shift, in.depth.size(), cv::INTER_NEAREST);
@@ -85,37 +90,30 @@ TEST(BadInput, PoseFarFromTheMotionPredictionIsRejected) {
     system.process(in);
   }
   system.finish();
-  const auto records = system.records();
-  ASSERT_EQ(records.size(), 24u);
-  EXPECT_FALSE(records[kShifted].tracked);
-  EXPECT_NE(records[kShifted].note.find("motion prediction"), std::string::npos) << records[kShifted].note;
-  for (std::size_t i = 0; i < kShifted; ++i) EXPECT_TRUE(records[i].tracked) << i;
-  for (std::size_t i = kShifted + 2; i < 24; ++i) EXPECT_TRUE(records[i].tracked) << i;
-  EXPECT_GE(system.stats().relocalizations, 1);
+  return {system.records(), system.stats().relocalizations};
+}
+
+// Tracking refuses the shifted frame's pose, says why, and relocalizes on the next good frame.
+TEST(BadInput, PoseFarFromTheMotionPredictionIsRejected) {
+  constexpr std::size_t kShifted = 15;
+  const ShiftedRun run = run_with_shifted_frames(24, {kShifted});
+  ASSERT_EQ(run.records.size(), 24u);
+  EXPECT_FALSE(run.records[kShifted].tracked);
+  EXPECT_NE(run.records[kShifted].note.find("motion prediction"), std::string::npos) << run.records[kShifted].note;
+  for (std::size_t i = 0; i < kShifted; ++i) EXPECT_TRUE(run.records[i].tracked) << i;
+  for (std::size_t i = kShifted + 2; i < 24; ++i) EXPECT_TRUE(run.records[i].tracked) << i;
+  EXPECT_GE(run.relocalizations, 1);
 }
 
 // Tracking lost on a shifted frame, and the next frame shifted as well: relocalization
 // would put it 20 degrees off, within 1/15 s of the last tracked pose. A camera cannot
 // turn that fast, so the frame stays lost; the next good one relocalizes.
 TEST(BadInput, RelocalizationFarFromWhereTrackingWasLostIsRejected) {
-  const TumSequence& seq = fr1_xyz();
-  ASSERT_GE(seq.frames.size(), 24u);
-  System system(sequential_options(), kFr1);
-  for (std::size_t i = 0; i < 24; ++i) {
-    FrameInput in = frame_input(seq, i);
-    if (i == 15 || i == 16) {
-      const cv::Mat shift = (cv::Mat_<double>(2, 3) << 1, 0, 200, 0, 1, 0);
-      cv::warpAffine(in.gray, in.gray, shift, in.gray.size(), cv::INTER_NEAREST);
-      cv::warpAffine(in.depth, in.depth, shift, in.depth.size(), cv::INTER_NEAREST);
-    }
-    system.process(in);
-  }
-  system.finish();
-  const auto records = system.records();
-  ASSERT_EQ(records.size(), 24u);
-  EXPECT_FALSE(records[15].tracked);
-  EXPECT_FALSE(records[16].tracked);
-  for (std::size_t i = 18; i < 24; ++i) EXPECT_TRUE(records[i].tracked) << i;
+  const ShiftedRun run = run_with_shifted_frames(24, {15, 16});
+  ASSERT_EQ(run.records.size(), 24u);
+  EXPECT_FALSE(run.records[15].tracked);
+  EXPECT_FALSE(run.records[16].tracked);
+  for (std::size_t i = 18; i < 24; ++i) EXPECT_TRUE(run.records[i].tracked) << i;
 }
 
 }  // namespace
