@@ -232,6 +232,8 @@ json run_pipeline(const RunRequest& request) {
     j["lost"] = cam.slam_stats.lost;
     j["keyframes"] = cam.keyframes.size();
     j["loops_closed"] = cam.slam_stats.loops_closed;
+    j["relocalizations"] = cam.slam_stats.relocalizations;
+    j["ba_held_keyframes"] = cam.slam_stats.mapping.held_keyframes;  // local BA moves refused
     j["table_points"] = cam.table.size();
     j["keyframes_crowded"] = std::count_if(cam.steps.begin(), cam.steps.end(), [](const KeyframeStep& s) { return s.crowded; });
     if (!stream.ground_truth.empty() && cam.trajectory.size() >= 3) {

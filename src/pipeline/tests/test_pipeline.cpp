@@ -58,6 +58,8 @@ TEST(Pipeline, EndToEndOnSimulatedDynamicSequence) {
     ASSERT_TRUE(m["cameras"].contains(cam));
     const auto& c = m["cameras"][cam];
     EXPECT_GE(c["tracked"].get<int>(), 55);
+    EXPECT_GE(c["relocalizations"].get<int>(), 0);
+    EXPECT_GE(c["ba_held_keyframes"].get<int>(), 0);
     EXPECT_LT(c["ate"]["rmse"].get<double>(), 0.03);  // metres
     EXPECT_GT(c["rpe"]["pairs"].get<int>(), 0);
     const auto& dice = c["dice"];
