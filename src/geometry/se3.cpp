@@ -102,6 +102,11 @@ Pose make_pose(const Eigen::Matrix3d& rotation, const Eigen::Vector3d& translati
   return pose;
 }
 
+CameraPoseChange camera_pose_change(const Pose& cam_from_world_a, const Pose& cam_from_world_b) {
+  return {(cam_from_world_a.inverse().translation() - cam_from_world_b.inverse().translation()).norm(),
+          rotation_angle((cam_from_world_a * cam_from_world_b.inverse()).rotation())};
+}
+
 Pose translation_pose(double x, double y, double z) {
   return make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(x, y, z));
 }

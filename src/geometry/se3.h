@@ -29,6 +29,15 @@ Vector6d se3_log(const Pose& pose);
 // Rotation angle in radians in [0, pi], numerically stable for small angles.
 double rotation_angle(const Eigen::Matrix3d& rotation);
 
+// How far apart two poses of one camera are (both cam_from_world): the distance between
+// the camera centres (metres; the translations themselves mix in the rotation) and the
+// angle of the relative rotation (radians).
+struct CameraPoseChange {
+  double centre_distance = 0.0;
+  double angle = 0.0;
+};
+CameraPoseChange camera_pose_change(const Pose& cam_from_world_a, const Pose& cam_from_world_b);
+
 // Geodesic interpolation: s = 0 gives a, s = 1 gives b (slerp for rotation, lerp for translation).
 Pose interpolate(const Pose& a, const Pose& b, double s);
 

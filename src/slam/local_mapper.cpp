@@ -112,10 +112,8 @@ int solve_local_ba(BaJob& job, const MappingOptions& options, BaResult& result) 
     double worst_excess = 1.0;
     for (std::size_t p = 0; p < poses.size(); ++p) {
       if (job.problem.pose_fixed[p]) continue;
-      const Pose& after = job.problem.cam_from_world[p];
-      const double shift = (after.inverse().translation() - poses[p].inverse().translation()).norm();
-      const double turn = rotation_angle((after * poses[p].inverse()).rotation());
-      const double excess = std::max(shift / options.max_ba_shift_m, turn / max_shift_rad);
+      const CameraPoseChange change = camera_pose_change(job.problem.cam_from_world[p], poses[p]);
+      const double excess = std::max(change.centre_distance / options.max_ba_shift_m, change.angle / max_shift_rad);
       if (excess > worst_excess) {
         worst_excess = excess;
         worst = p;

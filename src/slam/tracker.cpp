@@ -103,12 +103,9 @@ TrackOutcome Tracker::track(Frame& frame, Map& map, std::size_t mapping_queue) {
 
 bool Tracker::near_prediction(const Pose& cam_from_world, const Pose& predicted, double frame_interval) const {
   const double intervals = std::max(1.0, frame_interval * 30.0);
-  const Pose error = cam_from_world * predicted.inverse();
-  const double error_deg = rotation_angle(error.rotation()) * 180.0 / M_PI;
-  // Camera centres: the translation of cam_from_world mixes in the rotation error.
-  const double error_m = (cam_from_world.inverse().translation() - predicted.inverse().translation()).norm();
-  return error_m <= options_.tracking.max_prediction_error_m * intervals &&
-         error_deg <= options_.tracking.max_prediction_error_deg * intervals;
+  const CameraPoseChange error = camera_pose_change(cam_from_world, predicted);
+  return error.centre_distance <= options_.tracking.max_prediction_error_m * intervals &&
+         error.angle * 180.0 / M_PI <= options_.tracking.max_prediction_error_deg * intervals;
 }
 
 bool Tracker::initialize(Frame& frame, Map& map) {

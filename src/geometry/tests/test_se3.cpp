@@ -76,6 +76,17 @@ TEST(SE3, InterpolationEndpointsAndMidpoint) {
   EXPECT_NEAR(mid.translation().x(), 1.0, 1e-12);
 }
 
+// A camera at (1, 0, 0) turned 10 degrees about y, against one at the origin: the
+// centres are 1 m apart, though cam_from_world's translation differs by the rotated centre.
+TEST(SE3, CameraPoseChangeComparesCentresAndRotation) {
+  const Pose world_from_a = make_pose(rotation_pose(Eigen::Vector3d::UnitY(), 10.0 * M_PI / 180.0).rotation(),
+                                      Eigen::Vector3d(1.0, 0.0, 0.0));
+  const CameraPoseChange change = camera_pose_change(world_from_a.inverse(), Pose::Identity());
+  EXPECT_NEAR(change.centre_distance, 1.0, 1e-12);
+  EXPECT_NEAR(change.angle, 10.0 * M_PI / 180.0, 1e-12);
+  EXPECT_EQ(camera_pose_change(world_from_a.inverse(), world_from_a.inverse()).centre_distance, 0.0);
+}
+
 TEST(SO3, OrthonormalizeProjectsToRotation) {
   Eigen::Matrix3d noisy = so3_exp(Eigen::Vector3d(0.2, 0.1, -0.4));
   noisy(0, 1) += 0.01;

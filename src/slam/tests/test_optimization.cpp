@@ -88,7 +88,7 @@ BaJob weakly_tied_job(double pull, std::vector<Pose>& truth) {
   return job;
 }
 
-double centre_error(const Pose& a, const Pose& b) { return (a.inverse().translation() - b.inverse().translation()).norm(); }
+double centre_error(const Pose& a, const Pose& b) { return camera_pose_change(a, b).centre_distance; }
 
 TEST(LocalBundleAdjustment, PullsAWeaklyTiedKeyframeWithoutTheBound) {
   std::vector<Pose> truth;
