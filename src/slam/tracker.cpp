@@ -10,6 +10,23 @@
 #include "slam/matcher.h"
 
 namespace orslam::slam {
+namespace {
+
+// A keyframe of the frame as tracked: its features, pose, person flags and BoW index
+// (no landmarks yet; the map assigns the id).
+Keyframe keyframe_of(const Frame& frame) {
+  Keyframe kf;
+  kf.frame_index = frame.index;
+  kf.timestamp = frame.timestamp;
+  kf.features = frame.features;
+  kf.cam_from_world = frame.cam_from_world;
+  kf.excluded = frame.on_person;
+  kf.bow = frame.bow;
+  kf.bow_features = frame.bow_features;
+  return kf;
+}
+
+}  // namespace
 
 Tracker::Tracker(const SlamOptions& options, const FrameGeometry& geometry) : options_(options), g_(geometry) {
   intrinsics_ = {g_.camera.fx, g_.camera.fy, g_.camera.cx, g_.camera.cy, g_.bf};
@@ -114,14 +131,7 @@ bool Tracker::initialize(Frame& frame, Map& map) {
   if (with_depth < options_.tracking.min_init_features) return false;
   frame.cam_from_world = Pose::Identity();
   if (keyframe_labeller_) keyframe_labeller_(frame, map);
-  Keyframe kf;
-  kf.frame_index = frame.index;
-  kf.timestamp = frame.timestamp;
-  kf.features = frame.features;
-  kf.cam_from_world = frame.cam_from_world;
-  kf.excluded = frame.on_person;
-  kf.bow = frame.bow;
-  kf.bow_features = frame.bow_features;
+  Keyframe kf = keyframe_of(frame);
   kf.fixed = true;
   const KeyframeId id = map.add_keyframe(std::move(kf));
   create_depth_landmarks(map, id, g_, std::numeric_limits<int>::max(), frame.dynamic);
@@ -451,15 +461,7 @@ bool Tracker::need_keyframe(const Frame& frame, const Map& map, std::size_t mapp
 }
 
 KeyframeId Tracker::create_keyframe(Frame& frame, Map& map) {
-  Keyframe kf;
-  kf.frame_index = frame.index;
-  kf.timestamp = frame.timestamp;
-  kf.features = frame.features;
-  kf.cam_from_world = frame.cam_from_world;
-  kf.excluded = frame.on_person;
-  kf.bow = frame.bow;
-  kf.bow_features = frame.bow_features;
-  const KeyframeId id = map.add_keyframe(std::move(kf));
+  const KeyframeId id = map.add_keyframe(keyframe_of(frame));
   for (std::size_t i = 0; i < frame.landmarks.size(); ++i) {
     const LandmarkId lm = frame.landmarks[i];
     if (lm == kNoId || frame.outlier[i] || frame.dynamic[i] || !map.has_landmark(lm)) continue;
