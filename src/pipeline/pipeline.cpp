@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <exception>
 #include <fstream>
 #include <map>
@@ -14,6 +13,7 @@
 #include <opencv2/core/utility.hpp>
 
 #include "core/error.h"
+#include "core/percentile.h"
 #include "core/progress.h"
 #include "eval/ate.h"
 #include "eval/eval_json.h"
@@ -38,15 +38,6 @@ using nlohmann::json;
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
 double median_of(std::vector<double> values) { return values.empty() ? 0.0 : compute_statistics(std::move(values)).median; }
-
-// The value below which a fraction q of the sample lies (nearest rank); 0 when empty.
-double percentile_of(std::vector<double> values, double q) {
-  if (values.empty()) return 0.0;
-  const auto rank = static_cast<std::size_t>(std::ceil(q * static_cast<double>(values.size())));
-  const auto it = values.begin() + static_cast<std::ptrdiff_t>(std::clamp<std::size_t>(rank, 1, values.size()) - 1);
-  std::nth_element(values.begin(), it, values.end());
-  return *it;
-}
 
 json pose_json(const Pose& pose) {
   const auto tq = pose_to_tq(pose);
@@ -348,7 +339,7 @@ json run_pipeline(const RunRequest& request) {
   if (!latency_ms.empty()) {
     // A live run keeps up when frames are tracked within about one frame interval.
     metrics["timing"]["latency_ms"] = median_of(latency_ms);
-    metrics["timing"]["latency_p95_ms"] = percentile_of(latency_ms, 0.95);
+    metrics["timing"]["latency_p95_ms"] = percentile(latency_ms, 0.95);
   }
   std::ofstream(request.out / "metrics.json") << metrics.dump(2) << "\n";
   log.info(fmt::format("done: pipeline {:.2f} s, total {:.2f} s -> {}", pipeline_s, seconds_since(total_start),
