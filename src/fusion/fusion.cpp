@@ -41,6 +41,7 @@ FusionResult fuse_clouds(const std::vector<CameraCloud>& clouds, const FusionOpt
   recon::Points aligned_points;
   recon::Normals aligned_normals;
   bool aligned_have_normals = true;
+  std::vector<std::vector<std::uint8_t>> in_cloud(clouds.size());  // per camera, per merged voxel: its cloud has points there
   for (const CameraCloud& cloud : clouds) {
     CameraAlignment alignment;
     alignment.name = cloud.name;
@@ -80,9 +81,16 @@ FusionResult fuse_clouds(const std::vector<CameraCloud>& clouds, const FusionOpt
       aligned_points.insert(aligned_points.end(), points_base.begin(), points_base.end());
       for (const Eigen::Vector3f& n : cloud.normals) aligned_normals.push_back(rotation * n);
     }
-    merged.add(points_base);
+    std::vector<std::uint8_t>& mine = in_cloud[result.cameras.size()];
+    for (const Eigen::Vector3f& p : points_base) {
+      if (!p.allFinite()) continue;
+      const std::uint32_t voxel = merged.add(p);
+      if (voxel >= mine.size()) mine.resize(merged.size(), 0);
+      mine[voxel] = 1;
+    }
     result.cameras.push_back(alignment);
   }
+  for (std::vector<std::uint8_t>& mine : in_cloud) mine.resize(merged.size(), 0);
   // Outlier removal; the same k = 100 neighbourhoods give the normals for the label evidence.
   const recon::Points centroids = merged.centroids();
   std::vector<float> mean_distances(centroids.size(), 0.0f);
@@ -103,6 +111,12 @@ FusionResult fuse_clouds(const std::vector<CameraCloud>& clouds, const FusionOpt
   result.outliers_removed = centroids.size() - result.points.size();
   if (want_normals) {
     normals = recon::select(normals, outliers.inlier);
+    // Per camera, the fused voxels its views vote on: those its own cloud lacks.
+    std::vector<std::vector<std::uint8_t>> voted_by(clouds.size());
+    for (std::size_t c = 0; c < clouds.size() && !options.own_camera_votes; ++c) {
+      voted_by[c] = recon::select(in_cloud[c], outliers.inlier);
+      for (std::uint8_t& flag : voted_by[c]) flag = flag ? 0 : 1;
+    }
     std::vector<recon::LabelVotes> votes(result.points.size());
     for (const EvidenceView& view : views) {
       if (view.cloud >= clouds.size()) {
@@ -111,7 +125,8 @@ FusionResult fuse_clouds(const std::vector<CameraCloud>& clouds, const FusionOpt
       const Pose global_from_cam =
           result.cameras[view.cloud].correction * clouds[view.cloud].base_from_points * view.points_from_cam;
       recon::add_label_votes(result.points, normals, view.camera, global_from_cam.inverse(), view.depth, view.depth_scale,
-                             view.mask, options.label_evidence, votes);
+                             view.mask, options.label_evidence, votes,
+                             options.own_camera_votes ? nullptr : &voted_by[view.cloud]);
     }
     const std::size_t before = result.points.size();
     result.points = recon::select(result.points, recon::uncontradicted(votes));

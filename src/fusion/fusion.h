@@ -6,8 +6,9 @@
 // uses global_from_cam_c = correction_c * base_from_cam_c(t).
 //
 // Ours, after the paper's steps: every keyframe of every camera votes on the fused
-// voxels it sees (recon/label_evidence.h), so one camera's mistake (a patch of floor
-// its network took for table) is voted out by the other camera's views of it.
+// voxels of the other cameras' clouds that it sees (recon/label_evidence.h), so one
+// camera's mistake (a patch of floor its network took for table) is voted out by the
+// other camera's views of it.
 #include <string>
 #include <vector>
 
@@ -51,6 +52,12 @@ struct FusionOptions {
   double icp_max_correction_rotation = 0.17;     // radians
   // Ours: the keyframes vote on the fused voxels, each vote weighted by its view angle.
   recon::LabelEvidenceOptions label_evidence{.weight_by_view_angle = true};
+  // A camera's keyframes already voted on its cloud in its own map (recon/semantic_map.h),
+  // where a later view that sees table creates again what an earlier one voted out
+  // (e.g. the table's far edge, missed by the network while the camera was far away).
+  // Counting those views again here undid that. false: a view votes only on the voxels
+  // its own camera's cloud lacks (those every cloud holds get no votes).
+  bool own_camera_votes = false;
   // Ours: the table is one object (objects.h). Objects with fewer than
   // min_object_fraction of the largest one's points leave the fused cloud (a patch of
   // floor several views took for table); 0 keeps every object.

@@ -81,6 +81,7 @@ PipelineOptions read_pipeline_options(const std::filesystem::path& file) {
     read_key(f, "min_object_fraction", o.fusion.min_object_fraction, file, "fusion.");
     read_key(f, "label_evidence", o.fusion.label_evidence.enabled, file, "fusion.");
     read_key(f, "evidence_view_weighting", o.fusion.label_evidence.weight_by_view_angle, file, "fusion.");
+    read_key(f, "own_camera_votes", o.fusion.own_camera_votes, file, "fusion.");
   }
   if (const YAML::Node r = root["reprojection"]) {
     read_key(r, "closing_radius", o.reprojection.closing_radius, file, "reprojection.");
@@ -136,6 +137,7 @@ YAML::Node pipeline_options_to_yaml(const PipelineOptions& o) {
   f["min_object_fraction"] = o.fusion.min_object_fraction;
   f["label_evidence"] = o.fusion.label_evidence.enabled;
   f["evidence_view_weighting"] = o.fusion.label_evidence.weight_by_view_angle;
+  f["own_camera_votes"] = o.fusion.own_camera_votes;
   f["every_keyframes"] = o.fusion_every_keyframes;
   root["fusion"] = f;
   root["reprojection"]["closing_radius"] = o.reprojection.closing_radius;

@@ -31,9 +31,12 @@ std::vector<std::uint8_t> uncontradicted(std::span<const LabelVotes> votes) {
 
 void add_label_votes(const Points& points_world, const Normals& normals_world, const PinholeCamera& camera,
                      const Pose& cam_from_world, const cv::Mat& depth, double depth_scale, const cv::Mat& mask,
-                     const LabelEvidenceOptions& options, std::span<LabelVotes> votes) {
-  if (votes.size() != points_world.size() || (!normals_world.empty() && normals_world.size() != points_world.size())) {
-    throw DegenerateInputError(fmt::format("{} votes and {} normals for {} points", votes.size(), normals_world.size(),
+                     const LabelEvidenceOptions& options, std::span<LabelVotes> votes,
+                     const std::vector<std::uint8_t>* only) {
+  if (votes.size() != points_world.size() || (!normals_world.empty() && normals_world.size() != points_world.size()) ||
+      (only && only->size() != points_world.size())) {
+    throw DegenerateInputError(fmt::format("{} votes, {} normals and {} flags for {} points", votes.size(),
+                                           normals_world.size(), only ? only->size() : points_world.size(),
                                            points_world.size()));
   }
   const cv::Size size(camera.width, camera.height);
@@ -79,6 +82,7 @@ void add_label_votes(const Points& points_world, const Normals& normals_world, c
   const Eigen::Matrix3d rotation = cam_from_world.rotation();
   const Eigen::Vector3d translation = cam_from_world.translation();
   for (std::size_t i = 0; i < points_world.size(); ++i) {
+    if (only && !(*only)[i]) continue;
     const Eigen::Vector3d p = rotation * points_world[i].cast<double>() + translation;
     if (p.z() <= 0.05) continue;
     float weight = 1.0f;

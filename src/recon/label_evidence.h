@@ -15,7 +15,7 @@
 // a vote counts |cos| of that angle (a pixel's footprint on the surface grows as
 // 1/|cos|, as in the angle weights of range-image fusion): a camera that sees the
 // table top from above outvotes one that sees it obliquely from the side. The
-// fusion uses it, where every keyframe of every camera votes on top of one full vote
+// fusion uses it, where the other cameras' keyframes vote on top of one full vote
 // for each voxel (it survived its own camera's votes; a lighter prior, measured, kept
 // less of the table). A camera's own map does not: there the keyframe that creates a
 // voxel casts a full vote, and weighted votes against would keep its mistakes longer.
@@ -55,8 +55,10 @@ std::vector<std::uint8_t> uncontradicted(std::span<const LabelVotes> votes);
 // Adds one keyframe's votes to votes[i] for every points_world[i] it sees.
 // depth: CV_16UC1 (depth_scale units) or CV_32FC1 metres; mask: CV_8UC1, non-zero = class.
 // normals_world: one unit normal per point (empty: every angle votes).
+// only: when given, one flag per point; the view votes only on points whose flag is non-zero.
 void add_label_votes(const Points& points_world, const Normals& normals_world, const PinholeCamera& camera,
                      const Pose& cam_from_world, const cv::Mat& depth, double depth_scale, const cv::Mat& mask,
-                     const LabelEvidenceOptions& options, std::span<LabelVotes> votes);
+                     const LabelEvidenceOptions& options, std::span<LabelVotes> votes,
+                     const std::vector<std::uint8_t>* only = nullptr);
 
 }  // namespace orslam::recon

@@ -86,41 +86,61 @@ TEST(Fusion, IcpCorrectsAHandEyeError) {
   EXPECT_GT(fraction_near(fused.points, s, 0.004), 0.98);
 }
 
+PinholeCamera vga_camera() {
+  PinholeCamera camera;
+  camera.width = 640, camera.height = 480, camera.fx = camera.fy = 525.0, camera.cx = 319.5, camera.cy = 239.5;
+  return camera;
+}
+
+// A 1 x 0.4 m table top at z = 0 from x = -0.5 to x_max, one point at the centre of
+// each 10 mm voxel.
+recon::Points table_top(float x_max = 0.5f) {
+  recon::Points top;
+  for (int i = -50; i < 50 && 0.01f * static_cast<float>(i) < x_max - 1e-4f; ++i) {
+    for (int j = -20; j < 20; ++j) {
+      top.emplace_back(0.01f * static_cast<float>(i) + 0.005f, 0.01f * static_cast<float>(j) + 0.005f, 0.0f);
+    }
+  }
+  return top;
+}
+
+// A keyframe 2.5 m above that table top looking down (camera z = -world z), the floor
+// 0.9 m below the top; its mask holds the top where x <= mask_x_max.
+EvidenceView top_down_view(std::size_t cloud, double mask_x_max = 1.0) {
+  const PinholeCamera camera = vga_camera();
+  Eigen::Matrix3d down;
+  down << 1, 0, 0, 0, -1, 0, 0, 0, -1;
+  const Pose world_from_cam = make_pose(down, Eigen::Vector3d(0.4, 0.0, 2.5));
+  cv::Mat depth(camera.height, camera.width, CV_32FC1), mask(camera.height, camera.width, CV_8UC1, cv::Scalar(0));
+  for (int v = 0; v < camera.height; ++v) {
+    for (int u = 0; u < camera.width; ++u) {
+      const Eigen::Vector3d ray = world_from_cam.rotation() * camera.back_project(Eigen::Vector2d(u, v), 1.0);
+      const Eigen::Vector3d on_top = world_from_cam.translation() + ray * (2.5 / -ray.z());
+      const bool table = std::abs(on_top.x()) <= 0.505 && std::abs(on_top.y()) <= 0.205;
+      depth.at<float>(v, u) = table ? 2.5f : 3.4f;  // the floor lies 0.9 m below the top
+      mask.at<std::uint8_t>(v, u) = table && on_top.x() <= mask_x_max ? 255 : 0;
+    }
+  }
+  return {cloud, world_from_cam, camera, 1000.0, depth, mask};
+}
+
 TEST(Fusion, ViewsVoteOutOneCamerasMistake) {
   // Camera b's cloud holds the table top and a patch of floor its network took for
   // table; two keyframes of camera a see the floor there, off their table masks (with
   // votes weighted by the view angle, one view does not outweigh the cloud's own vote).
-  PinholeCamera camera;
-  camera.width = 640, camera.height = 480, camera.fx = camera.fy = 525.0, camera.cx = 319.5, camera.cy = 239.5;
-  recon::Points top, patch;
-  for (int i = -50; i <= 50; ++i) {
-    for (int j = -20; j <= 20; ++j) top.emplace_back(0.01f * static_cast<float>(i), 0.01f * static_cast<float>(j), 0.0f);
-  }
+  const recon::Points top = table_top();
+  recon::Points patch;
   for (int i = 0; i < 20; ++i) {
-    for (int j = 0; j < 20; ++j) patch.emplace_back(0.8f + 0.01f * static_cast<float>(i), 0.01f * static_cast<float>(j), -0.9f);
+    for (int j = 0; j < 20; ++j) patch.emplace_back(0.805f + 0.01f * static_cast<float>(i), 0.005f + 0.01f * static_cast<float>(j), -0.9f);
   }
   recon::Points with_patch = top;
   with_patch.insert(with_patch.end(), patch.begin(), patch.end());
-  // Camera a 2.5 m above the table looking down (camera z = -world z).
-  Eigen::Matrix3d down;
-  down << 1, 0, 0, 0, -1, 0, 0, 0, -1;
-  const Pose world_from_a = make_pose(down, Eigen::Vector3d(0.4, 0.0, 2.5));
-  cv::Mat depth(camera.height, camera.width, CV_32FC1), mask(camera.height, camera.width, CV_8UC1, cv::Scalar(0));
-  for (int v = 0; v < camera.height; ++v) {
-    for (int u = 0; u < camera.width; ++u) {
-      const Eigen::Vector3d ray = world_from_a.rotation() * camera.back_project(Eigen::Vector2d(u, v), 1.0);
-      const Eigen::Vector3d on_top = world_from_a.translation() + ray * (2.5 / -ray.z());
-      const bool table = std::abs(on_top.x()) <= 0.505 && std::abs(on_top.y()) <= 0.205;
-      depth.at<float>(v, u) = table ? 2.5f : 3.4f;  // the floor lies 0.9 m below the top
-      mask.at<std::uint8_t>(v, u) = table ? 255 : 0;
-    }
-  }
   const std::vector<CameraCloud> clouds{{"a", top, Pose::Identity(), {}}, {"b", with_patch, Pose::Identity(), {}}};
   FusionOptions options;
   options.use_icp = false;
   options.min_object_fraction = 0.0;  // the votes alone (the patch is also a detached object)
   const FusionResult plain = fuse_clouds(clouds, options);
-  const EvidenceView view{0, world_from_a, camera, 1000.0, depth, mask};
+  const EvidenceView view = top_down_view(0);
   const FusionResult voted = fuse_clouds(clouds, options, {view, view});
   const auto on_floor = [](const recon::Points& points) {
     return std::count_if(points.begin(), points.end(), [](const Eigen::Vector3f& p) { return p.z() < -0.5f; });
@@ -129,6 +149,26 @@ TEST(Fusion, ViewsVoteOutOneCamerasMistake) {
   EXPECT_EQ(on_floor(voted.points), 0);
   EXPECT_EQ(voted.contradicted_removed, plain.points.size() - voted.points.size());
   EXPECT_GE(voted.points.size(), plain.points.size() - patch.size());
+}
+
+TEST(Fusion, ACamerasOwnViewsDoNotVoteAgainOnItsCloud) {
+  // Camera b's map holds the whole top: its first keyframes' masks missed the end
+  // x > 0.3, which a later keyframe of b created again. Camera a's cloud lacks that end.
+  const std::vector<CameraCloud> clouds{{"a", table_top(0.3f), Pose::Identity(), {}},
+                                        {"b", table_top(), Pose::Identity(), {}}};
+  FusionOptions options;
+  options.use_icp = false;
+  options.min_object_fraction = 0.0;
+  const auto beyond = [](const FusionResult& fused) {
+    return std::count_if(fused.points.begin(), fused.points.end(), [](const Eigen::Vector3f& p) { return p.x() > 0.32f; });
+  };
+  const auto end_voxels = beyond(fuse_clouds(clouds, options));  // without votes (outlier removal trims two corners)
+  EXPECT_GT(end_voxels, 650);  // of 18 x 40
+  const EvidenceView missed_by_b = top_down_view(1, 0.3), missed_by_a = top_down_view(0, 0.3);
+  EXPECT_EQ(beyond(fuse_clouds(clouds, options, {missed_by_b, missed_by_b})), end_voxels);
+  EXPECT_EQ(beyond(fuse_clouds(clouds, options, {missed_by_a, missed_by_a})), 0);  // the other camera votes
+  options.own_camera_votes = true;
+  EXPECT_EQ(beyond(fuse_clouds(clouds, options, {missed_by_b, missed_by_b})), 0);
 }
 
 TEST(Fusion, SmallObjectsApartFromTheTableLeave) {

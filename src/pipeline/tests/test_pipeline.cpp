@@ -164,8 +164,9 @@ TEST(PipelineOptions, YamlOverridesAndValidation) {
   const auto file = scratch() / "options.yaml";
   EXPECT_TRUE(PipelineOptions{}.fusion.label_evidence.weight_by_view_angle);
   EXPECT_FALSE(PipelineOptions{}.semantic_map.label_evidence.weight_by_view_angle);
+  EXPECT_FALSE(PipelineOptions{}.fusion.own_camera_votes);
   std::ofstream(file) << "semantic_map:\n  voxel_size: 0.02\n  min_object_fraction: 0.3\nfusion:\n  every_keyframes: 3\n"
-                         "  evidence_view_weighting: false\nevaluation:\n  dice_stride: 2\n";
+                         "  evidence_view_weighting: false\n  own_camera_votes: true\nevaluation:\n  dice_stride: 2\n";
   const PipelineOptions o = read_pipeline_options(file);
   EXPECT_DOUBLE_EQ(o.semantic_map.voxel_grid.voxel_size, 0.02);
   EXPECT_DOUBLE_EQ(o.semantic_map.min_object_fraction, 0.3);
@@ -173,6 +174,7 @@ TEST(PipelineOptions, YamlOverridesAndValidation) {
   EXPECT_DOUBLE_EQ(o.reprojection.point_spacing, 0.02);
   EXPECT_EQ(o.fusion_every_keyframes, 3);
   EXPECT_FALSE(o.fusion.label_evidence.weight_by_view_angle);
+  EXPECT_TRUE(o.fusion.own_camera_votes);
   EXPECT_EQ(o.evaluation.dice_stride, 2);
   std::ofstream(file) << "evaluation:\n  dice_stride: 9\n";
   EXPECT_THROW(read_pipeline_options(file), ConfigError);
