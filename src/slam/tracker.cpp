@@ -52,8 +52,11 @@ TrackOutcome Tracker::track(Frame& frame, Map& map, std::size_t mapping_queue) {
   }
   bool ok = false, rejected_jump = false;
   if (state_ == TrackingState::ok) {
+    // Without a velocity (the frame after a relocalization, or after a time jump) the
+    // last pose is the prediction: right after a relocalization the reference keyframe's
+    // matches once took the OP camera 10 cm in one frame (dynamic seed 772).
     std::optional<Pose> predicted;
-    if (velocity_ && last_) predicted = *velocity_ * corrected_last_pose(map);
+    if (last_) predicted = velocity_ ? *velocity_ * corrected_last_pose(map) : corrected_last_pose(map);
     const auto plausible = [&] {
       return !predicted || near_prediction(frame.cam_from_world, *predicted, frame.timestamp - last_->timestamp);
     };

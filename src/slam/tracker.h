@@ -70,7 +70,7 @@ class Tracker {
   void commit_sightings(Map& map);
   // The last frame's pose after the map moved its reference keyframe (needs a last frame).
   Pose corrected_last_pose(const Map& map) const;
-  // Whether a tracked pose is within max_prediction_error_* of the constant-velocity prediction.
+  // Whether a tracked pose is within max_prediction_error_* of the predicted pose.
   bool near_prediction(const Pose& cam_from_world, const Pose& predicted, double frame_interval) const;
   // Pose-only optimization over the matched static features; marks outliers; returns inliers.
   int optimize_frame(Frame& frame, const Map& map);

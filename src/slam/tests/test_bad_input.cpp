@@ -116,5 +116,17 @@ TEST(BadInput, RelocalizationFarFromWhereTrackingWasLostIsRejected) {
   for (std::size_t i = 18; i < 24; ++i) EXPECT_TRUE(run.records[i].tracked) << i;
 }
 
+// The frame after a relocalization has no velocity to predict from: its pose must still
+// lie near the relocalized one. Frame 17, shifted, would be tracked 20 degrees off.
+TEST(BadInput, PoseFarFromARelocalizedFrameIsRejected) {
+  const ShiftedRun run = run_with_shifted_frames(24, {15, 17});
+  ASSERT_EQ(run.records.size(), 24u);
+  EXPECT_FALSE(run.records[15].tracked);
+  EXPECT_TRUE(run.records[16].tracked);  // relocalized
+  EXPECT_FALSE(run.records[17].tracked);
+  EXPECT_NE(run.records[17].note.find("motion prediction"), std::string::npos) << run.records[17].note;
+  for (std::size_t i = 19; i < 24; ++i) EXPECT_TRUE(run.records[i].tracked) << i;
+}
+
 }  // namespace
 }  // namespace orslam::slam
