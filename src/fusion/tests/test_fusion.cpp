@@ -131,7 +131,9 @@ TEST(Fusion, ViewsVoteOutOneCamerasMistake) {
   const recon::Points top = table_top();
   recon::Points patch;
   for (int i = 0; i < 20; ++i) {
-    for (int j = 0; j < 20; ++j) patch.emplace_back(0.805f + 0.01f * static_cast<float>(i), 0.005f + 0.01f * static_cast<float>(j), -0.9f);
+    for (int j = 0; j < 20; ++j) {
+      patch.emplace_back(0.805f + 0.01f * static_cast<float>(i), 0.005f + 0.01f * static_cast<float>(j), -0.9f);
+    }
   }
   recon::Points with_patch = top;
   with_patch.insert(with_patch.end(), patch.begin(), patch.end());
@@ -162,7 +164,7 @@ TEST(Fusion, ACamerasOwnViewsDoNotVoteAgainOnItsCloud) {
   const auto beyond = [](const FusionResult& fused) {
     return std::count_if(fused.points.begin(), fused.points.end(), [](const Eigen::Vector3f& p) { return p.x() > 0.32f; });
   };
-  const auto end_voxels = beyond(fuse_clouds(clouds, options));  // without votes (outlier removal trims two corners)
+  const auto end_voxels = beyond(fuse_clouds(clouds, options));  // without votes (outlier removal trims its corners)
   EXPECT_GT(end_voxels, 650);  // of 18 x 40
   const EvidenceView missed_by_b = top_down_view(1, 0.3), missed_by_a = top_down_view(0, 0.3);
   EXPECT_EQ(beyond(fuse_clouds(clouds, options, {missed_by_b, missed_by_b})), end_voxels);

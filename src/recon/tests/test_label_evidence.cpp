@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
+#include "core/error.h"
 #include "recon/label_evidence.h"
 #include "synthetic.h"
 
@@ -114,6 +115,20 @@ TEST(LabelEvidence, LeavesTheImagesItReadsUnchanged) {
     EXPECT_EQ(first[i].table, second[i].table);
     EXPECT_EQ(first[i].other, second[i].other);
   }
+}
+
+TEST(LabelEvidence, OnlyTheFlaggedPointsGetVotes) {
+  const WallView view;
+  const Points points = {view.at(100, 240, 1.0), view.at(500, 240, 1.0), view.at(500, 200, 1.0)};
+  const std::vector<std::uint8_t> only = {1, 0, 1};
+  std::vector<LabelVotes> votes(points.size(), LabelVotes{.table = 0, .other = 0});
+  add_label_votes(points, {}, view.camera, Pose::Identity(), view.depth, 1.0, view.mask, {}, votes, &only);
+  EXPECT_EQ(votes[0].table, 1);
+  EXPECT_EQ(votes[1].table + votes[1].other, 0);
+  EXPECT_EQ(votes[2].other, 1);
+  const std::vector<std::uint8_t> too_few = {1, 1};
+  EXPECT_THROW(add_label_votes(points, {}, view.camera, Pose::Identity(), view.depth, 1.0, view.mask, {}, votes, &too_few),
+               DegenerateInputError);
 }
 
 }  // namespace
