@@ -47,9 +47,15 @@ void PipelineOptions::validate() const {
   evaluation.validate();
 }
 
+slam::SlamOptions robot_slam_options() {
+  slam::SlamOptions o;
+  o.tracking.max_speed = 0.75;
+  return o;
+}
+
 PipelineOptions read_pipeline_options(const std::filesystem::path& file) {
   PipelineOptions o;
-  o.slam = slam::read_slam_options(file);
+  o.slam = slam::read_slam_options(file, o.slam);
   const YAML::Node root = load_yaml_file(file);
   if (root["segmenter"]) o.segmenter = segmenter_config_from_yaml(root, file);
   if (const YAML::Node m = root["semantic_map"]) {

@@ -36,6 +36,7 @@ void TrackingOptions::validate() const {
   require(keyframe_max_frames >= 1, "tracking.keyframe_max_frames must be >= 1");
   require(time_jump > 0, "tracking.time_jump must be > 0");
   require(max_prediction_error_m > 0 && max_prediction_error_deg > 0, "tracking.max_prediction_error_* must be > 0");
+  require(max_speed >= 0, "tracking.max_speed must be >= 0");
   dynamic::parse_dynamic_mode(dynamic_mode);  // throws ConfigError for an unknown mode
 }
 
@@ -60,9 +61,9 @@ void SlamOptions::validate() const {
   loop.validate();
 }
 
-SlamOptions read_slam_options(const std::filesystem::path& path) {
+SlamOptions read_slam_options(const std::filesystem::path& path, const SlamOptions& defaults) {
   const YAML::Node root = load_yaml_file(path);
-  SlamOptions o;
+  SlamOptions o = defaults;
   const YAML::Node orb = root["orb"], tracking = root["tracking"], mapping = root["mapping"], loop = root["loop"];
   read_field(orb, "features_at_vga", o.orb.features_at_vga, path);
   read_field(orb, "levels", o.orb.levels, path);
@@ -83,6 +84,7 @@ SlamOptions read_slam_options(const std::filesystem::path& path) {
   read_field(tracking, "time_jump", o.tracking.time_jump, path);
   read_field(tracking, "max_prediction_error_m", o.tracking.max_prediction_error_m, path);
   read_field(tracking, "max_prediction_error_deg", o.tracking.max_prediction_error_deg, path);
+  read_field(tracking, "max_speed", o.tracking.max_speed, path);
   read_field(tracking, "dynamic_mode", o.tracking.dynamic_mode, path);
   read_field(mapping, "triangulation_neighbours", o.mapping.triangulation_neighbours, path);
   read_field(mapping, "fuse_neighbours", o.mapping.fuse_neighbours, path);
@@ -126,6 +128,7 @@ YAML::Node slam_options_to_yaml(const SlamOptions& o) {
   root["tracking"]["time_jump"] = o.tracking.time_jump;
   root["tracking"]["max_prediction_error_m"] = o.tracking.max_prediction_error_m;
   root["tracking"]["max_prediction_error_deg"] = o.tracking.max_prediction_error_deg;
+  root["tracking"]["max_speed"] = o.tracking.max_speed;
   root["tracking"]["dynamic_mode"] = o.tracking.dynamic_mode;
   root["mapping"]["triangulation_neighbours"] = o.mapping.triangulation_neighbours;
   root["mapping"]["fuse_neighbours"] = o.mapping.fuse_neighbours;

@@ -37,6 +37,10 @@ struct TrackingOptions {
   // and 3 deg, 14 other seeds and TUM fr1 xyz / fr3 teddy unchanged).
   double max_prediction_error_m = 0.03;
   double max_prediction_error_deg = 3.0;
+  // The fastest the camera moves (m/s; 0: no limit, as for a hand-held camera; `orslam
+  // run`, whose cameras ride on a robot, sets a limit). A tracked or relocalized pose
+  // farther from the last tracked one than this speed allows is refused.
+  double max_speed = 0.0;
   std::string dynamic_mode = "crf+semantic";  // none | semantic | crf | crf+semantic (issue 7)
 
   void validate() const;
@@ -84,7 +88,8 @@ struct SlamOptions {
   void validate() const;
 };
 
-SlamOptions read_slam_options(const std::filesystem::path& yaml_file);
+// The file's fields over `defaults`.
+SlamOptions read_slam_options(const std::filesystem::path& yaml_file, const SlamOptions& defaults = {});
 YAML::Node slam_options_to_yaml(const SlamOptions& options);
 
 }  // namespace orslam::slam

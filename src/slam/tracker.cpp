@@ -58,7 +58,10 @@ TrackOutcome Tracker::track(Frame& frame, Map& map, std::size_t mapping_queue) {
     std::optional<Pose> predicted;
     if (last_) predicted = velocity_ ? *velocity_ * corrected_last_pose(map) : corrected_last_pose(map);
     const auto plausible = [&] {
-      return !predicted || near_prediction(frame.cam_from_world, *predicted, frame.timestamp - last_->timestamp);
+      if (!predicted) return true;
+      const double interval = frame.timestamp - last_->timestamp;
+      return near_prediction(frame.cam_from_world, *predicted, interval) &&
+             within_speed(frame.cam_from_world, corrected_last_pose(map), interval);
     };
     const bool just_relocalized = relocalized_once_ && frame.index < last_relocalization_frame_ + 2;
     const bool can_predict = velocity_ && !just_relocalized;
@@ -126,6 +129,12 @@ bool Tracker::near_prediction(const Pose& cam_from_world, const Pose& predicted,
   const CameraPoseChange error = camera_pose_change(cam_from_world, predicted);
   return error.centre_distance <= options_.tracking.max_prediction_error_m * intervals &&
          error.angle * 180.0 / M_PI <= options_.tracking.max_prediction_error_deg * intervals;
+}
+
+bool Tracker::within_speed(const Pose& cam_from_world, const Pose& last, double interval) const {
+  if (options_.tracking.max_speed <= 0.0) return true;
+  const double distance = camera_pose_change(cam_from_world, last).centre_distance;
+  return distance <= options_.tracking.max_speed * std::max(interval, 1.0 / 30.0);
 }
 
 bool Tracker::initialize(Frame& frame, Map& map) {
@@ -311,8 +320,10 @@ bool Tracker::relocalize(Frame& frame, Map& map) {
       optimize_frame(frame, map);
       good = discard_outliers(frame, map);
     }
-    const bool plausible = !lost_from_ || frame.timestamp - lost_from_->second > options_.tracking.time_jump ||
-                           near_prediction(frame.cam_from_world, lost_from_->first, frame.timestamp - lost_from_->second);
+    const double since_lost = lost_from_ ? frame.timestamp - lost_from_->second : 0.0;
+    const bool plausible = !lost_from_ || since_lost > options_.tracking.time_jump ||
+                           (near_prediction(frame.cam_from_world, lost_from_->first, since_lost) &&
+                            within_speed(frame.cam_from_world, lost_from_->first, since_lost));
     if (good >= options_.tracking.min_inliers_after_relocalization && plausible) {
       reference_ = kf_id;
       return true;

@@ -72,6 +72,8 @@ class Tracker {
   Pose corrected_last_pose(const Map& map) const;
   // Whether a tracked pose is within max_prediction_error_* of the predicted pose.
   bool near_prediction(const Pose& cam_from_world, const Pose& predicted, double frame_interval) const;
+  // Whether the camera moved from `last` no faster than tracking.max_speed (always, without a limit).
+  bool within_speed(const Pose& cam_from_world, const Pose& last, double interval) const;
   // Pose-only optimization over the matched static features; marks outliers; returns inliers.
   int optimize_frame(Frame& frame, const Map& map);
   int discard_outliers(Frame& frame, const Map& map);

@@ -128,5 +128,26 @@ TEST(BadInput, PoseFarFromARelocalizedFrameIsRejected) {
   for (std::size_t i = 19; i < 24; ++i) EXPECT_TRUE(run.records[i].tracked) << i;
 }
 
+// fr1 xyz's hand-held camera moves at 0.3-0.45 m/s: under a 0.15 m/s limit tracking
+// refuses most of its poses, under a 1.5 m/s limit none.
+TEST(BadInput, PoseFasterThanTheSpeedLimitIsRejected) {
+  const TumSequence& seq = fr1_xyz();
+  const auto run = [&](double max_speed) {
+    SlamOptions options = sequential_options();
+    options.tracking.max_speed = max_speed;
+    System system(options, kFr1);
+    for (std::size_t i = 0; i < 24; ++i) system.process(frame_input(seq, i));
+    system.finish();
+    return system.records();
+  };
+  const std::vector<FrameRecord> limited = run(0.15);
+  ASSERT_EQ(limited.size(), 24u);
+  EXPECT_FALSE(limited[1].tracked);
+  EXPECT_NE(limited[1].note.find("motion prediction"), std::string::npos) << limited[1].note;
+  EXPECT_GT(std::count_if(limited.begin(), limited.end(), [](const FrameRecord& r) { return !r.tracked; }), 12);
+  const std::vector<FrameRecord> generous = run(1.5);
+  EXPECT_TRUE(std::all_of(generous.begin(), generous.end(), [](const FrameRecord& r) { return r.tracked; }));
+}
+
 }  // namespace
 }  // namespace orslam::slam
