@@ -100,7 +100,9 @@ class FrameReader {
 
 int run_slam(const SlamArgs& args) {
   const auto wall_start = std::chrono::steady_clock::now();
-  slam::SlamOptions options = args.config.empty() ? slam::SlamOptions{} : slam::read_slam_options(args.config);
+  // A rig's cameras ride on the robot; a TUM sequence's is hand-held.
+  const slam::SlamOptions defaults = args.rig.empty() ? slam::SlamOptions{} : slam::robot_mounted_slam_options();
+  slam::SlamOptions options = args.config.empty() ? defaults : slam::read_slam_options(args.config, defaults);
   if (args.sequential) options.sequential = true;
   if (!args.dynamic.empty()) options.tracking.dynamic_mode = args.dynamic;
   options.validate();

@@ -47,12 +47,6 @@ void PipelineOptions::validate() const {
   evaluation.validate();
 }
 
-slam::SlamOptions robot_slam_options() {
-  slam::SlamOptions o;
-  o.tracking.max_speed = 0.75;
-  return o;
-}
-
 PipelineOptions read_pipeline_options(const std::filesystem::path& file) {
   PipelineOptions o;
   o.slam = slam::read_slam_options(file, o.slam);

@@ -37,15 +37,8 @@ struct EvaluationOptions {
   void validate() const;
 };
 
-// SLAM for cameras that ride on a robot: its links move at most tracking.max_speed =
-// 0.75 m/s (the simulated docking robot: 0.18 m/s). A faster pose is a wrong match set:
-// in a threaded run of dynamic seed 772 the OP camera followed landmarks on a person who
-// filled its view at about 1 m/s for five frames, each step within the prediction bound
-// of the last (OP ATE 22.8 mm; 2.0-2.5 mm in 6 runs with the limit).
-slam::SlamOptions robot_slam_options();
-
 struct PipelineOptions {
-  slam::SlamOptions slam = robot_slam_options();
+  slam::SlamOptions slam = slam::robot_mounted_slam_options();
   SegmenterConfig segmenter;
   bool segmenter_fallback = true;  // default ONNX model absent: ground-truth labels, with a warning
   recon::SemanticMapOptions semantic_map;

@@ -61,6 +61,12 @@ void SlamOptions::validate() const {
   loop.validate();
 }
 
+SlamOptions robot_mounted_slam_options() {
+  SlamOptions o;
+  o.tracking.max_speed = 0.75;
+  return o;
+}
+
 SlamOptions read_slam_options(const std::filesystem::path& path, const SlamOptions& defaults) {
   const YAML::Node root = load_yaml_file(path);
   SlamOptions o = defaults;

@@ -37,9 +37,9 @@ struct TrackingOptions {
   // and 3 deg, 14 other seeds and TUM fr1 xyz / fr3 teddy unchanged).
   double max_prediction_error_m = 0.03;
   double max_prediction_error_deg = 3.0;
-  // The fastest the camera moves (m/s; 0: no limit, as for a hand-held camera; `orslam
-  // run`, whose cameras ride on a robot, sets a limit). A tracked or relocalized pose
-  // farther from the last tracked one than this speed allows is refused.
+  // The fastest the camera moves (m/s; 0: no limit, as for a hand-held camera; see
+  // robot_mounted_slam_options). A tracked or relocalized pose farther from the last
+  // tracked one than this speed allows is refused.
   double max_speed = 0.0;
   std::string dynamic_mode = "crf+semantic";  // none | semantic | crf | crf+semantic (issue 7)
 
@@ -87,6 +87,14 @@ struct SlamOptions {
 
   void validate() const;
 };
+
+// For cameras that ride on a robot (`orslam run`, `orslam slam --rig`): its links move
+// at most tracking.max_speed = 0.75 m/s (the simulated docking robot: 0.18 m/s). A
+// faster pose is a wrong match set: in a threaded run of dynamic seed 772 the OP camera
+// followed landmarks on a person who filled its view at about 1 m/s for five frames,
+// each step within the prediction bound of the last (OP ATE 22.8 mm; 2.0-2.5 mm in 6
+// runs with the limit).
+SlamOptions robot_mounted_slam_options();
 
 // The file's fields over `defaults`.
 SlamOptions read_slam_options(const std::filesystem::path& yaml_file, const SlamOptions& defaults = {});
