@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <tuple>
 
 #include <fmt/format.h>
 
@@ -19,9 +20,13 @@ void FusionOptions::validate() const {
   label_evidence.validate();
   if (normal_k < 2) throw ConfigError(fmt::format("fusion normal_k = {} must be at least 2", normal_k));
   if (icp_max_source_points < 1) throw ConfigError("fusion icp_max_source_points must be at least 1");
-  if (!(object_gap > 0.0)) throw ConfigError(fmt::format("fusion object_gap = {} must be positive", object_gap));
-  if (!(min_object_fraction >= 0.0 && min_object_fraction <= 1.0)) {
-    throw ConfigError(fmt::format("fusion min_object_fraction = {} must lie in [0, 1]", min_object_fraction));
+  for (const auto& [name, gap, fraction] : {std::tuple{"", object_gap, min_object_fraction},
+                                             std::tuple{"single_camera_", single_camera_object_gap,
+                                                        single_camera_min_object_fraction}}) {
+    if (!(gap > 0.0)) throw ConfigError(fmt::format("fusion {}object_gap = {} must be positive", name, gap));
+    if (!(fraction >= 0.0 && fraction <= 1.0)) {
+      throw ConfigError(fmt::format("fusion {}min_object_fraction = {} must lie in [0, 1]", name, fraction));
+    }
   }
   if (!(icp_min_inlier_fraction >= 0.0 && icp_min_inlier_fraction <= 1.0)) {
     throw ConfigError(fmt::format("fusion icp_min_inlier_fraction = {} must lie in [0, 1]", icp_min_inlier_fraction));
@@ -132,10 +137,14 @@ FusionResult fuse_clouds(const std::vector<CameraCloud>& clouds, const FusionOpt
     result.points = recon::select(result.points, recon::uncontradicted(votes));
     result.contradicted_removed = before - result.points.size();
   }
-  if (options.min_object_fraction > 0.0 && !result.points.empty()) {
+  const bool one_camera =
+      std::count_if(clouds.begin(), clouds.end(), [](const CameraCloud& c) { return !c.points.empty(); }) == 1;
+  const double object_gap = one_camera ? options.single_camera_object_gap : options.object_gap;
+  const double min_object_fraction = one_camera ? options.single_camera_min_object_fraction : options.min_object_fraction;
+  if (min_object_fraction > 0.0 && !result.points.empty()) {
     const std::size_t before = result.points.size();
-    result.points = recon::select(result.points,
-                                  recon::object_sizes_at_least(result.points, options.object_gap, options.min_object_fraction));
+    result.points =
+        recon::select(result.points, recon::object_sizes_at_least(result.points, object_gap, min_object_fraction));
     result.detached_removed = before - result.points.size();
   }
   result.total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

@@ -63,6 +63,13 @@ struct FusionOptions {
   // floor several views took for table); 0 keeps every object.
   double object_gap = 0.05;  // metres
   double min_object_fraction = 0.2;
+  // With one camera's cloud, nothing links a part of the table that camera sees apart
+  // from the rest (past a person or the instrument tray), as the other cameras' clouds
+  // do in a multi-camera fusion: the camera map's own, looser filter applies
+  // (semantic_map.h). With the filter above, OP-only runs of 4 sequences lost 0.002-0.025
+  // fused DICE below SLAM DICE.
+  double single_camera_object_gap = 0.1;
+  double single_camera_min_object_fraction = 0.05;
   void validate() const;
 };
 

@@ -79,6 +79,8 @@ PipelineOptions read_pipeline_options(const std::filesystem::path& file) {
     read_key(f, "every_keyframes", o.fusion_every_keyframes, file, "fusion.");
     read_key(f, "object_gap", o.fusion.object_gap, file, "fusion.");
     read_key(f, "min_object_fraction", o.fusion.min_object_fraction, file, "fusion.");
+    read_key(f, "single_camera_object_gap", o.fusion.single_camera_object_gap, file, "fusion.");
+    read_key(f, "single_camera_min_object_fraction", o.fusion.single_camera_min_object_fraction, file, "fusion.");
     read_key(f, "label_evidence", o.fusion.label_evidence.enabled, file, "fusion.");
     read_key(f, "evidence_view_weighting", o.fusion.label_evidence.weight_by_view_angle, file, "fusion.");
     read_key(f, "own_camera_votes", o.fusion.own_camera_votes, file, "fusion.");
@@ -135,6 +137,8 @@ YAML::Node pipeline_options_to_yaml(const PipelineOptions& o) {
   f["use_icp"] = o.fusion.use_icp;
   f["object_gap"] = o.fusion.object_gap;
   f["min_object_fraction"] = o.fusion.min_object_fraction;
+  f["single_camera_object_gap"] = o.fusion.single_camera_object_gap;
+  f["single_camera_min_object_fraction"] = o.fusion.single_camera_min_object_fraction;
   f["label_evidence"] = o.fusion.label_evidence.enabled;
   f["evidence_view_weighting"] = o.fusion.label_evidence.weight_by_view_angle;
   f["own_camera_votes"] = o.fusion.own_camera_votes;

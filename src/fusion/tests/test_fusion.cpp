@@ -174,7 +174,7 @@ TEST(Fusion, ACamerasOwnViewsDoNotVoteAgainOnItsCloud) {
 }
 
 TEST(Fusion, SmallObjectsApartFromTheTableLeave) {
-  // A table top in two halves 10 cm apart (a person leaned over its middle in every
+  // A table top in two halves 20 cm apart (a person leaned over its middle in every
   // view), and a patch of floor 0.9 m below.
   recon::Points left, right, patch;
   for (int i = 0; i <= 40; ++i) {
@@ -197,15 +197,28 @@ TEST(Fusion, SmallObjectsApartFromTheTableLeave) {
   EXPECT_EQ(recon::largest_object(cloud, 0.05).size(), left.size() + right.size());  // a tie: both halves
   EXPECT_EQ(recon::largest_object(cloud, 0.2).size(), cloud.size() - patch.size());  // a wider gap joins the halves
 
+  // Two cameras, each seeing one half; the first also took the floor patch for table.
+  recon::Points first = left;
+  first.insert(first.end(), patch.begin(), patch.end());
+  const std::vector<CameraCloud> two{{"a", first, Pose::Identity(), {}}, {"b", right, Pose::Identity(), {}}};
   FusionOptions options;
   options.use_icp = false;
-  const FusionResult fused = fuse_clouds({{"a", cloud, Pose::Identity(), {}}}, options);
+  const FusionResult fused = fuse_clouds(two, options);
   EXPECT_EQ(count_where(fused.points, [](const Eigen::Vector3f& p) { return p.z() < -0.5f; }), 0);
   EXPECT_GT(count_where(fused.points, [](const Eigen::Vector3f& p) { return p.x() < -0.2f; }), 600);
   EXPECT_GT(count_where(fused.points, [](const Eigen::Vector3f& p) { return p.x() > 0.2f; }), 600);
   EXPECT_GT(fused.detached_removed, patch.size() / 2);  // the outlier removal takes some of its rim first
+  // One camera: the camera map's looser filter keeps parts with at least 5% of the
+  // largest one's points, and the patch is 12% of a half.
+  const FusionResult one = fuse_clouds({{"a", cloud, Pose::Identity(), {}}}, options);
+  EXPECT_EQ(one.detached_removed, 0u);
+  EXPECT_GT(count_where(one.points, [](const Eigen::Vector3f& p) { return p.z() < -0.5f; }), 100);
+  options.single_camera_min_object_fraction = 0.2;
+  EXPECT_EQ(count_where(fuse_clouds({{"a", cloud, Pose::Identity(), {}}}, options).points,
+                        [](const Eigen::Vector3f& p) { return p.z() < -0.5f; }),
+            0);
   options.min_object_fraction = 0.0;
-  const FusionResult all = fuse_clouds({{"a", cloud, Pose::Identity(), {}}}, options);
+  const FusionResult all = fuse_clouds(two, options);
   EXPECT_EQ(all.detached_removed, 0u);
   EXPECT_GT(count_where(all.points, [](const Eigen::Vector3f& p) { return p.z() < -0.5f; }), 100);
 }

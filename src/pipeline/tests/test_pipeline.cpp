@@ -168,7 +168,8 @@ TEST(PipelineOptions, YamlOverridesAndValidation) {
   EXPECT_DOUBLE_EQ(PipelineOptions{}.slam.tracking.max_speed, 0.75);
   EXPECT_DOUBLE_EQ(slam::SlamOptions{}.tracking.max_speed, 0.0);
   std::ofstream(file) << "semantic_map:\n  voxel_size: 0.02\n  min_object_fraction: 0.3\nfusion:\n  every_keyframes: 3\n"
-                         "  evidence_view_weighting: false\n  own_camera_votes: true\nevaluation:\n  dice_stride: 2\n";
+                         "  evidence_view_weighting: false\n  own_camera_votes: true\n  single_camera_min_object_fraction: 0.1\n"
+                         "evaluation:\n  dice_stride: 2\n";
   const PipelineOptions o = read_pipeline_options(file);
   EXPECT_DOUBLE_EQ(o.semantic_map.voxel_grid.voxel_size, 0.02);
   EXPECT_DOUBLE_EQ(o.semantic_map.min_object_fraction, 0.3);
@@ -177,11 +178,14 @@ TEST(PipelineOptions, YamlOverridesAndValidation) {
   EXPECT_EQ(o.fusion_every_keyframes, 3);
   EXPECT_FALSE(o.fusion.label_evidence.weight_by_view_angle);
   EXPECT_TRUE(o.fusion.own_camera_votes);
+  EXPECT_DOUBLE_EQ(o.fusion.single_camera_min_object_fraction, 0.1);
   EXPECT_DOUBLE_EQ(o.slam.tracking.max_speed, 0.75);  // not in the file: the robot's default
   EXPECT_EQ(o.evaluation.dice_stride, 2);
   std::ofstream(file) << "evaluation:\n  dice_stride: 9\n";
   EXPECT_THROW(read_pipeline_options(file), ConfigError);
   std::ofstream(file) << "semantic_map:\n  min_object_fraction: 2\n";
+  EXPECT_THROW(read_pipeline_options(file), ConfigError);
+  std::ofstream(file) << "fusion:\n  single_camera_object_gap: 0\n";
   EXPECT_THROW(read_pipeline_options(file), ConfigError);
   std::ofstream(file) << "keyframe_max_person_fraction: 1.5\n";
   EXPECT_THROW(read_pipeline_options(file), ConfigError);
