@@ -37,6 +37,7 @@ void TrackingOptions::validate() const {
   require(time_jump > 0, "tracking.time_jump must be > 0");
   require(max_prediction_error_m > 0 && max_prediction_error_deg > 0, "tracking.max_prediction_error_* must be > 0");
   require(max_speed >= 0, "tracking.max_speed must be >= 0");
+  require(max_image_width == 0 || max_image_width >= 160, "tracking.max_image_width must be 0 or >= 160");
   dynamic::parse_dynamic_mode(dynamic_mode);  // throws ConfigError for an unknown mode
 }
 
@@ -64,6 +65,7 @@ void SlamOptions::validate() const {
 SlamOptions robot_mounted_slam_options() {
   SlamOptions o;
   o.tracking.max_speed = 0.75;
+  o.tracking.max_image_width = 640;
   return o;
 }
 
@@ -91,6 +93,7 @@ SlamOptions read_slam_options(const std::filesystem::path& path, const SlamOptio
   read_field(tracking, "max_prediction_error_m", o.tracking.max_prediction_error_m, path);
   read_field(tracking, "max_prediction_error_deg", o.tracking.max_prediction_error_deg, path);
   read_field(tracking, "max_speed", o.tracking.max_speed, path);
+  read_field(tracking, "max_image_width", o.tracking.max_image_width, path);
   read_field(tracking, "dynamic_mode", o.tracking.dynamic_mode, path);
   read_field(mapping, "triangulation_neighbours", o.mapping.triangulation_neighbours, path);
   read_field(mapping, "fuse_neighbours", o.mapping.fuse_neighbours, path);
@@ -135,6 +138,7 @@ YAML::Node slam_options_to_yaml(const SlamOptions& o) {
   root["tracking"]["max_prediction_error_m"] = o.tracking.max_prediction_error_m;
   root["tracking"]["max_prediction_error_deg"] = o.tracking.max_prediction_error_deg;
   root["tracking"]["max_speed"] = o.tracking.max_speed;
+  root["tracking"]["max_image_width"] = o.tracking.max_image_width;
   root["tracking"]["dynamic_mode"] = o.tracking.dynamic_mode;
   root["mapping"]["triangulation_neighbours"] = o.mapping.triangulation_neighbours;
   root["mapping"]["fuse_neighbours"] = o.mapping.fuse_neighbours;

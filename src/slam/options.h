@@ -41,6 +41,10 @@ struct TrackingOptions {
   // robot_mounted_slam_options). A tracked or relocalized pose farther from the last
   // tracked one than this speed allows is refused.
   double max_speed = 0.0;
+  // Wider images are scaled down to this width for tracking (0: full resolution); poses
+  // stay metric. Tracking cost grows with the pixels and the features (scaled with the
+  // area, orb.features_at_vga): at 1280 x 720 it kept the pipeline slower than real time.
+  int max_image_width = 0;
   std::string dynamic_mode = "crf+semantic";  // none | semantic | crf | crf+semantic (issue 7)
 
   void validate() const;
@@ -93,7 +97,8 @@ struct SlamOptions {
 // faster pose is a wrong match set: in a threaded run of dynamic seed 772 the OP camera
 // followed landmarks on a person who filled its view at about 1 m/s for five frames,
 // each step within the prediction bound of the last (OP ATE 22.8 mm; 2.0-2.5 mm in 6
-// runs with the limit).
+// runs with the limit). Their images are tracked at most 640 pixels wide
+// (tracking.max_image_width), so that a 1280 x 720 rig runs in real time as well.
 SlamOptions robot_mounted_slam_options();
 
 // The file's fields over `defaults`.

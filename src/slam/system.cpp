@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <ctime>
 #include <unordered_map>
 #include <unordered_set>
 
+#include <opencv2/imgproc.hpp>
 #include <spdlog/spdlog.h>
 
 #include "core/error.h"
@@ -19,6 +21,25 @@ FrameGeometry make_geometry(const SlamOptions& o, const CameraIntrinsics& intrin
   const double bf = o.tracking.bf * intrinsics.camera.width / 640.0;  // the virtual baseline in metres stays fixed
   const double close = o.tracking.close_depth_factor * bf / intrinsics.camera.fx;
   return FrameGeometry::make(intrinsics.camera, intrinsics.depth_scale, bf, close, ex);
+}
+
+// The camera SLAM works with: the input camera, scaled down to tracking.max_image_width.
+CameraIntrinsics tracking_intrinsics(const SlamOptions& o, CameraIntrinsics intrinsics) {
+  const int max_width = o.tracking.max_image_width;
+  const PinholeCamera& camera = intrinsics.camera;
+  if (max_width > 0 && camera.width > max_width) {
+    const int height = static_cast<int>(std::lround(static_cast<double>(camera.height) * max_width / camera.width));
+    intrinsics.camera = camera.scaled(max_width, height);
+  }
+  return intrinsics;
+}
+
+// img at `size`; nearest samples for depth and labels, which must not mix across edges.
+cv::Mat at_size(const cv::Mat& img, const cv::Size& size, int interpolation) {
+  if (img.empty() || img.size() == size) return img;
+  cv::Mat out;
+  cv::resize(img, out, size, 0.0, 0.0, interpolation);
+  return out;
 }
 
 double thread_cpu_ms() {
@@ -68,7 +89,7 @@ void propagate_global_ba(Map& map, const BaJob& job, const std::vector<Pose>& be
 System::System(const SlamOptions& options, const CameraIntrinsics& intrinsics)
     : options_(options),
       extractor_(options.orb),
-      geometry_(make_geometry(options, intrinsics, extractor_)),
+      geometry_(make_geometry(options, tracking_intrinsics(options, intrinsics), extractor_)),
       tracker_(options, geometry_),
       mapper_(options, geometry_),
       loop_consistency_(options.loop.consistency) {
@@ -81,7 +102,7 @@ System::System(const SlamOptions& options, const CameraIntrinsics& intrinsics)
     if (dynamic::uses_semantic(mode)) {
       tracker_.set_keyframe_labeller([this](Frame& frame, const Map& map) {
         if (!frame.labels.empty() || !keyframe_labels_) return;  // labelled frames were classified with them
-        frame.labels = keyframe_labels_();
+        frame.labels = at_size(keyframe_labels_(), tracking_size(), cv::INTER_NEAREST_EXACT);
         if (!frame.labels.empty()) dynamic_->label_keyframe(frame, map);
       });
     }
@@ -119,8 +140,10 @@ const FrameRecord& System::process(const FrameInput& input) {
   Frame frame;
   frame.index = input.index;
   frame.timestamp = input.timestamp;
-  frame.labels = input.labels;
-  frame.features = make_frame_features(input.gray, input.depth, geometry_, extractor_);
+  const cv::Size size = tracking_size();
+  frame.labels = at_size(input.labels, size, cv::INTER_NEAREST_EXACT);
+  frame.features = make_frame_features(at_size(input.gray, size, cv::INTER_AREA),
+                                       at_size(input.depth, size, cv::INTER_NEAREST_EXACT), geometry_, extractor_);
   std::size_t queued = 0;
   if (!options_.sequential) {
     std::lock_guard lock(queue_mutex_);

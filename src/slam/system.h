@@ -98,6 +98,8 @@ class System {
   void mapping_loop();
   // Loop detection and correction for a mapped keyframe, then global BA (lock taken inside).
   void close_loops(KeyframeId id);
+  // Images are tracked at this size (tracking.max_image_width).
+  cv::Size tracking_size() const { return {geometry_.camera.width, geometry_.camera.height}; }
 
   SlamOptions options_;
   features::OrbExtractor extractor_;

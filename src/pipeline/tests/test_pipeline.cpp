@@ -167,6 +167,8 @@ TEST(PipelineOptions, YamlOverridesAndValidation) {
   EXPECT_FALSE(PipelineOptions{}.fusion.own_camera_votes);
   EXPECT_DOUBLE_EQ(PipelineOptions{}.slam.tracking.max_speed, 0.75);
   EXPECT_DOUBLE_EQ(slam::SlamOptions{}.tracking.max_speed, 0.0);
+  EXPECT_EQ(PipelineOptions{}.slam.tracking.max_image_width, 640);
+  EXPECT_EQ(slam::SlamOptions{}.tracking.max_image_width, 0);
   std::ofstream(file) << "semantic_map:\n  voxel_size: 0.02\n  min_object_fraction: 0.3\nfusion:\n  every_keyframes: 3\n"
                          "  evidence_view_weighting: false\n  own_camera_votes: true\n  single_camera_min_object_fraction: 0.1\n"
                          "evaluation:\n  dice_stride: 2\n";
@@ -192,6 +194,8 @@ TEST(PipelineOptions, YamlOverridesAndValidation) {
   std::ofstream(file) << "tracking:\n  max_speed: 0.3\n";
   EXPECT_DOUBLE_EQ(read_pipeline_options(file).slam.tracking.max_speed, 0.3);
   std::ofstream(file) << "tracking:\n  max_speed: -1\n";
+  EXPECT_THROW(read_pipeline_options(file), ConfigError);
+  std::ofstream(file) << "tracking:\n  max_image_width: 100\n";
   EXPECT_THROW(read_pipeline_options(file), ConfigError);
   std::ofstream(file) << "live: true\nsequential: true\n";
   EXPECT_THROW(read_pipeline_options(file), ConfigError);

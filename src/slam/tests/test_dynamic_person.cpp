@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -55,13 +56,19 @@ constexpr int kKeyframeLabels = -1;
 
 // labels_every: labels on frames i % labels_every == 0 (0 = none); kKeyframeLabels: labels
 // only when SLAM asks for them (FrameInput::keyframe_labels).
-RunResult run_slam(const std::string& mode, int labels_every) {
+// max_image_width: tracking.max_image_width (0: the images' own 320 pixels).
+RunResult run_slam(const std::string& mode, int labels_every, int max_image_width = 0) {
   const RigSequence seq = open_rig_sequence(sequence());
   const RigCameraStream& stream = seq.stream("base");
   SlamOptions options;
   options.sequential = true;
   options.tracking.dynamic_mode = mode;
   options.tracking.min_init_features = 150;  // a 320x240 image has fewer than the default 500
+  options.tracking.max_image_width = max_image_width;
+  if (max_image_width > 0) {  // as many features as at the full 320 pixels
+    const double area = 320.0 / max_image_width;
+    options.orb.features_at_vga = static_cast<int>(std::lround(options.orb.features_at_vga * area * area));
+  }
   System system(options, stream.camera.intrinsics);
   RunResult out;
   for (std::size_t i = 0; i < stream.frames.size(); ++i) {
@@ -132,6 +139,16 @@ TEST(DynamicPerson, KeyframeLabelsKeepPeopleOutOfTheMap) {
   EXPECT_LE(keyframes.ate_m, 1.5 * every.ate_m + 0.001);
   std::printf("labels on every frame: %d rejected, ATE %.2f mm; on %d keyframes: %d rejected, ATE %.2f mm\n",
               every.rejected, every.ate_m * 1e3, keyframes.keyframes, keyframes.rejected, keyframes.ate_m * 1e3);
+}
+
+// Tracking on images scaled down (here by 3/4, labels with them): poses stay metric and
+// the people stay out of the map.
+TEST(DynamicPerson, DownscaledTrackingKeepsTheBound) {
+  const RunResult full = run_slam("crf+semantic", kKeyframeLabels);
+  const RunResult scaled = run_slam("crf+semantic", kKeyframeLabels, 240);
+  EXPECT_GT(scaled.rejected, 0);
+  EXPECT_LT(scaled.ate_m, kAteBoundM);
+  std::printf("tracking at 320 px: ATE %.2f mm; at 240 px: ATE %.2f mm\n", full.ate_m * 1e3, scaled.ate_m * 1e3);
 }
 
 }  // namespace
