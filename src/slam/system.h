@@ -34,6 +34,7 @@
 
 namespace orslam::slam {
 
+// Images at the camera's size; SLAM scales them to tracking.max_image_width itself.
 struct FrameInput {
   std::uint64_t index = 0;
   double timestamp = 0.0;
