@@ -1,7 +1,7 @@
 #pragma once
 // The cross-camera share of `orslam run`: multi-camera fusion in the robot-base
 // frame (Algorithm 2, fusion/fusion.h) replayed over the keyframes of all cameras in
-// time order, fusing after every n-th keyframe and at the end, with the table
+// time order, fusing after every n-th keyframe (default: each) and at the end, with the table
 // geometry of each fused cloud (issue 8: "per keyframe") and the growth of every
 // cloud for the completeness curve (the paper's Fig. 6).
 #include <optional>

@@ -44,7 +44,10 @@ struct PipelineOptions {
   bool segmenter_fallback = true;  // default ONNX model absent: ground-truth labels, with a warning
   recon::SemanticMapOptions semantic_map;
   fusion::FusionOptions fusion;
-  int fusion_every_keyframes = 4;  // fuse after every n-th keyframe (of all cameras) and at the end
+  // Fuse after every n-th keyframe (of all cameras) and at the end; each fusion gives
+  // the table geometry at its time (issue 8: per keyframe). Every keyframe took 0.4 s
+  // more pipeline_s than every fourth on 12 seeds (mean 6.1 s, at most 7.2 s).
+  int fusion_every_keyframes = 1;
   // Semantic dynamic rejection (--dynamic semantic, crf+semantic) with a network: the
   // network runs on each new keyframe, whose labels keep people out of the landmarks it
   // makes and observes, and, when n > 0, on every n-th frame as well; SLAM keeps

@@ -77,6 +77,10 @@ TEST(Pipeline, EndToEndOnSimulatedDynamicSequence) {
   const auto& last = m["completeness"]["per_keyframe"].back();
   EXPECT_DOUBLE_EQ(last["fused"].get<double>(), 1.0);
   EXPECT_LT(last["cameras"]["base"].get<double>(), 1.0);
+  // The table geometry at every keyframe where the fused cloud has a table plane.
+  const std::size_t keyframes = m["completeness"]["per_keyframe"].size();
+  EXPECT_GE(2 * m["table"]["per_keyframe"].size(), keyframes);
+  EXPECT_LE(m["table"]["per_keyframe"].size(), keyframes);
   // The table top is horizontal in the base frame and about a metre above the floor.
   const auto& normal = m["table"]["plane"]["normal"];
   EXPECT_GT(normal[2].get<double>(), 0.95);
@@ -90,14 +94,12 @@ TEST(Pipeline, EndToEndOnSimulatedDynamicSequence) {
   EXPECT_TRUE(again.sequential);
 }
 
-// `--sequential` promises the same outputs for the same input, also with a fusion after
-// every keyframe: the fusions run in parallel and all read the same keyframe images.
+// `--sequential` promises the same outputs for the same input, also with the fusions
+// after every keyframe running in parallel, all reading the same keyframe images.
 TEST(Pipeline, SequentialRunsAreReproducible) {
   std::vector<nlohmann::json> metrics;
   for (const char* name : {"run_a", "run_b"}) {
-    RunRequest request = sequential_request(name);
-    request.options.fusion_every_keyframes = 1;
-    metrics.push_back(run_pipeline(request));
+    metrics.push_back(run_pipeline(sequential_request(name)));
   }
   const auto cloud = [](const char* run, const std::filesystem::path& file) { return read_ply(scratch() / run / file).points; };
   for (const char* cam : {"base", "op"}) {
