@@ -176,7 +176,7 @@ const FrameRecord& System::process(const FrameInput& input) {
     ++relocalizations_;
     spdlog::info("frame {} ({:.6f}): relocalized", input.index, input.timestamp);
   }
-  if (!outcome.tracked || !outcome.note.empty()) {
+  if (!outcome.tracked || !outcome.note.empty() || !input.problem.empty()) {
     spdlog::warn("frame {} ({:.6f}): {}", input.index, input.timestamp, record.note);
   }
   records_.push_back(record);

@@ -4,9 +4,13 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <memory>
 #include <set>
+#include <sstream>
 
 #include <opencv2/imgproc.hpp>
+#include <spdlog/sinks/ostream_sink.h>
+#include <spdlog/spdlog.h>
 
 #include "io/images.h"
 #include "io/tum_sequence.h"
@@ -67,6 +71,29 @@ TEST(BadInput, IsReportedAndTrackingRecovers) {
   for (std::size_t i = 0; i < 10; ++i) EXPECT_TRUE(records[i].tracked) << i;
   EXPECT_GE(system.stats().relocalizations, 1);
   EXPECT_EQ(system.trajectory().size(), system.stats().tracked);
+}
+
+// A frame whose depth file could not be read may still be tracked (on its image
+// alone); the file's problem is warned of all the same, not only kept in the record.
+TEST(BadInput, AnUnreadableDepthFileIsWarnedOfWhenTheFrameIsTracked) {
+  const TumSequence& seq = fr1_xyz();
+  std::ostringstream log;
+  const auto previous = spdlog::default_logger();
+  spdlog::set_default_logger(std::make_shared<spdlog::logger>("capture", std::make_shared<spdlog::sinks::ostream_sink_st>(log)));
+  System system(sequential_options(), kFr1);
+  for (std::size_t i = 0; i < 12; ++i) {
+    FrameInput in = frame_input(seq, i);
+    if (i == 8) {
+      in.depth.release();
+      in.problem = "depth/1.png: corrupt PNG";
+    }
+    system.process(in);
+  }
+  system.finish();
+  spdlog::set_default_logger(previous);
+  EXPECT_TRUE(system.records()[8].tracked);
+  EXPECT_NE(log.str().find("frame 8 ("), std::string::npos) << log.str();
+  EXPECT_NE(log.str().find("depth/1.png: corrupt PNG"), std::string::npos) << log.str();
 }
 
 // The first `frames` frames of fr1 xyz, sequential, with the image and depth of the
