@@ -6,6 +6,7 @@
 #include <string>
 
 #include <fmt/format.h>
+#include <spdlog/sinks/sink.h>
 #include <spdlog/spdlog.h>
 
 #include "command.h"
@@ -114,7 +115,10 @@ const CommandRegistration kDemo{
           ->check(CLI::IsMember({"static", "dynamic", "lowlight"}));
       sub.add_flag("--quiet", args->quiet, "no progress output");
       return [args]() {
-        if (args->quiet) spdlog::set_level(spdlog::level::err);
+        // Quiet on stderr only: run.log still gets the libraries' warnings.
+        if (args->quiet) {
+          for (const auto& sink : spdlog::default_logger()->sinks()) sink->set_level(spdlog::level::err);
+        }
         const std::filesystem::path out = args->out;
         ensure_sequence(*args, out / "sequence");
         pipeline::RunRequest request;

@@ -98,6 +98,7 @@ json run_pipeline(const RunRequest& request) {
   options.validate();
   std::filesystem::create_directories(request.out);
   RunLog log(request.out / "run.log", request.quiet);
+  const LibraryLogCapture library_log(log);
   const RigSequence sequence = open_rig_sequence(request.rig);
   if (sequence.streams.empty()) throw InputError(request.rig / "rig.yaml", "the rig has no cameras");
   for (const RigCameraStream& s : sequence.streams) {

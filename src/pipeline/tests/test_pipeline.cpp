@@ -3,8 +3,11 @@
 // with bounds on ATE, DICE and the fused cloud's accuracy.
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <string>
 
 #include <gtest/gtest.h>
+#include <spdlog/spdlog.h>
 
 #include "core/error.h"
 #include "core/testing/process_scratch.h"
@@ -12,6 +15,7 @@
 #include "io/rig.h"
 #include "pipeline/pipeline.h"
 #include "pipeline/pipeline_options.h"
+#include "pipeline/run_log.h"
 #include "sim/simulate.h"
 
 namespace orslam::pipeline {
@@ -203,6 +207,28 @@ TEST(PipelineOptions, YamlOverridesAndValidation) {
   EXPECT_THROW(read_pipeline_options(file), ConfigError);
   std::ofstream(file) << "fusion:\n  use_icp: maybe\n";
   EXPECT_THROW(read_pipeline_options(file), InputError);
+}
+
+// SLAM's per-frame warnings (spdlog) reach run.log while a run lasts, and only then.
+TEST(RunLog, TakesTheLibrariesWarningsWhileTheRunLasts) {
+  const auto file = scratch() / "capture" / "run.log";
+  std::filesystem::create_directories(file.parent_path());
+  {
+    RunLog log(file, true);
+    log.info("started");
+    {
+      const LibraryLogCapture capture(log);
+      spdlog::warn("frame 99 (1003.3): depth/1003.3.png: corrupt PNG");
+      spdlog::debug("not at info level");
+    }
+    spdlog::warn("after the run");
+  }
+  std::ifstream in(file);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("info: started"), std::string::npos) << text;
+  EXPECT_NE(text.find("warning: frame 99 (1003.3): depth/1003.3.png: corrupt PNG"), std::string::npos) << text;
+  EXPECT_EQ(text.find("not at info level"), std::string::npos) << text;
+  EXPECT_EQ(text.find("after the run"), std::string::npos) << text;
 }
 
 TEST(Pipeline, MissingSequenceIsAnInputError) {
