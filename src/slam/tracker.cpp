@@ -55,13 +55,16 @@ TrackOutcome Tracker::track(Frame& frame, Map& map, std::size_t mapping_queue) {
     // Without a velocity (the frame after a relocalization, or after a time jump) the
     // last pose is the prediction: right after a relocalization the reference keyframe's
     // matches once took the OP camera 10 cm in one frame (dynamic seed 772).
-    std::optional<Pose> predicted;
-    if (last_) predicted = velocity_ ? *velocity_ * corrected_last_pose(map) : corrected_last_pose(map);
+    std::optional<Pose> last_pose, predicted;
+    if (last_) {
+      last_pose = corrected_last_pose(map);
+      predicted = velocity_ ? *velocity_ * *last_pose : *last_pose;
+    }
     const auto plausible = [&] {
       if (!predicted) return true;
       const double interval = frame.timestamp - last_->timestamp;
       return near_prediction(frame.cam_from_world, *predicted, interval) &&
-             within_speed(frame.cam_from_world, corrected_last_pose(map), interval);
+             within_speed(frame.cam_from_world, *last_pose, interval);
     };
     const bool just_relocalized = relocalized_once_ && frame.index < last_relocalization_frame_ + 2;
     const bool can_predict = velocity_ && !just_relocalized;
