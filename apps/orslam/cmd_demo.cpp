@@ -6,8 +6,6 @@
 #include <string>
 
 #include <fmt/format.h>
-#include <spdlog/sinks/sink.h>
-#include <spdlog/spdlog.h>
 
 #include "command.h"
 #include "pipeline/pipeline.h"
@@ -115,10 +113,7 @@ const CommandRegistration kDemo{
           ->check(CLI::IsMember({"static", "dynamic", "lowlight"}));
       sub.add_flag("--quiet", args->quiet, "no progress output");
       return [args]() {
-        // Quiet on stderr only: run.log still gets the libraries' warnings.
-        if (args->quiet) {
-          for (const auto& sink : spdlog::default_logger()->sinks()) sink->set_level(spdlog::level::err);
-        }
+        if (args->quiet) quiet_library_log_on_stderr();  // run.log still gets the libraries' warnings
         const std::filesystem::path out = args->out;
         ensure_sequence(*args, out / "sequence");
         pipeline::RunRequest request;

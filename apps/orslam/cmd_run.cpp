@@ -2,8 +2,6 @@
 // semantic reconstruction per camera, fusion in the robot-base frame, reprojection,
 // and the metrics where ground truth exists.
 #include <fmt/format.h>
-#include <spdlog/sinks/sink.h>
-#include <spdlog/spdlog.h>
 
 #include "command.h"
 #include "pipeline/pipeline.h"
@@ -53,10 +51,7 @@ const CommandRegistration kRun{
       sub.add_flag("--json", args->json, "print metrics.json instead of the summary");
       sub.add_flag("--quiet", args->quiet, "no progress output");
       return [args]() {
-        // Quiet on stderr only: run.log still gets the libraries' warnings.
-        if (args->quiet || args->json) {
-          for (const auto& sink : spdlog::default_logger()->sinks()) sink->set_level(spdlog::level::err);
-        }
+        if (args->quiet || args->json) quiet_library_log_on_stderr();  // run.log still gets the libraries' warnings
         const pipeline::RunRequest request{args->rig, args->out, options_from(*args), args->quiet || args->json};
         const nlohmann::json metrics = pipeline::run_pipeline(request);
         if (args->json) {

@@ -29,4 +29,8 @@ struct CommandRegistration {
   CommandRegistration(std::string name, std::string description, CommandSetup setup);
 };
 
+// For --quiet runs: the libraries' spdlog lines below error level no longer reach
+// stderr, while other sinks (a run's run.log, pipeline/run_log.h) still get them.
+void quiet_library_log_on_stderr();
+
 }  // namespace orslam::cli
