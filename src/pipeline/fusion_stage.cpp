@@ -99,6 +99,7 @@ FusedMap run_fusion(const RigSequence& sequence, const RigExtrinsics& calibratio
   };
 
   FusedMap map;
+  map.global_from_world.assign(n, std::nullopt);  // none until the final fusion aligns a camera
   std::vector<std::size_t> fused_steps;  // every fusion_every_keyframes-th keyframe (the last: the final fusion below)
   for (std::size_t e = 0; e < events.size(); ++e) {
     FusionStep step;
@@ -166,7 +167,6 @@ FusedMap run_fusion(const RigSequence& sequence, const RigExtrinsics& calibratio
   map.fusion = std::move(final_fusion.result);
   map.table = final_fusion.table;
   const Gathered& g = final_fusion.gathered;
-  map.global_from_world.assign(n, std::nullopt);
   for (std::size_t c = 0; c < n; ++c) {
     if (!g.base_from_world[c]) continue;
     for (const fusion::CameraAlignment& a : map.fusion.cameras) {

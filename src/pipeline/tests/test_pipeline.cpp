@@ -166,6 +166,25 @@ TEST(Pipeline, LiveRunTakesFramesAtTheirTimestamps) {
   EXPECT_TRUE(read_pipeline_options(request.out / "config.yaml").live);
 }
 
+// A rig whose cameras never initialize (too few features with depth) still ends with
+// its outputs: no trajectory, no clouds, the network's masks evaluated, a warning each.
+TEST(Pipeline, CamerasThatNeverTrackEndTheRunWithoutATable) {
+  RunRequest request = sequential_request("run_untracked");
+  request.options.slam.tracking.min_init_features_at_vga = 1000000;
+  const nlohmann::json m = run_pipeline(request);
+  for (const char* cam : {"base", "op"}) {
+    SCOPED_TRACE(cam);
+    EXPECT_EQ(m["cameras"][cam]["tracked"].get<int>(), 0);
+    EXPECT_EQ(m["cameras"][cam]["table_points"].get<int>(), 0);
+    EXPECT_GT(m["cameras"][cam]["dice"]["network"]["frames"].get<int>(), 0);
+  }
+  EXPECT_EQ(m["fusion"]["points"].get<int>(), 0);
+  EXPECT_TRUE(read_ply(request.out / "global_table.ply").points.empty());
+  std::ifstream log(request.out / "run.log");
+  const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("base: no table points were reconstructed"), std::string::npos);
+}
+
 TEST(PipelineOptions, YamlOverridesAndValidation) {
   const auto file = scratch() / "options.yaml";
   EXPECT_TRUE(PipelineOptions{}.fusion.label_evidence.weight_by_view_angle);
