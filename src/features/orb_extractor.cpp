@@ -106,7 +106,7 @@ void OrbOptions::validate() const {
 
 int OrbOptions::features_for(int width, int height) const {
   const double area = static_cast<double>(width) * static_cast<double>(height) / (640.0 * 480.0);
-  return std::max(50, static_cast<int>(std::lround(features_at_vga * area)));
+  return static_cast<int>(std::lround(features_at_vga * std::max(1.0, area)));
 }
 
 OrbExtractor::OrbExtractor(const OrbOptions& options) : options_(options) {

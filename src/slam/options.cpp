@@ -1,5 +1,7 @@
 #include "slam/options.h"
 
+#include <cmath>
+
 #include <fmt/format.h>
 
 #include "core/error.h"
@@ -25,10 +27,15 @@ void read_field(const YAML::Node& section, const char* key, T& value, const std:
 
 }  // namespace
 
+int SlamOptions::min_init_features(int width, int height) const {
+  const double share = static_cast<double>(tracking.min_init_features_at_vga) / orb.features_at_vga;
+  return static_cast<int>(std::lround(share * orb.features_for(width, height)));
+}
+
 void TrackingOptions::validate() const {
   require(bf > 0, "tracking.bf must be > 0");
   require(close_depth_factor > 0, "tracking.close_depth_factor must be > 0");
-  require(min_init_features >= 50, "tracking.min_init_features must be >= 50");
+  require(min_init_features_at_vga >= 50, "tracking.min_init_features_at_vga must be >= 50");
   require(motion_radius > 0 && local_radius > 0, "tracking radii must be > 0");
   require(max_local_keyframes >= 5, "tracking.max_local_keyframes must be >= 5");
   require(min_inliers >= 10, "tracking.min_inliers must be >= 10");
@@ -81,7 +88,7 @@ SlamOptions read_slam_options(const std::filesystem::path& path, const SlamOptio
   read_field(orb, "cell_size", o.orb.cell_size, path);
   read_field(tracking, "bf", o.tracking.bf, path);
   read_field(tracking, "close_depth_factor", o.tracking.close_depth_factor, path);
-  read_field(tracking, "min_init_features", o.tracking.min_init_features, path);
+  read_field(tracking, "min_init_features_at_vga", o.tracking.min_init_features_at_vga, path);
   read_field(tracking, "motion_model_matching", o.tracking.motion_model_matching, path);
   read_field(tracking, "motion_radius", o.tracking.motion_radius, path);
   read_field(tracking, "local_radius", o.tracking.local_radius, path);
@@ -126,7 +133,7 @@ YAML::Node slam_options_to_yaml(const SlamOptions& o) {
   root["orb"]["cell_size"] = o.orb.cell_size;
   root["tracking"]["bf"] = o.tracking.bf;
   root["tracking"]["close_depth_factor"] = o.tracking.close_depth_factor;
-  root["tracking"]["min_init_features"] = o.tracking.min_init_features;
+  root["tracking"]["min_init_features_at_vga"] = o.tracking.min_init_features_at_vga;
   root["tracking"]["motion_model_matching"] = o.tracking.motion_model_matching;
   root["tracking"]["motion_radius"] = o.tracking.motion_radius;
   root["tracking"]["local_radius"] = o.tracking.local_radius;

@@ -13,7 +13,10 @@ namespace orslam::slam {
 struct TrackingOptions {
   double bf = 40.0;                 // virtual stereo baseline x fx (px m), ORB-SLAM2 TUM value
   double close_depth_factor = 40.0; // close points: depth < factor * bf / fx (ORB-SLAM2 ThDepth)
-  int min_init_features = 500;      // features with depth needed to initialize
+  // Features with depth needed to initialize, at 640 x 480 (ORB-SLAM2: 500 of its 1000);
+  // other sizes need the same share of their feature budget (orb.features_for): a fixed
+  // 500 kept a 320 x 240 camera, with 250 features a frame, from ever initializing.
+  int min_init_features_at_vga = 500;
   // Projection matching of the last frame's landmarks at the constant-velocity prediction
   // (ORB-SLAM's TrackWithMotionModel) as the first tracking step. Off by default: the pose
   // runs away some 35 frames after a keyframe, on tum_fr3_teddy_head (139 mm ATE) and on the
@@ -42,8 +45,8 @@ struct TrackingOptions {
   // tracked one than this speed allows is refused.
   double max_speed = 0.0;
   // Wider images are scaled down to this width for tracking (0: full resolution); poses
-  // stay metric. Tracking cost grows with the pixels and the features (scaled with the
-  // area, orb.features_at_vga): at 1280 x 720 it kept the pipeline slower than real time.
+  // stay metric. Tracking cost grows with the pixels and the features (more for larger
+  // images, orb.features_at_vga): at 1280 x 720 it kept the pipeline slower than real time.
   int max_image_width = 0;
   std::string dynamic_mode = "crf+semantic";  // none | semantic | crf | crf+semantic (issue 7)
 
@@ -90,6 +93,8 @@ struct SlamOptions {
   bool sequential = false;
 
   void validate() const;
+  // tracking.min_init_features_at_vga for images of this size (the tracked size).
+  int min_init_features(int width, int height) const;
 };
 
 // For cameras that ride on a robot (`orslam run`, `orslam slam --rig`): its links move

@@ -143,7 +143,7 @@ bool Tracker::within_speed(const Pose& cam_from_world, const Pose& last, double 
 bool Tracker::initialize(Frame& frame, Map& map) {
   int with_depth = 0;
   for (float d : frame.features.depth) with_depth += d > 0 ? 1 : 0;
-  if (with_depth < options_.tracking.min_init_features) return false;
+  if (with_depth < options_.min_init_features(g_.camera.width, g_.camera.height)) return false;
   frame.cam_from_world = Pose::Identity();
   if (keyframe_labeller_) keyframe_labeller_(frame, map);
   Keyframe kf = keyframe_of(frame);

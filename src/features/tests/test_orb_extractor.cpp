@@ -71,11 +71,11 @@ TEST(OrbExtractor, CellCornersMatchTheirDefinition) {
   EXPECT_GT(weak, 50);  // the faint half did use the weak threshold
 }
 
-TEST(OrbExtractor, FeatureBudgetScalesWithResolution) {
+TEST(OrbExtractor, FeatureBudgetGrowsWithTheAreaAboveVga) {
   OrbOptions options;
   EXPECT_EQ(options.features_for(640, 480), 1000);
   EXPECT_EQ(options.features_for(1280, 960), 4000);
-  EXPECT_EQ(options.features_for(320, 240), 250);
+  EXPECT_EQ(options.features_for(320, 240), 1000);
 }
 
 TEST(OrbExtractor, ExtractsAboutTheBudgetSpreadOverTheImage) {

@@ -63,12 +63,7 @@ RunResult run_slam(const std::string& mode, int labels_every, int max_image_widt
   SlamOptions options;
   options.sequential = true;
   options.tracking.dynamic_mode = mode;
-  options.tracking.min_init_features = 150;  // a 320x240 image has fewer than the default 500
   options.tracking.max_image_width = max_image_width;
-  if (max_image_width > 0) {  // as many features as at the full 320 pixels
-    const double area = 320.0 / max_image_width;
-    options.orb.features_at_vga = static_cast<int>(std::lround(options.orb.features_at_vga * area * area));
-  }
   System system(options, stream.camera.intrinsics);
   RunResult out;
   for (std::size_t i = 0; i < stream.frames.size(); ++i) {
