@@ -12,7 +12,7 @@ namespace orslam::cli {
 namespace {
 
 struct RunArgs {
-  std::string rig, out, config, segmenter, model, labels_dir, dynamic;
+  std::string rig, out, config, calibration, segmenter, model, labels_dir, dynamic;
   bool sequential = false, live = false, quiet = false, json = false;
 };
 
@@ -37,6 +37,9 @@ const CommandRegistration kRun{
       sub.add_option("--rig", args->rig, "rig sequence folder")->required();
       sub.add_option("--out", args->out, "output folder")->required();
       sub.add_option("--config", args->config, "pipeline YAML (see pipeline/pipeline_options.h)");
+      sub.add_option("--calibration", args->calibration,
+                     "X and Y from this file's calibration: (a rig.yaml from orslam calibrate --out) instead of the "
+                     "rig.yaml's");
       sub.add_option("--segmenter", args->segmenter,
                      "onnx (default; ground-truth labels with a warning when the default model is absent), labels "
                      "or ground-truth")
@@ -52,7 +55,8 @@ const CommandRegistration kRun{
       sub.add_flag("--quiet", args->quiet, "no progress output");
       return [args]() {
         if (args->quiet || args->json) quiet_library_log_on_stderr();  // run.log still gets the libraries' warnings
-        const pipeline::RunRequest request{args->rig, args->out, options_from(*args), args->quiet || args->json};
+        const pipeline::RunRequest request{args->rig, args->out, options_from(*args), args->calibration,
+                                           args->quiet || args->json};
         const nlohmann::json metrics = pipeline::run_pipeline(request);
         if (args->json) {
           fmt::print("{}\n", metrics.dump(2));

@@ -90,6 +90,17 @@ int RigConfig::class_id(const std::string& name) const {
   throw ConfigError(fmt::format("no class named '{}' in the rig", name));
 }
 
+RigExtrinsics read_rig_calibration(const std::filesystem::path& path) {
+  const YAML::Node calibration = load_yaml_file(path)["calibration"];
+  RigExtrinsics c;
+  c.X_cam_op_from_op = optional_pose(calibration, "X_cam_op_from_op", path);
+  c.Y_cam_base_from_base = optional_pose(calibration, "Y_cam_base_from_base", path);
+  if (!c.X_cam_op_from_op && !c.Y_cam_base_from_base) {
+    throw InputError(path, "no 'calibration:' with X_cam_op_from_op or Y_cam_base_from_base (orslam calibrate --out writes one)");
+  }
+  return c;
+}
+
 RigConfig read_rig_yaml(const std::filesystem::path& path) {
   const YAML::Node root = load_yaml_file(path);
   RigConfig config;

@@ -63,6 +63,10 @@ struct RigConfig {
 };
 
 RigConfig read_rig_yaml(const std::filesystem::path& path);
+// The `calibration:` poses of a YAML file (a rig.yaml that `orslam calibrate --out`
+// wrote): calibrate once, run every sequence of the rig with it. InputError naming the
+// file when it holds neither X nor Y.
+RigExtrinsics read_rig_calibration(const std::filesystem::path& path);
 void write_rig_yaml(const std::filesystem::path& path, const RigConfig& config);
 
 struct RigCameraStream {

@@ -22,6 +22,7 @@
 #include "io/ply.h"
 #include "io/rig.h"
 #include "io/yaml_util.h"
+#include "pipeline/calibration_choice.h"
 #include "pipeline/camera_stage.h"
 #include "pipeline/evaluation.h"
 #include "pipeline/fusion_stage.h"
@@ -51,24 +52,6 @@ json table_json(const fusion::TableGeometry& t) {
                      {"rmse", t.plane_rmse}}},
           {"box", {{"centre", vector_json(t.box_centre_base)}, {"size", vector_json(t.size)}}},
           {"pose", pose_json(t.base_from_table)}};
-}
-
-// X and Y: rig.yaml `calibration:`, else `ground_truth:` (synthetic data), with a warning.
-RigExtrinsics choose_calibration(const RigConfig& config, RunLog& log) {
-  RigExtrinsics c = config.calibration;
-  const bool has_op = std::any_of(config.cameras.begin(), config.cameras.end(),
-                                  [](const RigCamera& cam) { return cam.mount == Mount::op; });
-  const bool has_base = std::any_of(config.cameras.begin(), config.cameras.end(),
-                                    [](const RigCamera& cam) { return cam.mount == Mount::base; });
-  if (has_op && !c.X_cam_op_from_op && config.ground_truth && config.ground_truth->X_cam_op_from_op) {
-    log.warn("rig.yaml has no calibration X (cam_op_from_op): fusing with the ground-truth X");
-    c.X_cam_op_from_op = config.ground_truth->X_cam_op_from_op;
-  }
-  if (has_base && !c.Y_cam_base_from_base && config.ground_truth && config.ground_truth->Y_cam_base_from_base) {
-    log.warn("rig.yaml has no calibration Y (cam_base_from_base): fusing with the ground-truth Y");
-    c.Y_cam_base_from_base = config.ground_truth->Y_cam_base_from_base;
-  }
-  return c;
 }
 
 // The default ONNX model, or ground-truth labels with a warning when it is absent.
@@ -104,7 +87,8 @@ json run_pipeline(const RunRequest& request) {
   for (const RigCameraStream& s : sequence.streams) {
     if (s.frames.empty()) throw InputError(rig_camera_dir(request.rig, s.camera.name), "the camera has no frames");
   }
-  const RigExtrinsics calibration = choose_calibration(sequence.config, log);
+  json calibration_report = json::object();
+  const RigExtrinsics calibration = choose_calibration(sequence.config, request.calibration, log, calibration_report);
   options.segmenter = choose_segmenter(options, sequence, log);
   std::vector<std::unique_ptr<Segmenter>> segmenters;
   for (const RigCameraStream& s : sequence.streams) {
@@ -207,6 +191,7 @@ json run_pipeline(const RunRequest& request) {
   metrics["segmenter"] = segmenters.front()->name();
   metrics["mode"] = mode;
   metrics["dynamic_mode"] = options.slam.tracking.dynamic_mode;
+  metrics["calibration"] = calibration_report;
   std::vector<double> read_ms, tracking_ms, segment_ms, recon_ms, reproject_ms, network_eval_ms, latency_ms;
   std::map<std::string, std::vector<double>> recon_step_ms;  // Algorithm 1's steps
   std::vector<double> recon_recomputed;                      // voxels whose outlier statistics were recomputed

@@ -18,6 +18,9 @@ struct RunRequest {
   std::filesystem::path rig;  // rig sequence folder
   std::filesystem::path out;  // output folder (created)
   PipelineOptions options;
+  // A file with `calibration:` X and Y (orslam calibrate --out) that replace the rig.yaml's
+  // (empty: the rig.yaml's own, else its ground truth).
+  std::filesystem::path calibration;
   bool quiet = false;  // no progress or information lines on the terminal
 };
 

@@ -48,6 +48,21 @@ TEST(Rig, YamlRoundTrip) {
   EXPECT_THROW(back.camera("side"), ConfigError);
 }
 
+// A calibration made once serves every sequence of the rig: only `calibration:` is read.
+TEST(Rig, CalibrationFileGivesItsPosesOnly) {
+  const auto dir = test::scratch_dir("rig_calibration");
+  write_rig_yaml(dir / "calibrated.yaml", two_camera_rig());
+  const RigExtrinsics c = read_rig_calibration(dir / "calibrated.yaml");
+  ASSERT_TRUE(c.X_cam_op_from_op);
+  EXPECT_LT((c.X_cam_op_from_op->matrix() - two_camera_rig().calibration.X_cam_op_from_op->matrix()).norm(), 1e-14);
+  EXPECT_FALSE(c.Y_cam_base_from_base);  // the ground truth's Y is not a calibration
+  RigConfig uncalibrated = two_camera_rig();
+  uncalibrated.calibration = {};
+  write_rig_yaml(dir / "uncalibrated.yaml", uncalibrated);
+  EXPECT_NE(test::input_error_of([&] { read_rig_calibration(dir / "uncalibrated.yaml"); }).find("no 'calibration:'"),
+            std::string::npos);
+}
+
 TEST(Rig, OpensSequenceAndAttachesIrAndLabels) {
   const auto dir = test::scratch_dir("rig_seq");
   write_rig_yaml(dir / "rig.yaml", two_camera_rig());

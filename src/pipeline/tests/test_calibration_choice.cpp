@@ -1,0 +1,88 @@
+#include <fstream>
+#include <iterator>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "core/testing/process_scratch.h"
+#include "pipeline/calibration_choice.h"
+
+namespace orslam::pipeline {
+namespace {
+
+const std::filesystem::path& scratch() { return test::process_scratch("calibration_choice"); }
+
+// A rig whose rig.yaml carries a calibrated X 20 mm off the truth and no Y.
+RigConfig rig() {
+  RigConfig config;
+  for (const Mount mount : {Mount::base, Mount::op}) {
+    RigCamera cam;
+    cam.name = mount == Mount::op ? "op" : "base";
+    cam.intrinsics.camera = {640, 480, 500.0, 500.0, 320.0, 240.0, {}};
+    cam.mount = mount;
+    config.cameras.push_back(cam);
+  }
+  RigGroundTruth truth;
+  truth.X_cam_op_from_op = make_pose(so3_exp(Eigen::Vector3d(0.1, 0.2, 0.3)), Eigen::Vector3d(0.01, 0.02, 0.3));
+  truth.Y_cam_base_from_base = make_pose(so3_exp(Eigen::Vector3d(-1.2, 0.1, 0.0)), Eigen::Vector3d(0.2, 0.5, 1.1));
+  config.ground_truth = truth;
+  config.calibration.X_cam_op_from_op = make_pose(truth.X_cam_op_from_op->rotation(),
+                                                  truth.X_cam_op_from_op->translation() + Eigen::Vector3d(0.02, 0.0, 0.0));
+  return config;
+}
+
+std::string read_text(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST(CalibrationChoice, RigYamlBeforeGroundTruthWithAWarning) {
+  const std::filesystem::path log_file = scratch() / "rig_yaml.log";
+  nlohmann::json report;
+  {
+    RunLog log(log_file, true);
+    const RigExtrinsics c = choose_calibration(rig(), {}, log, report);
+    ASSERT_TRUE(c.X_cam_op_from_op && c.Y_cam_base_from_base);
+    EXPECT_TRUE(c.Y_cam_base_from_base->isApprox(*rig().ground_truth->Y_cam_base_from_base));
+  }
+  EXPECT_EQ(report["X_cam_op_from_op"]["source"], "rig.yaml");
+  EXPECT_NEAR(report["X_cam_op_from_op"]["error_mm"].get<double>(), 20.0, 1e-9);
+  EXPECT_NEAR(report["X_cam_op_from_op"]["error_deg"].get<double>(), 0.0, 1e-6);
+  EXPECT_EQ(report["Y_cam_base_from_base"]["source"], "ground truth");
+  EXPECT_FALSE(report["Y_cam_base_from_base"].contains("error_mm"));
+  EXPECT_NE(read_text(log_file).find("no calibration Y (cam_base_from_base): fusing with the ground-truth Y"),
+            std::string::npos);
+}
+
+TEST(CalibrationChoice, ACalibrationFileReplacesTheRigYamls) {
+  RigConfig calibrated = rig();
+  const Pose& truth_y = *calibrated.ground_truth->Y_cam_base_from_base;
+  calibrated.calibration.X_cam_op_from_op = calibrated.ground_truth->X_cam_op_from_op;
+  calibrated.calibration.Y_cam_base_from_base = make_pose(so3_exp(Eigen::Vector3d(0.0, 0.0, M_PI / 180.0)) * truth_y.rotation(),
+                                                          truth_y.translation());
+  const std::filesystem::path file = scratch() / "calibrated.yaml";
+  write_rig_yaml(file, calibrated);
+  RunLog log(scratch() / "file.log", true);
+  nlohmann::json report;
+  const RigExtrinsics c = choose_calibration(rig(), file, log, report);
+  EXPECT_TRUE(c.X_cam_op_from_op->isApprox(*calibrated.ground_truth->X_cam_op_from_op));
+  EXPECT_EQ(report["X_cam_op_from_op"]["source"], file.string());
+  EXPECT_NEAR(report["X_cam_op_from_op"]["error_mm"].get<double>(), 0.0, 1e-9);
+  EXPECT_EQ(report["Y_cam_base_from_base"]["source"], file.string());
+  EXPECT_NEAR(report["Y_cam_base_from_base"]["error_deg"].get<double>(), 1.0, 1e-9);
+  // A file without calibration is named in the error.
+  const std::filesystem::path empty = scratch() / "uncalibrated.yaml";
+  RigConfig uncalibrated = rig();
+  uncalibrated.calibration = {};
+  write_rig_yaml(empty, uncalibrated);
+  try {
+    choose_calibration(rig(), empty, log, report);
+    FAIL() << "no error for a file without calibration";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(empty.string()), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace orslam::pipeline
