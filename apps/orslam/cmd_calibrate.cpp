@@ -123,10 +123,9 @@ int run_rig(const RigArgs& a) {
   RigCalibrationOptions options;
   // Board: --board/--square, else rig.yaml's ground_truth, else 9x6 of 25 mm.
   const auto& gt = config.ground_truth;
-  double square = a.square > 0.0 ? a.square : (gt && gt->square_size ? *gt->square_size : 0.025);
-  std::string size = a.board;
-  if (size.empty()) size = gt && gt->board_cols && gt->board_rows ? fmt::format("{}x{}", *gt->board_cols, *gt->board_rows) : "9x6";
-  options.detection.board = parse_board_size(size, square);
+  options.detection.board = rig_board(config);
+  if (a.square > 0.0) options.detection.board.square = a.square;
+  if (!a.board.empty()) options.detection.board = parse_board_size(a.board, options.detection.board.square);
   options.detection.max_rms_px = a.max_rms_px;
   options.hand_eye.method = method_from_cli(a.method);
   options.hand_eye.compare_all = a.method == "all";
@@ -134,7 +133,7 @@ int run_rig(const RigArgs& a) {
   const RigCalibrationResult r = calibrate_rig(dir, config, options);
 
   fmt::print("board {}x{} inner corners, {:.4f} m squares; {} captures\n", options.detection.board.cols,
-             options.detection.board.rows, square, r.captures.size());
+             options.detection.board.rows, options.detection.board.square, r.captures.size());
   print_rejections(r.op_detections, r.op_camera);
   if (r.base_camera) print_rejections(r.base_detections, *r.base_camera);
   fmt::print("\nhand-eye X from camera '{}' ({} of {} captures):\n", r.op_camera, r.hand_eye.used.size(), r.captures.size());

@@ -1,13 +1,16 @@
-// orslam demo: simulates a dynamic two-camera 640x480 OR sequence, runs the whole
-// pipeline on it and prints the paper's Tables I (trajectory) and II (table DICE)
-// beside our numbers. Idempotent: an existing complete sequence is reused.
+// orslam demo: simulates a dynamic two-camera 640x480 OR sequence and checkerboard
+// captures of the same rig, calibrates X and Y from the captures, runs the whole
+// pipeline with that calibration and prints the paper's Tables I (trajectory) and II
+// (table DICE) beside our numbers. Idempotent: complete simulations are reused.
 #include <filesystem>
 #include <fstream>
 #include <string>
 
 #include <fmt/format.h>
 
+#include "calib/rig_calibration.h"
 #include "command.h"
+#include "io/rig.h"
 #include "pipeline/pipeline.h"
 #include "pipeline/run_summary.h"
 #include "sim/simulate.h"
@@ -29,10 +32,10 @@ struct DemoArgs {
 };
 
 // A sequence is reused when it was completed with the same settings.
-void ensure_sequence(const DemoArgs& args, const std::filesystem::path& dir) {
+void ensure_sequence(const std::string& preset, int frames, const DemoArgs& args, const std::filesystem::path& dir) {
   // "uncompressed": sequences from before the simulator stored sensor PNGs uncompressed are remade.
   const std::string stamp =
-      fmt::format("preset {} frames {} seed {} size 640x480 uncompressed\n", args.preset, args.frames, args.seed);
+      fmt::format("preset {} frames {} seed {} size 640x480 uncompressed\n", preset, frames, args.seed);
   const std::filesystem::path marker = dir / "demo_complete.txt";
   if (std::filesystem::exists(marker)) {
     std::ifstream in(marker);
@@ -44,8 +47,8 @@ void ensure_sequence(const DemoArgs& args, const std::filesystem::path& dir) {
   }
   std::filesystem::remove_all(dir);
   sim::SimOptions options;
-  options.preset = args.preset;
-  options.frames = args.frames;
+  options.preset = preset;
+  options.frames = frames;
   options.seed = args.seed;
   options.width = 640;
   options.height = 480;
@@ -53,6 +56,22 @@ void ensure_sequence(const DemoArgs& args, const std::filesystem::path& dir) {
   const sim::SimSummary s = sim::simulate(options, dir);
   if (!args.quiet) fmt::print(stderr, "demo: simulated {} frames x {} cameras in {:.1f} s\n", s.frames, s.cameras, s.seconds);
   std::ofstream(marker) << stamp;
+}
+
+// X and Y from the captures of `capture_dir` (the rig's own board), written as the
+// calibration: of a copy of its rig.yaml at `out`, the file orslam run --calibration reads.
+void calibrate_demo_rig(const std::filesystem::path& capture_dir, const std::filesystem::path& out, bool quiet) {
+  RigConfig config = read_rig_yaml(capture_dir / "rig.yaml");
+  calib::RigCalibrationOptions options;
+  options.detection.board = calib::rig_board(config);
+  const calib::RigCalibrationResult r = calib::calibrate_rig(capture_dir, config, options);
+  config.calibration.X_cam_op_from_op = r.hand_eye.cam_from_hand;
+  config.calibration.Y_cam_base_from_base = r.Y;
+  write_rig_yaml(out, config);
+  if (!quiet) {
+    fmt::print(stderr, "demo: calibrated X (hand-eye, {} of {} captures) and Y ({} captures seen by both cameras) -> {}\n",
+               r.hand_eye.used.size(), r.captures.size(), r.y_capture_ids.size(), out.string());
+  }
 }
 
 // Mean over cameras of a metric (nullopt when no camera has it).
@@ -98,14 +117,22 @@ void print_tables(const nlohmann::json& metrics) {
              cell(camera_mean(metrics, {"dice", "slam", "mean"}), 1.0, "{:.3f}"));
   fmt::print("  {:<22} {:>18.3f} {:>18}\n", "fused cameras", kPaperDiceFused,
              cell(camera_mean(metrics, {"dice", "fused", "mean"}), 1.0, "{:.3f}"));
-  fmt::print("  segmenter: {}\n\n", metrics["segmenter"].get<std::string>());
+  fmt::print("  segmenter: {}\n", metrics["segmenter"].get<std::string>());
+  fmt::print("\nCalibration the fusion used (error against the simulation's truth)\n");
+  for (const auto& [name, c] : metrics["calibration"].items()) {
+    const std::string error = c.contains("error_mm") ? fmt::format("{:.2f} mm, {:.3f} deg", c["error_mm"].get<double>(),
+                                                                   c["error_deg"].get<double>())
+                                                     : "-";
+    fmt::print("  {:<22} {:>18}   from {}\n", name, error, c["source"].get<std::string>());
+  }
+  fmt::print("\n");
 }
 
 const CommandRegistration kDemo{
     "demo", "Simulate a dynamic two-camera sequence, run orslam on it, compare with the paper's tables",
     [](CLI::App& sub) {
       auto args = std::make_shared<DemoArgs>();
-      sub.add_option("--out", args->out, "output folder (sequence/ and run/ inside; default out/demo)");
+      sub.add_option("--out", args->out, "output folder (sequence/, calibration_capture/, calibration.yaml and run/ inside; default out/demo)");
       sub.add_option("--frames", args->frames, "frames per camera (default 300: 10 s at 30 Hz)")
           ->check(CLI::PositiveNumber);
       sub.add_option("--seed", args->seed, "simulation seed (default 7)");
@@ -115,10 +142,14 @@ const CommandRegistration kDemo{
       return [args]() {
         if (args->quiet) quiet_library_log_on_stderr();  // run.log still gets the libraries' warnings
         const std::filesystem::path out = args->out;
-        ensure_sequence(*args, out / "sequence");
+        ensure_sequence(args->preset, args->frames, *args, out / "sequence");
+        // Only the checkerboard captures of this simulation are used, not its frames.
+        ensure_sequence("calibration", 10, *args, out / "calibration_capture");
+        calibrate_demo_rig(out / "calibration_capture", out / "calibration.yaml", args->quiet);
         pipeline::RunRequest request;
         request.rig = out / "sequence";
         request.out = out / "run";
+        request.calibration = out / "calibration.yaml";
         request.quiet = args->quiet;
         const nlohmann::json metrics = pipeline::run_pipeline(request);
         fmt::print("demo: {} -> {}\n{}", request.rig.string(), request.out.string(),

@@ -33,6 +33,15 @@ std::vector<DetectedCapture> detect_camera(const std::filesystem::path& dir, con
 
 }  // namespace
 
+BoardSpec rig_board(const RigConfig& config) {
+  BoardSpec board;
+  if (const auto& gt = config.ground_truth) {
+    if (gt->board_cols && gt->board_rows) board.cols = *gt->board_cols, board.rows = *gt->board_rows;
+    if (gt->square_size) board.square = *gt->square_size;
+  }
+  return board;
+}
+
 void RigCalibrationOptions::validate() const {
   detection.validate();
   hand_eye.validate();

@@ -34,6 +34,10 @@ struct RigCalibrationResult {
   std::vector<PoseResidual> y_consistency;       // K_i^-1 S_i X T_i against Y
 };
 
+// The board that rig.yaml's ground truth names (simulated captures), else 9x6 inner
+// corners of 25 mm squares.
+BoardSpec rig_board(const RigConfig& config);
+
 // The OP camera is the first with mount op; the BASE camera the first with mount base (if any).
 // Throws ConfigError without an OP camera, DegenerateInputError for unusable captures.
 RigCalibrationResult calibrate_rig(const std::filesystem::path& dir, const RigConfig& config,
