@@ -175,16 +175,20 @@ TEST(Fusion, ACamerasOwnViewsDoNotVoteAgainOnItsCloud) {
 
 TEST(Fusion, SmallObjectsApartFromTheTableLeave) {
   // A table top in two halves 20 cm apart (a person leaned over its middle in every
-  // view), and a patch of floor 0.9 m below.
-  recon::Points left, right, patch;
+  // view), a patch of floor 0.9 m below, and the table's pedestal below its middle,
+  // apart from the top as well (the drapes end above it).
+  recon::Points left, right, patch, pedestal;
   for (int i = 0; i <= 40; ++i) {
     for (int j = -20; j <= 20; ++j) {
       left.emplace_back(-0.5f + 0.01f * static_cast<float>(i), 0.01f * static_cast<float>(j), 0.0f);
       right.emplace_back(0.1f + 0.01f * static_cast<float>(i), 0.01f * static_cast<float>(j), 0.0f);
     }
   }
-  for (int i = 0; i < 14; ++i) {  // 196 points: 12% of a half, and dense enough to pass the outlier removal
-    for (int j = 0; j < 14; ++j) patch.emplace_back(0.8f + 0.01f * static_cast<float>(i), 0.01f * static_cast<float>(j), -0.9f);
+  for (int i = 0; i < 12; ++i) {  // 144 points: 8.6% of a half, and dense enough to pass the outlier removal
+    for (int j = 0; j < 12; ++j) patch.emplace_back(0.8f + 0.01f * static_cast<float>(i), 0.01f * static_cast<float>(j), -0.9f);
+  }
+  for (int i = 0; i < 18; ++i) {  // 324 points: 19% of a half
+    for (int j = 0; j < 18; ++j) pedestal.emplace_back(-0.1f + 0.01f * static_cast<float>(i), 0.01f * static_cast<float>(j), -0.9f);
   }
   recon::Points cloud = left;
   cloud.insert(cloud.end(), right.begin(), right.end());
@@ -197,14 +201,19 @@ TEST(Fusion, SmallObjectsApartFromTheTableLeave) {
   EXPECT_EQ(recon::largest_object(cloud, 0.05).size(), left.size() + right.size());  // a tie: both halves
   EXPECT_EQ(recon::largest_object(cloud, 0.2).size(), cloud.size() - patch.size());  // a wider gap joins the halves
 
-  // Two cameras, each seeing one half; the first also took the floor patch for table.
+  // Two cameras, each seeing one half; the first also took the floor patch for table
+  // and saw the pedestal. The outlier removal takes the rims first (a fifth of each
+  // half, more of the small parts); then the patch has less than a tenth of the largest
+  // object's points and leaves, the pedestal (about 16%) stays.
   recon::Points first = left;
   first.insert(first.end(), patch.begin(), patch.end());
+  first.insert(first.end(), pedestal.begin(), pedestal.end());
   const std::vector<CameraCloud> two{{"a", first, Pose::Identity(), {}}, {"b", right, Pose::Identity(), {}}};
   FusionOptions options;
   options.use_icp = false;
   const FusionResult fused = fuse_clouds(two, options);
-  EXPECT_EQ(count_where(fused.points, [](const Eigen::Vector3f& p) { return p.z() < -0.5f; }), 0);
+  EXPECT_EQ(count_where(fused.points, [](const Eigen::Vector3f& p) { return p.z() < -0.5f && p.x() > 0.5f; }), 0);
+  EXPECT_GT(count_where(fused.points, [](const Eigen::Vector3f& p) { return p.z() < -0.5f && p.x() < 0.5f; }), 150);
   EXPECT_GT(count_where(fused.points, [](const Eigen::Vector3f& p) { return p.x() < -0.2f; }), 600);
   EXPECT_GT(count_where(fused.points, [](const Eigen::Vector3f& p) { return p.x() > 0.2f; }), 600);
   EXPECT_GT(fused.detached_removed, patch.size() / 2);  // the outlier removal takes some of its rim first
