@@ -15,7 +15,7 @@ struct TrackingOptions {
   double close_depth_factor = 40.0; // close points: depth < factor * bf / fx (ORB-SLAM2 ThDepth)
   // Features with depth needed to initialize, at 640 x 480 (ORB-SLAM2: 500 of its 1000);
   // other sizes need the same share of their feature budget (orb.features_for): a fixed
-  // 500 kept a 320 x 240 camera, with 250 features a frame, from ever initializing.
+  // 500 had kept a 320 x 240 camera (then given 250 features a frame) from ever initializing.
   int min_init_features_at_vga = 500;
   // Projection matching of the last frame's landmarks at the constant-velocity prediction
   // (ORB-SLAM's TrackWithMotionModel) as the first tracking step. Off by default: the pose

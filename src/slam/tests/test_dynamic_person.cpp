@@ -62,7 +62,7 @@ RunResult run_slam(const std::string& mode, int labels_every, int max_image_widt
   const RigCameraStream& stream = seq.stream("base");
   SlamOptions options;
   options.sequential = true;
-  options.tracking.dynamic_mode = mode;
+  options.tracking.dynamic_mode = mode;  // other options at their defaults, which suit 320 x 240 too
   options.tracking.max_image_width = max_image_width;
   System system(options, stream.camera.intrinsics);
   RunResult out;
