@@ -129,10 +129,14 @@ void print_tables(const nlohmann::json& metrics) {
 }
 
 const CommandRegistration kDemo{
-    "demo", "Simulate a dynamic two-camera sequence, run orslam on it, compare with the paper's tables",
+    "demo",
+    "Simulate a dynamic two-camera sequence and calibration captures, calibrate, run orslam, compare with the paper's "
+    "tables",
     [](CLI::App& sub) {
       auto args = std::make_shared<DemoArgs>();
-      sub.add_option("--out", args->out, "output folder (sequence/, calibration_capture/, calibration.yaml and run/ inside; default out/demo)");
+      sub.add_option("--out", args->out,
+                     "output folder (sequence/, calibration_capture/, calibration.yaml and run/ inside; default "
+                     "out/demo)");
       sub.add_option("--frames", args->frames, "frames per camera (default 300: 10 s at 30 Hz)")
           ->check(CLI::PositiveNumber);
       sub.add_option("--seed", args->seed, "simulation seed (default 7)");
