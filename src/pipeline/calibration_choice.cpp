@@ -26,7 +26,13 @@ RigExtrinsics choose_calibration(const RigConfig& config, const std::filesystem:
       log.warn(fmt::format("rig.yaml has no calibration {} ({}): fusing with the ground-truth {}", name, what, name));
       chosen = (*truth).*pose, source = "ground truth";
     }
-    if (!chosen) return chosen;
+    if (!chosen) {
+      if (used) {
+        log.warn(fmt::format("no calibration {} ({}): its cameras take no part in the fusion (orslam calibrate, then "
+                             "--calibration FILE)", name, what));
+      }
+      return chosen;
+    }
     nlohmann::json& r = report[std::string(name) + "_" + what] = {{"source", source}};
     if (truth && (*truth).*pose && source != "ground truth") {  // as orslam calibrate reports it
       const Pose& t = *((*truth).*pose);

@@ -2,7 +2,8 @@
 // Which X (cam_op_from_op) and Y (cam_base_from_base) a run fuses with: a calibration
 // file's (`orslam run --calibration`, a rig.yaml that `orslam calibrate --out` wrote),
 // else the rig.yaml's `calibration:`, else its `ground_truth:` (synthetic data) with a
-// warning, the last only for a mount the rig has a camera on.
+// warning, the last only for a mount the rig has a camera on. Without any, a warning:
+// that mount's cameras take no part in the fusion.
 #include <filesystem>
 
 #include <nlohmann/json.hpp>

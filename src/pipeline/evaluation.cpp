@@ -33,7 +33,7 @@ const Pose* pose_at(const Trajectory& trajectory, double t) {
 }  // namespace
 
 std::vector<FrameMasks> reproject_camera(const RigCameraStream& stream, const CameraResult& camera,
-                                         const recon::Points& fused_world, const PipelineOptions& options) {
+                                         const recon::Points* fused_world, const PipelineOptions& options) {
   const CameraIntrinsics& intrinsics = stream.camera.intrinsics;
   const int width = intrinsics.camera.width, height = intrinsics.camera.height;
   recon::ReprojectionOptions ro = options.reprojection;
@@ -61,8 +61,10 @@ std::vector<FrameMasks> reproject_camera(const RigCameraStream& stream, const Ca
       if (!camera.table.empty()) {
         m.slam = recon::reproject(camera.table, intrinsics.camera, cam_from_world, ro, depth, intrinsics.depth_scale).mask;
       }
-      if (!fused_world.empty()) {
-        m.fused = recon::reproject(fused_world, intrinsics.camera, cam_from_world, ro, depth, intrinsics.depth_scale).mask;
+      if (!fused_world) {
+        m.fused = m.slam;
+      } else if (!fused_world->empty()) {
+        m.fused = recon::reproject(*fused_world, intrinsics.camera, cam_from_world, ro, depth, intrinsics.depth_scale).mask;
       }
       m.reproject_ms = ms_since(start);
     } else if (const auto it = camera.network_labels.find(i); it != camera.network_labels.end()) {

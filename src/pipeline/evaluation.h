@@ -27,9 +27,10 @@ struct FrameMasks {
 };
 
 // Every options.evaluation.dice_stride-th frame. fused_world: the fused cloud in the
-// camera's SLAM world (empty when the camera took no part in the fusion).
+// camera's SLAM world; null when the fusion could not place the camera (no calibration
+// or kinematics for it), whose fused masks are then its SLAM masks.
 std::vector<FrameMasks> reproject_camera(const RigCameraStream& stream, const CameraResult& camera,
-                                         const recon::Points& fused_world, const PipelineOptions& options);
+                                         const recon::Points* fused_world, const PipelineOptions& options);
 
 struct CameraDice {
   std::optional<DiceSummary> network, slam, fused;  // nullopt without ground-truth labels

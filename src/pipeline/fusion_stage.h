@@ -36,7 +36,7 @@ struct FusedMap {
 };
 
 // The robot-base frame from the SLAM world of each camera at time t (nullopt when the
-// camera has no pose near t or t lies outside the kinematics).
+// camera has no pose near t, t lies outside the kinematics, or its mount has no calibration).
 std::optional<Pose> base_from_world_at(const RigCamera& camera, const RigExtrinsics& calibration,
                                        const Trajectory& kinematics, const Trajectory& trajectory, double t);
 

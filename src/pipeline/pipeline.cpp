@@ -54,6 +54,15 @@ json table_json(const fusion::TableGeometry& t) {
           {"pose", pose_json(t.base_from_table)}};
 }
 
+// Why the fusion could not put camera c in the robot-base frame.
+std::string unplaced_reason(const RigSequence& sequence, const RigExtrinsics& calibration, std::size_t c) {
+  const RigCamera& camera = sequence.streams[c].camera;
+  if (camera.mount == Mount::base && !calibration.Y_cam_base_from_base) return "no calibration Y";
+  if (camera.mount == Mount::op && !calibration.X_cam_op_from_op) return "no calibration X";
+  if (camera.mount == Mount::op && sequence.kinematics.empty()) return "the rig has no kinematics.txt";
+  return "no tracked pose or kinematics near that time";
+}
+
 // The default ONNX model, or ground-truth labels with a warning when it is absent.
 SegmenterConfig choose_segmenter(const PipelineOptions& options, const RigSequence& sequence, RunLog& log) {
   SegmenterConfig config = options.segmenter;
@@ -163,15 +172,20 @@ json run_pipeline(const RunRequest& request) {
   const double fusion_s = seconds_since(fusion_start);
   log.info(fmt::format("fusion: {} points in the base frame at t = {:.3f} ({} outliers removed)",
                        fused.fusion.points.size(), fused.timestamp, fused.fusion.outliers_removed));
+  for (std::size_t c = 0; c < cameras.size(); ++c) {
+    if (fused.global_from_world[c] || cameras[c].table.empty()) continue;
+    log.warn(fmt::format("{}: no place in the robot-base frame at t = {:.3f} ({}): its fused masks are its SLAM masks",
+                         cameras[c].name, fused.timestamp, unplaced_reason(sequence, calibration, c)));
+  }
 
   // Reprojection of each camera's cloud and of the fused cloud into the evaluated frames.
   const auto reprojection_start = Clock::now();
   std::vector<std::vector<FrameMasks>> masks(cameras.size());
   {
     auto work = [&](std::size_t c) {
-      recon::Points fused_world;
+      std::optional<recon::Points> fused_world;
       if (fused.global_from_world[c]) fused_world = recon::transform_points(fused.global_from_world[c]->inverse(), fused.fusion.points);
-      masks[c] = reproject_camera(sequence.streams[c], cameras[c], fused_world, options);
+      masks[c] = reproject_camera(sequence.streams[c], cameras[c], fused_world ? &*fused_world : nullptr, options);
     };
     if (options.sequential) {
       for (std::size_t c = 0; c < cameras.size(); ++c) work(c);

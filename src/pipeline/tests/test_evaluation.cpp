@@ -24,7 +24,7 @@ TEST(Evaluation, LostFramesHandOnTheRefinedNetworkMask) {
   PipelineOptions options;
   options.evaluation.dice_stride = 5;
 
-  const std::vector<FrameMasks> masks = reproject_camera(stream, camera, {}, options);
+  const std::vector<FrameMasks> masks = reproject_camera(stream, camera, nullptr, options);
   ASSERT_EQ(masks.size(), 2u);  // frames 0 and 5
   EXPECT_FALSE(masks[0].tracked);
   const cv::Mat table = masks[0].slam == kOrTable;

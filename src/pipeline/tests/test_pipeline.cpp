@@ -185,6 +185,33 @@ TEST(Pipeline, CamerasThatNeverTrackEndTheRunWithoutATable) {
   EXPECT_NE(text.find("base: no table points were reconstructed"), std::string::npos);
 }
 
+// A camera the fusion cannot place in the robot-base frame (the rig has no Y for BASE
+// and no kinematics for OP) keeps its SLAM masks as its fused ones, with a warning
+// that says why; the run still writes everything else.
+TEST(Pipeline, CamerasWithoutAPlaceInTheBaseFrameHandOnTheirSlamMasks) {
+  const std::filesystem::path rig = scratch() / "unplaceable_seq";
+  std::filesystem::create_directories(rig);
+  RigConfig config = read_rig_yaml(sequence() / "rig.yaml");
+  config.ground_truth->Y_cam_base_from_base.reset();
+  write_rig_yaml(rig / "rig.yaml", config);
+  if (!std::filesystem::exists(rig / "cameras")) std::filesystem::create_directory_symlink(sequence() / "cameras", rig / "cameras");
+  RunRequest request = sequential_request("run_unplaceable");
+  request.rig = rig;
+  const nlohmann::json m = run_pipeline(request);
+  for (const char* cam : {"base", "op"}) {
+    SCOPED_TRACE(cam);
+    EXPECT_GT(m["cameras"][cam]["tracked"].get<int>(), 50);
+    EXPECT_EQ(m["cameras"][cam]["dice"]["fused"]["mean"], m["cameras"][cam]["dice"]["slam"]["mean"]);
+    EXPECT_TRUE(std::filesystem::exists(request.out / cam / "trajectory.txt"));
+  }
+  std::ifstream log(request.out / "run.log");
+  const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("no calibration Y (cam_base_from_base): its cameras take no part in the fusion"), std::string::npos);
+  EXPECT_NE(text.find("base: no place in the robot-base frame"), std::string::npos);
+  EXPECT_NE(text.find("op: no place in the robot-base frame at t = "), std::string::npos);
+  EXPECT_NE(text.find("(the rig has no kinematics.txt)"), std::string::npos);
+}
+
 TEST(PipelineOptions, YamlOverridesAndValidation) {
   const auto file = scratch() / "options.yaml";
   EXPECT_TRUE(PipelineOptions{}.fusion.label_evidence.weight_by_view_angle);
