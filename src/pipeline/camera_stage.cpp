@@ -10,6 +10,7 @@
 #include <thread>
 
 #include <opencv2/imgproc.hpp>
+#include <spdlog/spdlog.h>
 
 #include "core/error.h"
 #include "io/images.h"
@@ -106,14 +107,20 @@ namespace {
 
 // One camera's segmenter, used by the tracking thread (labels for semantic dynamic
 // rejection) and by the keyframe worker: a network is not safe to run from two
-// threads at once.
+// threads at once. A frame it cannot segment (an unreadable image, a label folder
+// without that frame) gets no labels and a warning; the run goes on without them.
 class SharedSegmenter {
  public:
   explicit SharedSegmenter(Segmenter& segmenter) : segmenter_(segmenter) {}
   cv::Mat segment(const RgbdFrame& frame, const cv::Size& size) {
-    const SegmenterInput input = load_segmenter_input(frame, segmenter_.needs(), size);
-    std::lock_guard lock(mutex_);
-    return segmenter_.segment(input);
+    try {
+      const SegmenterInput input = load_segmenter_input(frame, segmenter_.needs(), size);
+      std::lock_guard lock(mutex_);
+      return segmenter_.segment(input);
+    } catch (const InputError& e) {
+      spdlog::warn("frame {:.6f}: not segmented, no labels for it ({})", frame.timestamp, e.what());
+      return {};
+    }
   }
 
  private:
@@ -159,6 +166,7 @@ class KeyframeIntegrator {
     const auto seg_start = std::chrono::steady_clock::now();
     if (kf.labels.empty()) {
       kf.labels = segmenter_.segment(frame, cv::Size(camera.width, camera.height));
+      if (kf.labels.empty()) return;  // not segmented (warned): no table mask to integrate
     }
     s.table_mask = refine_mask(kf.labels, options_.segmenter.refinement) == kOrTable;
     s.segment_ms = ms_since(seg_start);
@@ -291,7 +299,7 @@ CameraResult run_camera(const RigCameraStream& stream, const PipelineOptions& op
       // segmentation is the mask the pipeline hands on (evaluation.cpp).
       cv::Mat labels = item.input.labels;
       if (labels.empty()) labels = shared_segmenter.segment(stream.frames[item.input.index], size);
-      lost_labels[static_cast<std::size_t>(item.input.index)] = labels;
+      if (!labels.empty()) lost_labels[static_cast<std::size_t>(item.input.index)] = labels;
     }
     if (record.tracked && record.new_keyframe) {
       if (!item.input.labels.empty()) keyframe_labels = item.input.labels;

@@ -4,6 +4,7 @@
 #include <map>
 
 #include <opencv2/imgproc.hpp>
+#include <spdlog/spdlog.h>
 
 #include "core/error.h"
 #include "io/images.h"
@@ -89,6 +90,7 @@ CameraDice evaluate_camera_masks(const RigCameraStream& stream, const CameraResu
   CameraDice result;
   std::vector<FrameDice> network, slam, fused;
   bool any_labels = false;
+  std::size_t unsegmented = 0;  // evaluated frames the segmenter could not segment
   for (const FrameMasks& m : masks) {
     const RgbdFrame& frame = stream.frames[m.frame_index];
     cv::Mat labels;
@@ -96,22 +98,31 @@ CameraDice evaluate_camera_masks(const RigCameraStream& stream, const CameraResu
       labels = it->second;
     } else {
       const auto start = std::chrono::steady_clock::now();
-      labels = segmenter.segment(load_segmenter_input(frame, segmenter.needs(), size));
-      result.network_eval_ms.push_back(ms_since(start));
+      try {
+        labels = segmenter.segment(load_segmenter_input(frame, segmenter.needs(), size));
+        result.network_eval_ms.push_back(ms_since(start));
+      } catch (const InputError& e) {
+        spdlog::warn("frame {:.6f}: not segmented for the evaluation ({})", frame.timestamp, e.what());
+      }
     }
     const std::string name = timestamp_file_name(frame.timestamp);
-    write_png(camera_out_dir / "masks" / "network" / name, labels);
+    if (!labels.empty()) write_png(camera_out_dir / "masks" / "network" / name, labels);
     write_png(camera_out_dir / "masks" / "slam" / name, m.slam);
     write_png(camera_out_dir / "masks" / "fused" / name, m.fused);
     if (frame.labels.empty()) continue;
     const cv::Mat truth = read_label_image(frame.labels, width, height);
     any_labels = true;
-    network.push_back({name, dice_coefficient(labels, truth, kOrTable)});
+    if (labels.empty()) {
+      ++unsegmented;
+    } else {
+      network.push_back({name, dice_coefficient(labels, truth, kOrTable)});
+    }
     slam.push_back({name, dice_coefficient(m.slam, truth, kOrTable)});
     fused.push_back({name, dice_coefficient(m.fused, truth, kOrTable)});
   }
   if (any_labels) {
     result.network = summarize_dice(network);
+    result.network->frames_missing_prediction = unsegmented;
     result.slam = summarize_dice(slam);
     result.fused = summarize_dice(fused);
   }

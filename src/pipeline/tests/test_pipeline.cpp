@@ -212,6 +212,36 @@ TEST(Pipeline, CamerasWithoutAPlaceInTheBaseFrameHandOnTheirSlamMasks) {
   EXPECT_NE(text.find("(the rig has no kinematics.txt)"), std::string::npos);
 }
 
+// A label folder that lacks some frames (the labels segmenter): those frames get no
+// labels and a warning, the keyframes among them stay out of the map, and the run ends
+// with every output; the network's DICE counts them as missing predictions.
+TEST(Pipeline, FramesTheSegmenterCannotSegmentAreWarnedOfAndSkipped) {
+  const std::filesystem::path labels = scratch() / "partial_labels";
+  const RigSequence rig = open_rig_sequence(sequence());
+  for (const RigCameraStream& s : rig.streams) {
+    std::filesystem::create_directories(labels / s.camera.name);
+    for (std::size_t i = 0; i < s.frames.size(); i += 2) {  // every other frame
+      std::filesystem::copy_file(s.frames[i].labels, labels / s.camera.name / s.frames[i].labels.filename(),
+                                 std::filesystem::copy_options::overwrite_existing);
+    }
+  }
+  RunRequest request = sequential_request("run_partial_labels");
+  request.options.segmenter.kind = SegmenterKind::labels;
+  request.options.segmenter.labels_dir = labels;
+  const nlohmann::json m = run_pipeline(request);
+  for (const char* cam : {"base", "op"}) {
+    SCOPED_TRACE(cam);
+    const auto& dice = m["cameras"][cam]["dice"];
+    EXPECT_GT(dice["network"]["frames_missing_prediction"].get<int>(), 0);
+    EXPECT_GT(dice["network"]["frames"].get<int>(), 0);
+    EXPECT_GE(dice["fused"]["frames"].get<int>(), 10);
+    EXPECT_GT(m["cameras"][cam]["table_points"].get<int>(), 1000);
+  }
+  std::ifstream log(request.out / "run.log");
+  const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("not segmented"), std::string::npos);
+}
+
 TEST(PipelineOptions, YamlOverridesAndValidation) {
   const auto file = scratch() / "options.yaml";
   EXPECT_TRUE(PipelineOptions{}.fusion.label_evidence.weight_by_view_angle);
