@@ -82,15 +82,8 @@ SegmenterConfig choose_segmenter(const PipelineOptions& options, const RigSequen
   return config;
 }
 
-}  // namespace
-
-json run_pipeline(const RunRequest& request) {
-  const auto total_start = Clock::now();
-  PipelineOptions options = request.options;
-  options.validate();
-  std::filesystem::create_directories(request.out);
-  RunLog log(request.out / "run.log", request.quiet);
-  const LibraryLogCapture library_log(log);
+// The run after its log is open (run_pipeline records in the log why a run stopped).
+json run_logged(const RunRequest& request, PipelineOptions options, RunLog& log, Clock::time_point total_start) {
   const RigSequence sequence = open_rig_sequence(request.rig);
   if (sequence.streams.empty()) throw InputError(request.rig / "rig.yaml", "the rig has no cameras");
   for (const RigCameraStream& s : sequence.streams) {
@@ -345,6 +338,22 @@ json run_pipeline(const RunRequest& request) {
   log.info(fmt::format("done: pipeline {:.2f} s, total {:.2f} s -> {}", pipeline_s, seconds_since(total_start),
                        request.out.string()));
   return metrics;
+}
+
+}  // namespace
+
+json run_pipeline(const RunRequest& request) {
+  const auto total_start = Clock::now();
+  request.options.validate();
+  std::filesystem::create_directories(request.out);
+  RunLog log(request.out / "run.log", request.quiet);
+  const LibraryLogCapture library_log(log);
+  try {
+    return run_logged(request, request.options, log, total_start);
+  } catch (const std::exception& e) {
+    log.record("error", e.what());  // the file only: the caller reports it
+    throw;
+  }
 }
 
 }  // namespace orslam::pipeline

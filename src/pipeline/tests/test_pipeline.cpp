@@ -307,12 +307,22 @@ TEST(RunLog, TakesTheLibrariesWarningsWhileTheRunLasts) {
   EXPECT_EQ(text.find("after the run"), std::string::npos) << text;
 }
 
+// A rig folder that does not exist is an InputError, and run.log says why the run stopped.
 TEST(Pipeline, MissingSequenceIsAnInputError) {
   RunRequest request;
   request.rig = scratch() / "no_such_sequence";
   request.out = scratch() / "run_missing";
   request.quiet = true;
-  EXPECT_THROW(run_pipeline(request), Error);
+  std::string message;
+  try {
+    run_pipeline(request);
+  } catch (const Error& e) {
+    message = e.what();
+  }
+  ASSERT_FALSE(message.empty());
+  std::ifstream log(request.out / "run.log");
+  const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("error: " + message), std::string::npos);
 }
 
 }  // namespace
