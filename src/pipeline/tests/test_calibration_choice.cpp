@@ -1,11 +1,10 @@
-#include <fstream>
-#include <iterator>
 #include <string>
 
 #include <gtest/gtest.h>
 
 #include "core/error.h"
 #include "core/testing/process_scratch.h"
+#include "core/text_parse.h"
 #include "pipeline/calibration_choice.h"
 
 namespace orslam::pipeline {
@@ -32,11 +31,6 @@ RigConfig rig() {
   return config;
 }
 
-std::string read_text(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 TEST(CalibrationChoice, RigYamlBeforeGroundTruthWithAWarning) {
   const std::filesystem::path log_file = scratch() / "rig_yaml.log";
   nlohmann::json report;
@@ -51,7 +45,7 @@ TEST(CalibrationChoice, RigYamlBeforeGroundTruthWithAWarning) {
   EXPECT_NEAR(report["X_cam_op_from_op"]["error_deg"].get<double>(), 0.0, 1e-6);
   EXPECT_EQ(report["Y_cam_base_from_base"]["source"], "ground truth");
   EXPECT_FALSE(report["Y_cam_base_from_base"].contains("error_mm"));
-  EXPECT_NE(read_text(log_file).find("no calibration Y (cam_base_from_base): fusing with the ground-truth Y"),
+  EXPECT_NE(read_text_file(log_file).find("no calibration Y (cam_base_from_base): fusing with the ground-truth Y"),
             std::string::npos);
 }
 

@@ -3,7 +3,6 @@
 // with bounds on ATE, DICE and the fused cloud's accuracy.
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -11,6 +10,7 @@
 
 #include "core/error.h"
 #include "core/testing/process_scratch.h"
+#include "core/text_parse.h"
 #include "io/ply.h"
 #include "io/rig.h"
 #include "pipeline/pipeline.h"
@@ -180,8 +180,7 @@ TEST(Pipeline, CamerasThatNeverTrackEndTheRunWithoutATable) {
   }
   EXPECT_EQ(m["fusion"]["points"].get<int>(), 0);
   EXPECT_TRUE(read_ply(request.out / "global_table.ply").points.empty());
-  std::ifstream log(request.out / "run.log");
-  const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  const std::string text = read_text_file(request.out / "run.log");
   EXPECT_NE(text.find("base: no table points were reconstructed"), std::string::npos);
 }
 
@@ -204,8 +203,7 @@ TEST(Pipeline, CamerasWithoutAPlaceInTheBaseFrameHandOnTheirSlamMasks) {
     EXPECT_EQ(m["cameras"][cam]["dice"]["fused"]["mean"], m["cameras"][cam]["dice"]["slam"]["mean"]);
     EXPECT_TRUE(std::filesystem::exists(request.out / cam / "trajectory.txt"));
   }
-  std::ifstream log(request.out / "run.log");
-  const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  const std::string text = read_text_file(request.out / "run.log");
   EXPECT_NE(text.find("no calibration Y (cam_base_from_base): its cameras take no part in the fusion"), std::string::npos);
   EXPECT_NE(text.find("base: no place in the robot-base frame"), std::string::npos);
   EXPECT_NE(text.find("op: no place in the robot-base frame at t = "), std::string::npos);
@@ -237,8 +235,7 @@ TEST(Pipeline, FramesTheSegmenterCannotSegmentAreWarnedOfAndSkipped) {
     EXPECT_GE(dice["fused"]["frames"].get<int>(), 10);
     EXPECT_GT(m["cameras"][cam]["table_points"].get<int>(), 1000);
   }
-  std::ifstream log(request.out / "run.log");
-  const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  const std::string text = read_text_file(request.out / "run.log");
   EXPECT_NE(text.find("not segmented"), std::string::npos);
 }
 
@@ -299,8 +296,7 @@ TEST(RunLog, TakesTheLibrariesWarningsWhileTheRunLasts) {
     }
     spdlog::warn("after the run");
   }
-  std::ifstream in(file);
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string text = read_text_file(file);
   EXPECT_NE(text.find("info: started"), std::string::npos) << text;
   EXPECT_NE(text.find("warning: frame 99 (1003.3): depth/1003.3.png: corrupt PNG"), std::string::npos) << text;
   EXPECT_EQ(text.find("not at info level"), std::string::npos) << text;
@@ -320,8 +316,7 @@ TEST(Pipeline, MissingSequenceIsAnInputError) {
     message = e.what();
   }
   ASSERT_FALSE(message.empty());
-  std::ifstream log(request.out / "run.log");
-  const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  const std::string text = read_text_file(request.out / "run.log");
   EXPECT_NE(text.find("error: " + message), std::string::npos);
 }
 
