@@ -27,6 +27,10 @@ struct RigCamera {
 struct RigExtrinsics {
   std::optional<Pose> X_cam_op_from_op;
   std::optional<Pose> Y_cam_base_from_base;
+  // The pose that places a camera on this mount: X for op, Y for base.
+  const std::optional<Pose>& of_mount(Mount mount) const {
+    return mount == Mount::op ? X_cam_op_from_op : Y_cam_base_from_base;
+  }
 };
 
 struct RigGroundTruth : RigExtrinsics {

@@ -40,7 +40,7 @@ const KeyframeStep* step_at(const CameraResult& camera, double t) {
 
 std::optional<Pose> base_from_world_at(const RigCamera& camera, const RigExtrinsics& calibration,
                                        const Trajectory& kinematics, const Trajectory& trajectory, double t) {
-  if (!(camera.mount == Mount::op ? calibration.X_cam_op_from_op : calibration.Y_cam_base_from_base)) return std::nullopt;
+  if (!calibration.of_mount(camera.mount)) return std::nullopt;
   Pose world_from_cam;
   if (!interpolate_pose(trajectory, t, world_from_cam, kMaxPoseGap)) return std::nullopt;
   Pose op_from_base = Pose::Identity();

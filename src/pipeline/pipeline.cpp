@@ -57,8 +57,7 @@ json table_json(const fusion::TableGeometry& t) {
 // Why the fusion could not put camera c in the robot-base frame.
 std::string unplaced_reason(const RigSequence& sequence, const RigExtrinsics& calibration, std::size_t c) {
   const RigCamera& camera = sequence.streams[c].camera;
-  if (camera.mount == Mount::base && !calibration.Y_cam_base_from_base) return "no calibration Y";
-  if (camera.mount == Mount::op && !calibration.X_cam_op_from_op) return "no calibration X";
+  if (!calibration.of_mount(camera.mount)) return camera.mount == Mount::op ? "no calibration X" : "no calibration Y";
   if (camera.mount == Mount::op && sequence.kinematics.empty()) return "the rig has no kinematics.txt";
   return "no tracked pose or kinematics near that time";
 }
