@@ -133,6 +133,7 @@ struct NewKeyframe {
   std::size_t index = 0;
   Pose world_from_cam = Pose::Identity();
   cv::Mat labels;  // the segmenter's output when it already ran on this frame
+  bool segmented = false;  // it did run (empty labels: it could not segment the frame)
   cv::Mat depth;   // as decoded for tracking (empty: read from the file)
 };
 
@@ -164,10 +165,8 @@ class KeyframeIntegrator {
       }
     }
     const auto seg_start = std::chrono::steady_clock::now();
-    if (kf.labels.empty()) {
-      kf.labels = segmenter_.segment(frame, cv::Size(camera.width, camera.height));
-      if (kf.labels.empty()) return;  // not segmented (warned): no table mask to integrate
-    }
+    if (kf.labels.empty() && !kf.segmented) kf.labels = segmenter_.segment(frame, cv::Size(camera.width, camera.height));
+    if (kf.labels.empty()) return;  // not segmented (warned): no table mask to integrate
     s.table_mask = refine_mask(kf.labels, options_.segmenter.refinement) == kOrTable;
     s.segment_ms = ms_since(seg_start);
     const double person_fraction =
@@ -284,12 +283,17 @@ CameraResult run_camera(const RigCameraStream& stream, const PipelineOptions& op
   auto feed = [&](ReadFrame item) {
     result.read_ms.push_back(item.read_ms);
     cv::Mat keyframe_labels;  // the network's labels when SLAM asked for them (a new keyframe)
+    bool segmented = false;   // the segmenter ran on this frame (once is enough, also when it failed)
     if (labels_from_segmenter && item.input.problem.empty()) {
       const RgbdFrame& f = stream.frames[item.input.index];
       if (stride > 0 && item.input.index % stride == 0) {
         item.input.labels = shared_segmenter.segment(f, size);
+        segmented = true;
       } else {
-        item.input.keyframe_labels = [&] { return keyframe_labels = shared_segmenter.segment(f, size); };
+        item.input.keyframe_labels = [&] {
+          segmented = true;
+          return keyframe_labels = shared_segmenter.segment(f, size);
+        };
       }
     }
     const slam::FrameRecord& record = system.process(item.input);
@@ -298,13 +302,13 @@ CameraResult run_camera(const RigCameraStream& stream, const PipelineOptions& op
       // Lost: without a pose the map cannot be reprojected, so the frame's own
       // segmentation is the mask the pipeline hands on (evaluation.cpp).
       cv::Mat labels = item.input.labels;
-      if (labels.empty()) labels = shared_segmenter.segment(stream.frames[item.input.index], size);
+      if (labels.empty() && !segmented) labels = shared_segmenter.segment(stream.frames[item.input.index], size);
       if (!labels.empty()) lost_labels[static_cast<std::size_t>(item.input.index)] = labels;
     }
     if (record.tracked && record.new_keyframe) {
       if (!item.input.labels.empty()) keyframe_labels = item.input.labels;
       NewKeyframe kf{static_cast<std::size_t>(item.input.index), record.world_from_cam,
-                     labels_from_segmenter ? keyframe_labels : cv::Mat(), item.input.depth};
+                     labels_from_segmenter ? keyframe_labels : cv::Mat(), segmented, item.input.depth};
       if (worker) {
         worker->push(std::move(kf));
       } else {
