@@ -6,13 +6,9 @@
 
 namespace orslam::fusion {
 
-Pose base_from_camera(Mount mount, const RigExtrinsics& calibration, const Pose& op_from_base) {
-  if (mount == Mount::base) {
-    if (!calibration.Y_cam_base_from_base) throw ConfigError("fusion needs Y (cam_base_from_base) for the BASE camera");
-    return calibration.Y_cam_base_from_base->inverse();
-  }
-  if (!calibration.X_cam_op_from_op) throw ConfigError("fusion needs X (cam_op_from_op) for the OP camera");
-  return op_from_base.inverse() * calibration.X_cam_op_from_op->inverse();
+Pose base_from_camera(Mount mount, const Pose& cam_from_mount, const Pose& op_from_base) {
+  if (mount == Mount::base) return cam_from_mount.inverse();
+  return op_from_base.inverse() * cam_from_mount.inverse();
 }
 
 Pose op_from_base_at(const Trajectory& kinematics, double t, double max_extrapolation) {
@@ -25,8 +21,8 @@ Pose op_from_base_at(const Trajectory& kinematics, double t, double max_extrapol
   return op_from_base;
 }
 
-Pose base_from_world(Mount mount, const RigExtrinsics& calibration, const Pose& op_from_base, const Pose& world_from_cam) {
-  return base_from_camera(mount, calibration, op_from_base) * world_from_cam.inverse();
+Pose base_from_world(Mount mount, const Pose& cam_from_mount, const Pose& op_from_base, const Pose& world_from_cam) {
+  return base_from_camera(mount, cam_from_mount, op_from_base) * world_from_cam.inverse();
 }
 
 }  // namespace orslam::fusion

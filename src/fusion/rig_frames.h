@@ -2,6 +2,8 @@
 // Camera poses in the robot-base frame (DESIGN.md "Frames and transforms"):
 //   BASE camera: base_from_cam_base = Y^-1             (Y = cam_base_from_base)
 //   OP camera:   base_from_cam_op(t) = T_kin(t)^-1 X^-1 (X = cam_op_from_op, T_kin = op_from_base)
+// (with more cameras on a mount, each its own cam_from_mount in place of X or Y:
+// camera_on_mount in io/rig.h).
 // A point in camera c's own SLAM world maps to the base frame at time t by
 //   base_from_world_c(t) = base_from_cam_c(t) * cam_c_from_world_c(t),
 // both at the same t, since the robot base moves through the room.
@@ -10,14 +12,14 @@
 
 namespace orslam::fusion {
 
-// Throws ConfigError when the calibration lacks the X (OP) or Y (BASE) it needs.
-Pose base_from_camera(Mount mount, const RigExtrinsics& calibration, const Pose& op_from_base);
+// cam_from_mount: Y for a BASE camera, X for an OP camera (or the camera's own pose).
+Pose base_from_camera(Mount mount, const Pose& cam_from_mount, const Pose& op_from_base);
 
 // T_kin(t) from kinematics.txt by interpolation; throws DegenerateInputError when t lies
 // outside the recorded span by more than max_extrapolation seconds.
 Pose op_from_base_at(const Trajectory& kinematics, double t, double max_extrapolation = 0.05);
 
 // base_from_world_c(t) for a camera with SLAM pose world_from_cam(t).
-Pose base_from_world(Mount mount, const RigExtrinsics& calibration, const Pose& op_from_base, const Pose& world_from_cam);
+Pose base_from_world(Mount mount, const Pose& cam_from_mount, const Pose& op_from_base, const Pose& world_from_cam);
 
 }  // namespace orslam::fusion

@@ -1,5 +1,6 @@
 #include "io/rig.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -20,6 +21,40 @@ std::optional<Pose> optional_pose(const YAML::Node& node, const std::string& key
 
 void put_pose(YAML::Node& node, const std::string& key, const std::optional<Pose>& pose) {
   if (pose) node[key] = pose_to_yaml(*pose);
+}
+
+// X, Y and the per-camera `cameras:` poses of a calibration: or ground_truth: node.
+void read_extrinsics(const YAML::Node& node, const std::filesystem::path& path, const std::string& where,
+                     RigExtrinsics& e) {
+  e.X_cam_op_from_op = optional_pose(node, "X_cam_op_from_op", path);
+  e.Y_cam_base_from_base = optional_pose(node, "Y_cam_base_from_base", path);
+  if (!node) return;
+  const YAML::Node cameras = node["cameras"];
+  if (!cameras) return;
+  if (!cameras.IsMap()) {
+    throw InputError(path, static_cast<std::size_t>(cameras.Mark().line + 1),
+                     fmt::format("'{}.cameras' must map camera names to cam_from_mount poses", where));
+  }
+  for (const auto& kv : cameras) {
+    const std::string name = kv.first.as<std::string>();
+    e.cam_from_mount[name] = yaml_pose(kv.second, path, where + ".cameras." + name);
+  }
+}
+
+// A per-camera pose must name one of the rig's cameras (a typo would leave it unused).
+void check_camera_names(const RigExtrinsics& e, const std::vector<RigCamera>& cameras, const std::filesystem::path& path,
+                        const std::string& where) {
+  for (const auto& entry : e.cam_from_mount) {
+    if (std::none_of(cameras.begin(), cameras.end(), [&](const RigCamera& c) { return c.name == entry.first; })) {
+      throw InputError(path, fmt::format("'{}.cameras.{}': the rig has no camera named '{}'", where, entry.first, entry.first));
+    }
+  }
+}
+
+void write_extrinsics(YAML::Node& node, const RigExtrinsics& e) {
+  put_pose(node, "X_cam_op_from_op", e.X_cam_op_from_op);
+  put_pose(node, "Y_cam_base_from_base", e.Y_cam_base_from_base);
+  for (const auto& [name, pose] : e.cam_from_mount) node["cameras"][name] = pose_to_yaml(pose);
 }
 
 RigCamera parse_camera(const YAML::Node& n, const std::filesystem::path& path, std::size_t index) {
@@ -90,13 +125,35 @@ int RigConfig::class_id(const std::string& name) const {
   throw ConfigError(fmt::format("no class named '{}' in the rig", name));
 }
 
+std::optional<Pose> camera_on_mount(const RigExtrinsics& extrinsics, const std::vector<RigCamera>& cameras,
+                                    const RigCamera& camera, std::string* why) {
+  if (const auto own = extrinsics.cam_from_mount.find(camera.name); own != extrinsics.cam_from_mount.end()) {
+    return own->second;
+  }
+  const char* pose_name = camera.mount == Mount::op ? "X" : "Y";
+  std::vector<std::string> sharing;  // the cameras X or Y would have to place
+  for (const RigCamera& c : cameras) {
+    if (c.mount == camera.mount && !extrinsics.cam_from_mount.contains(c.name)) sharing.push_back(c.name);
+  }
+  if (sharing.size() > 1) {
+    if (why) {
+      *why = fmt::format("cameras {} share mount {} without a pose of their own: {} places one camera, give the others "
+                         "theirs under calibration.cameras", fmt::join(sharing, ", "),
+                         camera.mount == Mount::op ? "op" : "base", pose_name);
+    }
+    return std::nullopt;
+  }
+  const std::optional<Pose>& shared = extrinsics.of_mount(camera.mount);
+  if (!shared && why) *why = camera.mount == Mount::op ? "no calibration X (cam_op_from_op)" : "no calibration Y (cam_base_from_base)";
+  return shared;
+}
+
 RigExtrinsics read_rig_calibration(const std::filesystem::path& path) {
-  const YAML::Node calibration = load_yaml_file(path)["calibration"];
   RigExtrinsics c;
-  c.X_cam_op_from_op = optional_pose(calibration, "X_cam_op_from_op", path);
-  c.Y_cam_base_from_base = optional_pose(calibration, "Y_cam_base_from_base", path);
-  if (!c.X_cam_op_from_op && !c.Y_cam_base_from_base) {
-    throw InputError(path, "no 'calibration:' with X_cam_op_from_op or Y_cam_base_from_base (orslam calibrate --out writes one)");
+  read_extrinsics(load_yaml_file(path)["calibration"], path, "calibration", c);
+  if (c.empty()) {
+    throw InputError(path, "no 'calibration:' with X_cam_op_from_op, Y_cam_base_from_base or cameras (orslam calibrate "
+                           "--out writes one)");
   }
   return c;
 }
@@ -123,13 +180,11 @@ RigConfig read_rig_yaml(const std::filesystem::path& path) {
       throw InputError(path, static_cast<std::size_t>(classes.Mark().line + 1), "'classes' must map integer ids to names");
     }
   }
-  const YAML::Node calibration = root["calibration"];
-  config.calibration.X_cam_op_from_op = optional_pose(calibration, "X_cam_op_from_op", path);
-  config.calibration.Y_cam_base_from_base = optional_pose(calibration, "Y_cam_base_from_base", path);
+  read_extrinsics(root["calibration"], path, "calibration", config.calibration);
   if (const YAML::Node gt = root["ground_truth"]) {
     RigGroundTruth g;
-    g.X_cam_op_from_op = optional_pose(gt, "X_cam_op_from_op", path);
-    g.Y_cam_base_from_base = optional_pose(gt, "Y_cam_base_from_base", path);
+    read_extrinsics(gt, path, "ground_truth", g);
+    check_camera_names(g, config.cameras, path, "ground_truth");
     g.marker_from_base = optional_pose(gt, "marker_from_base", path);
     g.board_from_base = optional_pose(gt, "board_from_base", path);
     if (gt["square_size"]) g.square_size = yaml_required<double>(gt, "square_size", path, "ground_truth.");
@@ -137,6 +192,7 @@ RigConfig read_rig_yaml(const std::filesystem::path& path) {
     if (gt["board_cols"]) g.board_cols = yaml_required<int>(gt, "board_cols", path, "ground_truth.");
     config.ground_truth = g;
   }
+  check_camera_names(config.calibration, config.cameras, path, "calibration");
   return config;
 }
 
@@ -160,17 +216,15 @@ void write_rig_yaml(const std::filesystem::path& path, const RigConfig& config) 
   YAML::Node classes(YAML::NodeType::Map);
   for (const auto& [id, name] : config.classes) classes[std::to_string(id)] = name;
   root["classes"] = classes;
-  if (config.calibration.X_cam_op_from_op || config.calibration.Y_cam_base_from_base) {
+  if (!config.calibration.empty()) {
     YAML::Node calibration;
-    put_pose(calibration, "X_cam_op_from_op", config.calibration.X_cam_op_from_op);
-    put_pose(calibration, "Y_cam_base_from_base", config.calibration.Y_cam_base_from_base);
+    write_extrinsics(calibration, config.calibration);
     root["calibration"] = calibration;
   }
   if (config.ground_truth) {
     const RigGroundTruth& g = *config.ground_truth;
     YAML::Node gt;
-    put_pose(gt, "X_cam_op_from_op", g.X_cam_op_from_op);
-    put_pose(gt, "Y_cam_base_from_base", g.Y_cam_base_from_base);
+    write_extrinsics(gt, g);
     put_pose(gt, "marker_from_base", g.marker_from_base);
     put_pose(gt, "board_from_base", g.board_from_base);
     if (g.square_size) gt["square_size"] = yaml_number(*g.square_size);

@@ -23,15 +23,26 @@ struct RigCamera {
   Mount mount = Mount::base;
 };
 
-// Poses under calibration: (estimated) or ground_truth: (synthetic data).
+// Poses under calibration: (estimated) or ground_truth: (synthetic data). X and Y
+// place the one camera on their mount; a rig with more than one camera on a mount
+// gives the others a pose of their own under `cameras:` (name: cam_from_mount, the
+// camera from its mount's link: the robot base, or the OP link at T_kin).
 struct RigExtrinsics {
   std::optional<Pose> X_cam_op_from_op;
   std::optional<Pose> Y_cam_base_from_base;
+  std::map<std::string, Pose> cam_from_mount;
   // The pose that places a camera on this mount: X for op, Y for base.
   const std::optional<Pose>& of_mount(Mount mount) const {
     return mount == Mount::op ? X_cam_op_from_op : Y_cam_base_from_base;
   }
+  bool empty() const { return !X_cam_op_from_op && !Y_cam_base_from_base && cam_from_mount.empty(); }
 };
+
+// Where `camera` sits on its mount: its own cam_from_mount entry, else X (op) or Y (base)
+// when it is the only camera of `cameras` on that mount without an entry of its own.
+// nullopt otherwise; `why` (when given) then says what is missing.
+std::optional<Pose> camera_on_mount(const RigExtrinsics& extrinsics, const std::vector<RigCamera>& cameras,
+                                    const RigCamera& camera, std::string* why = nullptr);
 
 struct RigGroundTruth : RigExtrinsics {
   std::optional<Pose> marker_from_base;

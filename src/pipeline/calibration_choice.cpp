@@ -5,45 +5,83 @@
 
 #include <fmt/format.h>
 
+#include "core/error.h"
 #include "geometry/se3.h"
 
 namespace orslam::pipeline {
+namespace {
+
+// The first source that holds a pose: the file, the rig.yaml, the ground truth (when
+// `needed`, with a warning). report gets its source and its error against the truth.
+std::optional<Pose> choose_pose(const std::optional<Pose>& in_file, const std::filesystem::path& file,
+                                const std::optional<Pose>& in_rig, const std::optional<Pose>& in_truth, bool needed,
+                                const std::string& label, RunLog& log, nlohmann::json& report) {
+  std::optional<Pose> chosen;
+  std::string source;
+  if (in_file) {
+    chosen = in_file, source = file.string();
+  } else if (in_rig) {
+    chosen = in_rig, source = "rig.yaml";
+  } else if (needed && in_truth) {
+    log.warn(fmt::format("rig.yaml has no calibration {}: fusing with the ground-truth one", label));
+    chosen = in_truth, source = "ground truth";
+  }
+  if (!chosen) return chosen;
+  report = {{"source", source}};
+  if (in_truth && source != "ground truth") {  // as orslam calibrate reports it
+    report["error_mm"] = (chosen->translation() - in_truth->translation()).norm() * 1000.0;
+    report["error_deg"] = rotation_angle(in_truth->rotation().transpose() * chosen->rotation()) * 180.0 / M_PI;
+  }
+  return chosen;
+}
+
+std::optional<Pose> entry(const std::optional<RigExtrinsics>& e, const std::string& name) {
+  if (!e) return std::nullopt;
+  const auto it = e->cam_from_mount.find(name);
+  return it == e->cam_from_mount.end() ? std::nullopt : std::optional(it->second);
+}
+
+}  // namespace
 
 RigExtrinsics choose_calibration(const RigConfig& config, const std::filesystem::path& file, RunLog& log,
                                  nlohmann::json& report) {
   const std::optional<RigExtrinsics> from_file = file.empty() ? std::nullopt : std::optional(read_rig_calibration(file));
-  const std::optional<RigGroundTruth>& truth = config.ground_truth;
-  const auto choose = [&](const char* name, const char* what, Mount mount, std::optional<Pose> RigExtrinsics::*pose) {
-    const bool used = std::any_of(config.cameras.begin(), config.cameras.end(),
-                                  [mount](const RigCamera& cam) { return cam.mount == mount; });
-    std::optional<Pose> chosen;
-    std::string source;
-    if (from_file && (*from_file).*pose) {
-      chosen = (*from_file).*pose, source = file.string();
-    } else if (config.calibration.*pose) {
-      chosen = config.calibration.*pose, source = "rig.yaml";
-    } else if (used && truth && (*truth).*pose) {
-      log.warn(fmt::format("rig.yaml has no calibration {} ({}): fusing with the ground-truth {}", name, what, name));
-      chosen = (*truth).*pose, source = "ground truth";
-    }
-    if (!chosen) {
-      if (used) {
-        log.warn(fmt::format("no calibration {} ({}): its cameras take no part in the fusion (orslam calibrate, then "
-                             "--calibration FILE)", name, what));
+  if (from_file) {
+    for (const auto& [name, pose] : from_file->cam_from_mount) {
+      if (std::none_of(config.cameras.begin(), config.cameras.end(), [&](const RigCamera& c) { return c.name == name; })) {
+        throw InputError(file, fmt::format("'calibration.cameras.{}': the rig has no camera named '{}'", name, name));
       }
-      return chosen;
     }
-    nlohmann::json& r = report[std::string(name) + "_" + what] = {{"source", source}};
-    if (truth && (*truth).*pose && source != "ground truth") {  // as orslam calibrate reports it
-      const Pose& t = *((*truth).*pose);
-      r["error_mm"] = (chosen->translation() - t.translation()).norm() * 1000.0;
-      r["error_deg"] = rotation_angle(t.rotation().transpose() * chosen->rotation()) * 180.0 / M_PI;
-    }
-    return chosen;
-  };
+  }
+  const std::optional<RigExtrinsics> truth =
+      config.ground_truth ? std::optional<RigExtrinsics>(*config.ground_truth) : std::nullopt;
   RigExtrinsics c;
-  c.X_cam_op_from_op = choose("X", "cam_op_from_op", Mount::op, &RigExtrinsics::X_cam_op_from_op);
-  c.Y_cam_base_from_base = choose("Y", "cam_base_from_base", Mount::base, &RigExtrinsics::Y_cam_base_from_base);
+  // A camera's own pose first: it decides which cameras X and Y still have to place.
+  for (const RigCamera& camera : config.cameras) {
+    const std::optional<Pose> own = entry(from_file, camera.name), in_rig = entry(config.calibration, camera.name);
+    const std::optional<Pose> in_truth = entry(truth, camera.name);
+    if (!own && !in_rig && !in_truth) continue;
+    if (const auto pose = choose_pose(own, file, in_rig, in_truth, true, fmt::format("for camera '{}'", camera.name), log,
+                                      report["cameras"][camera.name])) {
+      c.cam_from_mount[camera.name] = *pose;
+    }
+  }
+  const auto shared = [&](Mount mount, std::optional<Pose> RigExtrinsics::*pose, const char* label, const char* key) {
+    const bool needed = std::any_of(config.cameras.begin(), config.cameras.end(), [&](const RigCamera& cam) {
+      return cam.mount == mount && !c.cam_from_mount.contains(cam.name);
+    });
+    c.*pose = choose_pose(from_file ? (*from_file).*pose : std::nullopt, file, config.calibration.*pose,
+                          truth ? (*truth).*pose : std::nullopt, needed, label, log, report[key]);
+    if (!(c.*pose)) report.erase(key);
+  };
+  shared(Mount::op, &RigExtrinsics::X_cam_op_from_op, "X (cam_op_from_op)", "X_cam_op_from_op");
+  shared(Mount::base, &RigExtrinsics::Y_cam_base_from_base, "Y (cam_base_from_base)", "Y_cam_base_from_base");
+  for (const RigCamera& camera : config.cameras) {
+    std::string why;
+    if (camera_on_mount(c, config.cameras, camera, &why)) continue;
+    log.warn(fmt::format("camera '{}' takes no part in the fusion: {} (orslam calibrate, then --calibration FILE)",
+                         camera.name, why));
+  }
   return c;
 }
 

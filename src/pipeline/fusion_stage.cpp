@@ -38,25 +38,31 @@ const KeyframeStep* step_at(const CameraResult& camera, double t) {
 
 }  // namespace
 
-std::optional<Pose> base_from_world_at(const RigCamera& camera, const RigExtrinsics& calibration,
+std::optional<Pose> base_from_world_at(Mount mount, const std::optional<Pose>& cam_from_mount,
                                        const Trajectory& kinematics, const Trajectory& trajectory, double t) {
-  if (!calibration.of_mount(camera.mount)) return std::nullopt;
+  if (!cam_from_mount) return std::nullopt;
   Pose world_from_cam;
   if (!interpolate_pose(trajectory, t, world_from_cam, kMaxPoseGap)) return std::nullopt;
   Pose op_from_base = Pose::Identity();
-  if (camera.mount == Mount::op) {
+  if (mount == Mount::op) {
     try {
       op_from_base = fusion::op_from_base_at(kinematics, t);
     } catch (const DegenerateInputError&) {
       return std::nullopt;
     }
   }
-  return fusion::base_from_world(camera.mount, calibration, op_from_base, world_from_cam);
+  return fusion::base_from_world(mount, *cam_from_mount, op_from_base, world_from_cam);
 }
 
 FusedMap run_fusion(const RigSequence& sequence, const RigExtrinsics& calibration,
                     const std::vector<CameraResult>& cameras, const PipelineOptions& options) {
   const std::size_t n = cameras.size();
+  std::vector<const RigCamera*> rig_cameras;
+  std::vector<std::optional<Pose>> cam_from_mount;
+  for (const CameraResult& camera : cameras) {
+    rig_cameras.push_back(&sequence.config.camera(camera.name));
+    cam_from_mount.push_back(camera_on_mount(calibration, sequence.config.cameras, *rig_cameras.back()));
+  }
   std::vector<Event> events;
   for (std::size_t c = 0; c < n; ++c) {
     for (std::size_t s = 0; s < cameras[c].steps.size(); ++s) events.push_back({cameras[c].steps[s].timestamp, c, s});
@@ -77,12 +83,12 @@ FusedMap run_fusion(const RigSequence& sequence, const RigExtrinsics& calibratio
       const KeyframeStep* step =
           final_clouds ? (cameras[c].steps.empty() ? nullptr : &cameras[c].steps.back()) : step_at(cameras[c], t);
       if (!step || !step->cloud || step->cloud->empty()) continue;
-      const auto base_from_world = base_from_world_at(sequence.config.camera(cameras[c].name), calibration,
-                                                      sequence.kinematics, cameras[c].trajectory, t);
+      const auto base_from_world =
+          base_from_world_at(rig_cameras[c]->mount, cam_from_mount[c], sequence.kinematics, cameras[c].trajectory, t);
       if (!base_from_world) continue;
       g.clouds.push_back({cameras[c].name, *step->cloud, *base_from_world, step->normals ? *step->normals : recon::Normals{}});
       g.base_from_world[c] = base_from_world;
-      const CameraIntrinsics& intrinsics = sequence.config.camera(cameras[c].name).intrinsics;
+      const CameraIntrinsics& intrinsics = rig_cameras[c]->intrinsics;
       for (const KeyframeStep& s : cameras[c].steps) {
         if (!final_clouds && s.timestamp > t + 1e-9) break;
         g.views.push_back({g.clouds.size() - 1, s.update.world_from_cam_refined, intrinsics.camera, intrinsics.depth_scale, s.depth,

@@ -36,8 +36,9 @@ struct FusedMap {
 };
 
 // The robot-base frame from the SLAM world of each camera at time t (nullopt when the
-// camera has no pose near t, t lies outside the kinematics, or its mount has no calibration).
-std::optional<Pose> base_from_world_at(const RigCamera& camera, const RigExtrinsics& calibration,
+// camera has no pose near t, t lies outside the kinematics, or it has no place on its
+// mount: cam_from_mount, from camera_on_mount in io/rig.h).
+std::optional<Pose> base_from_world_at(Mount mount, const std::optional<Pose>& cam_from_mount,
                                        const Trajectory& kinematics, const Trajectory& trajectory, double t);
 
 FusedMap run_fusion(const RigSequence& sequence, const RigExtrinsics& calibration,

@@ -57,7 +57,8 @@ json table_json(const fusion::TableGeometry& t) {
 // Why the fusion could not put camera c in the robot-base frame.
 std::string unplaced_reason(const RigSequence& sequence, const RigExtrinsics& calibration, std::size_t c) {
   const RigCamera& camera = sequence.streams[c].camera;
-  if (!calibration.of_mount(camera.mount)) return camera.mount == Mount::op ? "no calibration X" : "no calibration Y";
+  std::string why;
+  if (!camera_on_mount(calibration, sequence.config.cameras, camera, &why)) return why;
   if (camera.mount == Mount::op && sequence.kinematics.empty()) return "the rig has no kinematics.txt";
   return "no tracked pose or kinematics near that time";
 }

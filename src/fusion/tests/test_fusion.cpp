@@ -35,7 +35,7 @@ Scene make_scene() {
 CameraCloud camera_cloud(const Scene& s, Mount mount, unsigned faces, const RigExtrinsics& used_calibration,
                          const std::string& name) {
   const auto room_from_cam = [&](const Pose& room_from_base, const Pose& op_from_base) {
-    return room_from_base * base_from_camera(mount, s.calibration, op_from_base);
+    return room_from_base * base_from_camera(mount, *s.calibration.of_mount(mount), op_from_base);
   };
   const Pose room_from_cam_t0 = room_from_cam(s.room_from_base_t0, s.op_from_base_t0);
   const Pose world_from_cam_t = room_from_cam_t0.inverse() * room_from_cam(s.room_from_base_t, s.op_from_base_t);
@@ -43,7 +43,7 @@ CameraCloud camera_cloud(const Scene& s, Mount mount, unsigned faces, const RigE
   cloud.name = name;
   cloud.points = recon::transform_points(room_from_cam_t0.inverse() * s.room_from_table,
                                          testing::box_faces(kL, kW, kH, faces, 0.01, 0.001f, faces));
-  cloud.base_from_points = base_from_world(mount, used_calibration, s.op_from_base_t, world_from_cam_t);
+  cloud.base_from_points = base_from_world(mount, *used_calibration.of_mount(mount), s.op_from_base_t, world_from_cam_t);
   return cloud;
 }
 

@@ -19,19 +19,19 @@ TEST(RigFrames, MatchesTheDesignComposition) {
   // DESIGN.md: world_from_cam_op(t) = world_from_cam_base(t) * Y * T_kin(t)^-1 * X^-1.
   const Pose world_from_cam_op = world_from_cam_base * *calibration.Y_cam_base_from_base * op_from_base.inverse() *
                                  calibration.X_cam_op_from_op->inverse();
-  const Pose base_from_world_b = base_from_world(Mount::base, calibration, op_from_base, world_from_cam_base);
+  const Pose& X = *calibration.X_cam_op_from_op;
+  const Pose& Y = *calibration.Y_cam_base_from_base;
+  const Pose base_from_world_b = base_from_world(Mount::base, Y, op_from_base, world_from_cam_base);
   // The OP camera's pose expressed through the BASE camera's world must equal base_from_cam_op.
-  EXPECT_TRUE((base_from_world_b * world_from_cam_op).isApprox(base_from_camera(Mount::op, calibration, op_from_base), 1e-9));
-  EXPECT_TRUE(base_from_camera(Mount::base, calibration, op_from_base).isApprox(calibration.Y_cam_base_from_base->inverse()));
+  EXPECT_TRUE((base_from_world_b * world_from_cam_op).isApprox(base_from_camera(Mount::op, X, op_from_base), 1e-9));
+  EXPECT_TRUE(base_from_camera(Mount::base, Y, op_from_base).isApprox(Y.inverse()));
 }
 
-TEST(RigFrames, KinematicsInterpolationAndMissingCalibration) {
+TEST(RigFrames, KinematicsInterpolation) {
   const Trajectory kinematics{{1.0, some_pose(0.0, 0.0, 0.0)}, {2.0, some_pose(0.0, 0.0, 0.2)}};
   const Pose mid = op_from_base_at(kinematics, 1.5);
   EXPECT_NEAR(rotation_angle(mid.rotation()), 0.1, 1e-9);
   EXPECT_THROW(op_from_base_at(kinematics, 2.5), DegenerateInputError);
-  EXPECT_THROW(base_from_camera(Mount::op, RigExtrinsics{}, Pose::Identity()), ConfigError);
-  EXPECT_THROW(base_from_camera(Mount::base, RigExtrinsics{}, Pose::Identity()), ConfigError);
 }
 
 }  // namespace

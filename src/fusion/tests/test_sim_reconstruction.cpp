@@ -61,7 +61,8 @@ TEST(SimReconstruction, GroundTruthPosesAndLabelsGiveTheTable) {
     // Into the base frame at the last frame's time: X, Y and T_kin(t) from the rig's ground truth.
     const Pose op_from_base = op_from_base_at(sequence.kinematics, last->timestamp);
     const Pose base_from_world =
-        fusion::base_from_world(stream.camera.mount, *sequence.config.ground_truth, op_from_base, world_from_cam_last);
+        fusion::base_from_world(stream.camera.mount, *sequence.config.ground_truth->of_mount(stream.camera.mount),
+                                op_from_base, world_from_cam_last);
     clouds.push_back({stream.camera.name, map.points(), base_from_world, map.normals()});
     if (stream.camera.mount == Mount::base) world_from_base_last = base_from_world.inverse();
   }

@@ -63,6 +63,43 @@ TEST(Rig, CalibrationFileGivesItsPosesOnly) {
             std::string::npos);
 }
 
+// A third camera on the base carries its own pose; X and Y place the other two.
+TEST(Rig, CamerasSharingAMountNeedPosesOfTheirOwn) {
+  const auto dir = test::scratch_dir("rig_three");
+  RigConfig config = two_camera_rig();
+  RigCamera side = config.camera("base");
+  side.name = "side";
+  config.cameras.push_back(side);
+  const Pose side_from_base = make_pose(so3_exp(Eigen::Vector3d(-1.0, 0.3, 0.1)), Eigen::Vector3d(-0.3, 0.4, 1.2));
+  config.calibration.Y_cam_base_from_base = config.ground_truth->Y_cam_base_from_base;
+  config.calibration.cam_from_mount["side"] = side_from_base;
+  config.ground_truth->cam_from_mount["side"] = side_from_base;
+  write_rig_yaml(dir / "rig.yaml", config);
+  const RigConfig back = read_rig_yaml(dir / "rig.yaml");
+  ASSERT_EQ(back.calibration.cam_from_mount.count("side"), 1u);
+  EXPECT_LT((back.calibration.cam_from_mount.at("side").matrix() - side_from_base.matrix()).norm(), 1e-14);
+  EXPECT_EQ(back.ground_truth->cam_from_mount.count("side"), 1u);
+  EXPECT_EQ(read_rig_calibration(dir / "rig.yaml").cam_from_mount.count("side"), 1u);
+
+  const auto placed = [&](const RigExtrinsics& e, const std::string& name, std::string* why = nullptr) {
+    return camera_on_mount(e, back.cameras, back.camera(name), why);
+  };
+  EXPECT_TRUE(placed(back.calibration, "side")->isApprox(side_from_base));
+  EXPECT_TRUE(placed(back.calibration, "base")->isApprox(*config.ground_truth->Y_cam_base_from_base));
+  EXPECT_TRUE(placed(back.calibration, "op")->isApprox(*config.ground_truth->X_cam_op_from_op));
+  // Without the side camera's own pose, Y cannot tell which BASE camera it places.
+  RigExtrinsics shared = back.calibration;
+  shared.cam_from_mount.clear();
+  std::string why;
+  EXPECT_FALSE(placed(shared, "base", &why));
+  EXPECT_NE(why.find("cameras base, side share mount base"), std::string::npos) << why;
+  EXPECT_FALSE(placed(shared, "side"));
+  EXPECT_TRUE(placed(shared, "op"));
+  shared.X_cam_op_from_op.reset();
+  EXPECT_FALSE(placed(shared, "op", &why));
+  EXPECT_EQ(why, "no calibration X (cam_op_from_op)");
+}
+
 TEST(Rig, OpensSequenceAndAttachesIrAndLabels) {
   const auto dir = test::scratch_dir("rig_seq");
   write_rig_yaml(dir / "rig.yaml", two_camera_rig());
@@ -105,6 +142,17 @@ TEST(Rig, BadYamlIsReported) {
       dir / "c.yaml",
       "cameras:\n  - {name: a, width: 640, height: 480, fx: 1, fy: 1, cx: 0, cy: 0}\nground_truth:\n  marker_from_base: [1, 2, 3]\n");
   EXPECT_NE(test::input_error_of([&] { read_rig_yaml(pose); }).find("'marker_from_base' must be [tx, ty, tz, qx, qy, qz, qw]"),
+            std::string::npos);
+  const auto unknown = test::write_file(
+      dir / "d.yaml",
+      "cameras:\n  - {name: a, width: 640, height: 480, fx: 1, fy: 1, cx: 0, cy: 0}\ncalibration:\n  cameras:\n"
+      "    b: [0, 0, 0, 0, 0, 0, 1]\n");
+  EXPECT_NE(test::input_error_of([&] { read_rig_yaml(unknown); }).find("'calibration.cameras.b': the rig has no camera named 'b'"),
+            std::string::npos);
+  const auto list = test::write_file(
+      dir / "e.yaml",
+      "cameras:\n  - {name: a, width: 640, height: 480, fx: 1, fy: 1, cx: 0, cy: 0}\ncalibration:\n  cameras: [1, 2]\n");
+  EXPECT_NE(test::input_error_of([&] { read_rig_yaml(list); }).find("'calibration.cameras' must map camera names"),
             std::string::npos);
 }
 

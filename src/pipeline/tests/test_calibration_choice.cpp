@@ -45,7 +45,7 @@ TEST(CalibrationChoice, RigYamlBeforeGroundTruthWithAWarning) {
   EXPECT_NEAR(report["X_cam_op_from_op"]["error_deg"].get<double>(), 0.0, 1e-6);
   EXPECT_EQ(report["Y_cam_base_from_base"]["source"], "ground truth");
   EXPECT_FALSE(report["Y_cam_base_from_base"].contains("error_mm"));
-  EXPECT_NE(read_text_file(log_file).find("no calibration Y (cam_base_from_base): fusing with the ground-truth Y"),
+  EXPECT_NE(read_text_file(log_file).find("no calibration Y (cam_base_from_base): fusing with the ground-truth one"),
             std::string::npos);
 }
 
@@ -76,6 +76,60 @@ TEST(CalibrationChoice, ACalibrationFileReplacesTheRigYamls) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find(empty.string()), std::string::npos);
   }
+}
+
+// A third camera on the base: its own pose from the ground truth (warned of) or from the
+// file; without one, neither BASE camera has a place.
+TEST(CalibrationChoice, ACameraSharingAMountTakesItsOwnPose) {
+  RigConfig three = rig();
+  RigCamera side = three.cameras.front();
+  side.name = "side";
+  three.cameras.push_back(side);
+  const Pose side_truth = make_pose(so3_exp(Eigen::Vector3d(-1.0, 0.3, 0.1)), Eigen::Vector3d(-0.3, 0.4, 1.2));
+  three.ground_truth->cam_from_mount["side"] = side_truth;
+  const std::filesystem::path log_file = scratch() / "three.log";
+  nlohmann::json report;
+  {
+    RunLog log(log_file, true);
+    const RigExtrinsics c = choose_calibration(three, {}, log, report);
+    ASSERT_EQ(c.cam_from_mount.count("side"), 1u);
+    EXPECT_TRUE(c.cam_from_mount.at("side").isApprox(side_truth));
+    ASSERT_TRUE(c.Y_cam_base_from_base);  // still needed: it places "base"
+  }
+  EXPECT_EQ(report["cameras"]["side"]["source"], "ground truth");
+  EXPECT_NE(read_text_file(log_file).find("no calibration for camera 'side': fusing with the ground-truth one"),
+            std::string::npos);
+
+  RigConfig calibrated = three;
+  calibrated.calibration.cam_from_mount["side"] =
+      make_pose(so3_exp(Eigen::Vector3d(0.0, M_PI / 180.0, 0.0)) * side_truth.rotation(), side_truth.translation());
+  const std::filesystem::path file = scratch() / "three_calibrated.yaml";
+  write_rig_yaml(file, calibrated);
+  RunLog log(scratch() / "three_file.log", true);
+  const RigExtrinsics from_file = choose_calibration(three, file, log, report);
+  EXPECT_TRUE(from_file.cam_from_mount.at("side").isApprox(calibrated.calibration.cam_from_mount.at("side")));
+  EXPECT_EQ(report["cameras"]["side"]["source"], file.string());
+  EXPECT_NEAR(report["cameras"]["side"]["error_deg"].get<double>(), 1.0, 1e-9);
+  // A file naming a camera this rig lacks is an error naming the file.
+  try {
+    choose_calibration(rig(), file, log, report);
+    FAIL() << "no error for a camera the rig lacks";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("the rig has no camera named 'side'"), std::string::npos) << e.what();
+  }
+
+  RigConfig unplaced = three;
+  unplaced.ground_truth->cam_from_mount.clear();
+  const std::filesystem::path unplaced_log = scratch() / "three_unplaced.log";
+  {
+    RunLog unplaced_run(unplaced_log, true);
+    const RigExtrinsics c = choose_calibration(unplaced, {}, unplaced_run, report);
+    EXPECT_TRUE(c.cam_from_mount.empty());
+  }
+  const std::string text = read_text_file(unplaced_log);
+  EXPECT_NE(text.find("camera 'base' takes no part in the fusion: cameras base, side share mount base"), std::string::npos)
+      << text;
+  EXPECT_NE(text.find("camera 'side' takes no part in the fusion"), std::string::npos);
 }
 
 }  // namespace

@@ -204,7 +204,7 @@ TEST(Pipeline, CamerasWithoutAPlaceInTheBaseFrameHandOnTheirSlamMasks) {
     EXPECT_TRUE(std::filesystem::exists(request.out / cam / "trajectory.txt"));
   }
   const std::string text = read_text_file(request.out / "run.log");
-  EXPECT_NE(text.find("no calibration Y (cam_base_from_base): its cameras take no part in the fusion"), std::string::npos);
+  EXPECT_NE(text.find("camera 'base' takes no part in the fusion: no calibration Y (cam_base_from_base)"), std::string::npos);
   EXPECT_NE(text.find("base: no place in the robot-base frame"), std::string::npos);
   EXPECT_NE(text.find("op: no place in the robot-base frame at t = "), std::string::npos);
   EXPECT_NE(text.find("(the rig has no kinematics.txt)"), std::string::npos);
