@@ -9,6 +9,15 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
+// A camera at `position` (parent frame, z up) looking `pitch` down and `yaw` left of x.
+Pose mounted_camera(const Eigen::Vector3d& position, double pitch, double yaw, double roll) {
+  const Eigen::Vector3d forward(std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw), -std::sin(pitch));
+  Pose cam_from_parent = Pose::Identity();
+  cam_from_parent.linear() = look_rotation(forward, roll);
+  cam_from_parent.translation() = -cam_from_parent.linear() * position;
+  return cam_from_parent;
+}
+
 }  // namespace
 
 Pose base_from_boom(const RobotJoints& j, const RobotGeometry& g) {
@@ -39,24 +48,16 @@ Pose planar_pose(double x, double y, double yaw) {
 
 // BASE camera on the front of the column, 1.15 m up, pitched 17 deg down, a few
 // degrees of yaw and roll as a real bracket would have.
-Pose cam_base_from_base() {
-  const double pitch = 17 * kDeg, yaw = -3 * kDeg;
-  const Eigen::Vector3d forward(std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw), -std::sin(pitch));
-  Pose cam_from_base = Pose::Identity();
-  cam_from_base.linear() = look_rotation(forward, 1.5 * kDeg);
-  cam_from_base.translation() = -cam_from_base.linear() * Eigen::Vector3d(0.28, -0.06, 1.15);
-  return cam_from_base;
-}
+Pose cam_base_from_base() { return mounted_camera({0.28, -0.06, 1.15}, 17 * kDeg, -3 * kDeg, 1.5 * kDeg); }
 
 // OP camera under the front of the platform looking forward and 48 deg down.
-Pose cam_op_from_op() {
-  const double pitch = 48 * kDeg, yaw = 4 * kDeg;
-  const Eigen::Vector3d forward(std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw), -std::sin(pitch));
-  Pose cam_from_op = Pose::Identity();
-  cam_from_op.linear() = look_rotation(forward, -2.5 * kDeg);
-  cam_from_op.translation() = -cam_from_op.linear() * Eigen::Vector3d(0.14, 0.03, -0.09);
-  return cam_from_op;
-}
+Pose cam_op_from_op() { return mounted_camera({0.14, 0.03, -0.09}, 48 * kDeg, 4 * kDeg, -2.5 * kDeg); }
+
+// Second BASE camera: higher, on the column's left side, turned a little to the right.
+Pose cam_base2_from_base() { return mounted_camera({0.22, 0.20, 1.40}, 26 * kDeg, -14 * kDeg, -1.0 * kDeg); }
+
+// Second OP camera: on the platform's right edge, looking farther ahead and to the left.
+Pose cam_op2_from_op() { return mounted_camera({0.10, -0.16, -0.08}, 36 * kDeg, 18 * kDeg, 2.0 * kDeg); }
 
 // Optical-tracker marker on the back of the cart.
 Pose marker_from_base() {

@@ -32,6 +32,9 @@ Pose base_from_boom(const RobotJoints& joints, const RobotGeometry& geometry = {
 // Mounts: Y = cam_base_from_base, X = cam_op_from_op, and the tracker marker.
 Pose cam_base_from_base();
 Pose cam_op_from_op();
+// The second camera of each mount (SimOptions::base_cameras, op_cameras).
+Pose cam_base2_from_base();
+Pose cam_op2_from_op();
 Pose marker_from_base();
 
 // Camera rotation camera_from_parent looking along `forward` (parent frame, z up):

@@ -27,6 +27,8 @@ void visit_fields(SimOptions& o, Visitor&& v) {
   v("start_time", o.start_time);
   v("camera_time_offset", o.camera_time_offset);
   v("hfov_deg", o.hfov_deg);
+  v("base_cameras", o.base_cameras);
+  v("op_cameras", o.op_cameras);
   v("distortion", o.distortion);
   v("dock_duration", o.dock_duration);
   v("motion", o.motion);
@@ -88,6 +90,9 @@ void SimOptions::validate() const {
   if (!(std::abs(camera_time_offset) < 0.5 / fps)) throw ConfigError("camera_time_offset must be below half a frame period");
   if (!(start_time >= 0 && start_time < 1e7)) throw ConfigError("start_time must be in [0, 1e7) s");
   if (!(hfov_deg >= 20 && hfov_deg <= 120)) throw ConfigError("hfov_deg must be in [20, 120]");
+  if (base_cameras < 1 || base_cameras > 2 || op_cameras < 1 || op_cameras > 2) {
+    throw ConfigError("base_cameras and op_cameras must be 1 or 2");
+  }
   if (!(dock_duration > 0)) throw ConfigError("dock_duration must be > 0");
   if (motion != "docking" && motion != "loop") throw ConfigError(fmt::format("unknown motion '{}' (docking, loop)", motion));
   if (!(loop_duration > 0)) throw ConfigError("loop_duration must be > 0");

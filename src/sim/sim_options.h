@@ -20,7 +20,12 @@ struct SimOptions {
   double fps = 30.0;
   double start_time = 1000.0;         // timestamp of the BASE camera's first frame (s)
   double camera_time_offset = 0.0043; // OP camera frames this much after BASE frames (s)
-  double hfov_deg = 75.0;             // horizontal field of view of both cameras
+  double hfov_deg = 75.0;             // horizontal field of view of every camera
+  // Cameras per mount (1 or 2): a second BASE camera ("base2", higher on the column's
+  // other side) and a second OP camera ("op2", on the platform's other edge, looking
+  // farther ahead); each carries its own pose under ground_truth.cameras in rig.yaml.
+  int base_cameras = 1;
+  int op_cameras = 1;
   bool distortion = false;            // Azure Kinect-like radial/tangential distortion
   std::filesystem::path texture_dir = "../shared/data/textures";
   double dock_duration = 12.0;        // s, the base's approach to the table
@@ -44,7 +49,7 @@ struct SimOptions {
   void validate() const;
   int effective_people() const;
   double light_scale() const;
-  PinholeCamera camera() const;  // intrinsics of both cameras
+  PinholeCamera camera() const;  // intrinsics of every camera
 };
 
 // Overrides fields from a YAML mapping of field names (sensor fields under `sensor:`);

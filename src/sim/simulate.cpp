@@ -29,12 +29,23 @@ constexpr int kBoardRows = 6;  // inner corners along board y
 struct CameraRig {
   std::string name;
   Mount mount;
+  Pose cam_from_mount;  // Y, X, or the pose of a mount's second camera
   double time_offset;
 };
 
+// base, op, then the mounts' second cameras; each frame time offset apart from the last.
+std::vector<CameraRig> rig_cameras(const SimOptions& options) {
+  std::vector<CameraRig> cams = {{"base", Mount::base, cam_base_from_base(), 0.0},
+                                 {"op", Mount::op, cam_op_from_op(), options.camera_time_offset}};
+  if (options.base_cameras > 1) cams.push_back({"base2", Mount::base, cam_base2_from_base(), 0.0});
+  if (options.op_cameras > 1) cams.push_back({"op2", Mount::op, cam_op2_from_op(), 0.0});
+  for (std::size_t i = 2; i < cams.size(); ++i) cams[i].time_offset = options.camera_time_offset * (static_cast<double>(i) - 1.5);
+  return cams;
+}
+
 Pose base_from_camera(const CameraRig& cam, const RobotJoints& joints) {
-  return cam.mount == Mount::base ? cam_base_from_base().inverse()
-                                  : op_from_base(joints).inverse() * cam_op_from_op().inverse();
+  return cam.mount == Mount::base ? cam.cam_from_mount.inverse()
+                                  : op_from_base(joints).inverse() * cam.cam_from_mount.inverse();
 }
 
 std::vector<Eigen::Vector3d> board_corners(double square) {
@@ -169,7 +180,7 @@ SimSummary simulate(const SimOptions& options, const std::filesystem::path& out_
                                          : options.motion == "loop" ? RobotMotion::loop(options.loop_duration)
                                                                     : RobotMotion::docking(options.dock_duration);
 
-  const std::vector<CameraRig> cams = {{"base", Mount::base, 0.0}, {"op", Mount::op, options.camera_time_offset}};
+  const std::vector<CameraRig> cams = rig_cameras(options);
   RigConfig rig;
   for (const CameraRig& c : cams) {
     RigCamera rc;
@@ -182,6 +193,7 @@ SimSummary simulate(const SimOptions& options, const std::filesystem::path& out_
   RigGroundTruth gt;
   gt.X_cam_op_from_op = cam_op_from_op();
   gt.Y_cam_base_from_base = cam_base_from_base();
+  for (std::size_t i = 2; i < cams.size(); ++i) gt.cam_from_mount[cams[i].name] = cams[i].cam_from_mount;
   gt.marker_from_base = marker_from_base();
   if (calibration) {
     gt.board_from_base = plan.world_from_board.inverse() * plan.world_from_base;

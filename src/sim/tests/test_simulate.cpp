@@ -2,6 +2,7 @@
 
 #include <fstream>
 #include <iterator>
+#include <set>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/features2d.hpp>
@@ -79,6 +80,45 @@ TEST(Simulate, GroundTruthPosesAreConsistentWithKinematicsAndCalibration) {
       EXPECT_LT(pose_difference(p.pose, expected), 1e-9) << s.camera.name << " " << p.timestamp;
     }
   }
+}
+
+// Two cameras on each mount: base, op, base2, op2, the second ones placed by their own
+// ground-truth poses, which the rig's placement rule (io/rig.h) hands out.
+TEST(Simulate, SecondCamerasOnEachMountHaveTheirOwnPoses) {
+  SimOptions options = small_options("static", 3, 160, 120);
+  options.base_cameras = 2;
+  options.op_cameras = 2;
+  const RigSequence seq = open_rig_sequence(simulated("four_cameras", options));
+  ASSERT_EQ(seq.streams.size(), 4u);
+  EXPECT_EQ(seq.streams[2].camera.name, "base2");
+  EXPECT_EQ(seq.streams[2].camera.mount, Mount::base);
+  EXPECT_EQ(seq.streams[3].camera.name, "op2");
+  EXPECT_EQ(seq.streams[3].camera.mount, Mount::op);
+  const RigGroundTruth& gt = *seq.config.ground_truth;
+  ASSERT_EQ(gt.cam_from_mount.size(), 2u);
+  // Each camera elsewhere on its mount, and each at its own timestamps.
+  EXPECT_GT((gt.cam_from_mount.at("base2").inverse().translation() - gt.Y_cam_base_from_base->inverse().translation()).norm(), 0.2);
+  EXPECT_GT((gt.cam_from_mount.at("op2").inverse().translation() - gt.X_cam_op_from_op->inverse().translation()).norm(), 0.1);
+  std::set<double> first_times;
+  for (const RigCameraStream& s : seq.streams) {
+    first_times.insert(s.frames.front().timestamp);
+    const std::optional<Pose> cam_from_mount = camera_on_mount(gt, seq.config.cameras, s.camera);
+    ASSERT_TRUE(cam_from_mount) << s.camera.name;
+    for (const StampedPose& p : s.ground_truth) {
+      const Pose world_from_base = at_time(seq.base_ground_truth, p.timestamp) * *gt.marker_from_base;
+      const Pose mount_from_base = s.camera.mount == Mount::base ? Pose::Identity() : at_time(seq.kinematics, p.timestamp);
+      EXPECT_LT(pose_difference(p.pose, world_from_base * mount_from_base.inverse() * cam_from_mount->inverse()), 1e-9)
+          << s.camera.name << " " << p.timestamp;
+    }
+  }
+  EXPECT_EQ(first_times.size(), 4u);
+  EXPECT_THROW(
+      [] {
+        SimOptions bad = small_options("static", 3, 160, 120);
+        bad.base_cameras = 3;
+        bad.validate();
+      }(),
+      ConfigError);
 }
 
 // Static pixels of frame i, back-projected with the true pose and projected into frame j,
