@@ -157,10 +157,26 @@ int run_rig(const RigArgs& a) {
     }
     print_transform("Y_cam_base_from_base", *r.Y);
   }
+  for (const MountCameraCalibration& c : r.others) {
+    print_rejections(c.detections, c.camera);
+    const char* mount = c.mount == Mount::op ? "op" : "base";
+    if (!c.cam_from_mount) {
+      fmt::print("\ncamera '{}' ({}) saw the board in no capture: it gets no pose (it takes no part in the fusion)\n",
+                 c.camera, mount);
+      continue;
+    }
+    fmt::print("\ncamera '{}' on mount {} through board_from_base ({} captures):\n", c.camera, mount, c.capture_ids.size());
+    fmt::print("{:>12} {:>14} {:>12} {:>12}\n", "capture", "chain rms px", "sample deg", "sample mm");
+    for (std::size_t k = 0; k < c.capture_ids.size(); ++k) {
+      fmt::print("{:>12} {:14.3f} {:12.4f} {:12.3f}\n", c.capture_ids[k], c.chain_rms_px[k], c.consistency[k].rotation_deg,
+                 c.consistency[k].translation_mm);
+    }
+    print_transform(fmt::format("{}: cam_from_{}", c.camera, mount), *c.cam_from_mount);
+  }
   json truth_errors;
   if (gt) {
     fmt::print("\nerror against ground truth:\n");
-    const auto report = [&](const char* name, const std::optional<Pose>& estimate, const std::optional<Pose>& truth) {
+    const auto report = [&](const std::string& name, const std::optional<Pose>& estimate, const std::optional<Pose>& truth) {
       if (!estimate || !truth) return;
       const PoseResidual e = pose_error(*estimate, *truth);
       fmt::print("  {:<22} {:8.3f} mm {:8.4f} deg\n", name, e.translation_mm, e.rotation_deg);
@@ -168,10 +184,13 @@ int run_rig(const RigArgs& a) {
     };
     report("X_cam_op_from_op", r.hand_eye.cam_from_hand, gt->X_cam_op_from_op);
     report("Y_cam_base_from_base", r.Y, gt->Y_cam_base_from_base);
+    for (const MountCameraCalibration& c : r.others) {
+      const auto truth = gt->cam_from_mount.find(c.camera);
+      if (truth != gt->cam_from_mount.end()) report(c.camera, c.cam_from_mount, std::optional<Pose>(truth->second));
+    }
   }
 
-  config.calibration.X_cam_op_from_op = r.hand_eye.cam_from_hand;
-  if (r.Y) config.calibration.Y_cam_base_from_base = *r.Y;
+  config.calibration = rig_extrinsics(r);
   const std::filesystem::path out = a.out;
   write_rig_yaml(out, config);
   json residuals = {{"op_camera", r.op_camera},
@@ -194,6 +213,18 @@ int run_rig(const RigArgs& a) {
     }
     residuals["y_captures"] = y;
     residuals["base_left_out"] = rejected_json(r.base_detections);
+  }
+  for (const MountCameraCalibration& c : r.others) {
+    json& entry = residuals["cameras"][c.camera] = {{"mount", c.mount == Mount::op ? "op" : "base"},
+                                                   {"left_out", rejected_json(c.detections)}};
+    if (!c.cam_from_mount) continue;
+    entry["cam_from_mount"] = tq_json(*c.cam_from_mount);
+    json samples = json::array();
+    for (std::size_t k = 0; k < c.capture_ids.size(); ++k) {
+      samples.push_back({{"id", c.capture_ids[k]}, {"chain_rms_px", c.chain_rms_px[k]},
+                         {"rotation_deg", c.consistency[k].rotation_deg}, {"translation_mm", c.consistency[k].translation_mm}});
+    }
+    entry["captures"] = samples;
   }
   if (!truth_errors.is_null()) residuals["error_vs_ground_truth"] = truth_errors;
   const std::filesystem::path residual_path = out.parent_path() / (out.stem().string() + "_residuals.json");

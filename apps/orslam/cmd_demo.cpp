@@ -58,15 +58,14 @@ void ensure_sequence(const std::string& preset, int frames, const DemoArgs& args
   std::ofstream(marker) << stamp;
 }
 
-// X and Y from the captures of `capture_dir` (the rig's own board), written as the
+// X, Y (and further cameras' poses) from the captures of `capture_dir` (the rig's own board), written as the
 // calibration: of a copy of its rig.yaml at `out`, the file orslam run --calibration reads.
 void calibrate_demo_rig(const std::filesystem::path& capture_dir, const std::filesystem::path& out, bool quiet) {
   RigConfig config = read_rig_yaml(capture_dir / "rig.yaml");
   calib::RigCalibrationOptions options;
   options.detection.board = calib::rig_board(config);
   const calib::RigCalibrationResult r = calib::calibrate_rig(capture_dir, config, options);
-  config.calibration.X_cam_op_from_op = r.hand_eye.cam_from_hand;
-  config.calibration.Y_cam_base_from_base = r.Y;
+  config.calibration = calib::rig_extrinsics(r);
   write_rig_yaml(out, config);
   if (!quiet) {
     fmt::print(stderr, "demo: calibrated X (hand-eye, {} of {} captures) and Y ({} captures seen by both cameras) -> {}\n",

@@ -36,8 +36,12 @@ std::vector<DetectedCapture> detect_captures(const std::vector<std::string>& ids
   for (std::size_t i = 0; i < ids.size(); ++i) {
     DetectedCapture d;
     d.id = ids[i];
-    const cv::Mat gray = cv::imread(images[i].string(), cv::IMREAD_GRAYSCALE);
-    if (gray.empty()) {
+    // A camera that did not see the board in a capture may have no image of it.
+    const bool present = std::filesystem::exists(images[i]);
+    const cv::Mat gray = present ? cv::imread(images[i].string(), cv::IMREAD_GRAYSCALE) : cv::Mat();
+    if (!present) {
+      d.rejected = fmt::format("no image {}", images[i].string());
+    } else if (gray.empty()) {
       d.rejected = fmt::format("cannot read image {}", images[i].string());
     } else if (gray.cols != camera.width || gray.rows != camera.height) {
       d.rejected = fmt::format("image is {}x{}, the intrinsics {}x{}", gray.cols, gray.rows, camera.width, camera.height);

@@ -31,7 +31,47 @@ std::vector<DetectedCapture> detect_camera(const std::filesystem::path& dir, con
   return detect_captures(ids, images, camera.intrinsics.camera, options);
 }
 
+// cam_from_mount of a further camera: per capture where it saw the board,
+// cam_from_board * Z (base) or cam_from_board * Z * T_kin^-1 (op), averaged on SE(3).
+MountCameraCalibration calibrate_further_camera(const std::filesystem::path& dir, const RigCamera& camera,
+                                                const std::vector<RigCapture>& captures, const Pose& board_from_base,
+                                                const DetectionOptions& options) {
+  MountCameraCalibration c;
+  c.camera = camera.name;
+  c.mount = camera.mount;
+  c.detections = detect_camera(dir, camera, captures, options);
+  const auto mount_from_base = [&](std::size_t i) {
+    return camera.mount == Mount::op ? captures[i].op_from_base : Pose::Identity();
+  };
+  std::vector<Pose> samples;
+  for (std::size_t i = 0; i < captures.size(); ++i) {
+    if (!c.detections[i].board) continue;
+    samples.push_back(c.detections[i].board->cam_from_board * board_from_base * mount_from_base(i).inverse());
+    c.capture_ids.push_back(captures[i].id);
+  }
+  if (samples.empty()) return c;
+  c.cam_from_mount = pose_mean(samples);
+  for (std::size_t i = 0, k = 0; i < captures.size(); ++i) {
+    if (!c.detections[i].board) continue;
+    const Pose cam_from_board = *c.cam_from_mount * mount_from_base(i) * board_from_base.inverse();
+    c.chain_rms_px.push_back(
+        rms(reprojection_errors(c.detections[i].board->corners, options.board, camera.intrinsics.camera, cam_from_board)));
+    c.consistency.push_back(pose_error(samples[k++], *c.cam_from_mount));
+  }
+  return c;
+}
+
 }  // namespace
+
+RigExtrinsics rig_extrinsics(const RigCalibrationResult& result) {
+  RigExtrinsics e;
+  e.X_cam_op_from_op = result.hand_eye.cam_from_hand;
+  e.Y_cam_base_from_base = result.Y;
+  for (const MountCameraCalibration& c : result.others) {
+    if (c.cam_from_mount) e.cam_from_mount[c.camera] = *c.cam_from_mount;
+  }
+  return e;
+}
 
 BoardSpec rig_board(const RigConfig& config) {
   BoardSpec board;
@@ -123,6 +163,10 @@ RigCalibrationResult calibrate_rig(const std::filesystem::path& dir, const RigCo
       result.y_consistency.push_back(
           pose_error(k.cam_from_board * S * result.hand_eye.cam_from_hand * op_from_base[i], *result.Y));
     }
+  }
+  for (const RigCamera& camera : config.cameras) {
+    if (&camera == op || &camera == base) continue;
+    result.others.push_back(calibrate_further_camera(dir, camera, result.captures, result.hand_eye.Z, options.detection));
   }
   return result;
 }

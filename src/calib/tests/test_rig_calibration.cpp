@@ -1,3 +1,5 @@
+#include <fstream>
+
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
@@ -59,13 +61,15 @@ TEST(RigCalibration, SensorNoiseGivesXAndYWithin3mmAnd02deg) {
 
 TEST(RigCalibration, ReportsAndSkipsBadCaptures) {
   const auto dir = tmp() / "rig_bad";
-  const testing::SyntheticRigTruth truth = testing::write_synthetic_rig(dir, {.captures = 5});
+  const testing::SyntheticRigTruth truth = testing::write_synthetic_rig(dir, {.captures = 6});
   cv::imwrite((dir / "calibration" / "op" / "001.png").string(), cv::Mat(480, 640, CV_8U, cv::Scalar(128)));
   std::filesystem::remove(dir / "calibration" / "op" / "002.png");
+  std::ofstream(dir / "calibration" / "op" / "000.png") << "not a png";
   const RigCalibrationResult r = calibrate_rig(dir, read_rig_yaml(dir / "rig.yaml"), options_for(truth, false));
   EXPECT_EQ(r.hand_eye.used.size(), 3u);
+  EXPECT_NE(r.op_detections[0].rejected.find("cannot read image"), std::string::npos);
   EXPECT_NE(r.op_detections[1].rejected.find("board not found"), std::string::npos);
-  EXPECT_NE(r.op_detections[2].rejected.find("cannot read image"), std::string::npos);
+  EXPECT_NE(r.op_detections[2].rejected.find("no image"), std::string::npos);
   std::filesystem::remove(dir / "calibration" / "op" / "003.png");
   EXPECT_THROW(calibrate_rig(dir, read_rig_yaml(dir / "rig.yaml"), options_for(truth, false)), DegenerateInputError);
 }
