@@ -210,6 +210,38 @@ TEST(Pipeline, CamerasWithoutAPlaceInTheBaseFrameHandOnTheirSlamMasks) {
   EXPECT_NE(text.find("(the rig has no kinematics.txt)"), std::string::npos);
 }
 
+// A second BASE camera, placed with its own pose: it is fused where it sits (its cloud
+// lands on the true table after the fusion's small correction) and its masks improve.
+TEST(Pipeline, ASecondCameraOnAMountIsFusedWithItsOwnPose) {
+  const std::filesystem::path rig = scratch() / "three_camera_seq";
+  sim::SimOptions o;
+  o.preset = "dynamic";
+  o.frames = 40;
+  o.seed = 12;
+  o.width = 640;
+  o.height = 480;
+  o.base_cameras = 2;
+  o.quiet = true;
+  o.texture_dir = std::filesystem::path(ORSLAM_SHARED_DATA) / "textures";
+  sim::simulate(o, rig);
+  RunRequest request = sequential_request("run_three_cameras");
+  request.rig = rig;
+  const nlohmann::json m = run_pipeline(request);
+  ASSERT_EQ(m["cameras"].size(), 3u);
+  for (const char* cam : {"base", "op", "base2"}) {
+    SCOPED_TRACE(cam);
+    const auto& dice = m["cameras"][cam]["dice"];
+    EXPECT_GE(m["cameras"][cam]["tracked"].get<int>(), 35);
+    EXPECT_GT(dice["fused"]["mean"].get<double>(), 0.85);
+    EXPECT_GE(dice["fused"]["mean"].get<double>(), dice["slam"]["mean"].get<double>() - 0.01);
+    EXPECT_GT(m["accuracy"]["cameras"][cam].get<double>(), 0.9);
+    const auto& correction = m["fusion"]["cameras"][cam]["correction"];
+    EXPECT_LT(Eigen::Vector3d(correction[0], correction[1], correction[2]).norm(), 0.02);  // metres
+  }
+  EXPECT_EQ(m["calibration"]["cameras"]["base2"]["source"], "ground truth");
+  EXPECT_GT(m["accuracy"]["fused_within_tolerance"].get<double>(), 0.9);
+}
+
 // A label folder that lacks some frames (the labels segmenter): those frames get no
 // labels and a warning, the keyframes among them stay out of the map, and the run ends
 // with every output; the network's DICE counts them as missing predictions.
