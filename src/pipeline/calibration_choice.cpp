@@ -67,9 +67,10 @@ RigExtrinsics choose_calibration(const RigConfig& config, const std::filesystem:
     }
   }
   const auto shared = [&](Mount mount, std::optional<Pose> RigExtrinsics::*pose, const char* label, const char* key) {
-    const bool needed = std::any_of(config.cameras.begin(), config.cameras.end(), [&](const RigCamera& cam) {
+    // X or Y places the one camera on its mount without a pose of its own (none if several).
+    const bool needed = std::count_if(config.cameras.begin(), config.cameras.end(), [&](const RigCamera& cam) {
       return cam.mount == mount && !c.cam_from_mount.contains(cam.name);
-    });
+    }) == 1;
     c.*pose = choose_pose(from_file ? (*from_file).*pose : std::nullopt, file, config.calibration.*pose,
                           truth ? (*truth).*pose : std::nullopt, needed, label, log, report[key]);
     if (!(c.*pose)) report.erase(key);

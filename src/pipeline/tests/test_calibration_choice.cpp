@@ -127,6 +127,7 @@ TEST(CalibrationChoice, ACameraSharingAMountTakesItsOwnPose) {
     EXPECT_TRUE(c.cam_from_mount.empty());
   }
   const std::string text = read_text_file(unplaced_log);
+  EXPECT_EQ(text.find("ground-truth one"), std::string::npos) << "Y places neither BASE camera";
   EXPECT_NE(text.find("camera 'base' takes no part in the fusion: cameras base, side share mount base"), std::string::npos)
       << text;
   EXPECT_NE(text.find("camera 'side' takes no part in the fusion"), std::string::npos);
