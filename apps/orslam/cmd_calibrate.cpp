@@ -98,6 +98,28 @@ json residuals_json(const HandEyeSolution& s) {
   return out;
 }
 
+// Per capture of a camera placed through the board (Y, or a further camera's pose): its
+// corners' rms through the chain, and how far that capture's sample lies from the mean.
+void print_chain_captures(const std::vector<std::string>& ids, const std::vector<double>& chain_rms_px,
+                          const std::vector<PoseResidual>& consistency, const char* sample) {
+  fmt::print("{:>12} {:>14} {:>12} {:>12}\n", "capture", "chain rms px", fmt::format("{} deg", sample),
+             fmt::format("{} mm", sample));
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    fmt::print("{:>12} {:14.3f} {:12.4f} {:12.3f}\n", ids[k], chain_rms_px[k], consistency[k].rotation_deg,
+               consistency[k].translation_mm);
+  }
+}
+
+json chain_captures_json(const std::vector<std::string>& ids, const std::vector<double>& chain_rms_px,
+                         const std::vector<PoseResidual>& consistency) {
+  json out = json::array();
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    out.push_back({{"id", ids[k]}, {"chain_rms_px", chain_rms_px[k]}, {"rotation_deg", consistency[k].rotation_deg},
+                   {"translation_mm", consistency[k].translation_mm}});
+  }
+  return out;
+}
+
 json rejected_json(const std::vector<DetectedCapture>& detections) {
   json out = json::array();
   for (const DetectedCapture& d : detections) {
@@ -150,11 +172,7 @@ int run_rig(const RigArgs& a) {
   print_transform("X_cam_op_from_op", r.hand_eye.cam_from_hand);
   if (r.Y) {
     fmt::print("\nrobot-world Y from camera '{}' ({} shared captures):\n", *r.base_camera, r.y_capture_ids.size());
-    fmt::print("{:>12} {:>14} {:>12} {:>12}\n", "capture", "chain rms px", "Y_i deg", "Y_i mm");
-    for (std::size_t k = 0; k < r.y_capture_ids.size(); ++k) {
-      fmt::print("{:>12} {:14.3f} {:12.4f} {:12.3f}\n", r.y_capture_ids[k], r.base_chain_rms_px[k],
-                 r.y_consistency[k].rotation_deg, r.y_consistency[k].translation_mm);
-    }
+    print_chain_captures(r.y_capture_ids, r.base_chain_rms_px, r.y_consistency, "Y_i");
     print_transform("Y_cam_base_from_base", *r.Y);
   }
   for (const MountCameraCalibration& c : r.others) {
@@ -166,11 +184,7 @@ int run_rig(const RigArgs& a) {
       continue;
     }
     fmt::print("\ncamera '{}' on mount {} through board_from_base ({} captures):\n", c.camera, mount, c.capture_ids.size());
-    fmt::print("{:>12} {:>14} {:>12} {:>12}\n", "capture", "chain rms px", "sample deg", "sample mm");
-    for (std::size_t k = 0; k < c.capture_ids.size(); ++k) {
-      fmt::print("{:>12} {:14.3f} {:12.4f} {:12.3f}\n", c.capture_ids[k], c.chain_rms_px[k], c.consistency[k].rotation_deg,
-                 c.consistency[k].translation_mm);
-    }
+    print_chain_captures(c.capture_ids, c.chain_rms_px, c.consistency, "sample");
     print_transform(fmt::format("{}: cam_from_{}", c.camera, mount), *c.cam_from_mount);
   }
   json truth_errors;
@@ -206,12 +220,7 @@ int run_rig(const RigArgs& a) {
   if (r.Y) {
     residuals["base_camera"] = *r.base_camera;
     residuals["Y_cam_base_from_base"] = tq_json(*r.Y);
-    json y = json::array();
-    for (std::size_t k = 0; k < r.y_capture_ids.size(); ++k) {
-      y.push_back({{"id", r.y_capture_ids[k]}, {"chain_rms_px", r.base_chain_rms_px[k]},
-                   {"rotation_deg", r.y_consistency[k].rotation_deg}, {"translation_mm", r.y_consistency[k].translation_mm}});
-    }
-    residuals["y_captures"] = y;
+    residuals["y_captures"] = chain_captures_json(r.y_capture_ids, r.base_chain_rms_px, r.y_consistency);
     residuals["base_left_out"] = rejected_json(r.base_detections);
   }
   for (const MountCameraCalibration& c : r.others) {
@@ -219,12 +228,7 @@ int run_rig(const RigArgs& a) {
                                                    {"left_out", rejected_json(c.detections)}};
     if (!c.cam_from_mount) continue;
     entry["cam_from_mount"] = tq_json(*c.cam_from_mount);
-    json samples = json::array();
-    for (std::size_t k = 0; k < c.capture_ids.size(); ++k) {
-      samples.push_back({{"id", c.capture_ids[k]}, {"chain_rms_px", c.chain_rms_px[k]},
-                         {"rotation_deg", c.consistency[k].rotation_deg}, {"translation_mm", c.consistency[k].translation_mm}});
-    }
-    entry["captures"] = samples;
+    entry["captures"] = chain_captures_json(c.capture_ids, c.chain_rms_px, c.consistency);
   }
   if (!truth_errors.is_null()) residuals["error_vs_ground_truth"] = truth_errors;
   const std::filesystem::path residual_path = out.parent_path() / (out.stem().string() + "_residuals.json");

@@ -24,19 +24,24 @@ namespace {
 // Each test process simulates the sequence below into a folder of its own.
 const std::filesystem::path& scratch() { return test::process_scratch("pipeline"); }
 
+// A quiet 640x480 dynamic sequence of `frames` frames.
+sim::SimOptions dynamic_options(int frames, std::uint64_t seed) {
+  sim::SimOptions o;
+  o.preset = "dynamic";
+  o.frames = frames;
+  o.seed = seed;
+  o.width = 640;
+  o.height = 480;
+  o.quiet = true;
+  o.texture_dir = std::filesystem::path(ORSLAM_SHARED_DATA) / "textures";
+  return o;
+}
+
 // One simulated sequence shared by the tests of this file.
 const std::filesystem::path& sequence() {
   static const std::filesystem::path dir = [] {
     const std::filesystem::path d = scratch() / "dynamic_seq";
-    sim::SimOptions o;
-    o.preset = "dynamic";
-    o.frames = 60;
-    o.seed = 11;
-    o.width = 640;
-    o.height = 480;
-    o.quiet = true;
-    o.texture_dir = std::filesystem::path(ORSLAM_SHARED_DATA) / "textures";
-    sim::simulate(o, d);
+    sim::simulate(dynamic_options(60, 11), d);
     return d;
   }();
   return dir;
@@ -214,15 +219,8 @@ TEST(Pipeline, CamerasWithoutAPlaceInTheBaseFrameHandOnTheirSlamMasks) {
 // lands on the true table after the fusion's small correction) and its masks improve.
 TEST(Pipeline, ASecondCameraOnAMountIsFusedWithItsOwnPose) {
   const std::filesystem::path rig = scratch() / "three_camera_seq";
-  sim::SimOptions o;
-  o.preset = "dynamic";
-  o.frames = 40;
-  o.seed = 12;
-  o.width = 640;
-  o.height = 480;
+  sim::SimOptions o = dynamic_options(40, 12);
   o.base_cameras = 2;
-  o.quiet = true;
-  o.texture_dir = std::filesystem::path(ORSLAM_SHARED_DATA) / "textures";
   sim::simulate(o, rig);
   RunRequest request = sequential_request("run_three_cameras");
   request.rig = rig;
