@@ -11,7 +11,7 @@ struct SimulateArgs {
   std::string preset;
   int frames = 0;
   std::uint64_t seed = 0;
-  int width = 0, height = 0, people = 0;
+  int width = 0, height = 0, people = 0, base_cameras = 0, op_cameras = 0;
   std::string config;
   bool quiet = false;
 };
@@ -26,9 +26,11 @@ const orslam::cli::CommandRegistration kSimulate{
       auto* width = sub.add_option("--width", args->width, "image width (default 1280)");
       auto* height = sub.add_option("--height", args->height, "image height (default 720)");
       auto* people = sub.add_option("--people", args->people, "people in the room (preset default: 0 or 3)");
+      auto* base_cameras = sub.add_option("--base-cameras", args->base_cameras, "cameras on the robot base, 1 or 2 (default 1)");
+      auto* op_cameras = sub.add_option("--op-cameras", args->op_cameras, "cameras on the OP link, 1 or 2 (default 1)");
       sub.add_option("--config", args->config, "YAML file overriding any option by field name");
       sub.add_flag("--quiet", args->quiet, "no progress output");
-      return [args, preset, frames, seed, width, height, people]() {
+      return [args, preset, frames, seed, width, height, people, base_cameras, op_cameras]() {
         orslam::sim::SimOptions options;
         // Defaults, then the config file, then flags given on the command line.
         if (!args->config.empty()) orslam::sim::apply_options_yaml(options, args->config);
@@ -38,6 +40,8 @@ const orslam::cli::CommandRegistration kSimulate{
         if (width->count()) options.width = args->width;
         if (height->count()) options.height = args->height;
         if (people->count()) options.people = args->people;
+        if (base_cameras->count()) options.base_cameras = args->base_cameras;
+        if (op_cameras->count()) options.op_cameras = args->op_cameras;
         if (args->quiet) options.quiet = true;
         const orslam::sim::SimSummary s = orslam::sim::simulate(options, args->out);
         if (!options.quiet) {
