@@ -41,16 +41,6 @@ void read_extrinsics(const YAML::Node& node, const std::filesystem::path& path, 
   }
 }
 
-// A per-camera pose must name one of the rig's cameras (a typo would leave it unused).
-void check_camera_names(const RigExtrinsics& e, const std::vector<RigCamera>& cameras, const std::filesystem::path& path,
-                        const std::string& where) {
-  for (const auto& entry : e.cam_from_mount) {
-    if (std::none_of(cameras.begin(), cameras.end(), [&](const RigCamera& c) { return c.name == entry.first; })) {
-      throw InputError(path, fmt::format("'{}.cameras.{}': the rig has no camera named '{}'", where, entry.first, entry.first));
-    }
-  }
-}
-
 void write_extrinsics(YAML::Node& node, const RigExtrinsics& e) {
   put_pose(node, "X_cam_op_from_op", e.X_cam_op_from_op);
   put_pose(node, "Y_cam_base_from_base", e.Y_cam_base_from_base);
@@ -123,6 +113,15 @@ int RigConfig::class_id(const std::string& name) const {
     if (class_name == name) return id;
   }
   throw ConfigError(fmt::format("no class named '{}' in the rig", name));
+}
+
+void check_camera_names(const RigExtrinsics& e, const std::vector<RigCamera>& cameras, const std::filesystem::path& path,
+                        const std::string& where) {
+  for (const auto& entry : e.cam_from_mount) {
+    if (std::none_of(cameras.begin(), cameras.end(), [&](const RigCamera& c) { return c.name == entry.first; })) {
+      throw InputError(path, fmt::format("'{}.cameras.{}': the rig has no camera named '{}'", where, entry.first, entry.first));
+    }
+  }
 }
 
 std::optional<Pose> camera_on_mount(const RigExtrinsics& extrinsics, const std::vector<RigCamera>& cameras,

@@ -44,6 +44,11 @@ struct RigExtrinsics {
 std::optional<Pose> camera_on_mount(const RigExtrinsics& extrinsics, const std::vector<RigCamera>& cameras,
                                     const RigCamera& camera, std::string* why = nullptr);
 
+// InputError naming `path` when a `<where>.cameras` entry names no camera of the rig
+// (a typo would leave the pose unused).
+void check_camera_names(const RigExtrinsics& extrinsics, const std::vector<RigCamera>& cameras,
+                        const std::filesystem::path& path, const std::string& where);
+
 struct RigGroundTruth : RigExtrinsics {
   std::optional<Pose> marker_from_base;
   std::optional<Pose> board_from_base;  // calibration captures

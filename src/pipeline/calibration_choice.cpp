@@ -5,7 +5,6 @@
 
 #include <fmt/format.h>
 
-#include "core/error.h"
 #include "geometry/se3.h"
 
 namespace orslam::pipeline {
@@ -46,13 +45,7 @@ std::optional<Pose> entry(const std::optional<RigExtrinsics>& e, const std::stri
 RigExtrinsics choose_calibration(const RigConfig& config, const std::filesystem::path& file, RunLog& log,
                                  nlohmann::json& report) {
   const std::optional<RigExtrinsics> from_file = file.empty() ? std::nullopt : std::optional(read_rig_calibration(file));
-  if (from_file) {
-    for (const auto& [name, pose] : from_file->cam_from_mount) {
-      if (std::none_of(config.cameras.begin(), config.cameras.end(), [&](const RigCamera& c) { return c.name == name; })) {
-        throw InputError(file, fmt::format("'calibration.cameras.{}': the rig has no camera named '{}'", name, name));
-      }
-    }
-  }
+  if (from_file) check_camera_names(*from_file, config.cameras, file, "calibration");
   const std::optional<RigExtrinsics> truth =
       config.ground_truth ? std::optional<RigExtrinsics>(*config.ground_truth) : std::nullopt;
   RigExtrinsics c;
