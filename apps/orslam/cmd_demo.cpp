@@ -118,11 +118,17 @@ void print_tables(const nlohmann::json& metrics) {
              cell(camera_mean(metrics, {"dice", "fused", "mean"}), 1.0, "{:.3f}"));
   fmt::print("  segmenter: {}\n", metrics["segmenter"].get<std::string>());
   fmt::print("\nCalibration the fusion used (error against the simulation's truth)\n");
-  for (const auto& [name, c] : metrics["calibration"].items()) {
+  const auto print_pose = [](const std::string& name, const nlohmann::json& c) {
     const std::string error = c.contains("error_mm") ? fmt::format("{:.2f} mm, {:.3f} deg", c["error_mm"].get<double>(),
                                                                    c["error_deg"].get<double>())
                                                      : "-";
     fmt::print("  {:<22} {:>18}   from {}\n", name, error, c["source"].get<std::string>());
+  };
+  for (const auto& [name, c] : metrics["calibration"].items()) {
+    if (name != "cameras") print_pose(name, c);
+  }
+  if (metrics["calibration"].contains("cameras")) {
+    for (const auto& [name, c] : metrics["calibration"]["cameras"].items()) print_pose(name, c);
   }
   fmt::print("\n");
 }
