@@ -129,16 +129,12 @@ std::optional<Pose> camera_on_mount(const RigExtrinsics& extrinsics, const std::
   if (const auto own = extrinsics.cam_from_mount.find(camera.name); own != extrinsics.cam_from_mount.end()) {
     return own->second;
   }
-  const char* pose_name = camera.mount == Mount::op ? "X" : "Y";
-  std::vector<std::string> sharing;  // the cameras X or Y would have to place
-  for (const RigCamera& c : cameras) {
-    if (c.mount == camera.mount && !extrinsics.cam_from_mount.contains(c.name)) sharing.push_back(c.name);
-  }
-  if (sharing.size() > 1) {
+  const char* mount = camera.mount == Mount::op ? "op" : "base";
+  const auto first = std::find_if(cameras.begin(), cameras.end(), [&](const RigCamera& c) { return c.mount == camera.mount; });
+  if (first != cameras.end() && first->name != camera.name) {
     if (why) {
-      *why = fmt::format("cameras {} share mount {} without a pose of their own: {} places one camera, give the others "
-                         "theirs under calibration.cameras", fmt::join(sharing, ", "),
-                         camera.mount == Mount::op ? "op" : "base", pose_name);
+      *why = fmt::format("no pose of its own under calibration.cameras; {} places '{}', the first camera on mount {}",
+                         camera.mount == Mount::op ? "X" : "Y", first->name, mount);
     }
     return std::nullopt;
   }

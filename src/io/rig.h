@@ -24,9 +24,10 @@ struct RigCamera {
 };
 
 // Poses under calibration: (estimated) or ground_truth: (synthetic data). X and Y
-// place the one camera on their mount; a rig with more than one camera on a mount
-// gives the others a pose of their own under `cameras:` (name: cam_from_mount, the
-// camera from its mount's link: the robot base, or the OP link at T_kin).
+// place the first camera on their mount (rig.yaml order, as orslam calibrate takes
+// them); a rig with more than one camera on a mount gives the others a pose of their
+// own under `cameras:` (name: cam_from_mount, the camera from its mount's link: the
+// robot base, or the OP link at T_kin).
 struct RigExtrinsics {
   std::optional<Pose> X_cam_op_from_op;
   std::optional<Pose> Y_cam_base_from_base;
@@ -39,8 +40,8 @@ struct RigExtrinsics {
 };
 
 // Where `camera` sits on its mount: its own cam_from_mount entry, else X (op) or Y (base)
-// when it is the only camera of `cameras` on that mount without an entry of its own.
-// nullopt otherwise; `why` (when given) then says what is missing.
+// when it is the first camera of `cameras` on that mount. nullopt otherwise; `why`
+// (when given) then says what is missing.
 std::optional<Pose> camera_on_mount(const RigExtrinsics& extrinsics, const std::vector<RigCamera>& cameras,
                                     const RigCamera& camera, std::string* why = nullptr);
 

@@ -49,7 +49,7 @@ RigExtrinsics choose_calibration(const RigConfig& config, const std::filesystem:
   const std::optional<RigExtrinsics> truth =
       config.ground_truth ? std::optional<RigExtrinsics>(*config.ground_truth) : std::nullopt;
   RigExtrinsics c;
-  // A camera's own pose first: it decides which cameras X and Y still have to place.
+  // A camera's own pose first: it decides whether X and Y still have a camera to place.
   for (const RigCamera& camera : config.cameras) {
     const std::optional<Pose> own = entry(from_file, camera.name), in_rig = entry(config.calibration, camera.name);
     const std::optional<Pose> in_truth = entry(truth, camera.name);
@@ -60,10 +60,10 @@ RigExtrinsics choose_calibration(const RigConfig& config, const std::filesystem:
     }
   }
   const auto shared = [&](Mount mount, std::optional<Pose> RigExtrinsics::*pose, const char* label, const char* key) {
-    // X or Y places the one camera on its mount without a pose of its own (none if several).
-    const bool needed = std::count_if(config.cameras.begin(), config.cameras.end(), [&](const RigCamera& cam) {
-      return cam.mount == mount && !c.cam_from_mount.contains(cam.name);
-    }) == 1;
+    // X or Y places the first camera on its mount, unless it has a pose of its own.
+    const auto first = std::find_if(config.cameras.begin(), config.cameras.end(),
+                                    [&](const RigCamera& cam) { return cam.mount == mount; });
+    const bool needed = first != config.cameras.end() && !c.cam_from_mount.contains(first->name);
     c.*pose = choose_pose(from_file ? (*from_file).*pose : std::nullopt, file, config.calibration.*pose,
                           truth ? (*truth).*pose : std::nullopt, needed, label, log, report[key]);
     if (!(c.*pose)) report.erase(key);

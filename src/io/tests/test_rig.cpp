@@ -63,7 +63,8 @@ TEST(Rig, CalibrationFileGivesItsPosesOnly) {
             std::string::npos);
 }
 
-// A third camera on the base carries its own pose; X and Y place the other two.
+// A third camera on the base carries its own pose; X and Y place the first camera on
+// their mounts.
 TEST(Rig, CamerasSharingAMountNeedPosesOfTheirOwn) {
   const auto dir = test::scratch_dir("rig_three");
   RigConfig config = two_camera_rig();
@@ -87,13 +88,15 @@ TEST(Rig, CamerasSharingAMountNeedPosesOfTheirOwn) {
   EXPECT_TRUE(placed(back.calibration, "side")->isApprox(side_from_base));
   EXPECT_TRUE(placed(back.calibration, "base")->isApprox(*config.ground_truth->Y_cam_base_from_base));
   EXPECT_TRUE(placed(back.calibration, "op")->isApprox(*config.ground_truth->X_cam_op_from_op));
-  // Without the side camera's own pose, Y cannot tell which BASE camera it places.
+  // Without the side camera's own pose, Y still places the first BASE camera only.
   RigExtrinsics shared = back.calibration;
   shared.cam_from_mount.clear();
   std::string why;
-  EXPECT_FALSE(placed(shared, "base", &why));
-  EXPECT_NE(why.find("cameras base, side share mount base"), std::string::npos) << why;
-  EXPECT_FALSE(placed(shared, "side"));
+  EXPECT_TRUE(placed(shared, "base")->isApprox(*config.ground_truth->Y_cam_base_from_base));
+  EXPECT_FALSE(placed(shared, "side", &why));
+  EXPECT_NE(why.find("no pose of its own under calibration.cameras; Y places 'base', the first camera on mount base"),
+            std::string::npos)
+      << why;
   EXPECT_TRUE(placed(shared, "op"));
   shared.X_cam_op_from_op.reset();
   EXPECT_FALSE(placed(shared, "op", &why));

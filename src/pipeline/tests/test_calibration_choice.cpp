@@ -118,6 +118,7 @@ TEST(CalibrationChoice, ACameraSharingAMountTakesItsOwnPose) {
     EXPECT_NE(std::string(e.what()).find("the rig has no camera named 'side'"), std::string::npos) << e.what();
   }
 
+  // Without a pose of its own, the side camera has no place; Y still places "base".
   RigConfig unplaced = three;
   unplaced.ground_truth->cam_from_mount.clear();
   const std::filesystem::path unplaced_log = scratch() / "three_unplaced.log";
@@ -125,12 +126,24 @@ TEST(CalibrationChoice, ACameraSharingAMountTakesItsOwnPose) {
     RunLog unplaced_run(unplaced_log, true);
     const RigExtrinsics c = choose_calibration(unplaced, {}, unplaced_run, report);
     EXPECT_TRUE(c.cam_from_mount.empty());
+    EXPECT_TRUE(c.Y_cam_base_from_base);
   }
   const std::string text = read_text_file(unplaced_log);
-  EXPECT_EQ(text.find("ground-truth one"), std::string::npos) << "Y places neither BASE camera";
-  EXPECT_NE(text.find("camera 'base' takes no part in the fusion: cameras base, side share mount base"), std::string::npos)
-      << text;
-  EXPECT_NE(text.find("camera 'side' takes no part in the fusion"), std::string::npos);
+  EXPECT_NE(text.find("camera 'side' takes no part in the fusion: no pose of its own"), std::string::npos) << text;
+  EXPECT_EQ(text.find("camera 'base' takes no part"), std::string::npos) << text;
+
+  // With the first BASE camera's own pose given, Y places nothing and is not taken
+  // from the ground truth.
+  RigConfig own_poses = three;
+  own_poses.ground_truth->cam_from_mount["base"] = *own_poses.ground_truth->Y_cam_base_from_base;
+  const std::filesystem::path own_log = scratch() / "three_own.log";
+  {
+    RunLog own_run(own_log, true);
+    const RigExtrinsics c = choose_calibration(own_poses, {}, own_run, report);
+    EXPECT_FALSE(c.Y_cam_base_from_base);
+    EXPECT_EQ(c.cam_from_mount.size(), 2u);
+  }
+  EXPECT_EQ(read_text_file(own_log).find("no calibration Y"), std::string::npos);
 }
 
 }  // namespace
