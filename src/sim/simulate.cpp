@@ -33,7 +33,8 @@ struct CameraRig {
   double time_offset;
 };
 
-// base, op, then the mounts' second cameras; each frame time offset apart from the last.
+// base, op, then the mounts' second cameras, whose frames come half a camera_time_offset
+// after base's and after op's, so that every camera has timestamps of its own.
 std::vector<CameraRig> rig_cameras(const SimOptions& options) {
   std::vector<CameraRig> cams = {{"base", Mount::base, cam_base_from_base(), 0.0},
                                  {"op", Mount::op, cam_op_from_op(), options.camera_time_offset}};
