@@ -116,6 +116,31 @@ TEST(CalibrateCli, RigWritesCalibrationAndResiduals) {
   EXPECT_TRUE(j.contains("error_vs_ground_truth"));
 }
 
+// A second BASE camera (orslam simulate --base-cameras 2): calibrate gives it a pose of
+// its own, printed per capture, written under calibration.cameras and in the residuals.
+TEST(CalibrateCli, RigWithASecondBaseCameraGivesItsOwnPose) {
+  const auto dir = tmp() / "rig_three";
+  const auto config = tmp() / "three_cameras.yaml";
+  std::ofstream(config) << "calibration_captures: 15\ntexture_dir: " << ORSLAM_SHARED_DATA << "/textures\n";
+  const CliRun sim = run(fmt::format("simulate --preset calibration --frames 1 --width 640 --height 480 --seed 5 "
+                                     "--base-cameras 2 --quiet --config {} --out {}", config.string(), dir.string()));
+  ASSERT_EQ(sim.code, 0) << sim.out;
+  const auto out_file = tmp() / "three_rig.yaml";
+  const CliRun r = run(fmt::format("calibrate --rig {} --out {}", dir.string(), out_file.string()));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("camera 'base2' on mount base through board_from_base"), std::string::npos) << r.out;
+  const RigConfig out = read_rig_yaml(out_file);
+  ASSERT_EQ(out.calibration.cam_from_mount.count("base2"), 1u);
+  const PoseResidual e = pose_error(out.calibration.cam_from_mount.at("base2"), out.ground_truth->cam_from_mount.at("base2"));
+  EXPECT_LT(e.translation_mm, 3.0);
+  EXPECT_LT(e.rotation_deg, 0.2);
+  std::ifstream residuals(tmp() / "three_rig_residuals.json");
+  const nlohmann::json j = nlohmann::json::parse(residuals);
+  EXPECT_EQ(j["cameras"]["base2"]["mount"], "base");
+  EXPECT_GE(j["cameras"]["base2"]["captures"].size(), 3u);
+  EXPECT_TRUE(j["error_vs_ground_truth"].contains("base2"));
+}
+
 TEST(CalibrateCli, BadInputMessages) {
   struct Case {
     std::string args, message;
