@@ -369,7 +369,7 @@ int run_handeye(const HandEyeArgs& a) {
 }
 
 const orslam::cli::CommandRegistration kCalibrate{
-    "calibrate", "Hand-eye X and robot-world Y from checkerboard captures (rig or any robot)", [](CLI::App& sub) {
+    "calibrate", "Hand-eye X, robot-world Y and further cameras' poses from checkerboard captures (rig or any robot)", [](CLI::App& sub) {
       auto rig = std::make_shared<RigArgs>();
       sub.add_option("--rig", rig->rig, "rig sequence folder (rig.yaml, calibration/captures.txt, calibration/<camera>/<id>.png)");
       sub.add_option("--board", rig->board, "inner corners COLSxROWS (default: rig.yaml ground_truth, else 9x6)");

@@ -38,8 +38,8 @@ const CommandRegistration kRun{
       sub.add_option("--out", args->out, "output folder")->required();
       sub.add_option("--config", args->config, "pipeline YAML (see pipeline/pipeline_options.h)");
       sub.add_option("--calibration", args->calibration,
-                     "X and Y from this file's calibration: (a rig.yaml from orslam calibrate --out) instead of the "
-                     "rig.yaml's");
+                     "X, Y and per-camera poses from this file's calibration: (a rig.yaml from orslam calibrate "
+                     "--out) instead of the rig.yaml's");
       sub.add_option("--segmenter", args->segmenter,
                      "onnx (default; ground-truth labels with a warning when the default model is absent), labels "
                      "or ground-truth")
