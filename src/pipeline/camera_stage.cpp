@@ -13,6 +13,7 @@
 #include <spdlog/spdlog.h>
 
 #include "core/error.h"
+#include "core/thread_priority.h"
 #include "io/images.h"
 #include "segmentation/mask_refinement.h"
 #include "segmentation/segmenter_config.h"
@@ -272,12 +273,16 @@ CameraResult run_camera(const RigCameraStream& stream, const PipelineOptions& op
   // made it (threaded: on a worker thread, so tracking does not wait for it).
   slam::SlamOptions slam_options = options.slam;
   if (options.sequential) slam_options.sequential = true;
+  slam_options.mapping.thread_nice = std::max(slam_options.mapping.thread_nice, options.background_nice);
   auto slam_start = std::chrono::steady_clock::now();
   slam::System system(slam_options, intrinsics);
   SharedSegmenter shared_segmenter(segmenter);
   KeyframeIntegrator integrator(stream, options, shared_segmenter, result);
   std::optional<KeyframeWorker> worker;
   if (!slam_options.sequential) worker.emplace(integrator);
+  // After the worker's thread exists (it keeps this thread's priority); the frame reader,
+  // made below, starts at the lowered one.
+  if (!slam_options.sequential && !live) lower_this_thread_priority(options.background_nice);
   const auto stride = static_cast<std::uint64_t>(options.semantic_label_stride);
   std::map<std::size_t, cv::Mat> lost_labels;  // this thread's; the worker writes network_labels
   auto feed = [&](ReadFrame item) {

@@ -42,6 +42,9 @@ void PipelineOptions::validate() const {
     throw ConfigError(fmt::format("keyframe_max_person_fraction = {} must lie in [0, 1]", keyframe_max_person_fraction));
   }
   if (live && sequential) throw ConfigError("live and sequential exclude each other (live runs the cameras threaded)");
+  if (background_nice < 0 || background_nice > 19) {
+    throw ConfigError(fmt::format("background_nice = {} must lie in [0, 19]", background_nice));
+  }
   table.validate();
   reprojection.validate();
   evaluation.validate();
@@ -100,6 +103,7 @@ PipelineOptions read_pipeline_options(const std::filesystem::path& file) {
   read_key(root, "keyframe_max_person_fraction", o.keyframe_max_person_fraction, file, "");
   read_key(root, "sequential", o.sequential, file, "");
   read_key(root, "live", o.live, file, "");
+  read_key(root, "background_nice", o.background_nice, file, "");
   o.reprojection.point_spacing = o.semantic_map.voxel_grid.voxel_size;
   try {
     o.validate();
@@ -155,6 +159,7 @@ YAML::Node pipeline_options_to_yaml(const PipelineOptions& o) {
   root["keyframe_max_person_fraction"] = o.keyframe_max_person_fraction;
   root["sequential"] = o.sequential;
   root["live"] = o.live;
+  root["background_nice"] = o.background_nice;
   return root;
 }
 

@@ -54,6 +54,7 @@ void MappingOptions::validate() const {
   require(keyframe_redundancy > 0 && keyframe_redundancy <= 1, "mapping.keyframe_redundancy must be in (0, 1]");
   require(max_new_depth_landmarks >= 0, "mapping.max_new_depth_landmarks must be >= 0");
   require(max_ba_shift_m > 0 && max_ba_shift_deg > 0, "mapping.max_ba_shift_* must be > 0");
+  require(thread_nice >= 0 && thread_nice <= 19, "mapping.thread_nice must be in [0, 19]");
 }
 
 void LoopOptions::validate() const {
@@ -110,6 +111,7 @@ SlamOptions read_slam_options(const std::filesystem::path& path, const SlamOptio
   read_field(mapping, "max_new_depth_landmarks", o.mapping.max_new_depth_landmarks, path);
   read_field(mapping, "max_ba_shift_m", o.mapping.max_ba_shift_m, path);
   read_field(mapping, "max_ba_shift_deg", o.mapping.max_ba_shift_deg, path);
+  read_field(mapping, "thread_nice", o.mapping.thread_nice, path);
   read_field(loop, "enabled", o.loop.enabled, path);
   std::string vocabulary;
   read_field(loop, "vocabulary", vocabulary, path);
@@ -155,6 +157,7 @@ YAML::Node slam_options_to_yaml(const SlamOptions& o) {
   root["mapping"]["max_new_depth_landmarks"] = o.mapping.max_new_depth_landmarks;
   root["mapping"]["max_ba_shift_m"] = o.mapping.max_ba_shift_m;
   root["mapping"]["max_ba_shift_deg"] = o.mapping.max_ba_shift_deg;
+  root["mapping"]["thread_nice"] = o.mapping.thread_nice;
   root["loop"]["enabled"] = o.loop.enabled;
   root["loop"]["vocabulary"] = o.loop.vocabulary.string();
   root["loop"]["min_keyframes"] = o.loop.min_keyframes;

@@ -12,6 +12,7 @@
 
 #include "core/error.h"
 #include "core/percentile.h"
+#include "core/thread_priority.h"
 #include "slam/loop_closer.h"
 
 namespace orslam::slam {
@@ -120,7 +121,12 @@ System::System(const SlamOptions& options, const CameraIntrinsics& intrinsics)
   } else {
     spdlog::warn("no vocabulary at {}: no loop closing, relocalization by brute force", vocabulary.string());
   }
-  if (!options_.sequential) mapping_thread_ = std::thread([this] { mapping_loop(); });
+  if (!options_.sequential) {
+    mapping_thread_ = std::thread([this] {
+      lower_this_thread_priority(options_.mapping.thread_nice);
+      mapping_loop();
+    });
+  }
 }
 
 System::~System() { finish(); }
