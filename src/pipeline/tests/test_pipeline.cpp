@@ -308,6 +308,11 @@ TEST(PipelineOptions, YamlOverridesAndValidation) {
   EXPECT_THROW(read_pipeline_options(file), ConfigError);
   std::ofstream(file) << "live: true\nsequential: true\n";
   EXPECT_THROW(read_pipeline_options(file), ConfigError);
+  std::ofstream(file) << "background_nice: 5\nmapping:\n  thread_nice: 2\n";
+  EXPECT_EQ(read_pipeline_options(file).background_nice, 5);
+  EXPECT_EQ(read_pipeline_options(file).slam.mapping.thread_nice, 2);
+  std::ofstream(file) << "background_nice: 20\n";
+  EXPECT_THROW(read_pipeline_options(file), ConfigError);
   std::ofstream(file) << "fusion:\n  use_icp: maybe\n";
   EXPECT_THROW(read_pipeline_options(file), InputError);
 }
