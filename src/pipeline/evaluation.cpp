@@ -34,7 +34,8 @@ const Pose* pose_at(const Trajectory& trajectory, double t) {
 }  // namespace
 
 std::vector<FrameMasks> reproject_camera(const RigCameraStream& stream, const CameraResult& camera,
-                                         const recon::Points* fused_world, const PipelineOptions& options) {
+                                         const recon::Points* fused_world, const PipelineOptions& options,
+                                         const RigPose& rig_pose) {
   const CameraIntrinsics& intrinsics = stream.camera.intrinsics;
   const int width = intrinsics.camera.width, height = intrinsics.camera.height;
   recon::ReprojectionOptions ro = options.reprojection;
@@ -49,31 +50,42 @@ std::vector<FrameMasks> reproject_camera(const RigCameraStream& stream, const Ca
     m.slam = empty;
     m.fused = empty;
     const Pose* world_from_cam = pose_at(camera.trajectory, frame.timestamp);
-    if (world_from_cam) {
-      const auto start = std::chrono::steady_clock::now();
-      m.tracked = true;
-      cv::Mat depth;
+    std::optional<Pose> rig_world_from_cam;
+    if (!world_from_cam && fused_world && rig_pose) rig_world_from_cam = rig_pose(frame.timestamp);
+    const auto start = std::chrono::steady_clock::now();
+    cv::Mat depth;
+    if (world_from_cam || rig_world_from_cam) {
       try {
         depth = read_depth_image(frame.depth, width, height);
       } catch (const Error&) {
         depth.release();  // no occlusion test without depth
       }
-      const Pose cam_from_world = world_from_cam->inverse();
-      if (!camera.table.empty()) {
-        m.slam = recon::reproject(camera.table, intrinsics.camera, cam_from_world, ro, depth, intrinsics.depth_scale).mask;
-      }
+    }
+    const auto render = [&](const recon::Points& points, const Pose& world_from_this_cam) {
+      return recon::reproject(points, intrinsics.camera, world_from_this_cam.inverse(), ro, depth, intrinsics.depth_scale).mask;
+    };
+    if (world_from_cam) {
+      m.tracked = true;
+      if (!camera.table.empty()) m.slam = render(camera.table, *world_from_cam);
       if (!fused_world) {
         m.fused = m.slam;
       } else if (!fused_world->empty()) {
-        m.fused = recon::reproject(*fused_world, intrinsics.camera, cam_from_world, ro, depth, intrinsics.depth_scale).mask;
+        m.fused = render(*fused_world, *world_from_cam);
       }
       m.reproject_ms = ms_since(start);
-    } else if (const auto it = camera.network_labels.find(i); it != camera.network_labels.end()) {
-      // SLAM lost this frame: the pipeline handed on its refined network mask.
-      cv::Mat table = empty.clone();
-      table.setTo(kOrTable, refine_mask(it->second, options.segmenter.refinement) == kOrTable);
-      m.slam = table;
-      m.fused = table;
+    } else {
+      // SLAM lost this frame: the pipeline handed on its refined network mask, and the
+      // fused cloud where the rest of the rig places the camera.
+      if (const auto it = camera.network_labels.find(i); it != camera.network_labels.end()) {
+        cv::Mat table = empty.clone();
+        table.setTo(kOrTable, refine_mask(it->second, options.segmenter.refinement) == kOrTable);
+        m.slam = table;
+        m.fused = table;
+      }
+      if (rig_world_from_cam) {
+        m.fused = render(*fused_world, *rig_world_from_cam);
+        m.fused_by_rig = true;
+      }
     }
     out.push_back(std::move(m));
   }

@@ -4,6 +4,7 @@
 // evaluated frames that were no keyframes, DICE against the sequence's labels, and the
 // true table surface from the rig's ground truth.
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -22,15 +23,22 @@ struct FrameMasks {
   std::size_t frame_index = 0;
   double timestamp = 0.0;
   bool tracked = false;  // false: no SLAM pose; both masks are the refined network mask (empty without one)
+  bool fused_by_rig = false;  // not tracked, but the fused mask is the fused cloud seen from the rig's pose
   cv::Mat slam, fused;   // CV_8UC1, kOrTable where the cloud is visible
   double reproject_ms = 0.0;
 };
 
+// The camera's pose in its SLAM world at a time, from the rest of the rig (empty: none).
+using RigPose = std::function<std::optional<Pose>(double timestamp)>;
+
 // Every options.evaluation.dice_stride-th frame. fused_world: the fused cloud in the
 // camera's SLAM world; null when the fusion could not place the camera (no calibration
-// or kinematics for it), whose fused masks are then its SLAM masks.
+// or kinematics for it), whose fused masks are then its SLAM masks. A frame SLAM lost
+// gets its fused mask from rig_pose when that has one (world_from_camera_by_rig), its
+// SLAM mask from the network.
 std::vector<FrameMasks> reproject_camera(const RigCameraStream& stream, const CameraResult& camera,
-                                         const recon::Points* fused_world, const PipelineOptions& options);
+                                         const recon::Points* fused_world, const PipelineOptions& options,
+                                         const RigPose& rig_pose = {});
 
 struct CameraDice {
   std::optional<DiceSummary> network, slam, fused;  // nullopt without ground-truth labels

@@ -183,4 +183,32 @@ FusedMap run_fusion(const RigSequence& sequence, const RigExtrinsics& calibratio
   return map;
 }
 
+std::optional<Pose> world_from_camera_by_rig(const RigSequence& sequence, const RigExtrinsics& calibration,
+                                             const std::vector<CameraResult>& cameras, const FusedMap& fused,
+                                             std::size_t c, double t) {
+  if (!fused.global_from_world[c]) return std::nullopt;
+  const RigCamera& camera = sequence.config.camera(cameras[c].name);
+  const std::optional<Pose> cam_from_mount = camera_on_mount(calibration, sequence.config.cameras, camera);
+  if (!cam_from_mount) return std::nullopt;
+  Pose op_from_base = Pose::Identity();
+  if (camera.mount == Mount::op) {
+    try {
+      op_from_base = fusion::op_from_base_at(sequence.kinematics, t);
+    } catch (const DegenerateInputError&) {
+      return std::nullopt;
+    }
+  }
+  const Pose base_from_cam = fusion::base_from_camera(camera.mount, *cam_from_mount, op_from_base);
+  for (std::size_t d = 0; d < cameras.size(); ++d) {
+    if (d == c || !fused.global_from_world[d]) continue;
+    const RigCamera& other = sequence.config.camera(cameras[d].name);
+    const std::optional<Pose> base_from_world_d = base_from_world_at(
+        other.mount, camera_on_mount(calibration, sequence.config.cameras, other), sequence.kinematics, cameras[d].trajectory, t);
+    if (!base_from_world_d) continue;
+    const Pose global_from_cam = *fused.global_from_world[d] * base_from_world_d->inverse() * base_from_cam;
+    return fused.global_from_world[c]->inverse() * global_from_cam;
+  }
+  return std::nullopt;
+}
+
 }  // namespace orslam::pipeline

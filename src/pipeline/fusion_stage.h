@@ -44,4 +44,13 @@ std::optional<Pose> base_from_world_at(Mount mount, const std::optional<Pose>& c
 FusedMap run_fusion(const RigSequence& sequence, const RigExtrinsics& calibration,
                     const std::vector<CameraResult>& cameras, const PipelineOptions& options);
 
+// Camera c's pose in its own SLAM world at time t from another camera of the rig that
+// has a pose near t: that camera's pose, both mounts' calibration and the kinematics at
+// t place c in the fused frame, and fused.global_from_world[c] brings it into c's world.
+// For the frames c's own tracking lost. nullopt when c or every other camera has no
+// place in the fused frame or no pose near t.
+std::optional<Pose> world_from_camera_by_rig(const RigSequence& sequence, const RigExtrinsics& calibration,
+                                             const std::vector<CameraResult>& cameras, const FusedMap& fused,
+                                             std::size_t c, double t);
+
 }  // namespace orslam::pipeline

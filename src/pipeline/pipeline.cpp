@@ -178,7 +178,8 @@ json run_logged(const RunRequest& request, PipelineOptions options, RunLog& log,
     auto work = [&](std::size_t c) {
       std::optional<recon::Points> fused_world;
       if (fused.global_from_world[c]) fused_world = recon::transform_points(fused.global_from_world[c]->inverse(), fused.fusion.points);
-      masks[c] = reproject_camera(sequence.streams[c], cameras[c], fused_world ? &*fused_world : nullptr, options);
+      const RigPose rig_pose = [&, c](double t) { return world_from_camera_by_rig(sequence, calibration, cameras, fused, c, t); };
+      masks[c] = reproject_camera(sequence.streams[c], cameras[c], fused_world ? &*fused_world : nullptr, options, rig_pose);
     };
     if (options.sequential) {
       for (std::size_t c = 0; c < cameras.size(); ++c) work(c);
@@ -229,6 +230,8 @@ json run_logged(const RunRequest& request, PipelineOptions options, RunLog& log,
         log.warn(fmt::format("{}: no ATE/RPE ({})", cam.name, e.what()));
       }
     }
+    // Evaluated frames SLAM lost whose fused mask came from the rest of the rig.
+    j["lost_frames_fused_by_rig"] = std::count_if(masks[c].begin(), masks[c].end(), [](const FrameMasks& m) { return m.fused_by_rig; });
     const CameraDice dice = evaluate_camera_masks(stream, cam, masks[c], *segmenters[c], dir);
     if (dice.network) {
       j["dice"] = {{"network", dice_to_json(*dice.network)}, {"slam", dice_to_json(*dice.slam)},

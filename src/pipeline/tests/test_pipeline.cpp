@@ -11,6 +11,8 @@
 #include "core/error.h"
 #include "core/testing/process_scratch.h"
 #include "core/text_parse.h"
+#include "eval/dice.h"
+#include "io/images.h"
 #include "io/ply.h"
 #include "io/rig.h"
 #include "pipeline/pipeline.h"
@@ -238,6 +240,50 @@ TEST(Pipeline, ASecondCameraOnAMountIsFusedWithItsOwnPose) {
   }
   EXPECT_EQ(m["calibration"]["cameras"]["base2"]["source"], "ground truth");
   EXPECT_GT(m["accuracy"]["fused_within_tolerance"].get<double>(), 0.9);
+}
+
+// The OP camera's images of frames 25-34 are unreadable, so its SLAM has no pose for
+// them: their fused masks show the fused cloud from where the BASE camera, the
+// calibration and the kinematics place the OP camera, on the true table.
+TEST(Pipeline, FramesOneCameraLostAreFusedFromTheRestOfTheRig) {
+  const std::filesystem::path rig = scratch() / "lost_frames_seq";
+  const std::filesystem::path op = rig / "cameras" / "op";
+  if (!std::filesystem::exists(rig)) {
+    std::filesystem::create_directories(op / "rgb");
+    for (const char* file : {"rig.yaml", "kinematics.txt", "base_groundtruth.txt"}) {
+      std::filesystem::create_symlink(sequence() / file, rig / file);
+    }
+    std::filesystem::create_directory_symlink(sequence() / "cameras" / "base", rig / "cameras" / "base");
+    for (const auto& entry : std::filesystem::directory_iterator(sequence() / "cameras" / "op")) {
+      if (entry.path().filename() == "rgb") continue;
+      std::filesystem::create_symlink(entry.path(), op / entry.path().filename());
+    }
+    const RigCameraStream original = open_rig_sequence(sequence()).stream("op");
+    for (std::size_t i = 0; i < original.frames.size(); ++i) {
+      const std::filesystem::path image = op / "rgb" / original.frames[i].rgb.filename();
+      if (i >= 25 && i < 35) {
+        std::ofstream(image) << "not a PNG";
+      } else {
+        std::filesystem::create_symlink(original.frames[i].rgb, image);
+      }
+    }
+  }
+  RunRequest request = sequential_request("run_lost_frames");
+  request.rig = rig;
+  const nlohmann::json m = run_pipeline(request);
+  EXPECT_LE(m["cameras"]["op"]["tracked"].get<int>(), 50);
+  EXPECT_GE(m["cameras"]["op"]["lost_frames_fused_by_rig"].get<int>(), 2);  // frames 25 and 30 are evaluated
+  EXPECT_EQ(m["cameras"]["base"]["lost_frames_fused_by_rig"].get<int>(), 0);
+  const RigCameraStream lost = open_rig_sequence(rig).stream("op");
+  for (const std::size_t i : {std::size_t{25}, std::size_t{30}}) {
+    SCOPED_TRACE(i);
+    const std::string name = lost.frames[i].labels.filename().string();
+    const cv::Mat fused = read_label_image(request.out / "op" / "masks" / "fused" / name);
+    const cv::Mat truth = read_label_image(lost.frames[i].labels);
+    const std::optional<double> dice = dice_coefficient(fused, truth, kOrTable);
+    ASSERT_TRUE(dice);
+    EXPECT_GT(*dice, 0.9);
+  }
 }
 
 // A label folder that lacks some frames (the labels segmenter): those frames get no

@@ -1,0 +1,95 @@
+#include <gtest/gtest.h>
+
+#include "geometry/se3.h"
+#include "pipeline/fusion_stage.h"
+
+namespace orslam::pipeline {
+namespace {
+
+Pose pose(double rx, double ry, double rz, double x, double y, double z) {
+  return make_pose(so3_exp(Eigen::Vector3d(rx, ry, rz)), Eigen::Vector3d(x, y, z));
+}
+
+// The robot base drives through the room and the OP link swings; every camera's SLAM
+// world is an arbitrary frame of the room. A camera's pose found through another
+// camera, the calibration and the kinematics equals its true pose in its own world.
+class RigPoseTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    sequence.config.cameras = {{"base", {}, Mount::base}, {"op", {}, Mount::op}, {"base2", {}, Mount::base}};
+    calibration.Y_cam_base_from_base = pose(0.1, -0.2, 0.3, 0.2, 0.0, 1.2);
+    calibration.X_cam_op_from_op = pose(-0.3, 0.1, 0.2, 0.0, 0.05, 0.1);
+    calibration.cam_from_mount["base2"] = pose(0.2, 0.2, -0.1, -0.3, 0.1, 1.0);
+    for (int i = 0; i <= 100; ++i) {
+      const double t = 0.02 * i;
+      sequence.kinematics.push_back({t, op_from_base(t)});
+    }
+    cameras.resize(3);
+    for (std::size_t c = 0; c < 3; ++c) {
+      cameras[c].name = sequence.config.cameras[c].name;
+      for (int i = 0; i <= 60; ++i) {
+        const double t = 0.01 + 0.03 * i;
+        cameras[c].trajectory.push_back({t, true_world_from_cam(c, t)});
+      }
+    }
+    fused.timestamp = 1.8;
+    for (std::size_t c = 0; c < 3; ++c) {
+      fused.global_from_world.push_back(base_from_room(fused.timestamp) * world_from_room[c].inverse());
+    }
+  }
+  static Pose base_from_room(double t) { return pose(0.0, 0.0, 0.2 * t, -0.3 * t, 0.1 * t * t, 0.0); }
+  static Pose op_from_base(double t) { return pose(0.3 * t, -0.2 * t, 0.1, 0.5 - 0.1 * t, 0.2, 0.9 + 0.05 * t); }
+  Pose cam_from_room(std::size_t c, double t) const {
+    const Pose base = base_from_room(t);
+    if (c == 0) return *calibration.Y_cam_base_from_base * base;
+    if (c == 1) return *calibration.X_cam_op_from_op * op_from_base(t) * base;
+    return calibration.cam_from_mount.at("base2") * base;
+  }
+  Pose true_world_from_cam(std::size_t c, double t) const { return world_from_room[c] * cam_from_room(c, t).inverse(); }
+
+  RigSequence sequence;
+  RigExtrinsics calibration;
+  std::vector<CameraResult> cameras;
+  FusedMap fused;
+  const Pose world_from_room[3] = {pose(0.5, 0.1, 0.0, 1.0, 2.0, 0.0), pose(-0.2, 0.4, 1.0, 0.0, -1.0, 0.5),
+                                   pose(0.0, 0.0, -0.7, 3.0, 0.0, 0.2)};
+};
+
+void expect_same_pose(const Pose& a, const Pose& b) {
+  EXPECT_LT((a.translation() - b.translation()).norm(), 1e-6);
+  EXPECT_LT(rotation_angle(a.rotation() * b.rotation().transpose()), 1e-6);
+}
+
+TEST_F(RigPoseTest, ALostCameraTakesItsPoseFromAnotherCamera) {
+  // Frame times between the others' poses (interpolated) and on one of them.
+  for (const double t : {0.5, 1.003, 1.31}) {
+    for (std::size_t c = 0; c < 3; ++c) {
+      const std::optional<Pose> found = world_from_camera_by_rig(sequence, calibration, cameras, fused, c, t);
+      ASSERT_TRUE(found) << "camera " << c << " at " << t;
+      // Poses interpolated on the other camera's trajectory: exact up to its curvature.
+      EXPECT_LT((found->translation() - true_world_from_cam(c, t).translation()).norm(), 2e-4) << c << " " << t;
+    }
+  }
+  // On a frame of the other camera (no interpolation) the pose is exact.
+  cameras[0].trajectory = {{1.0, true_world_from_cam(0, 1.0)}};
+  cameras[2].trajectory.clear();
+  expect_same_pose(*world_from_camera_by_rig(sequence, calibration, cameras, fused, 1, 1.0), true_world_from_cam(1, 1.0));
+}
+
+TEST_F(RigPoseTest, NoPoseWithoutAnotherPlacedCameraOrKinematics) {
+  FusedMap unplaced = fused;
+  unplaced.global_from_world[0] = std::nullopt;
+  unplaced.global_from_world[2] = std::nullopt;
+  EXPECT_FALSE(world_from_camera_by_rig(sequence, calibration, cameras, unplaced, 1, 1.0));  // the others have no place
+  EXPECT_FALSE(world_from_camera_by_rig(sequence, calibration, cameras, unplaced, 0, 1.0));  // nor has camera 0
+  EXPECT_TRUE(world_from_camera_by_rig(sequence, calibration, cameras, fused, 1, 1.0));
+  EXPECT_FALSE(world_from_camera_by_rig(sequence, calibration, cameras, fused, 1, 2.5));  // beyond the kinematics
+  cameras[0].trajectory.clear();
+  cameras[1].trajectory.clear();
+  EXPECT_FALSE(world_from_camera_by_rig(sequence, calibration, cameras, fused, 2, 1.0));  // nobody tracked
+  calibration.cam_from_mount.clear();
+  EXPECT_FALSE(world_from_camera_by_rig(sequence, calibration, cameras, fused, 2, 1.0));  // base2 has no place on its mount
+}
+
+}  // namespace
+}  // namespace orslam::pipeline
