@@ -22,8 +22,8 @@ namespace orslam::pipeline {
 struct FrameMasks {
   std::size_t frame_index = 0;
   double timestamp = 0.0;
-  bool tracked = false;  // false: no SLAM pose; both masks are the refined network mask (empty without one)
-  bool fused_by_rig = false;  // not tracked, but the fused mask is the fused cloud seen from the rig's pose
+  bool tracked = false;  // false: no SLAM pose; both masks are the refined network mask (empty without one),
+  bool fused_by_rig = false;  // or the fused one is the fused cloud seen from the rig's pose
   cv::Mat slam, fused;   // CV_8UC1, kOrTable where the cloud is visible
   double reproject_ms = 0.0;
 };
