@@ -231,7 +231,12 @@ json run_logged(const RunRequest& request, PipelineOptions options, RunLog& log,
       }
     }
     // Evaluated frames SLAM lost whose fused mask came from the rest of the rig.
-    j["lost_frames_fused_by_rig"] = std::count_if(masks[c].begin(), masks[c].end(), [](const FrameMasks& m) { return m.fused_by_rig; });
+    const auto fused_by_rig = std::count_if(masks[c].begin(), masks[c].end(), [](const FrameMasks& m) { return m.fused_by_rig; });
+    j["lost_frames_fused_by_rig"] = fused_by_rig;
+    if (fused_by_rig > 0) {
+      log.info(fmt::format("{}: {} evaluated frames its SLAM lost show the fused cloud from where the rig places the camera",
+                           cam.name, fused_by_rig));
+    }
     const CameraDice dice = evaluate_camera_masks(stream, cam, masks[c], *segmenters[c], dir);
     if (dice.network) {
       j["dice"] = {{"network", dice_to_json(*dice.network)}, {"slam", dice_to_json(*dice.slam)},

@@ -274,6 +274,7 @@ TEST(Pipeline, FramesOneCameraLostAreFusedFromTheRestOfTheRig) {
   EXPECT_LE(m["cameras"]["op"]["tracked"].get<int>(), 50);
   EXPECT_GE(m["cameras"]["op"]["lost_frames_fused_by_rig"].get<int>(), 2);  // frames 25 and 30 are evaluated
   EXPECT_EQ(m["cameras"]["base"]["lost_frames_fused_by_rig"].get<int>(), 0);
+  EXPECT_NE(read_text_file(request.out / "run.log").find("evaluated frames its SLAM lost show the fused cloud"), std::string::npos);
   const RigCameraStream lost = open_rig_sequence(rig).stream("op");
   for (const std::size_t i : {std::size_t{25}, std::size_t{30}}) {
     SCOPED_TRACE(i);
