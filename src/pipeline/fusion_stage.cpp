@@ -36,6 +36,17 @@ const KeyframeStep* step_at(const CameraResult& camera, double t) {
   return step;
 }
 
+// T_kin(t) for a camera on the OP link (identity on the base: rig_frames.h ignores it);
+// nullopt when t lies outside the kinematics.
+std::optional<Pose> op_from_base_for(Mount mount, const Trajectory& kinematics, double t) {
+  if (mount == Mount::base) return Pose::Identity();
+  try {
+    return fusion::op_from_base_at(kinematics, t);
+  } catch (const DegenerateInputError&) {
+    return std::nullopt;
+  }
+}
+
 }  // namespace
 
 std::optional<Pose> base_from_world_at(Mount mount, const std::optional<Pose>& cam_from_mount,
@@ -43,15 +54,9 @@ std::optional<Pose> base_from_world_at(Mount mount, const std::optional<Pose>& c
   if (!cam_from_mount) return std::nullopt;
   Pose world_from_cam;
   if (!interpolate_pose(trajectory, t, world_from_cam, kMaxPoseGap)) return std::nullopt;
-  Pose op_from_base = Pose::Identity();
-  if (mount == Mount::op) {
-    try {
-      op_from_base = fusion::op_from_base_at(kinematics, t);
-    } catch (const DegenerateInputError&) {
-      return std::nullopt;
-    }
-  }
-  return fusion::base_from_world(mount, *cam_from_mount, op_from_base, world_from_cam);
+  const std::optional<Pose> op_from_base = op_from_base_for(mount, kinematics, t);
+  if (!op_from_base) return std::nullopt;
+  return fusion::base_from_world(mount, *cam_from_mount, *op_from_base, world_from_cam);
 }
 
 FusedMap run_fusion(const RigSequence& sequence, const RigExtrinsics& calibration,
@@ -190,15 +195,9 @@ std::optional<Pose> world_from_camera_by_rig(const RigSequence& sequence, const 
   const RigCamera& camera = sequence.config.camera(cameras[c].name);
   const std::optional<Pose> cam_from_mount = camera_on_mount(calibration, sequence.config.cameras, camera);
   if (!cam_from_mount) return std::nullopt;
-  Pose op_from_base = Pose::Identity();
-  if (camera.mount == Mount::op) {
-    try {
-      op_from_base = fusion::op_from_base_at(sequence.kinematics, t);
-    } catch (const DegenerateInputError&) {
-      return std::nullopt;
-    }
-  }
-  const Pose base_from_cam = fusion::base_from_camera(camera.mount, *cam_from_mount, op_from_base);
+  const std::optional<Pose> op_from_base = op_from_base_for(camera.mount, sequence.kinematics, t);
+  if (!op_from_base) return std::nullopt;
+  const Pose base_from_cam = fusion::base_from_camera(camera.mount, *cam_from_mount, *op_from_base);
   for (std::size_t d = 0; d < cameras.size(); ++d) {
     if (d == c || !fused.global_from_world[d]) continue;
     const RigCamera& other = sequence.config.camera(cameras[d].name);
