@@ -1,5 +1,7 @@
 #include "recon/depth_points.h"
 
+#include <algorithm>
+
 #include <fmt/format.h>
 
 #include "core/error.h"
@@ -29,6 +31,14 @@ DepthBackProjector::DepthBackProjector(const PinholeCamera& camera, double depth
 
 Points DepthBackProjector::back_project(const cv::Mat& depth, const cv::Mat& mask,
                                         const BackProjectionOptions& options) const {
+  Points points;
+  points.reserve(static_cast<std::size_t>(depth.total()) / static_cast<std::size_t>(std::max(1, options.pixel_stride * options.pixel_stride)) / 4);
+  back_project(depth, mask, options, points);
+  return points;
+}
+
+void DepthBackProjector::back_project(const cv::Mat& depth, const cv::Mat& mask, const BackProjectionOptions& options,
+                                      Points& points) const {
   options.validate();
   if (depth.cols != camera_.width || depth.rows != camera_.height || (depth.type() != CV_16UC1 && depth.type() != CV_32FC1)) {
     throw DegenerateInputError(fmt::format("depth image {}x{} type {}: expected {}x{} CV_16UC1 or CV_32FC1", depth.cols,
@@ -40,8 +50,7 @@ Points DepthBackProjector::back_project(const cv::Mat& depth, const cv::Mat& mas
   }
   const DepthInMetres metres_at(depth, depth_scale_);
   const auto min_depth = static_cast<float>(options.min_depth), max_depth = static_cast<float>(options.max_depth);
-  Points points;
-  points.reserve(static_cast<std::size_t>(depth.total()) / static_cast<std::size_t>(options.pixel_stride * options.pixel_stride) / 4);
+  points.clear();
   for (int v = 0; v < depth.rows; v += options.pixel_stride) {
     const std::uint8_t* mask_row = mask.empty() ? nullptr : mask.ptr<std::uint8_t>(v);
     const Eigen::Vector2f* ray_row = rays_.data() + static_cast<std::size_t>(v) * static_cast<std::size_t>(depth.cols);
@@ -52,7 +61,6 @@ Points DepthBackProjector::back_project(const cv::Mat& depth, const cv::Mat& mas
       points.emplace_back(ray_row[u].x() * z, ray_row[u].y() * z, z);
     }
   }
-  return points;
 }
 
 }  // namespace orslam::recon

@@ -43,6 +43,9 @@ class DepthBackProjector {
   // and the depth is valid. depth: CV_16UC1 (scaled) or CV_32FC1 (metres), camera size.
   // Throws DegenerateInputError on a size or type mismatch.
   Points back_project(const cv::Mat& depth, const cv::Mat& mask, const BackProjectionOptions& options = {}) const;
+  // The same into `points` (replaced), whose memory is reused: a caller that keeps it
+  // between frames touches no fresh pages (a page fault costs ~9 us on a VM).
+  void back_project(const cv::Mat& depth, const cv::Mat& mask, const BackProjectionOptions& options, Points& points) const;
 
   const PinholeCamera& camera() const { return camera_; }
   double depth_scale() const { return depth_scale_; }

@@ -17,6 +17,15 @@ Points transform_points(const Pose& a_from_b, const Points& points_b);
 // Rotates normals with the rotation part of a_from_b.
 Normals transform_normals(const Pose& a_from_b, const Normals& normals_b);
 
+// to = from, reusing to's memory: when from outgrows it, to grows by half again rather
+// than to from's exact size. A map's copies grow a little every keyframe, and a fresh
+// allocation each time means fresh pages (~9 us each to fault in on a VM).
+template <typename T>
+void copy_reusing(std::vector<T>& to, const std::vector<T>& from) {
+  if (to.capacity() < from.size()) to.reserve(from.size() + from.size() / 2);
+  to.assign(from.begin(), from.end());
+}
+
 // Keeps the entries whose flag is non-zero (flags.size() == values.size()).
 template <typename T>
 std::vector<T> select(const std::vector<T>& values, const std::vector<std::uint8_t>& flags) {

@@ -58,7 +58,7 @@ void SemanticMapOptions::validate() const {
 }
 
 SemanticMap::SemanticMap(const PinholeCamera& camera, double depth_scale, const SemanticMapOptions& options)
-    : options_(options), projector_(camera, depth_scale), map_(options.voxel_grid) {
+    : options_(options), projector_(camera, depth_scale), frame_(options.voxel_grid), map_(options.voxel_grid) {
   options_.validate();
 }
 
@@ -81,8 +81,9 @@ void SemanticMap::clear() {
   keyframes_integrated_ = 0;
 }
 
-std::vector<std::uint8_t> SemanticMap::dirty_voxels(const Points& merged, std::size_t old_size) {
-  std::vector<std::uint8_t> dirty(merged.size(), 0);
+const std::vector<std::uint8_t>& SemanticMap::dirty_voxels(const Points& merged, std::size_t old_size) {
+  std::vector<std::uint8_t>& dirty = dirty_;
+  dirty.assign(merged.size(), 0);
   for (std::size_t j = old_size; j < merged.size(); ++j) dirty[j] = 1;
   if (!options_.incremental_outlier_removal || change_radius_ <= 0.0f) {
     std::fill(dirty.begin(), dirty.end(), 1);
@@ -138,7 +139,8 @@ std::vector<std::uint8_t> SemanticMap::dirty_voxels(const Points& merged, std::s
   };
   std::vector<Block> blocks;
   VoxelIndex block_index(merged.size() / 8 + 16), wide_block_index(merged.size() / 64 + 16);
-  std::vector<std::uint32_t> block_of(old_size, VoxelIndex::kNone);
+  std::vector<std::uint32_t>& block_of = block_of_;
+  block_of.assign(old_size, VoxelIndex::kNone);
   for (std::size_t j = 0; j < old_size; ++j) {
     if (reach_distance_[j] > 2.0f * change_radius_ || refresh_turn(merged[j])) {
       dirty[j] = 1;
@@ -199,23 +201,23 @@ std::vector<std::uint8_t> SemanticMap::dirty_voxels(const Points& merged, std::s
 KeyframeUpdate SemanticMap::integrate(const cv::Mat& depth, const cv::Mat& mask, const Pose& world_from_cam) {
   const auto start = Clock::now();
   KeyframeUpdate update;
-  const Points points_cam = projector_.back_project(depth, mask, options_.back_projection);
-  update.frame_points = points_cam.size();
+  projector_.back_project(depth, mask, options_.back_projection, frame_points_);
+  update.frame_points = frame_points_.size();
   // Pre-voxelization in the camera frame: one weighted point per voxel enters the map.
-  VoxelAccumulator frame(options_.voxel_grid);
-  frame.add(points_cam);
+  frame_.clear();
+  frame_.add(frame_points_);
   update.back_project_ms = ms_since(start);
-  return integrate_voxels(frame, world_from_cam, update, depth, mask);
+  return integrate_voxels(world_from_cam, update, depth, mask);
 }
 
 KeyframeUpdate SemanticMap::integrate_points(const Points& points_world, const Pose& world_from_cam) {
   const auto start = Clock::now();
   KeyframeUpdate update;
   update.frame_points = points_world.size();
-  VoxelAccumulator frame(options_.voxel_grid);
-  frame.add(transform_points(world_from_cam.inverse(), points_world));
+  frame_.clear();
+  frame_.add(transform_points(world_from_cam.inverse(), points_world));
   update.back_project_ms = ms_since(start);
-  return integrate_voxels(frame, world_from_cam, update, cv::Mat(), cv::Mat());
+  return integrate_voxels(world_from_cam, update, cv::Mat(), cv::Mat());
 }
 
 Points SemanticMap::table_points() const {
@@ -248,8 +250,9 @@ std::size_t SemanticMap::keep_voxels(const std::vector<std::uint8_t>& keep) {
   return removed;
 }
 
-KeyframeUpdate SemanticMap::integrate_voxels(const VoxelAccumulator& frame, const Pose& world_from_cam,
-                                             KeyframeUpdate update, const cv::Mat& depth, const cv::Mat& mask) {
+KeyframeUpdate SemanticMap::integrate_voxels(const Pose& world_from_cam, KeyframeUpdate update, const cv::Mat& depth,
+                                             const cv::Mat& mask) {
+  const VoxelAccumulator& frame = frame_;
   const auto start = Clock::now();
   update.frame_voxels = frame.size();
   update.world_from_cam_refined = world_from_cam;
@@ -292,7 +295,7 @@ KeyframeUpdate SemanticMap::integrate_voxels(const VoxelAccumulator& frame, cons
   // removal's sparse points now and the ICP later. Its build (sequential, ~6 ms) runs
   // as a task beside the outlier removal's parallel work.
   tree_.reset();
-  icp_target_ = map_.centroids();
+  map_.centroids(icp_target_);
   const Points& merged = icp_target_;
   tbb::task_group tree_build;
   tree_build.run([&] { tree_ = std::make_unique<KdTree>(icp_target_); });
@@ -306,7 +309,7 @@ KeyframeUpdate SemanticMap::integrate_voxels(const VoxelAccumulator& frame, cons
   // Statistical outlier removal, recomputed where neighbourhoods changed; the same
   // neighbourhoods give the normals.
   const auto outlier_start = Clock::now();
-  const std::vector<std::uint8_t> dirty = dirty_voxels(merged, old_size);
+  const std::vector<std::uint8_t>& dirty = dirty_voxels(merged, old_size);
   mean_distance_.resize(merged.size(), 0.0f);
   reach_distance_.resize(merged.size(), 0.0f);
   reference_.resize(merged.size());
@@ -331,11 +334,11 @@ KeyframeUpdate SemanticMap::integrate_voxels(const VoxelAccumulator& frame, cons
       },
       &dirty, built_tree, typical_reach_);
   tree_build.wait();
-  icp_target_normals_ = normals_;
+  copy_reusing(icp_target_normals_, normals_);
   for (std::uint8_t d : dirty) update.outlier_recomputed += d;
   const OutlierRemovalResult outliers = classify_outliers(mean_distance_, options_.outlier_removal.std_ratio);
   outlier_threshold_ = static_cast<float>(outliers.threshold);
-  points_ = merged;
+  copy_reusing(points_, merged);
   update.outliers_removed = keep_voxels(outliers.inlier);
   // R: the 95th percentile of the (k+1)-th distances; reaches beyond 2R are recomputed every time.
   if (!reach_distance_.empty()) {

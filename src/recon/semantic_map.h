@@ -97,19 +97,24 @@ class SemanticMap {
 
  private:
   // depth, mask: the keyframe's view for the label evidence (empty: no votes).
-  KeyframeUpdate integrate_voxels(const VoxelAccumulator& frame, const Pose& world_from_cam, KeyframeUpdate update,
-                                  const cv::Mat& depth, const cv::Mat& mask);
+  // frame_: the keyframe's voxels, in the camera frame.
+  KeyframeUpdate integrate_voxels(const Pose& world_from_cam, KeyframeUpdate update, const cv::Mat& depth, const cv::Mat& mask);
   // Adds the keyframe's votes and removes the voxels they contradict.
   std::size_t remove_contradicted(const cv::Mat& depth, const cv::Mat& mask, const Pose& world_from_cam);
   // Keeps the voxels flagged non-zero in every per-voxel array (aligned with map_);
   // the removed ones go to changes_. Returns how many were removed.
   std::size_t keep_voxels(const std::vector<std::uint8_t>& keep);
 
-  // Marks the voxels whose neighbourhood may have changed (see the header comment).
-  std::vector<std::uint8_t> dirty_voxels(const Points& merged, std::size_t old_size);
+  // Marks the voxels whose neighbourhood may have changed (see the header comment), in dirty_.
+  const std::vector<std::uint8_t>& dirty_voxels(const Points& merged, std::size_t old_size);
 
   SemanticMapOptions options_;
   DepthBackProjector projector_;
+  // The keyframe's back-projected points and their voxels: kept between keyframes so
+  // their memory is reused (fresh pages cost ~9 us each to fault in on a VM, several ms
+  // per keyframe).
+  Points frame_points_;
+  VoxelAccumulator frame_;
   VoxelAccumulator map_;
   Points points_;
   Normals normals_;
@@ -124,6 +129,9 @@ class SemanticMap {
   std::vector<float> drift_;  // bound on the change of d_i by creations and removals since it was computed
   std::vector<LabelVotes> votes_;
   Points changes_;           // removed voxels, to be spread at the next keyframe
+  // dirty_voxels' flags and each voxel's block of changes, kept for their memory.
+  std::vector<std::uint8_t> dirty_;
+  std::vector<std::uint32_t> block_of_;
   float change_radius_ = 0.0f;  // R: coarse cell of the change grid, >= most k-th distances
   float typical_reach_ = 0.0f;  // median (k+1)-th distance at the last keyframe: sizes the kNN grid
   float outlier_threshold_ = 0.0f;  // the last keyframe's mean + 3 sigma

@@ -49,9 +49,14 @@ void VoxelAccumulator::add(const Points& points) {
 }
 
 Points VoxelAccumulator::centroids() const {
-  Points result(sums_.size());
-  for (std::size_t i = 0; i < sums_.size(); ++i) result[i] = centroid(i);
+  Points result;
+  centroids(result);
   return result;
+}
+
+void VoxelAccumulator::centroids(Points& out) const {
+  out.resize(sums_.size());
+  for (std::size_t i = 0; i < sums_.size(); ++i) out[i] = centroid(i);
 }
 
 void VoxelAccumulator::keep(const std::vector<std::uint8_t>& flags) {

@@ -33,10 +33,11 @@ class VoxelAccumulator {
   Eigen::Vector3f centroid(std::size_t voxel) const { return (sums_[voxel] / weights_[voxel]).cast<float>(); }
   double weight(std::size_t voxel) const { return weights_[voxel]; }
   Points centroids() const;
+  void centroids(Points& out) const;  // into out (replaced), reusing its memory
 
   // Keeps the voxels whose flag is non-zero (flags.size() == size()), in order.
   void keep(const std::vector<std::uint8_t>& flags);
-  void clear();
+  void clear();  // keeps the memory: an accumulator reused per frame touches no fresh pages
   const VoxelGridOptions& options() const { return options_; }
 
  private:
