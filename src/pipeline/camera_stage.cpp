@@ -273,7 +273,7 @@ CameraResult run_camera(const RigCameraStream& stream, const PipelineOptions& op
   // made it (threaded: on a worker thread, so tracking does not wait for it).
   slam::SlamOptions slam_options = options.slam;
   if (options.sequential) slam_options.sequential = true;
-  slam_options.mapping.thread_nice = std::max(slam_options.mapping.thread_nice, options.background_nice);
+  slam_options.mapping.thread_priority = lower_of(slam_options.mapping.thread_priority, options.background_priority);
   auto slam_start = std::chrono::steady_clock::now();
   slam::System system(slam_options, intrinsics);
   SharedSegmenter shared_segmenter(segmenter);
@@ -282,7 +282,7 @@ CameraResult run_camera(const RigCameraStream& stream, const PipelineOptions& op
   if (!slam_options.sequential) worker.emplace(integrator);
   // After the worker's thread exists (it keeps this thread's priority); the frame reader,
   // made below, starts at the lowered one.
-  if (!slam_options.sequential && !live) lower_this_thread_priority(options.background_nice);
+  if (!slam_options.sequential && !live) lower_this_thread_priority(options.background_priority);
   const auto stride = static_cast<std::uint64_t>(options.semantic_label_stride);
   std::map<std::size_t, cv::Mat> lost_labels;  // this thread's; the worker writes network_labels
   auto feed = [&](ReadFrame item) {

@@ -42,8 +42,8 @@ void PipelineOptions::validate() const {
     throw ConfigError(fmt::format("keyframe_max_person_fraction = {} must lie in [0, 1]", keyframe_max_person_fraction));
   }
   if (live && sequential) throw ConfigError("live and sequential exclude each other (live runs the cameras threaded)");
-  if (background_nice < 0 || background_nice > 19) {
-    throw ConfigError(fmt::format("background_nice = {} must lie in [0, 19]", background_nice));
+  if (!background_priority.idle && (background_priority.nice < 0 || background_priority.nice > 19)) {
+    throw ConfigError(fmt::format("background_priority = {} must be idle or lie in [0, 19]", background_priority.nice));
   }
   table.validate();
   reprojection.validate();
@@ -103,7 +103,15 @@ PipelineOptions read_pipeline_options(const std::filesystem::path& file) {
   read_key(root, "keyframe_max_person_fraction", o.keyframe_max_person_fraction, file, "");
   read_key(root, "sequential", o.sequential, file, "");
   read_key(root, "live", o.live, file, "");
-  read_key(root, "background_nice", o.background_nice, file, "");
+  std::string background_priority;
+  read_key(root, "background_priority", background_priority, file, "");
+  if (!background_priority.empty()) {
+    try {
+      o.background_priority = ThreadPriority::parse(background_priority, "background_priority");
+    } catch (const ConfigError& e) {
+      throw InputError(file, static_cast<std::size_t>(root["background_priority"].Mark().line + 1), e.what());
+    }
+  }
   o.reprojection.point_spacing = o.semantic_map.voxel_grid.voxel_size;
   try {
     o.validate();
@@ -159,7 +167,7 @@ YAML::Node pipeline_options_to_yaml(const PipelineOptions& o) {
   root["keyframe_max_person_fraction"] = o.keyframe_max_person_fraction;
   root["sequential"] = o.sequential;
   root["live"] = o.live;
-  root["background_nice"] = o.background_nice;
+  root["background_priority"] = o.background_priority.to_string();
   return root;
 }
 

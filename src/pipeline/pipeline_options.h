@@ -16,7 +16,7 @@
 //   keyframe_max_person_fraction: 0.5 (1: every keyframe enters its camera's map)
 //   sequential: false
 //   live: false
-//   background_nice: 19
+//   background_priority: idle
 #include <filesystem>
 
 #include <yaml-cpp/yaml.h>
@@ -74,16 +74,18 @@ struct PipelineOptions {
   // first frame of the rig), as a live camera would: stage times and frame latencies as
   // on the robot, not while the cameras' threads race through recorded frames.
   bool live = false;
-  // Threaded runs: the nice value (0..19) of the threads that nothing waits on, so that
-  // each camera's keyframe worker (segmentation, semantic map update) has the cores when
-  // a keyframe comes: local mapping always, and tracking with its frame reader when not
-  // live (they race ahead of the recorded frames' times there; live, a frame's pose is
-  // as urgent as the map). The same work gets done, in another order: on dynamic 981 and
-  // lowlight 982 (threaded, 2 runs each) the median keyframe update took 40-45 ms instead
-  // of 92-103, pipeline_s 5.8-6.9 s either way; live (dynamic 981) 49 instead of 62 ms,
-  // pose latency p95 28 against 31 ms (lowering tracking there too: 33 ms, but p95 52 ms).
-  // 0: all threads alike.
-  int background_nice = 19;
+  // Threaded runs: the priority ("idle", the SCHED_IDLE policy, or a nice value 0..19)
+  // of the threads that nothing waits on, so that each camera's keyframe worker
+  // (segmentation, semantic map update, with the TBB workers its parallel steps wake)
+  // has the cores when a keyframe comes: local mapping always, and tracking with its
+  // frame reader when not live (they race ahead of the recorded frames' times there;
+  // live, a frame's pose is as urgent as the map). The same work gets done, in another
+  // order: on dynamic 981 and lowlight 982 (threaded, 2 runs each) nice 19 instead of 0
+  // took the median keyframe update from 92-103 ms to 40-45 ms, pipeline_s 5.8-6.9 s
+  // either way; live (dynamic 981) 49 instead of 62 ms, pose latency p95 28 against 31 ms
+  // (lowering tracking there too: 33 ms, but p95 52 ms). Idle instead of nice 19: see
+  // docs/how_it_works.md. 0: all threads alike.
+  ThreadPriority background_priority{.idle = true};
 
   void validate() const;
 };

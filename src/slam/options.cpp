@@ -25,6 +25,18 @@ void read_field(const YAML::Node& section, const char* key, T& value, const std:
   }
 }
 
+// "idle" or a nice value (core/thread_priority.h).
+void read_priority(const YAML::Node& section, const char* key, ThreadPriority& value, const std::filesystem::path& path) {
+  std::string text;
+  read_field(section, key, text, path);
+  if (text.empty()) return;
+  try {
+    value = ThreadPriority::parse(text, key);
+  } catch (const ConfigError& e) {
+    throw InputError(path, static_cast<std::size_t>(section[key].Mark().line + 1), e.what());
+  }
+}
+
 }  // namespace
 
 int SlamOptions::min_init_features(int width, int height) const {
@@ -54,7 +66,8 @@ void MappingOptions::validate() const {
   require(keyframe_redundancy > 0 && keyframe_redundancy <= 1, "mapping.keyframe_redundancy must be in (0, 1]");
   require(max_new_depth_landmarks >= 0, "mapping.max_new_depth_landmarks must be >= 0");
   require(max_ba_shift_m > 0 && max_ba_shift_deg > 0, "mapping.max_ba_shift_* must be > 0");
-  require(thread_nice >= 0 && thread_nice <= 19, "mapping.thread_nice must be in [0, 19]");
+  require(thread_priority.idle || (thread_priority.nice >= 0 && thread_priority.nice <= 19),
+          "mapping.thread_priority must be idle or a nice value in [0, 19]");
 }
 
 void LoopOptions::validate() const {
@@ -111,7 +124,7 @@ SlamOptions read_slam_options(const std::filesystem::path& path, const SlamOptio
   read_field(mapping, "max_new_depth_landmarks", o.mapping.max_new_depth_landmarks, path);
   read_field(mapping, "max_ba_shift_m", o.mapping.max_ba_shift_m, path);
   read_field(mapping, "max_ba_shift_deg", o.mapping.max_ba_shift_deg, path);
-  read_field(mapping, "thread_nice", o.mapping.thread_nice, path);
+  read_priority(mapping, "thread_priority", o.mapping.thread_priority, path);
   read_field(loop, "enabled", o.loop.enabled, path);
   std::string vocabulary;
   read_field(loop, "vocabulary", vocabulary, path);
@@ -157,7 +170,7 @@ YAML::Node slam_options_to_yaml(const SlamOptions& o) {
   root["mapping"]["max_new_depth_landmarks"] = o.mapping.max_new_depth_landmarks;
   root["mapping"]["max_ba_shift_m"] = o.mapping.max_ba_shift_m;
   root["mapping"]["max_ba_shift_deg"] = o.mapping.max_ba_shift_deg;
-  root["mapping"]["thread_nice"] = o.mapping.thread_nice;
+  root["mapping"]["thread_priority"] = o.mapping.thread_priority.to_string();
   root["loop"]["enabled"] = o.loop.enabled;
   root["loop"]["vocabulary"] = o.loop.vocabulary.string();
   root["loop"]["min_keyframes"] = o.loop.min_keyframes;

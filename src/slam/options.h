@@ -6,6 +6,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "core/thread_priority.h"
 #include "features/orb_extractor.h"
 
 namespace orslam::slam {
@@ -68,9 +69,9 @@ struct MappingOptions {
   // 8 synthetic seeds, local BA moved keyframes by at most 17 mm and 0.9 deg.
   double max_ba_shift_m = 0.03;
   double max_ba_shift_deg = 3.0;
-  // Nice value (0..19) of the local-mapping thread (threaded SLAM): local BA refines the
-  // map behind tracking, so work that someone waits for may go first.
-  int thread_nice = 0;
+  // Priority of the local-mapping thread (threaded SLAM), "idle" or a nice value: local
+  // BA refines the map behind tracking, so work that someone waits for may go first.
+  ThreadPriority thread_priority;
 
   void validate() const;
 };

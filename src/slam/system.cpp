@@ -123,7 +123,7 @@ System::System(const SlamOptions& options, const CameraIntrinsics& intrinsics)
   }
   if (!options_.sequential) {
     mapping_thread_ = std::thread([this] {
-      lower_this_thread_priority(options_.mapping.thread_nice);
+      lower_this_thread_priority(options_.mapping.thread_priority);
       mapping_loop();
     });
   }

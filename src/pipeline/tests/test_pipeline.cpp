@@ -355,11 +355,17 @@ TEST(PipelineOptions, YamlOverridesAndValidation) {
   EXPECT_THROW(read_pipeline_options(file), ConfigError);
   std::ofstream(file) << "live: true\nsequential: true\n";
   EXPECT_THROW(read_pipeline_options(file), ConfigError);
-  std::ofstream(file) << "background_nice: 5\nmapping:\n  thread_nice: 2\n";
-  EXPECT_EQ(read_pipeline_options(file).background_nice, 5);
-  EXPECT_EQ(read_pipeline_options(file).slam.mapping.thread_nice, 2);
-  std::ofstream(file) << "background_nice: 20\n";
-  EXPECT_THROW(read_pipeline_options(file), ConfigError);
+  std::ofstream(file) << "live: true\n";
+  EXPECT_EQ(read_pipeline_options(file).background_priority, ThreadPriority{.idle = true});  // the default
+  std::ofstream(file) << "background_priority: 5\nmapping:\n  thread_priority: idle\n";
+  EXPECT_EQ(read_pipeline_options(file).background_priority, ThreadPriority{.nice = 5});
+  EXPECT_EQ(read_pipeline_options(file).slam.mapping.thread_priority, ThreadPriority{.idle = true});
+  EXPECT_EQ(ThreadPriority::parse(pipeline_options_to_yaml(read_pipeline_options(file))["background_priority"].as<std::string>(), ""),
+            ThreadPriority{.nice = 5});
+  std::ofstream(file) << "background_priority: 20\n";
+  EXPECT_THROW(read_pipeline_options(file), InputError);
+  std::ofstream(file) << "mapping:\n  thread_priority: lowest\n";
+  EXPECT_THROW(read_pipeline_options(file), InputError);
   std::ofstream(file) << "fusion:\n  use_icp: maybe\n";
   EXPECT_THROW(read_pipeline_options(file), InputError);
 }

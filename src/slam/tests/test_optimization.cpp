@@ -9,6 +9,12 @@
 namespace orslam::slam {
 namespace {
 
+MappingOptions with_max_shift(double metres) {
+  MappingOptions options;
+  options.max_ba_shift_m = metres;
+  return options;
+}
+
 const Intrinsics kK{535.4, 539.2, 320.1, 247.6, 40.0};
 
 Pose pose_on_arc(int i) {
@@ -94,7 +100,7 @@ TEST(LocalBundleAdjustment, PullsAWeaklyTiedKeyframeWithoutTheBound) {
   std::vector<Pose> truth;
   BaJob job = weakly_tied_job(0.10, truth);
   BaResult result;
-  EXPECT_EQ(solve_local_ba(job, MappingOptions{.max_ba_shift_m = 1.0}, result), 0);
+  EXPECT_EQ(solve_local_ba(job, with_max_shift(1.0), result), 0);
   EXPECT_GT(centre_error(job.problem.cam_from_world[4], truth[4]), 0.05);
 }
 
@@ -102,7 +108,7 @@ TEST(LocalBundleAdjustment, HoldsAKeyframeItWouldMoveTooFar) {
   std::vector<Pose> truth;
   BaJob job = weakly_tied_job(0.10, truth);
   BaResult result;
-  EXPECT_EQ(solve_local_ba(job, MappingOptions{.max_ba_shift_m = 0.03}, result), 1);
+  EXPECT_EQ(solve_local_ba(job, with_max_shift(0.03), result), 1);
   EXPECT_TRUE(job.problem.pose_fixed[4]);
   EXPECT_LT(centre_error(job.problem.cam_from_world[4], truth[4]), 1e-9);
   for (std::size_t i = 1; i < 4; ++i) EXPECT_LT(centre_error(job.problem.cam_from_world[i], truth[i]), 1e-4);
@@ -112,7 +118,7 @@ TEST(LocalBundleAdjustment, MovesKeyframesWithinTheBound) {
   std::vector<Pose> truth;
   BaJob job = weakly_tied_job(0.0, truth);
   BaResult result;
-  EXPECT_EQ(solve_local_ba(job, MappingOptions{.max_ba_shift_m = 0.03}, result), 0);
+  EXPECT_EQ(solve_local_ba(job, with_max_shift(0.03), result), 0);
   for (std::size_t i = 0; i < 5; ++i) EXPECT_LT(centre_error(job.problem.cam_from_world[i], truth[i]), 1e-4);
 }
 
