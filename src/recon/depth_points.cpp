@@ -1,6 +1,7 @@
 #include "recon/depth_points.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include <fmt/format.h>
 
@@ -61,6 +62,40 @@ void DepthBackProjector::back_project(const cv::Mat& depth, const cv::Mat& mask,
       points.emplace_back(ray_row[u].x() * z, ray_row[u].y() * z, z);
     }
   }
+}
+
+Normals DepthBackProjector::image_normals(const cv::Mat& depth, const cv::Mat& mask, const Points& points_cam, int step,
+                                          float max_jump) const {
+  Normals normals(points_cam.size(), Eigen::Vector3f::Zero());
+  if (depth.cols != camera_.width || depth.rows != camera_.height || (depth.type() != CV_16UC1 && depth.type() != CV_32FC1)) {
+    return normals;
+  }
+  const bool masked = !mask.empty() && mask.size() == depth.size() && mask.type() == CV_8UC1;
+  const auto outside = [&](int u, int v) { return masked && mask.ptr<std::uint8_t>(v)[u] == 0; };
+  const DepthInMetres metres_at(depth, depth_scale_);
+  const auto point_at = [&](int u, int v, float& z) {
+    z = metres_at(u, v);
+    const Eigen::Vector2f& ray = rays_[static_cast<std::size_t>(v) * static_cast<std::size_t>(camera_.width) + static_cast<std::size_t>(u)];
+    return Eigen::Vector3f(ray.x() * z, ray.y() * z, z);
+  };
+  for (std::size_t i = 0; i < points_cam.size(); ++i) {
+    if (!(points_cam[i].z() > 0.0f)) continue;
+    const Eigen::Vector2d pixel = camera_.project(points_cam[i].cast<double>());
+    const int u = static_cast<int>(std::lround(pixel.x())), v = static_cast<int>(std::lround(pixel.y()));
+    if (u - step < 0 || v - step < 0 || u + step >= camera_.width || v + step >= camera_.height) continue;
+    if (outside(u - step, v) || outside(u + step, v) || outside(u, v - step) || outside(u, v + step)) continue;
+    float zl = 0, zr = 0, zu = 0, zd = 0, zc = metres_at(u, v);
+    const Eigen::Vector3f left = point_at(u - step, v, zl), right = point_at(u + step, v, zr);
+    const Eigen::Vector3f up = point_at(u, v - step, zu), down = point_at(u, v + step, zd);
+    if (!(std::min({zl, zr, zu, zd, zc}) > 0.0f)) continue;
+    // A smooth surface, however steep, keeps the centre between its neighbours; an edge
+    // or a silhouette does not.
+    if (std::abs(zl + zr - 2.0f * zc) > max_jump || std::abs(zu + zd - 2.0f * zc) > max_jump) continue;
+    const Eigen::Vector3f n = (right - left).cross(down - up);
+    const float length = n.norm();
+    if (length > 0.0f) normals[i] = n / length;
+  }
+  return normals;
 }
 
 }  // namespace orslam::recon

@@ -47,6 +47,14 @@ class DepthBackProjector {
   // between frames touches no fresh pages (a page fault costs ~9 us on a VM).
   void back_project(const cv::Mat& depth, const cv::Mat& mask, const BackProjectionOptions& options, Points& points) const;
 
+  // Surface normals (camera frame) at the pixels the points project to, from the depth
+  // image alone: the cross product of the back-projected pixels `step` to either side,
+  // across and down (organized-cloud normals). Zero where a point falls outside the
+  // image, one of those pixels lies outside the mask (when given) or has no reading, or
+  // the centre's depth lies more than max_jump metres off the mean of two opposite
+  // neighbours' (an edge, not a steep surface). Orders of magnitude cheaper than a k-NN fit.
+  Normals image_normals(const cv::Mat& depth, const cv::Mat& mask, const Points& points_cam, int step, float max_jump) const;
+
   const PinholeCamera& camera() const { return camera_; }
   double depth_scale() const { return depth_scale_; }
 

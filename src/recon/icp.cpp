@@ -71,7 +71,10 @@ IcpResult solve_icp(const Points& source, const Points& target, const Normals& t
             std::uint32_t j = 0;
             float d2 = 0.0f;
             if (!find_nearest(p, j, d2)) continue;
-            if (check_normals && std::abs((rotation * source_normals[i]).dot(target_normals[j])) < min_normal_cos) continue;
+            if (check_normals && !source_normals[i].isZero() &&
+                std::abs((rotation * source_normals[i]).dot(target_normals[j])) < min_normal_cos) {
+              continue;
+            }
             const Eigen::Vector3d n = target_normals[j].cast<double>();
             const Eigen::Vector3d pd = p.cast<double>();
             const double r = n.dot(pd - target[j].cast<double>());

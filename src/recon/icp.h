@@ -22,7 +22,8 @@ struct IcpOptions {
   double relative_tolerance = 1e-3;
   std::size_t min_inliers = 20;               // fewer pairs: stop, not converged
   double max_normal_angle = 0.52;             // radians (30 deg): pairs with less parallel normals are
-                                              // rejected when source normals are given
+                                              // rejected when source normals are given (a zero
+                                              // source normal: no test for that point)
   double damping = 1e-3;                      // Levenberg-Marquardt lambda, relative to trace(J^T J) / 6
   void validate() const;
 };

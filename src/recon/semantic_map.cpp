@@ -48,6 +48,8 @@ void SemanticMapOptions::validate() const {
     throw ConfigError(fmt::format("min_object_fraction = {} must lie in [0, 1]", min_object_fraction));
   }
   if (icp_source_normal_k < 2) throw ConfigError(fmt::format("icp_source_normal_k = {} must be at least 2", icp_source_normal_k));
+  if (icp_source_normal_step < 1) throw ConfigError(fmt::format("icp_source_normal_step = {} must be at least 1", icp_source_normal_step));
+  if (!(icp_source_normal_max_jump > 0.0)) throw ConfigError("icp_source_normal_max_jump must be positive");
   if (icp_max_source_points < 1) throw ConfigError("icp_max_source_points must be at least 1");
   if (!(icp_min_inlier_fraction >= 0.0 && icp_min_inlier_fraction <= 1.0)) {
     throw ConfigError(fmt::format("icp_min_inlier_fraction = {} must lie in [0, 1]", icp_min_inlier_fraction));
@@ -256,16 +258,23 @@ KeyframeUpdate SemanticMap::integrate_voxels(const Pose& world_from_cam, Keyfram
   const auto start = Clock::now();
   update.frame_voxels = frame.size();
   update.world_from_cam_refined = world_from_cam;
-  Points frame_world = transform_points(world_from_cam, frame.centroids());
+  const Points frame_cam = frame.centroids();
+  Points frame_world = transform_points(world_from_cam, frame_cam);
 
   // ICP onto the camera's existing cloud corrects the SLAM pose's drift.
   const auto icp_start = Clock::now();
   if (options_.use_icp && points_.size() >= options_.icp_min_map_points && !frame_world.empty()) {
     const std::size_t stride = (frame_world.size() + options_.icp_max_source_points - 1) / options_.icp_max_source_points;
-    Points source;
+    Points source, source_cam;
     source.reserve(frame_world.size() / stride + 1);
-    for (std::size_t i = 0; i < frame_world.size(); i += stride) source.push_back(frame_world[i]);
-    const Normals source_normals = estimate_normals(source, {.k = options_.icp_source_normal_k, .viewpoint = std::nullopt});
+    source_cam.reserve(frame_world.size() / stride + 1);
+    for (std::size_t i = 0; i < frame_world.size(); i += stride) source.push_back(frame_world[i]), source_cam.push_back(frame_cam[i]);
+    // From the keyframe's depth image when there is one (~0.1 ms; a k-NN fit on the
+    // sparse source points took ~2 ms).
+    const Normals source_normals =
+        depth.empty() ? estimate_normals(source, {.k = options_.icp_source_normal_k, .viewpoint = std::nullopt})
+                      : transform_normals(world_from_cam, projector_.image_normals(depth, mask, source_cam, options_.icp_source_normal_step,
+                                                                                    static_cast<float>(options_.icp_source_normal_max_jump)));
     update.icp = icp_point_to_plane(source, icp_target_, icp_target_normals_, *tree_, Pose::Identity(), options_.icp, source_normals);
     const Pose& correction = update.icp.target_from_source;
     update.icp_applied = static_cast<double>(update.icp.num_inliers) >=

@@ -41,7 +41,13 @@ struct SemanticMapOptions {
   bool use_icp = true;
   std::size_t icp_min_map_points = 300;      // smaller maps: the SLAM pose is used as is
   std::size_t icp_max_source_points = 3000;  // evenly subsampled frame voxels for ICP
-  int icp_source_normal_k = 10;              // neighbours for the source normals (normal-angle test)
+  // Source normals for the ICP's normal-angle test: from the keyframe's depth image, the
+  // pixels icp_source_normal_step away (5 px: ~1.5 cm at 1.5 m; none, so no test, at an
+  // edge: DepthBackProjector::image_normals); without an image (integrate_points) from
+  // the icp_source_normal_k nearest source points.
+  int icp_source_normal_k = 10;
+  int icp_source_normal_step = 5;
+  double icp_source_normal_max_jump = 0.05;  // metres
   double icp_min_inlier_fraction = 0.3;      // of the ICP source points, to accept the correction
   double icp_max_correction_translation = 0.10;  // metres; larger corrections are rejected
   double icp_max_correction_rotation = 0.17;     // radians (~10 degrees)

@@ -48,6 +48,24 @@ TEST(Icp, RecoversKnownOffset) {
   EXPECT_GT(result.information.trace(), 0.0);
 }
 
+// Source normals reject pairs whose normals disagree; a zero source normal (none could
+// be estimated) lets its point pair as without normals.
+TEST(Icp, SourceNormalsRejectPairsAndZeroOnesDoNot) {
+  const Points target = corner_scene(0.01f);
+  const Normals normals = estimate_normals(target, {.k = 10, .viewpoint = std::nullopt});
+  const Points source = transform_points(make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.004, -0.003, 0.002)), target);
+  const IcpOptions options{.max_iterations = 1, .max_correspondence_distance = 0.05};
+  const IcpResult without = icp_point_to_plane(source, target, normals, Pose::Identity(), options);
+  const IcpResult zero = icp_point_to_plane(source, target, normals, Pose::Identity(), options,
+                                            Normals(source.size(), Eigen::Vector3f::Zero()));
+  EXPECT_EQ(zero.num_inliers, without.num_inliers);
+  EXPECT_DOUBLE_EQ(zero.rmse, without.rmse);
+  // Normals at right angles to every target normal: no pair passes.
+  Normals crossed(source.size());
+  for (std::size_t i = 0; i < source.size(); ++i) crossed[i] = normals[i].unitOrthogonal();
+  EXPECT_EQ(icp_point_to_plane(source, target, normals, Pose::Identity(), options, crossed).num_inliers, 0u);
+}
+
 // A source the target already fits to the noise: the fit stops changing after the first
 // step, and the relative tolerance ends the iterations there instead of at the cap.
 TEST(Icp, StopsWhenAnIterationNoLongerChangesTheFit) {

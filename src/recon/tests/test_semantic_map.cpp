@@ -34,6 +34,38 @@ TEST(DepthBackProjector, PointsLieOnTheRenderedBox) {
   EXPECT_THROW(projector.back_project(cv::Mat::zeros(10, 10, CV_16UC1), cv::Mat()), DegenerateInputError);
 }
 
+// The depth image's normals are the faces' (the box is axis-aligned); across the
+// silhouette, and for a point outside the image, there is none.
+TEST(DepthBackProjector, ImageNormalsAreTheBoxFaces) {
+  const PinholeCamera camera = testing::vga_camera();
+  cv::Mat depth, mask;
+  render_box(kTable, camera, camera_a(), depth, mask);
+  const DepthBackProjector projector(camera, 1000.0);
+  Points points = projector.back_project(depth, mask, {.pixel_stride = 4});
+  points.push_back(Eigen::Vector3f(5.0f, 0.0f, 1.0f));  // projects far outside the image
+  const Normals normals = projector.image_normals(depth, mask, points, 5, 0.05f);
+  ASSERT_EQ(normals.size(), points.size());
+  EXPECT_TRUE(normals.back().isZero());
+  std::size_t with_normal = 0, on_face = 0;
+  for (std::size_t i = 0; i + 1 < points.size(); ++i) {
+    if (normals[i].isZero()) continue;
+    ++with_normal;
+    EXPECT_NEAR(normals[i].norm(), 1.0f, 1e-4f);
+    const Eigen::Vector3d p = camera_a() * points[i].cast<double>();
+    const Eigen::Vector3d n = camera_a().rotation() * normals[i].cast<double>();
+    Eigen::Index axis = 0;
+    (p - kTable.low).cwiseAbs().cwiseMin((kTable.high - p).cwiseAbs()).minCoeff(&axis);
+    on_face += std::abs(n[axis]) > std::cos(10.0 * M_PI / 180.0);
+  }
+  EXPECT_GT(with_normal, 0.85 * static_cast<double>(points.size()));
+  EXPECT_GT(on_face, 0.95 * static_cast<double>(with_normal));  // the rest: pixels by the edges
+  // Without the mask the box's silhouette against the empty background has no reading.
+  const Normals unmasked = projector.image_normals(depth, cv::Mat(), points, 5, 0.05f);
+  std::size_t unmasked_with_normal = 0;
+  for (const auto& n : unmasked) unmasked_with_normal += !n.isZero();
+  EXPECT_EQ(unmasked_with_normal, with_normal);
+}
+
 TEST(SemanticMap, TwoViewsOfABoxLandOnItsSurfaces) {
   const PinholeCamera camera = testing::vga_camera();
   SemanticMap map(camera, 1000.0);
