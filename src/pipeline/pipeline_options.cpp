@@ -103,6 +103,10 @@ PipelineOptions read_pipeline_options(const std::filesystem::path& file) {
   read_key(root, "keyframe_max_person_fraction", o.keyframe_max_person_fraction, file, "");
   read_key(root, "sequential", o.sequential, file, "");
   read_key(root, "live", o.live, file, "");
+  if (root["background_nice"]) {
+    throw InputError(file, static_cast<std::size_t>(root["background_nice"].Mark().line + 1),
+                     "background_nice is now background_priority: idle or a nice value 0..19");
+  }
   std::string background_priority;
   read_key(root, "background_priority", background_priority, file, "");
   if (!background_priority.empty()) {

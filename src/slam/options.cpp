@@ -124,6 +124,10 @@ SlamOptions read_slam_options(const std::filesystem::path& path, const SlamOptio
   read_field(mapping, "max_new_depth_landmarks", o.mapping.max_new_depth_landmarks, path);
   read_field(mapping, "max_ba_shift_m", o.mapping.max_ba_shift_m, path);
   read_field(mapping, "max_ba_shift_deg", o.mapping.max_ba_shift_deg, path);
+  if (mapping && mapping["thread_nice"]) {
+    throw InputError(path, static_cast<std::size_t>(mapping["thread_nice"].Mark().line + 1),
+                     "mapping.thread_nice is now mapping.thread_priority: idle or a nice value 0..19");
+  }
   read_priority(mapping, "thread_priority", o.mapping.thread_priority, path);
   read_field(loop, "enabled", o.loop.enabled, path);
   std::string vocabulary;

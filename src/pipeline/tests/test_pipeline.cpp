@@ -366,6 +366,10 @@ TEST(PipelineOptions, YamlOverridesAndValidation) {
   EXPECT_THROW(read_pipeline_options(file), InputError);
   std::ofstream(file) << "mapping:\n  thread_priority: lowest\n";
   EXPECT_THROW(read_pipeline_options(file), InputError);
+  std::ofstream(file) << "background_nice: 5\n";  // the key's old name: said, not ignored
+  EXPECT_THROW(read_pipeline_options(file), InputError);
+  std::ofstream(file) << "mapping:\n  thread_nice: 5\n";
+  EXPECT_THROW(read_pipeline_options(file), InputError);
   std::ofstream(file) << "fusion:\n  use_icp: maybe\n";
   EXPECT_THROW(read_pipeline_options(file), InputError);
 }
