@@ -269,8 +269,8 @@ KeyframeUpdate SemanticMap::integrate_voxels(const Pose& world_from_cam, Keyfram
     source.reserve(frame_world.size() / stride + 1);
     source_cam.reserve(frame_world.size() / stride + 1);
     for (std::size_t i = 0; i < frame_world.size(); i += stride) source.push_back(frame_world[i]), source_cam.push_back(frame_cam[i]);
-    // From the keyframe's depth image when there is one (~0.1 ms; a k-NN fit on the
-    // sparse source points took ~2 ms).
+    // From the keyframe's depth image when there is one: a k-NN fit on the sparse
+    // source points took ~2 ms (threaded runs: the ICP step's median 5.65 -> 3.41 ms).
     const Normals source_normals =
         depth.empty() ? estimate_normals(source, {.k = options_.icp_source_normal_k, .viewpoint = std::nullopt})
                       : transform_normals(world_from_cam, projector_.image_normals(depth, mask, source_cam, options_.icp_source_normal_step,
