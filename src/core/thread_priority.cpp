@@ -25,6 +25,10 @@ ThreadPriority ThreadPriority::parse(const std::string& text, const std::string&
   return {.nice = nice};
 }
 
+void ThreadPriority::validate(const std::string& key) const {
+  if (!idle && (nice < 0 || nice > 19)) throw ConfigError(fmt::format("{} = {} must be 'idle' or a nice value 0..19", key, nice));
+}
+
 std::string ThreadPriority::to_string() const { return idle ? "idle" : std::to_string(nice); }
 
 ThreadPriority lower_of(const ThreadPriority& a, const ThreadPriority& b) {

@@ -17,6 +17,7 @@ struct ThreadPriority {
 
   // "idle" or a nice value "0".."19"; ConfigError otherwise (naming `key`).
   static ThreadPriority parse(const std::string& text, const std::string& key);
+  void validate(const std::string& key) const;  // ConfigError for a nice value outside 0..19
   std::string to_string() const;
   bool operator==(const ThreadPriority&) const = default;
 };

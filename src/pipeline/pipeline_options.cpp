@@ -42,9 +42,7 @@ void PipelineOptions::validate() const {
     throw ConfigError(fmt::format("keyframe_max_person_fraction = {} must lie in [0, 1]", keyframe_max_person_fraction));
   }
   if (live && sequential) throw ConfigError("live and sequential exclude each other (live runs the cameras threaded)");
-  if (!background_priority.idle && (background_priority.nice < 0 || background_priority.nice > 19)) {
-    throw ConfigError(fmt::format("background_priority = {} must be idle or lie in [0, 19]", background_priority.nice));
-  }
+  background_priority.validate("background_priority");
   table.validate();
   reprojection.validate();
   evaluation.validate();
@@ -107,15 +105,7 @@ PipelineOptions read_pipeline_options(const std::filesystem::path& file) {
     throw InputError(file, static_cast<std::size_t>(root["background_nice"].Mark().line + 1),
                      "background_nice is now background_priority: idle or a nice value 0..19");
   }
-  std::string background_priority;
-  read_key(root, "background_priority", background_priority, file, "");
-  if (!background_priority.empty()) {
-    try {
-      o.background_priority = ThreadPriority::parse(background_priority, "background_priority");
-    } catch (const ConfigError& e) {
-      throw InputError(file, static_cast<std::size_t>(root["background_priority"].Mark().line + 1), e.what());
-    }
-  }
+  yaml_thread_priority(root, "background_priority", o.background_priority, file);
   o.reprojection.point_spacing = o.semantic_map.voxel_grid.voxel_size;
   try {
     o.validate();

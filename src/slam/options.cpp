@@ -25,18 +25,6 @@ void read_field(const YAML::Node& section, const char* key, T& value, const std:
   }
 }
 
-// "idle" or a nice value (core/thread_priority.h).
-void read_priority(const YAML::Node& section, const char* key, ThreadPriority& value, const std::filesystem::path& path) {
-  std::string text;
-  read_field(section, key, text, path);
-  if (text.empty()) return;
-  try {
-    value = ThreadPriority::parse(text, key);
-  } catch (const ConfigError& e) {
-    throw InputError(path, static_cast<std::size_t>(section[key].Mark().line + 1), e.what());
-  }
-}
-
 }  // namespace
 
 int SlamOptions::min_init_features(int width, int height) const {
@@ -66,8 +54,7 @@ void MappingOptions::validate() const {
   require(keyframe_redundancy > 0 && keyframe_redundancy <= 1, "mapping.keyframe_redundancy must be in (0, 1]");
   require(max_new_depth_landmarks >= 0, "mapping.max_new_depth_landmarks must be >= 0");
   require(max_ba_shift_m > 0 && max_ba_shift_deg > 0, "mapping.max_ba_shift_* must be > 0");
-  require(thread_priority.idle || (thread_priority.nice >= 0 && thread_priority.nice <= 19),
-          "mapping.thread_priority must be idle or a nice value in [0, 19]");
+  thread_priority.validate("slam options: mapping.thread_priority");
 }
 
 void LoopOptions::validate() const {
@@ -128,7 +115,7 @@ SlamOptions read_slam_options(const std::filesystem::path& path, const SlamOptio
     throw InputError(path, static_cast<std::size_t>(mapping["thread_nice"].Mark().line + 1),
                      "mapping.thread_nice is now mapping.thread_priority: idle or a nice value 0..19");
   }
-  read_priority(mapping, "thread_priority", o.mapping.thread_priority, path);
+  yaml_thread_priority(mapping, "thread_priority", o.mapping.thread_priority, path, "mapping.");
   read_field(loop, "enabled", o.loop.enabled, path);
   std::string vocabulary;
   read_field(loop, "vocabulary", vocabulary, path);
