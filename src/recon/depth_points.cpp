@@ -38,9 +38,7 @@ Points DepthBackProjector::back_project(const cv::Mat& depth, const cv::Mat& mas
   return points;
 }
 
-void DepthBackProjector::back_project(const cv::Mat& depth, const cv::Mat& mask, const BackProjectionOptions& options,
-                                      Points& points) const {
-  options.validate();
+void DepthBackProjector::check_images(const cv::Mat& depth, const cv::Mat& mask) const {
   if (depth.cols != camera_.width || depth.rows != camera_.height || (depth.type() != CV_16UC1 && depth.type() != CV_32FC1)) {
     throw DegenerateInputError(fmt::format("depth image {}x{} type {}: expected {}x{} CV_16UC1 or CV_32FC1", depth.cols,
                                            depth.rows, depth.type(), camera_.width, camera_.height));
@@ -49,6 +47,12 @@ void DepthBackProjector::back_project(const cv::Mat& depth, const cv::Mat& mask,
     throw DegenerateInputError(fmt::format("mask {}x{} type {}: expected {}x{} CV_8UC1", mask.cols, mask.rows,
                                            mask.type(), depth.cols, depth.rows));
   }
+}
+
+void DepthBackProjector::back_project(const cv::Mat& depth, const cv::Mat& mask, const BackProjectionOptions& options,
+                                      Points& points) const {
+  options.validate();
+  check_images(depth, mask);
   const DepthInMetres metres_at(depth, depth_scale_);
   const auto min_depth = static_cast<float>(options.min_depth), max_depth = static_cast<float>(options.max_depth);
   points.clear();
@@ -66,12 +70,9 @@ void DepthBackProjector::back_project(const cv::Mat& depth, const cv::Mat& mask,
 
 Normals DepthBackProjector::image_normals(const cv::Mat& depth, const cv::Mat& mask, const Points& points_cam, int step,
                                           float max_jump) const {
+  check_images(depth, mask);
   Normals normals(points_cam.size(), Eigen::Vector3f::Zero());
-  if (depth.cols != camera_.width || depth.rows != camera_.height || (depth.type() != CV_16UC1 && depth.type() != CV_32FC1)) {
-    return normals;
-  }
-  const bool masked = !mask.empty() && mask.size() == depth.size() && mask.type() == CV_8UC1;
-  const auto outside = [&](int u, int v) { return masked && mask.ptr<std::uint8_t>(v)[u] == 0; };
+  const auto outside = [&](int u, int v) { return !mask.empty() && mask.ptr<std::uint8_t>(v)[u] == 0; };
   const DepthInMetres metres_at(depth, depth_scale_);
   const auto point_at = [&](int u, int v, float& z) {
     z = metres_at(u, v);

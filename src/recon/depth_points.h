@@ -53,12 +53,17 @@ class DepthBackProjector {
   // image, one of those pixels lies outside the mask (when given) or has no reading, or
   // the centre's depth lies more than max_jump metres off the mean of two opposite
   // neighbours' (an edge, not a steep surface). Orders of magnitude cheaper than a k-NN fit.
+  // Throws DegenerateInputError on a size or type mismatch, as back_project.
   Normals image_normals(const cv::Mat& depth, const cv::Mat& mask, const Points& points_cam, int step, float max_jump) const;
 
   const PinholeCamera& camera() const { return camera_; }
   double depth_scale() const { return depth_scale_; }
 
  private:
+  // DegenerateInputError unless depth is CV_16UC1 or CV_32FC1 of the camera's size and
+  // mask is empty or CV_8UC1 of the same size.
+  void check_images(const cv::Mat& depth, const cv::Mat& mask) const;
+
   PinholeCamera camera_;
   double depth_scale_;
   std::vector<Eigen::Vector2f> rays_;  // (x/z, y/z) per pixel, row-major
