@@ -13,6 +13,7 @@
 #include <spdlog/spdlog.h>
 
 #include "core/error.h"
+#include "core/heap_reserve.h"
 #include "core/thread_priority.h"
 #include "io/images.h"
 #include "segmentation/mask_refinement.h"
@@ -205,8 +206,11 @@ class KeyframeIntegrator {
 // Runs the integrator on its own thread, in keyframe order.
 class KeyframeWorker {
  public:
-  explicit KeyframeWorker(KeyframeIntegrator& integrator)
-      : thread_([this, &integrator] {
+  // heap_bytes: resident heap kept for the updates (PipelineOptions::keyframe_worker_heap_mb),
+  // topped up whenever the queue runs empty.
+  KeyframeWorker(KeyframeIntegrator& integrator, std::size_t heap_bytes)
+      : thread_([this, &integrator, heap_bytes] {
+          prefault_thread_heap(heap_bytes);
           for (;;) {
             NewKeyframe kf;
             {
@@ -222,6 +226,12 @@ class KeyframeWorker {
               std::lock_guard lock(mutex_);
               if (!error_) error_ = std::current_exception();
             }
+            bool idle = false;
+            {
+              std::lock_guard lock(mutex_);
+              idle = queue_.empty() && !done_;
+            }
+            if (idle) prefault_thread_heap(heap_bytes);
           }
         }) {}
   ~KeyframeWorker() { finish(); }
@@ -279,7 +289,7 @@ CameraResult run_camera(const RigCameraStream& stream, const PipelineOptions& op
   SharedSegmenter shared_segmenter(segmenter);
   KeyframeIntegrator integrator(stream, options, shared_segmenter, result);
   std::optional<KeyframeWorker> worker;
-  if (!slam_options.sequential) worker.emplace(integrator);
+  if (!slam_options.sequential) worker.emplace(integrator, static_cast<std::size_t>(options.keyframe_worker_heap_mb) << 20);
   // After the worker's thread exists (it keeps this thread's priority); the frame reader,
   // made below, starts at the lowered one.
   if (!slam_options.sequential && !live) lower_this_thread_priority(options.background_priority);

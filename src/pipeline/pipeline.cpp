@@ -13,6 +13,7 @@
 #include <opencv2/core/utility.hpp>
 
 #include "core/error.h"
+#include "core/heap_reserve.h"
 #include "core/percentile.h"
 #include "core/progress.h"
 #include "eval/ate.h"
@@ -110,6 +111,9 @@ json run_logged(const RunRequest& request, PipelineOptions options, RunLog& log,
   // Per camera: SLAM, segmentation at keyframes, semantic map; one thread each.
   // The cameras' threads already fill the cores; OpenCV's own worker threads (network,
   // FAST, resizing) would only add switching: 0.2-1.1 s of the demo's ~9 s.
+  // Memory once touched stays resident for the threads' next allocations (the keyframe
+  // workers' heap reserves rely on it; core/heap_reserve.h).
+  if (!options.sequential && options.keyframe_worker_heap_mb > 0) keep_freed_heap_memory();
   const int opencv_threads = cv::getNumThreads();
   if (!options.sequential) cv::setNumThreads(1);
   const auto pipeline_start = Clock::now();

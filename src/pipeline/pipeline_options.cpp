@@ -43,6 +43,9 @@ void PipelineOptions::validate() const {
   }
   if (live && sequential) throw ConfigError("live and sequential exclude each other (live runs the cameras threaded)");
   background_priority.validate("background_priority");
+  if (keyframe_worker_heap_mb < 0 || keyframe_worker_heap_mb > 4096) {
+    throw ConfigError(fmt::format("keyframe_worker_heap_mb = {} must lie in [0, 4096]", keyframe_worker_heap_mb));
+  }
   table.validate();
   reprojection.validate();
   evaluation.validate();
@@ -106,6 +109,7 @@ PipelineOptions read_pipeline_options(const std::filesystem::path& file) {
                      "background_nice is now background_priority: idle or a nice value 0..19");
   }
   yaml_thread_priority(root, "background_priority", o.background_priority, file);
+  read_key(root, "keyframe_worker_heap_mb", o.keyframe_worker_heap_mb, file, "");
   o.reprojection.point_spacing = o.semantic_map.voxel_grid.voxel_size;
   try {
     o.validate();
@@ -162,6 +166,7 @@ YAML::Node pipeline_options_to_yaml(const PipelineOptions& o) {
   root["sequential"] = o.sequential;
   root["live"] = o.live;
   root["background_priority"] = o.background_priority.to_string();
+  root["keyframe_worker_heap_mb"] = o.keyframe_worker_heap_mb;
   return root;
 }
 

@@ -17,6 +17,7 @@
 //   sequential: false
 //   live: false
 //   background_priority: idle
+//   keyframe_worker_heap_mb: 16
 #include <filesystem>
 
 #include <yaml-cpp/yaml.h>
@@ -86,6 +87,12 @@ struct PipelineOptions {
   // (lowering tracking there too: 33 ms, but p95 52 ms). Idle instead of nice 19: see
   // docs/how_it_works.md. 0: all threads alike.
   ThreadPriority background_priority{.idle = true};
+  // Threaded runs: MiB of heap each camera's keyframe worker keeps resident, touched
+  // when it starts and topped up after each keyframe while it waits for the next
+  // (core/heap_reserve.h), so that a semantic-map update does not stall on page faults
+  // for the memory it outgrows. 10 seeds, dynamic and lowlight, threaded: faults per
+  // update ~350 -> ~1, median update 29.2 -> 26.9 ms, pipeline_s unchanged. 0: none.
+  int keyframe_worker_heap_mb = 16;
 
   void validate() const;
 };

@@ -372,6 +372,11 @@ TEST(PipelineOptions, YamlOverridesAndValidation) {
   EXPECT_THROW(read_pipeline_options(file), InputError);
   std::ofstream(file) << "fusion:\n  use_icp: maybe\n";
   EXPECT_THROW(read_pipeline_options(file), InputError);
+  std::ofstream(file) << "keyframe_worker_heap_mb: 0\n";
+  EXPECT_EQ(read_pipeline_options(file).keyframe_worker_heap_mb, 0);
+  EXPECT_EQ(pipeline_options_to_yaml(read_pipeline_options(file))["keyframe_worker_heap_mb"].as<int>(), 0);
+  std::ofstream(file) << "keyframe_worker_heap_mb: -1\n";
+  EXPECT_THROW(read_pipeline_options(file), ConfigError);
 }
 
 // SLAM's per-frame warnings (spdlog) reach run.log while a run lasts, and only then.
