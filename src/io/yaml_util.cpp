@@ -42,17 +42,6 @@ template int yaml_required<int>(const YAML::Node&, const std::string&, const std
 template std::string yaml_required<std::string>(const YAML::Node&, const std::string&, const std::filesystem::path&,
                                                 const std::string&);
 
-void yaml_thread_priority(const YAML::Node& node, const std::string& key, ThreadPriority& value,
-                          const std::filesystem::path& path, const std::string& where) {
-  if (!node || !node[key]) return;
-  const auto text = yaml_required<std::string>(node, key, path, where);
-  try {
-    value = ThreadPriority::parse(text, where + key);
-  } catch (const ConfigError& e) {
-    throw InputError(path, static_cast<std::size_t>(node[key].Mark().line + 1), e.what());
-  }
-}
-
 Pose yaml_pose(const YAML::Node& node, const std::filesystem::path& path, const std::string& key) {
   const std::size_t line = static_cast<std::size_t>(node.Mark().line + 1);
   if (!node.IsSequence() || node.size() != 7) {

@@ -7,7 +7,6 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "core/thread_priority.h"
 #include "geometry/se3.h"
 
 namespace orslam {
@@ -20,11 +19,6 @@ YAML::Node load_yaml_file(const std::filesystem::path& path);
 template <typename T>
 T yaml_required(const YAML::Node& node, const std::string& key, const std::filesystem::path& path,
                 const std::string& where = "");
-
-// node[key] as a thread priority ("idle" or a nice value 0..19) into value when the key
-// is there; InputError(path, line, ...) for anything else. `where` prefixes the key.
-void yaml_thread_priority(const YAML::Node& node, const std::string& key, ThreadPriority& value,
-                          const std::filesystem::path& path, const std::string& where = "");
 
 // A pose written as [tx, ty, tz, qx, qy, qz, qw].
 Pose yaml_pose(const YAML::Node& node, const std::filesystem::path& path, const std::string& key);

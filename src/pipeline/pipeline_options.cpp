@@ -3,25 +3,10 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "io/yaml_section.h"
 #include "io/yaml_util.h"
 
 namespace orslam::pipeline {
-
-namespace {
-
-template <typename T>
-void read_key(const YAML::Node& section, const char* key, T& value, const std::filesystem::path& file,
-              const std::string& prefix) {
-  if (!section || !section[key]) return;
-  try {
-    value = section[key].as<T>();
-  } catch (const YAML::Exception&) {
-    throw InputError(file, static_cast<std::size_t>(section[key].Mark().line + 1),
-                     "bad value for " + prefix + key);
-  }
-}
-
-}  // namespace
 
 void EvaluationOptions::validate() const {
   if (dice_stride < 1 || dice_stride > 5) throw ConfigError("evaluation.dice_stride must be 1..5 (issue 8: every fifth frame at least)");
@@ -53,68 +38,62 @@ void PipelineOptions::validate() const {
 
 PipelineOptions read_pipeline_options(const std::filesystem::path& file) {
   PipelineOptions o;
-  o.slam = slam::read_slam_options(file, o.slam);
-  const YAML::Node root = load_yaml_file(file);
-  if (root["segmenter"]) o.segmenter = segmenter_config_from_yaml(root, file);
-  if (const YAML::Node m = root["semantic_map"]) {
-    read_key(m, "voxel_size", o.semantic_map.voxel_grid.voxel_size, file, "semantic_map.");
-    read_key(m, "outlier_k", o.semantic_map.outlier_removal.k, file, "semantic_map.");
-    read_key(m, "outlier_std_ratio", o.semantic_map.outlier_removal.std_ratio, file, "semantic_map.");
-    read_key(m, "icp_iterations", o.semantic_map.icp.max_iterations, file, "semantic_map.");
-    read_key(m, "pixel_stride", o.semantic_map.back_projection.pixel_stride, file, "semantic_map.");
-    read_key(m, "use_icp", o.semantic_map.use_icp, file, "semantic_map.");
-    read_key(m, "icp_min_rmse_reduction", o.semantic_map.icp_min_rmse_reduction, file, "semantic_map.");
-    read_key(m, "outlier_statistic_tolerance", o.semantic_map.outlier_statistic_tolerance, file, "semantic_map.");
-    read_key(m, "outlier_margin_fraction", o.semantic_map.outlier_margin_fraction, file, "semantic_map.");
-    read_key(m, "outlier_refresh_interval", o.semantic_map.outlier_refresh_interval, file, "semantic_map.");
-    read_key(m, "object_gap", o.semantic_map.object_gap, file, "semantic_map.");
-    read_key(m, "min_object_fraction", o.semantic_map.min_object_fraction, file, "semantic_map.");
-    read_key(m, "label_evidence", o.semantic_map.label_evidence.enabled, file, "semantic_map.");
-    read_key(m, "evidence_depth_tolerance", o.semantic_map.label_evidence.depth_tolerance, file, "semantic_map.");
-    read_key(m, "evidence_depth_tolerance_quadratic", o.semantic_map.label_evidence.depth_tolerance_quadratic, file,
-             "semantic_map.");
+  YamlSection root(load_yaml_file(file), file);
+  o.slam = slam::read_slam_options(root, o.slam);
+  YamlSection segmenter = root.section("segmenter");
+  if (root.has("segmenter")) o.segmenter = segmenter_config_from_yaml(segmenter);
+  YamlSection m = root.section("semantic_map"), f = root.section("fusion"), r = root.section("reprojection"),
+              e = root.section("evaluation");
+  m.read("voxel_size", o.semantic_map.voxel_grid.voxel_size);
+  m.read("outlier_k", o.semantic_map.outlier_removal.k);
+  m.read("outlier_std_ratio", o.semantic_map.outlier_removal.std_ratio);
+  m.read("icp_iterations", o.semantic_map.icp.max_iterations);
+  m.read("pixel_stride", o.semantic_map.back_projection.pixel_stride);
+  m.read("use_icp", o.semantic_map.use_icp);
+  m.read("icp_min_rmse_reduction", o.semantic_map.icp_min_rmse_reduction);
+  m.read("outlier_statistic_tolerance", o.semantic_map.outlier_statistic_tolerance);
+  m.read("outlier_margin_fraction", o.semantic_map.outlier_margin_fraction);
+  m.read("outlier_refresh_interval", o.semantic_map.outlier_refresh_interval);
+  m.read("object_gap", o.semantic_map.object_gap);
+  m.read("min_object_fraction", o.semantic_map.min_object_fraction);
+  m.read("label_evidence", o.semantic_map.label_evidence.enabled);
+  m.read("evidence_depth_tolerance", o.semantic_map.label_evidence.depth_tolerance);
+  m.read("evidence_depth_tolerance_quadratic", o.semantic_map.label_evidence.depth_tolerance_quadratic);
+  f.read("voxel_size", o.fusion.voxel_grid.voxel_size);
+  f.read("outlier_k", o.fusion.outlier_removal.k);
+  f.read("outlier_std_ratio", o.fusion.outlier_removal.std_ratio);
+  f.read("icp_iterations", o.fusion.icp.max_iterations);
+  f.read("use_icp", o.fusion.use_icp);
+  f.read("every_keyframes", o.fusion_every_keyframes);
+  f.read("object_gap", o.fusion.object_gap);
+  f.read("min_object_fraction", o.fusion.min_object_fraction);
+  f.read("single_camera_object_gap", o.fusion.single_camera_object_gap);
+  f.read("single_camera_min_object_fraction", o.fusion.single_camera_min_object_fraction);
+  f.read("label_evidence", o.fusion.label_evidence.enabled);
+  f.read("evidence_view_weighting", o.fusion.label_evidence.weight_by_view_angle);
+  f.read("own_camera_votes", o.fusion.own_camera_votes);
+  r.read("closing_radius", o.reprojection.closing_radius);
+  r.read("occlusion_tolerance", o.reprojection.occlusion_tolerance);
+  r.read("occlusion_tolerance_quadratic", o.reprojection.occlusion_tolerance_quadratic);
+  r.read("reject_seen_through", o.reprojection.reject_seen_through);
+  e.read("dice_stride", o.evaluation.dice_stride);
+  e.read("truth_tolerance", o.evaluation.truth_tolerance);
+  e.read("truth_frame_stride", o.evaluation.truth_frame_stride);
+  root.read("semantic_label_stride", o.semantic_label_stride);
+  root.read("keyframe_max_person_fraction", o.keyframe_max_person_fraction);
+  root.read("sequential", o.sequential);
+  root.read("live", o.live);
+  if (root.has("background_nice")) {
+    throw root.error_at("background_nice", "background_nice is now background_priority: idle or a nice value 0..19");
   }
-  if (const YAML::Node f = root["fusion"]) {
-    read_key(f, "voxel_size", o.fusion.voxel_grid.voxel_size, file, "fusion.");
-    read_key(f, "outlier_k", o.fusion.outlier_removal.k, file, "fusion.");
-    read_key(f, "outlier_std_ratio", o.fusion.outlier_removal.std_ratio, file, "fusion.");
-    read_key(f, "icp_iterations", o.fusion.icp.max_iterations, file, "fusion.");
-    read_key(f, "use_icp", o.fusion.use_icp, file, "fusion.");
-    read_key(f, "every_keyframes", o.fusion_every_keyframes, file, "fusion.");
-    read_key(f, "object_gap", o.fusion.object_gap, file, "fusion.");
-    read_key(f, "min_object_fraction", o.fusion.min_object_fraction, file, "fusion.");
-    read_key(f, "single_camera_object_gap", o.fusion.single_camera_object_gap, file, "fusion.");
-    read_key(f, "single_camera_min_object_fraction", o.fusion.single_camera_min_object_fraction, file, "fusion.");
-    read_key(f, "label_evidence", o.fusion.label_evidence.enabled, file, "fusion.");
-    read_key(f, "evidence_view_weighting", o.fusion.label_evidence.weight_by_view_angle, file, "fusion.");
-    read_key(f, "own_camera_votes", o.fusion.own_camera_votes, file, "fusion.");
-  }
-  if (const YAML::Node r = root["reprojection"]) {
-    read_key(r, "closing_radius", o.reprojection.closing_radius, file, "reprojection.");
-    read_key(r, "occlusion_tolerance", o.reprojection.occlusion_tolerance, file, "reprojection.");
-    read_key(r, "occlusion_tolerance_quadratic", o.reprojection.occlusion_tolerance_quadratic, file, "reprojection.");
-    read_key(r, "reject_seen_through", o.reprojection.reject_seen_through, file, "reprojection.");
-  }
-  if (const YAML::Node e = root["evaluation"]) {
-    read_key(e, "dice_stride", o.evaluation.dice_stride, file, "evaluation.");
-    read_key(e, "truth_tolerance", o.evaluation.truth_tolerance, file, "evaluation.");
-    read_key(e, "truth_frame_stride", o.evaluation.truth_frame_stride, file, "evaluation.");
-  }
-  read_key(root, "semantic_label_stride", o.semantic_label_stride, file, "");
-  read_key(root, "keyframe_max_person_fraction", o.keyframe_max_person_fraction, file, "");
-  read_key(root, "sequential", o.sequential, file, "");
-  read_key(root, "live", o.live, file, "");
-  if (root["background_nice"]) {
-    throw InputError(file, static_cast<std::size_t>(root["background_nice"].Mark().line + 1),
-                     "background_nice is now background_priority: idle or a nice value 0..19");
-  }
-  yaml_thread_priority(root, "background_priority", o.background_priority, file);
-  read_key(root, "keyframe_worker_heap_mb", o.keyframe_worker_heap_mb, file, "");
+  read_thread_priority(root, "background_priority", o.background_priority);
+  root.read("keyframe_worker_heap_mb", o.keyframe_worker_heap_mb);
+  for (const YamlSection* section : {&root, &m, &f, &r, &e}) section->reject_unknown_keys();
   o.reprojection.point_spacing = o.semantic_map.voxel_grid.voxel_size;
   try {
     o.validate();
-  } catch (const ConfigError& e) {
-    throw ConfigError(file.string() + ": " + e.what());
+  } catch (const ConfigError& error) {
+    throw ConfigError(file.string() + ": " + error.what());
   }
   return o;
 }

@@ -1,7 +1,8 @@
 #pragma once
 // Options of `orslam run` (issue 8): the stages' own option structs plus the
 // pipeline's. YAML (every key optional); the SLAM keys sit at the top level as in
-// `orslam slam --config` (one file serves both commands):
+// `orslam slam --config` (one file serves both commands); a key orslam does not know, at
+// the top level or in a section, is an error naming its file, line and full key:
 //   orb: {...}, tracking: {...}, mapping: {...}, loop: {...}   (slam/options.h)
 //   segmenter: {kind, onnx: {...}, refinement: {disc_radius_px}}  (segmenter_config.h)
 //   semantic_map: {voxel_size, outlier_k, outlier_std_ratio, icp_iterations, pixel_stride, use_icp,

@@ -5,6 +5,7 @@
 
 #include "core/error.h"
 #include "io/images.h"
+#include "io/yaml_section.h"
 #include "io/yaml_util.h"
 #include "segmentation/label_segmenters.h"
 
@@ -14,18 +15,6 @@ namespace {
 std::filesystem::path resolve(const std::filesystem::path& path, const std::filesystem::path& file) {
   if (path.empty() || path.is_absolute()) return path;
   return file.parent_path() / path;
-}
-
-// node[key] as a list of T (io's yaml_required covers scalars only).
-template <typename T>
-std::vector<T> yaml_list(const YAML::Node& node, const std::string& key, const std::filesystem::path& file) {
-  const YAML::Node value = node[key];
-  try {
-    if (!value.IsSequence()) throw YAML::Exception(value.Mark(), "not a list");
-    return value.as<std::vector<T>>();
-  } catch (const YAML::Exception&) {
-    throw InputError(file, static_cast<std::size_t>(value.Mark().line + 1), fmt::format("bad list for 'onnx.{}'", key));
-  }
 }
 
 std::filesystem::path executable_dir() {
@@ -69,50 +58,39 @@ void SegmenterConfig::validate() const {
   }
 }
 
-SegmenterConfig segmenter_config_from_yaml(const YAML::Node& root, const std::filesystem::path& file) {
-  const YAML::Node node = root["segmenter"] ? root["segmenter"] : root;
+SegmenterConfig segmenter_config_from_yaml(YamlSection& node) {
+  const std::filesystem::path& file = node.path();
   SegmenterConfig config;
-  if (node["kind"]) config.kind = parse_segmenter_kind(yaml_required<std::string>(node, "kind", file));
-  if (const YAML::Node onnx = node["onnx"]) {
-    auto& o = config.onnx;
-    if (onnx["model"]) o.model = resolve(yaml_required<std::string>(onnx, "model", file, "onnx."), file);
-    if (onnx["input_channel"]) {
-      o.input_channel = parse_input_channel(yaml_required<std::string>(onnx, "input_channel", file, "onnx."));
-    }
-    if (onnx["input_size"]) {
-      const auto size = yaml_list<int>(onnx, "input_size", file);
-      if (size.size() != 2) {
-        throw InputError(file, static_cast<std::size_t>(onnx["input_size"].Mark().line + 1),
-                         "onnx.input_size must be [width, height]");
-      }
-      o.input_width = size[0];
-      o.input_height = size[1];
-    }
-    if (onnx["transform"]) {
-      o.transform = parse_input_transform(yaml_required<std::string>(onnx, "transform", file, "onnx."));
-    }
-    if (onnx["scale"]) o.scale = yaml_required<double>(onnx, "scale", file, "onnx.");
-    if (onnx["mean"]) o.mean = yaml_list<double>(onnx, "mean", file);
-    if (onnx["std"]) o.std = yaml_list<double>(onnx, "std", file);
-    if (onnx["class_map"]) o.class_map = yaml_list<int>(onnx, "class_map", file);
+  std::string text;
+  if (node.read("kind", text)) config.kind = parse_segmenter_kind(text);
+  YamlSection onnx = node.section("onnx"), labels = node.section("labels"), refinement = node.section("refinement");
+  auto& o = config.onnx;
+  if (onnx.read("model", text)) o.model = resolve(text, file);
+  if (onnx.read("input_channel", text)) o.input_channel = parse_input_channel(text);
+  std::vector<int> size;
+  if (onnx.read("input_size", size)) {
+    if (size.size() != 2) throw onnx.error_at("input_size", "onnx.input_size must be [width, height]");
+    o.input_width = size[0];
+    o.input_height = size[1];
   }
-  if (const YAML::Node labels = node["labels"]) {
-    if (labels["dir"]) config.labels_dir = resolve(yaml_required<std::string>(labels, "dir", file, "labels."), file);
-    if (labels["max_difference"]) {
-      config.labels_max_difference = yaml_required<double>(labels, "max_difference", file, "labels.");
-    }
-  }
-  if (const YAML::Node refinement = node["refinement"]) {
-    if (refinement["disc_radius_px"]) {
-      config.refinement.disc_radius_px = yaml_required<int>(refinement, "disc_radius_px", file, "refinement.");
-    }
-  }
+  if (onnx.read("transform", text)) o.transform = parse_input_transform(text);
+  onnx.read("scale", o.scale);
+  onnx.read("mean", o.mean);
+  onnx.read("std", o.std);
+  onnx.read("class_map", o.class_map);
+  if (labels.read("dir", text)) config.labels_dir = resolve(text, file);
+  labels.read("max_difference", config.labels_max_difference);
+  refinement.read("disc_radius_px", config.refinement.disc_radius_px);
+  for (const YamlSection* section : {&node, &onnx, &labels, &refinement}) section->reject_unknown_keys();
   config.validate();
   return config;
 }
 
 SegmenterConfig read_segmenter_config(const std::filesystem::path& file) {
-  return segmenter_config_from_yaml(load_yaml_file(file), file);
+  YamlSection root(load_yaml_file(file), file);
+  if (!root.has("segmenter")) return segmenter_config_from_yaml(root);
+  YamlSection segmenter = root.section("segmenter");  // a pipeline file: its other keys are `orslam run`'s
+  return segmenter_config_from_yaml(segmenter);
 }
 
 YAML::Node segmenter_config_to_yaml(const SegmenterConfig& config) {

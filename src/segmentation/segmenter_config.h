@@ -23,6 +23,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "io/rig.h"
+#include "io/yaml_section.h"
 #include "segmentation/mask_refinement.h"
 #include "segmentation/onnx_segmenter.h"
 
@@ -42,9 +43,9 @@ struct SegmenterConfig {
   void validate() const;  // ConfigError naming the bad field
 };
 
-// Fills a config from a YAML node (the root of a file or its `segmenter:` child);
-// relative paths are resolved against the file's folder.
-SegmenterConfig segmenter_config_from_yaml(const YAML::Node& node, const std::filesystem::path& file);
+// Fills a config from one section of a file (its top level or its `segmenter:` mapping);
+// unknown keys are errors; relative paths are resolved against the file's folder.
+SegmenterConfig segmenter_config_from_yaml(YamlSection& section);
 SegmenterConfig read_segmenter_config(const std::filesystem::path& file);
 YAML::Node segmenter_config_to_yaml(const SegmenterConfig& config);
 

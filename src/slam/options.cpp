@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "dynamic/dynamic_labelling.h"
+#include "io/yaml_section.h"
 #include "io/yaml_util.h"
 
 namespace orslam::slam {
@@ -13,16 +14,6 @@ namespace {
 
 void require(bool ok, const std::string& what) {
   if (!ok) throw ConfigError("slam options: " + what);
-}
-
-template <typename T>
-void read_field(const YAML::Node& section, const char* key, T& value, const std::filesystem::path& path) {
-  if (!section || !section[key]) return;
-  try {
-    value = section[key].as<T>();
-  } catch (const YAML::Exception& e) {
-    throw InputError(path, static_cast<std::size_t>(section[key].Mark().line + 1), fmt::format("bad value for '{}'", key));
-  }
 }
 
 }  // namespace
@@ -77,56 +68,62 @@ SlamOptions robot_mounted_slam_options() {
   return o;
 }
 
-SlamOptions read_slam_options(const std::filesystem::path& path, const SlamOptions& defaults) {
-  const YAML::Node root = load_yaml_file(path);
+SlamOptions read_slam_options(YamlSection& root, const SlamOptions& defaults) {
   SlamOptions o = defaults;
-  const YAML::Node orb = root["orb"], tracking = root["tracking"], mapping = root["mapping"], loop = root["loop"];
-  read_field(orb, "features_at_vga", o.orb.features_at_vga, path);
-  read_field(orb, "levels", o.orb.levels, path);
-  read_field(orb, "scale_factor", o.orb.scale_factor, path);
-  read_field(orb, "fast_threshold", o.orb.fast_threshold, path);
-  read_field(orb, "min_fast_threshold", o.orb.min_fast_threshold, path);
-  read_field(orb, "cell_size", o.orb.cell_size, path);
-  read_field(tracking, "bf", o.tracking.bf, path);
-  read_field(tracking, "close_depth_factor", o.tracking.close_depth_factor, path);
-  read_field(tracking, "min_init_features_at_vga", o.tracking.min_init_features_at_vga, path);
-  read_field(tracking, "motion_model_matching", o.tracking.motion_model_matching, path);
-  read_field(tracking, "motion_radius", o.tracking.motion_radius, path);
-  read_field(tracking, "local_radius", o.tracking.local_radius, path);
-  read_field(tracking, "max_local_keyframes", o.tracking.max_local_keyframes, path);
-  read_field(tracking, "min_inliers", o.tracking.min_inliers, path);
-  read_field(tracking, "min_inliers_after_relocalization", o.tracking.min_inliers_after_relocalization, path);
-  read_field(tracking, "keyframe_max_frames", o.tracking.keyframe_max_frames, path);
-  read_field(tracking, "time_jump", o.tracking.time_jump, path);
-  read_field(tracking, "max_prediction_error_m", o.tracking.max_prediction_error_m, path);
-  read_field(tracking, "max_prediction_error_deg", o.tracking.max_prediction_error_deg, path);
-  read_field(tracking, "max_speed", o.tracking.max_speed, path);
-  read_field(tracking, "max_image_width", o.tracking.max_image_width, path);
-  read_field(tracking, "dynamic_mode", o.tracking.dynamic_mode, path);
-  read_field(mapping, "triangulation_neighbours", o.mapping.triangulation_neighbours, path);
-  read_field(mapping, "fuse_neighbours", o.mapping.fuse_neighbours, path);
-  read_field(mapping, "ba_iterations_first", o.mapping.ba_iterations_first, path);
-  read_field(mapping, "ba_iterations_second", o.mapping.ba_iterations_second, path);
-  read_field(mapping, "keyframe_redundancy", o.mapping.keyframe_redundancy, path);
-  read_field(mapping, "max_new_depth_landmarks", o.mapping.max_new_depth_landmarks, path);
-  read_field(mapping, "max_ba_shift_m", o.mapping.max_ba_shift_m, path);
-  read_field(mapping, "max_ba_shift_deg", o.mapping.max_ba_shift_deg, path);
-  if (mapping && mapping["thread_nice"]) {
-    throw InputError(path, static_cast<std::size_t>(mapping["thread_nice"].Mark().line + 1),
-                     "mapping.thread_nice is now mapping.thread_priority: idle or a nice value 0..19");
+  YamlSection orb = root.section("orb"), tracking = root.section("tracking"), mapping = root.section("mapping"),
+              loop = root.section("loop");
+  orb.read("features_at_vga", o.orb.features_at_vga);
+  orb.read("levels", o.orb.levels);
+  orb.read("scale_factor", o.orb.scale_factor);
+  orb.read("fast_threshold", o.orb.fast_threshold);
+  orb.read("min_fast_threshold", o.orb.min_fast_threshold);
+  orb.read("cell_size", o.orb.cell_size);
+  tracking.read("bf", o.tracking.bf);
+  tracking.read("close_depth_factor", o.tracking.close_depth_factor);
+  tracking.read("min_init_features_at_vga", o.tracking.min_init_features_at_vga);
+  tracking.read("motion_model_matching", o.tracking.motion_model_matching);
+  tracking.read("motion_radius", o.tracking.motion_radius);
+  tracking.read("local_radius", o.tracking.local_radius);
+  tracking.read("max_local_keyframes", o.tracking.max_local_keyframes);
+  tracking.read("min_inliers", o.tracking.min_inliers);
+  tracking.read("min_inliers_after_relocalization", o.tracking.min_inliers_after_relocalization);
+  tracking.read("keyframe_max_frames", o.tracking.keyframe_max_frames);
+  tracking.read("time_jump", o.tracking.time_jump);
+  tracking.read("max_prediction_error_m", o.tracking.max_prediction_error_m);
+  tracking.read("max_prediction_error_deg", o.tracking.max_prediction_error_deg);
+  tracking.read("max_speed", o.tracking.max_speed);
+  tracking.read("max_image_width", o.tracking.max_image_width);
+  tracking.read("dynamic_mode", o.tracking.dynamic_mode);
+  mapping.read("triangulation_neighbours", o.mapping.triangulation_neighbours);
+  mapping.read("fuse_neighbours", o.mapping.fuse_neighbours);
+  mapping.read("ba_iterations_first", o.mapping.ba_iterations_first);
+  mapping.read("ba_iterations_second", o.mapping.ba_iterations_second);
+  mapping.read("keyframe_redundancy", o.mapping.keyframe_redundancy);
+  mapping.read("max_new_depth_landmarks", o.mapping.max_new_depth_landmarks);
+  mapping.read("max_ba_shift_m", o.mapping.max_ba_shift_m);
+  mapping.read("max_ba_shift_deg", o.mapping.max_ba_shift_deg);
+  if (mapping.has("thread_nice")) {
+    throw mapping.error_at("thread_nice",
+                           "mapping.thread_nice is now mapping.thread_priority: idle or a nice value 0..19");
   }
-  yaml_thread_priority(mapping, "thread_priority", o.mapping.thread_priority, path, "mapping.");
-  read_field(loop, "enabled", o.loop.enabled, path);
+  read_thread_priority(mapping, "thread_priority", o.mapping.thread_priority);
+  loop.read("enabled", o.loop.enabled);
   std::string vocabulary;
-  read_field(loop, "vocabulary", vocabulary, path);
+  loop.read("vocabulary", vocabulary);
   if (!vocabulary.empty()) o.loop.vocabulary = vocabulary;
-  read_field(loop, "min_keyframes", o.loop.min_keyframes, path);
-  read_field(loop, "min_inliers", o.loop.min_inliers, path);
-  read_field(loop, "consistency", o.loop.consistency, path);
-  read_field(loop, "global_ba", o.loop.global_ba, path);
-  read_field(root, "sequential", o.sequential, path);
+  loop.read("min_keyframes", o.loop.min_keyframes);
+  loop.read("min_inliers", o.loop.min_inliers);
+  loop.read("consistency", o.loop.consistency);
+  loop.read("global_ba", o.loop.global_ba);
+  root.read("sequential", o.sequential);
+  for (const YamlSection* section : {&orb, &tracking, &mapping, &loop}) section->reject_unknown_keys();
   o.validate();
   return o;
+}
+
+SlamOptions read_slam_options(const std::filesystem::path& path, const SlamOptions& defaults) {
+  YamlSection root(load_yaml_file(path), path);
+  return read_slam_options(root, defaults);  // other top-level keys may belong to `orslam run` (one file for both)
 }
 
 YAML::Node slam_options_to_yaml(const SlamOptions& o) {

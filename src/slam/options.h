@@ -7,6 +7,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "core/thread_priority.h"
+#include "io/yaml_section.h"
 #include "features/orb_extractor.h"
 
 namespace orslam::slam {
@@ -110,8 +111,11 @@ struct SlamOptions {
 // (tracking.max_image_width), so that a 1280 x 720 rig runs in real time as well.
 SlamOptions robot_mounted_slam_options();
 
-// The file's fields over `defaults`.
+// The file's fields over `defaults`. Unknown keys in orb, tracking, mapping and loop are
+// errors; other top-level keys are left to `orslam run`'s reader (one file serves both).
 SlamOptions read_slam_options(const std::filesystem::path& yaml_file, const SlamOptions& defaults = {});
+// The same from a config file's top level, whose keys it marks as read.
+SlamOptions read_slam_options(YamlSection& root, const SlamOptions& defaults);
 YAML::Node slam_options_to_yaml(const SlamOptions& options);
 
 }  // namespace orslam::slam

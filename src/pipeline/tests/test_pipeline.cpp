@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <spdlog/spdlog.h>
@@ -15,6 +17,7 @@
 #include "io/images.h"
 #include "io/ply.h"
 #include "io/rig.h"
+#include "io/yaml_util.h"
 #include "pipeline/pipeline.h"
 #include "pipeline/pipeline_options.h"
 #include "pipeline/run_log.h"
@@ -377,6 +380,37 @@ TEST(PipelineOptions, YamlOverridesAndValidation) {
   EXPECT_EQ(pipeline_options_to_yaml(read_pipeline_options(file))["keyframe_worker_heap_mb"].as<int>(), 0);
   std::ofstream(file) << "keyframe_worker_heap_mb: -1\n";
   EXPECT_THROW(read_pipeline_options(file), ConfigError);
+}
+
+// The config.yaml a run writes reads back as the same options, and a misspelt key, at
+// the top level or in any section, is an error naming it instead of a default kept.
+TEST(PipelineOptions, WrittenConfigReadsBackAndUnknownKeysAreErrors) {
+  const auto file = scratch() / "written.yaml";
+  PipelineOptions options;
+  options.fusion_every_keyframes = 3;
+  options.slam.tracking.max_speed = 0.4;
+  options.segmenter.refinement.disc_radius_px = 4;
+  save_yaml_file(file, pipeline_options_to_yaml(options));
+  const PipelineOptions again = read_pipeline_options(file);
+  EXPECT_EQ(YAML::Dump(pipeline_options_to_yaml(again)), YAML::Dump(pipeline_options_to_yaml(options)));
+  EXPECT_EQ(again.fusion_every_keyframes, 3);
+  const auto bad = scratch() / "misspelt.yaml";
+  for (const auto& [text, key] : std::vector<std::pair<std::string, std::string>>{
+           {"semantic_map:\n  outlier_kk: 50\n", "'semantic_map.outlier_kk'"},
+           {"fusion:\n  every_keyframe: 2\n", "'fusion.every_keyframe'"},
+           {"tracking:\n  max_sped: 1\n", "'tracking.max_sped'"},
+           {"segmenter:\n  refinement:\n    disc_radius: 3\n", "'segmenter.refinement.disc_radius'"},
+           {"icp:\n  max_iterations: 5\n", "'icp'"}}) {
+    std::ofstream(bad) << text;
+    std::string message;
+    try {
+      read_pipeline_options(bad);
+    } catch (const InputError& e) {
+      message = e.what();
+    }
+    EXPECT_NE(message.find("misspelt.yaml:"), std::string::npos) << message;
+    EXPECT_NE(message.find("unknown option " + key), std::string::npos) << message;
+  }
 }
 
 // SLAM's per-frame warnings (spdlog) reach run.log while a run lasts, and only then.

@@ -51,7 +51,8 @@ TEST(SegmenterConfig, ReadsYamlUnderSegmenterKeyWithRelativePaths) {
   EXPECT_EQ(config.onnx.class_map, (std::vector<int>{0, 2, 1, 7}));
   EXPECT_EQ(config.refinement.disc_radius_px, 5);
   // Round trip through the writer.
-  const auto again = segmenter_config_from_yaml(segmenter_config_to_yaml(config), file);
+  YamlSection written(segmenter_config_to_yaml(config), file);
+  const auto again = segmenter_config_from_yaml(written);
   EXPECT_EQ(again.onnx.class_map, config.onnx.class_map);
   EXPECT_EQ(again.onnx.model, config.onnx.model);
 }

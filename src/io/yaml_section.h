@@ -1,0 +1,63 @@
+#pragma once
+// One mapping of a config file, read key by key. Every read marks its key as known, and
+// reject_unknown_keys() fails on any other key, so a misspelt option is an error that
+// names the file, the line and the key instead of a setting quietly left at its default.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "core/error.h"
+#include "core/thread_priority.h"
+
+namespace orslam {
+
+class YamlSection {
+ public:
+  // `where` prefixes keys in messages ("semantic_map."). An absent node is an empty
+  // section; InputError when the node is there but not a mapping.
+  YamlSection(const YAML::Node& node, std::filesystem::path path, std::string where = "");
+
+  bool has(const std::string& key) const { return static_cast<bool>(node_[key]); }
+
+  // value = node[key] as T when the key is there (true); InputError on a value that is
+  // not a T.
+  template <typename T>
+  bool read(const std::string& key, T& value) {
+    const YAML::Node v = take(key);
+    if (!v) return false;
+    try {
+      value = v.as<T>();
+    } catch (const YAML::Exception&) {
+      throw bad_value(key, v);
+    }
+    return true;
+  }
+
+  // The node at key, for a reader that parses it itself (null when absent).
+  YAML::Node take(const std::string& key);
+  // The mapping at key as a section of its own.
+  YamlSection section(const std::string& key) { return {take(key), path_, where_ + key + "."}; }
+
+  // InputError naming the first key no read asked for, and the keys the section takes.
+  void reject_unknown_keys() const;
+
+  // InputError(path, line of key, "<problem>") for a value the reader found wrong.
+  InputError error_at(const std::string& key, const std::string& problem) const;
+  InputError bad_value(const std::string& key, const YAML::Node& value) const;
+  const std::filesystem::path& path() const { return path_; }
+  const std::string& where() const { return where_; }
+
+ private:
+  YAML::Node node_;
+  std::filesystem::path path_;
+  std::string where_;
+  std::vector<std::string> known_;
+};
+
+// section[key] as a thread priority ("idle" or a nice value 0..19) into value when the key
+// is there; InputError naming file, line and key for anything else.
+void read_thread_priority(YamlSection& section, const std::string& key, ThreadPriority& value);
+
+}  // namespace orslam
