@@ -2,13 +2,12 @@
 
 #include <cmath>
 #include <fstream>
-#include <functional>
-#include <map>
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
 #include "core/error.h"
+#include "io/yaml_section.h"
 #include "io/yaml_util.h"
 
 namespace orslam::sim {
@@ -62,21 +61,6 @@ void visit_sensor(SensorModel& s, Visitor&& v) {
   v("ir_read", s.ir_read);
 }
 
-void read_map(const YAML::Node& node, const std::filesystem::path& path, const std::string& where,
-              const std::function<bool(const std::string&, const YAML::Node&)>& assign) {
-  if (!node.IsMap()) throw ConfigError(fmt::format("{}: '{}' must be a mapping", path.string(), where));
-  for (const auto& kv : node) {
-    const auto key = kv.first.as<std::string>();
-    bool known = false;
-    try {
-      known = assign(key, kv.second);
-    } catch (const YAML::Exception&) {
-      throw ConfigError(fmt::format("{}:{}: bad value for '{}{}'", path.string(), kv.second.Mark().line + 1, where, key));
-    }
-    if (!known) throw ConfigError(fmt::format("{}:{}: unknown option '{}{}'", path.string(), kv.first.Mark().line + 1, where, key));
-  }
-}
-
 }  // namespace
 
 void SimOptions::validate() const {
@@ -125,29 +109,13 @@ PinholeCamera SimOptions::camera() const {
 }
 
 void apply_options_yaml(SimOptions& options, const std::filesystem::path& path) {
-  const YAML::Node root = load_yaml_file(path);
-  if (!root || root.IsNull()) return;
-  read_map(root, path, "", [&](const std::string& key, const YAML::Node& value) {
-    if (key == "texture_dir") {
-      options.texture_dir = value.as<std::string>();
-      return true;
-    }
-    if (key == "sensor") {
-      read_map(value, path, "sensor.", [&](const std::string& k, const YAML::Node& v) {
-        bool found = false;
-        visit_sensor(options.sensor, [&](const char* name, auto& field) {
-          if (k == name) field = v.as<std::decay_t<decltype(field)>>(), found = true;
-        });
-        return found;
-      });
-      return true;
-    }
-    bool found = false;
-    visit_fields(options, [&](const char* name, auto& field) {
-      if (key == name) field = value.as<std::decay_t<decltype(field)>>(), found = true;
-    });
-    return found;
-  });
+  YamlSection root(load_yaml_file(path), path);
+  visit_fields(options, [&](const char* name, auto& field) { root.read(name, field); });
+  std::string texture_dir;
+  if (root.read("texture_dir", texture_dir)) options.texture_dir = texture_dir;
+  YamlSection sensor = root.section("sensor");
+  visit_sensor(options.sensor, [&](const char* name, auto& field) { sensor.read(name, field); });
+  for (const YamlSection* section : {&root, &sensor}) section->reject_unknown_keys();
 }
 
 void write_options_yaml(const std::filesystem::path& path, const SimOptions& options) {

@@ -53,7 +53,7 @@ struct SimOptions {
 };
 
 // Overrides fields from a YAML mapping of field names (sensor fields under `sensor:`);
-// ConfigError naming the file and key on an unknown key or a bad value.
+// InputError naming the file, line and key on an unknown key or a bad value.
 void apply_options_yaml(SimOptions& options, const std::filesystem::path& path);
 void write_options_yaml(const std::filesystem::path& path, const SimOptions& options);
 

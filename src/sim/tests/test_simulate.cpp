@@ -364,8 +364,8 @@ TEST(Options, YamlOverridesFieldsAndRejectsUnknownKeys) {
   EXPECT_EQ(o.effective_people(), 5);
   EXPECT_DOUBLE_EQ(o.sensor.depth_sigma_k, 0.002);
   EXPECT_LT(o.light_scale(), 0.1);
-  EXPECT_THROW(apply_options_yaml(o, dir / "bad.yaml"), ConfigError);
-  EXPECT_THROW(apply_options_yaml(o, dir / "bad_value.yaml"), ConfigError);
+  EXPECT_THROW(apply_options_yaml(o, dir / "bad.yaml"), InputError);
+  EXPECT_THROW(apply_options_yaml(o, dir / "bad_value.yaml"), InputError);
   o.preset = "sunny";
   EXPECT_THROW(o.validate(), ConfigError);
   // The effective configuration written next to a sequence reads back.
