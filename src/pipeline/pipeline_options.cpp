@@ -7,6 +7,78 @@
 #include "io/yaml_util.h"
 
 namespace orslam::pipeline {
+namespace {
+
+// Field tables of the pipeline's own sections, shared by the reader and the writer. The
+// steps Algorithms 1 and 2 share sit under the same keys in semantic_map: and fusion:.
+template <typename CloudOptions, typename Visitor>
+void visit_cloud_steps(CloudOptions& c, Visitor&& v) {
+  v("voxel_size", c.voxel_grid.voxel_size);
+  v("outlier_k", c.outlier_removal.k);
+  v("outlier_std_ratio", c.outlier_removal.std_ratio);
+  v("icp_iterations", c.icp.max_iterations);
+  v("use_icp", c.use_icp);
+  v("object_gap", c.object_gap);
+  v("min_object_fraction", c.min_object_fraction);
+  v("label_evidence", c.label_evidence.enabled);
+}
+
+template <typename Visitor>
+void visit_semantic_map(recon::SemanticMapOptions& m, Visitor&& v) {
+  visit_cloud_steps(m, v);
+  v("pixel_stride", m.back_projection.pixel_stride);
+  v("icp_min_rmse_reduction", m.icp_min_rmse_reduction);
+  v("outlier_statistic_tolerance", m.outlier_statistic_tolerance);
+  v("outlier_margin_fraction", m.outlier_margin_fraction);
+  v("outlier_refresh_interval", m.outlier_refresh_interval);
+  v("evidence_depth_tolerance", m.label_evidence.depth_tolerance);
+  v("evidence_depth_tolerance_quadratic", m.label_evidence.depth_tolerance_quadratic);
+}
+
+template <typename Visitor>
+void visit_fusion(PipelineOptions& o, Visitor&& v) {
+  visit_cloud_steps(o.fusion, v);
+  v("single_camera_object_gap", o.fusion.single_camera_object_gap);
+  v("single_camera_min_object_fraction", o.fusion.single_camera_min_object_fraction);
+  v("evidence_view_weighting", o.fusion.label_evidence.weight_by_view_angle);
+  v("own_camera_votes", o.fusion.own_camera_votes);
+  v("every_keyframes", o.fusion_every_keyframes);
+}
+
+template <typename Visitor>
+void visit_reprojection(recon::ReprojectionOptions& r, Visitor&& v) {
+  v("closing_radius", r.closing_radius);
+  v("occlusion_tolerance", r.occlusion_tolerance);
+  v("occlusion_tolerance_quadratic", r.occlusion_tolerance_quadratic);
+  v("reject_seen_through", r.reject_seen_through);
+}
+
+template <typename Visitor>
+void visit_evaluation(EvaluationOptions& e, Visitor&& v) {
+  v("dice_stride", e.dice_stride);
+  v("truth_tolerance", e.truth_tolerance);
+  v("truth_frame_stride", e.truth_frame_stride);
+}
+
+// The top level's own keys (background_priority, a text, is read and written apart).
+template <typename Visitor>
+void visit_top_level(PipelineOptions& o, Visitor&& v) {
+  v("semantic_label_stride", o.semantic_label_stride);
+  v("keyframe_max_person_fraction", o.keyframe_max_person_fraction);
+  v("sequential", o.sequential);
+  v("live", o.live);
+  v("keyframe_worker_heap_mb", o.keyframe_worker_heap_mb);
+}
+
+auto reader_of(YamlSection& section) {
+  return [&section](const char* key, auto& field) { section.read(key, field); };
+}
+
+auto writer_of(YAML::Node& node) {
+  return [&node](const char* key, const auto& field) { node[key] = field; };
+}
+
+}  // namespace
 
 void EvaluationOptions::validate() const {
   if (dice_stride < 1 || dice_stride > 5) throw ConfigError("evaluation.dice_stride must be 1..5 (issue 8: every fifth frame at least)");
@@ -44,50 +116,15 @@ PipelineOptions read_pipeline_options(const std::filesystem::path& file) {
   if (root.has("segmenter")) o.segmenter = segmenter_config_from_yaml(segmenter);
   YamlSection m = root.section("semantic_map"), f = root.section("fusion"), r = root.section("reprojection"),
               e = root.section("evaluation");
-  m.read("voxel_size", o.semantic_map.voxel_grid.voxel_size);
-  m.read("outlier_k", o.semantic_map.outlier_removal.k);
-  m.read("outlier_std_ratio", o.semantic_map.outlier_removal.std_ratio);
-  m.read("icp_iterations", o.semantic_map.icp.max_iterations);
-  m.read("pixel_stride", o.semantic_map.back_projection.pixel_stride);
-  m.read("use_icp", o.semantic_map.use_icp);
-  m.read("icp_min_rmse_reduction", o.semantic_map.icp_min_rmse_reduction);
-  m.read("outlier_statistic_tolerance", o.semantic_map.outlier_statistic_tolerance);
-  m.read("outlier_margin_fraction", o.semantic_map.outlier_margin_fraction);
-  m.read("outlier_refresh_interval", o.semantic_map.outlier_refresh_interval);
-  m.read("object_gap", o.semantic_map.object_gap);
-  m.read("min_object_fraction", o.semantic_map.min_object_fraction);
-  m.read("label_evidence", o.semantic_map.label_evidence.enabled);
-  m.read("evidence_depth_tolerance", o.semantic_map.label_evidence.depth_tolerance);
-  m.read("evidence_depth_tolerance_quadratic", o.semantic_map.label_evidence.depth_tolerance_quadratic);
-  f.read("voxel_size", o.fusion.voxel_grid.voxel_size);
-  f.read("outlier_k", o.fusion.outlier_removal.k);
-  f.read("outlier_std_ratio", o.fusion.outlier_removal.std_ratio);
-  f.read("icp_iterations", o.fusion.icp.max_iterations);
-  f.read("use_icp", o.fusion.use_icp);
-  f.read("every_keyframes", o.fusion_every_keyframes);
-  f.read("object_gap", o.fusion.object_gap);
-  f.read("min_object_fraction", o.fusion.min_object_fraction);
-  f.read("single_camera_object_gap", o.fusion.single_camera_object_gap);
-  f.read("single_camera_min_object_fraction", o.fusion.single_camera_min_object_fraction);
-  f.read("label_evidence", o.fusion.label_evidence.enabled);
-  f.read("evidence_view_weighting", o.fusion.label_evidence.weight_by_view_angle);
-  f.read("own_camera_votes", o.fusion.own_camera_votes);
-  r.read("closing_radius", o.reprojection.closing_radius);
-  r.read("occlusion_tolerance", o.reprojection.occlusion_tolerance);
-  r.read("occlusion_tolerance_quadratic", o.reprojection.occlusion_tolerance_quadratic);
-  r.read("reject_seen_through", o.reprojection.reject_seen_through);
-  e.read("dice_stride", o.evaluation.dice_stride);
-  e.read("truth_tolerance", o.evaluation.truth_tolerance);
-  e.read("truth_frame_stride", o.evaluation.truth_frame_stride);
-  root.read("semantic_label_stride", o.semantic_label_stride);
-  root.read("keyframe_max_person_fraction", o.keyframe_max_person_fraction);
-  root.read("sequential", o.sequential);
-  root.read("live", o.live);
+  visit_semantic_map(o.semantic_map, reader_of(m));
+  visit_fusion(o, reader_of(f));
+  visit_reprojection(o.reprojection, reader_of(r));
+  visit_evaluation(o.evaluation, reader_of(e));
+  visit_top_level(o, reader_of(root));
   if (root.has("background_nice")) {
     throw root.error_at("background_nice", "background_nice is now background_priority: idle or a nice value 0..19");
   }
   read_thread_priority(root, "background_priority", o.background_priority);
-  root.read("keyframe_worker_heap_mb", o.keyframe_worker_heap_mb);
   for (const YamlSection* section : {&root, &m, &f, &r, &e}) section->reject_unknown_keys();
   o.reprojection.point_spacing = o.semantic_map.voxel_grid.voxel_size;
   try {
@@ -98,54 +135,21 @@ PipelineOptions read_pipeline_options(const std::filesystem::path& file) {
   return o;
 }
 
-YAML::Node pipeline_options_to_yaml(const PipelineOptions& o) {
+YAML::Node pipeline_options_to_yaml(const PipelineOptions& options) {
+  PipelineOptions o = options;  // the field tables take mutable fields
   YAML::Node root = slam::slam_options_to_yaml(o.slam);
   root["segmenter"] = segmenter_config_to_yaml(o.segmenter);
-  YAML::Node m;
-  m["voxel_size"] = o.semantic_map.voxel_grid.voxel_size;
-  m["outlier_k"] = o.semantic_map.outlier_removal.k;
-  m["outlier_std_ratio"] = o.semantic_map.outlier_removal.std_ratio;
-  m["icp_iterations"] = o.semantic_map.icp.max_iterations;
-  m["pixel_stride"] = o.semantic_map.back_projection.pixel_stride;
-  m["use_icp"] = o.semantic_map.use_icp;
-  m["outlier_statistic_tolerance"] = o.semantic_map.outlier_statistic_tolerance;
-  m["outlier_margin_fraction"] = o.semantic_map.outlier_margin_fraction;
-  m["outlier_refresh_interval"] = o.semantic_map.outlier_refresh_interval;
-  m["icp_min_rmse_reduction"] = o.semantic_map.icp_min_rmse_reduction;
-  m["object_gap"] = o.semantic_map.object_gap;
-  m["min_object_fraction"] = o.semantic_map.min_object_fraction;
-  m["label_evidence"] = o.semantic_map.label_evidence.enabled;
-  m["evidence_depth_tolerance"] = o.semantic_map.label_evidence.depth_tolerance;
-  m["evidence_depth_tolerance_quadratic"] = o.semantic_map.label_evidence.depth_tolerance_quadratic;
+  YAML::Node m, f, r, e;
+  visit_semantic_map(o.semantic_map, writer_of(m));
+  visit_fusion(o, writer_of(f));
+  visit_reprojection(o.reprojection, writer_of(r));
+  visit_evaluation(o.evaluation, writer_of(e));
   root["semantic_map"] = m;
-  YAML::Node f;
-  f["voxel_size"] = o.fusion.voxel_grid.voxel_size;
-  f["outlier_k"] = o.fusion.outlier_removal.k;
-  f["outlier_std_ratio"] = o.fusion.outlier_removal.std_ratio;
-  f["icp_iterations"] = o.fusion.icp.max_iterations;
-  f["use_icp"] = o.fusion.use_icp;
-  f["object_gap"] = o.fusion.object_gap;
-  f["min_object_fraction"] = o.fusion.min_object_fraction;
-  f["single_camera_object_gap"] = o.fusion.single_camera_object_gap;
-  f["single_camera_min_object_fraction"] = o.fusion.single_camera_min_object_fraction;
-  f["label_evidence"] = o.fusion.label_evidence.enabled;
-  f["evidence_view_weighting"] = o.fusion.label_evidence.weight_by_view_angle;
-  f["own_camera_votes"] = o.fusion.own_camera_votes;
-  f["every_keyframes"] = o.fusion_every_keyframes;
   root["fusion"] = f;
-  root["reprojection"]["closing_radius"] = o.reprojection.closing_radius;
-  root["reprojection"]["occlusion_tolerance"] = o.reprojection.occlusion_tolerance;
-  root["reprojection"]["occlusion_tolerance_quadratic"] = o.reprojection.occlusion_tolerance_quadratic;
-  root["reprojection"]["reject_seen_through"] = o.reprojection.reject_seen_through;
-  root["evaluation"]["dice_stride"] = o.evaluation.dice_stride;
-  root["evaluation"]["truth_tolerance"] = o.evaluation.truth_tolerance;
-  root["evaluation"]["truth_frame_stride"] = o.evaluation.truth_frame_stride;
-  root["semantic_label_stride"] = o.semantic_label_stride;
-  root["keyframe_max_person_fraction"] = o.keyframe_max_person_fraction;
-  root["sequential"] = o.sequential;
-  root["live"] = o.live;
+  root["reprojection"] = r;
+  root["evaluation"] = e;
+  visit_top_level(o, writer_of(root));
   root["background_priority"] = o.background_priority.to_string();
-  root["keyframe_worker_heap_mb"] = o.keyframe_worker_heap_mb;
   return root;
 }
 
