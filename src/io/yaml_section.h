@@ -56,6 +56,16 @@ class YamlSection {
   std::vector<std::string> known_;
 };
 
+// Visitors for field tables (`v("key", field)` for each option of a section), so that one
+// table serves the reader and the writer: yaml_reader(section) reads each key that is
+// there, yaml_writer(node) writes every field.
+inline auto yaml_reader(YamlSection& section) {
+  return [&section](const char* key, auto& field) { section.read(key, field); };
+}
+inline auto yaml_writer(YAML::Node& node) {
+  return [&node](const char* key, const auto& field) { node[key] = field; };
+}
+
 // section[key] as a thread priority ("idle" or a nice value 0..19) into value when the key
 // is there; InputError naming file, line and key for anything else.
 void read_thread_priority(YamlSection& section, const std::string& key, ThreadPriority& value);

@@ -70,14 +70,6 @@ void visit_top_level(PipelineOptions& o, Visitor&& v) {
   v("keyframe_worker_heap_mb", o.keyframe_worker_heap_mb);
 }
 
-auto reader_of(YamlSection& section) {
-  return [&section](const char* key, auto& field) { section.read(key, field); };
-}
-
-auto writer_of(YAML::Node& node) {
-  return [&node](const char* key, const auto& field) { node[key] = field; };
-}
-
 }  // namespace
 
 void EvaluationOptions::validate() const {
@@ -116,11 +108,11 @@ PipelineOptions read_pipeline_options(const std::filesystem::path& file) {
   if (root.has("segmenter")) o.segmenter = segmenter_config_from_yaml(segmenter);
   YamlSection m = root.section("semantic_map"), f = root.section("fusion"), r = root.section("reprojection"),
               e = root.section("evaluation");
-  visit_semantic_map(o.semantic_map, reader_of(m));
-  visit_fusion(o, reader_of(f));
-  visit_reprojection(o.reprojection, reader_of(r));
-  visit_evaluation(o.evaluation, reader_of(e));
-  visit_top_level(o, reader_of(root));
+  visit_semantic_map(o.semantic_map, yaml_reader(m));
+  visit_fusion(o, yaml_reader(f));
+  visit_reprojection(o.reprojection, yaml_reader(r));
+  visit_evaluation(o.evaluation, yaml_reader(e));
+  visit_top_level(o, yaml_reader(root));
   if (root.has("background_nice")) {
     throw root.error_at("background_nice", "background_nice is now background_priority: idle or a nice value 0..19");
   }
@@ -140,15 +132,15 @@ YAML::Node pipeline_options_to_yaml(const PipelineOptions& options) {
   YAML::Node root = slam::slam_options_to_yaml(o.slam);
   root["segmenter"] = segmenter_config_to_yaml(o.segmenter);
   YAML::Node m, f, r, e;
-  visit_semantic_map(o.semantic_map, writer_of(m));
-  visit_fusion(o, writer_of(f));
-  visit_reprojection(o.reprojection, writer_of(r));
-  visit_evaluation(o.evaluation, writer_of(e));
+  visit_semantic_map(o.semantic_map, yaml_writer(m));
+  visit_fusion(o, yaml_writer(f));
+  visit_reprojection(o.reprojection, yaml_writer(r));
+  visit_evaluation(o.evaluation, yaml_writer(e));
   root["semantic_map"] = m;
   root["fusion"] = f;
   root["reprojection"] = r;
   root["evaluation"] = e;
-  visit_top_level(o, writer_of(root));
+  visit_top_level(o, yaml_writer(root));
   root["background_priority"] = o.background_priority.to_string();
   return root;
 }

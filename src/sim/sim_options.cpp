@@ -110,20 +110,21 @@ PinholeCamera SimOptions::camera() const {
 
 void apply_options_yaml(SimOptions& options, const std::filesystem::path& path) {
   YamlSection root(load_yaml_file(path), path);
-  visit_fields(options, [&](const char* name, auto& field) { root.read(name, field); });
+  visit_fields(options, yaml_reader(root));
   std::string texture_dir;
   if (root.read("texture_dir", texture_dir)) options.texture_dir = texture_dir;
   YamlSection sensor = root.section("sensor");
-  visit_sensor(options.sensor, [&](const char* name, auto& field) { sensor.read(name, field); });
+  visit_sensor(options.sensor, yaml_reader(sensor));
   for (const YamlSection* section : {&root, &sensor}) section->reject_unknown_keys();
 }
 
 void write_options_yaml(const std::filesystem::path& path, const SimOptions& options) {
   SimOptions copy = options;
-  YAML::Node root;
-  visit_fields(copy, [&](const char* name, auto& field) { root[name] = field; });
+  YAML::Node root, sensor;
+  visit_fields(copy, yaml_writer(root));
   root["texture_dir"] = options.texture_dir.string();
-  visit_sensor(copy.sensor, [&](const char* name, auto& field) { root["sensor"][name] = field; });
+  visit_sensor(copy.sensor, yaml_writer(sensor));
+  root["sensor"] = sensor;
   save_yaml_file(path, root);
 }
 

@@ -16,6 +16,59 @@ void require(bool ok, const std::string& what) {
   if (!ok) throw ConfigError("slam options: " + what);
 }
 
+// Field tables of the SLAM sections, shared by the reader and the writer (the thread
+// priority and the vocabulary path, texts, are read and written apart).
+template <typename Visitor>
+void visit_orb(features::OrbOptions& o, Visitor&& v) {
+  v("features_at_vga", o.features_at_vga);
+  v("levels", o.levels);
+  v("scale_factor", o.scale_factor);
+  v("fast_threshold", o.fast_threshold);
+  v("min_fast_threshold", o.min_fast_threshold);
+  v("cell_size", o.cell_size);
+}
+
+template <typename Visitor>
+void visit_tracking(TrackingOptions& o, Visitor&& v) {
+  v("bf", o.bf);
+  v("close_depth_factor", o.close_depth_factor);
+  v("min_init_features_at_vga", o.min_init_features_at_vga);
+  v("motion_model_matching", o.motion_model_matching);
+  v("motion_radius", o.motion_radius);
+  v("local_radius", o.local_radius);
+  v("max_local_keyframes", o.max_local_keyframes);
+  v("min_inliers", o.min_inliers);
+  v("min_inliers_after_relocalization", o.min_inliers_after_relocalization);
+  v("keyframe_max_frames", o.keyframe_max_frames);
+  v("time_jump", o.time_jump);
+  v("max_prediction_error_m", o.max_prediction_error_m);
+  v("max_prediction_error_deg", o.max_prediction_error_deg);
+  v("max_speed", o.max_speed);
+  v("max_image_width", o.max_image_width);
+  v("dynamic_mode", o.dynamic_mode);
+}
+
+template <typename Visitor>
+void visit_mapping(MappingOptions& o, Visitor&& v) {
+  v("triangulation_neighbours", o.triangulation_neighbours);
+  v("fuse_neighbours", o.fuse_neighbours);
+  v("ba_iterations_first", o.ba_iterations_first);
+  v("ba_iterations_second", o.ba_iterations_second);
+  v("keyframe_redundancy", o.keyframe_redundancy);
+  v("max_new_depth_landmarks", o.max_new_depth_landmarks);
+  v("max_ba_shift_m", o.max_ba_shift_m);
+  v("max_ba_shift_deg", o.max_ba_shift_deg);
+}
+
+template <typename Visitor>
+void visit_loop(LoopOptions& o, Visitor&& v) {
+  v("enabled", o.enabled);
+  v("min_keyframes", o.min_keyframes);
+  v("min_inliers", o.min_inliers);
+  v("consistency", o.consistency);
+  v("global_ba", o.global_ba);
+}
+
 }  // namespace
 
 int SlamOptions::min_init_features(int width, int height) const {
@@ -72,49 +125,18 @@ SlamOptions read_slam_options(YamlSection& root, const SlamOptions& defaults) {
   SlamOptions o = defaults;
   YamlSection orb = root.section("orb"), tracking = root.section("tracking"), mapping = root.section("mapping"),
               loop = root.section("loop");
-  orb.read("features_at_vga", o.orb.features_at_vga);
-  orb.read("levels", o.orb.levels);
-  orb.read("scale_factor", o.orb.scale_factor);
-  orb.read("fast_threshold", o.orb.fast_threshold);
-  orb.read("min_fast_threshold", o.orb.min_fast_threshold);
-  orb.read("cell_size", o.orb.cell_size);
-  tracking.read("bf", o.tracking.bf);
-  tracking.read("close_depth_factor", o.tracking.close_depth_factor);
-  tracking.read("min_init_features_at_vga", o.tracking.min_init_features_at_vga);
-  tracking.read("motion_model_matching", o.tracking.motion_model_matching);
-  tracking.read("motion_radius", o.tracking.motion_radius);
-  tracking.read("local_radius", o.tracking.local_radius);
-  tracking.read("max_local_keyframes", o.tracking.max_local_keyframes);
-  tracking.read("min_inliers", o.tracking.min_inliers);
-  tracking.read("min_inliers_after_relocalization", o.tracking.min_inliers_after_relocalization);
-  tracking.read("keyframe_max_frames", o.tracking.keyframe_max_frames);
-  tracking.read("time_jump", o.tracking.time_jump);
-  tracking.read("max_prediction_error_m", o.tracking.max_prediction_error_m);
-  tracking.read("max_prediction_error_deg", o.tracking.max_prediction_error_deg);
-  tracking.read("max_speed", o.tracking.max_speed);
-  tracking.read("max_image_width", o.tracking.max_image_width);
-  tracking.read("dynamic_mode", o.tracking.dynamic_mode);
-  mapping.read("triangulation_neighbours", o.mapping.triangulation_neighbours);
-  mapping.read("fuse_neighbours", o.mapping.fuse_neighbours);
-  mapping.read("ba_iterations_first", o.mapping.ba_iterations_first);
-  mapping.read("ba_iterations_second", o.mapping.ba_iterations_second);
-  mapping.read("keyframe_redundancy", o.mapping.keyframe_redundancy);
-  mapping.read("max_new_depth_landmarks", o.mapping.max_new_depth_landmarks);
-  mapping.read("max_ba_shift_m", o.mapping.max_ba_shift_m);
-  mapping.read("max_ba_shift_deg", o.mapping.max_ba_shift_deg);
+  visit_orb(o.orb, yaml_reader(orb));
+  visit_tracking(o.tracking, yaml_reader(tracking));
+  visit_mapping(o.mapping, yaml_reader(mapping));
   if (mapping.has("thread_nice")) {
     throw mapping.error_at("thread_nice",
                            "mapping.thread_nice is now mapping.thread_priority: idle or a nice value 0..19");
   }
   read_thread_priority(mapping, "thread_priority", o.mapping.thread_priority);
-  loop.read("enabled", o.loop.enabled);
+  visit_loop(o.loop, yaml_reader(loop));
   std::string vocabulary;
   loop.read("vocabulary", vocabulary);
   if (!vocabulary.empty()) o.loop.vocabulary = vocabulary;
-  loop.read("min_keyframes", o.loop.min_keyframes);
-  loop.read("min_inliers", o.loop.min_inliers);
-  loop.read("consistency", o.loop.consistency);
-  loop.read("global_ba", o.loop.global_ba);
   root.read("sequential", o.sequential);
   for (const YamlSection* section : {&orb, &tracking, &mapping, &loop}) section->reject_unknown_keys();
   o.validate();
@@ -126,45 +148,19 @@ SlamOptions read_slam_options(const std::filesystem::path& path, const SlamOptio
   return read_slam_options(root, defaults);  // other top-level keys may belong to `orslam run` (one file for both)
 }
 
-YAML::Node slam_options_to_yaml(const SlamOptions& o) {
-  YAML::Node root;
-  root["orb"]["features_at_vga"] = o.orb.features_at_vga;
-  root["orb"]["levels"] = o.orb.levels;
-  root["orb"]["scale_factor"] = o.orb.scale_factor;
-  root["orb"]["fast_threshold"] = o.orb.fast_threshold;
-  root["orb"]["min_fast_threshold"] = o.orb.min_fast_threshold;
-  root["orb"]["cell_size"] = o.orb.cell_size;
-  root["tracking"]["bf"] = o.tracking.bf;
-  root["tracking"]["close_depth_factor"] = o.tracking.close_depth_factor;
-  root["tracking"]["min_init_features_at_vga"] = o.tracking.min_init_features_at_vga;
-  root["tracking"]["motion_model_matching"] = o.tracking.motion_model_matching;
-  root["tracking"]["motion_radius"] = o.tracking.motion_radius;
-  root["tracking"]["local_radius"] = o.tracking.local_radius;
-  root["tracking"]["max_local_keyframes"] = o.tracking.max_local_keyframes;
-  root["tracking"]["min_inliers"] = o.tracking.min_inliers;
-  root["tracking"]["min_inliers_after_relocalization"] = o.tracking.min_inliers_after_relocalization;
-  root["tracking"]["keyframe_max_frames"] = o.tracking.keyframe_max_frames;
-  root["tracking"]["time_jump"] = o.tracking.time_jump;
-  root["tracking"]["max_prediction_error_m"] = o.tracking.max_prediction_error_m;
-  root["tracking"]["max_prediction_error_deg"] = o.tracking.max_prediction_error_deg;
-  root["tracking"]["max_speed"] = o.tracking.max_speed;
-  root["tracking"]["max_image_width"] = o.tracking.max_image_width;
-  root["tracking"]["dynamic_mode"] = o.tracking.dynamic_mode;
-  root["mapping"]["triangulation_neighbours"] = o.mapping.triangulation_neighbours;
-  root["mapping"]["fuse_neighbours"] = o.mapping.fuse_neighbours;
-  root["mapping"]["ba_iterations_first"] = o.mapping.ba_iterations_first;
-  root["mapping"]["ba_iterations_second"] = o.mapping.ba_iterations_second;
-  root["mapping"]["keyframe_redundancy"] = o.mapping.keyframe_redundancy;
-  root["mapping"]["max_new_depth_landmarks"] = o.mapping.max_new_depth_landmarks;
-  root["mapping"]["max_ba_shift_m"] = o.mapping.max_ba_shift_m;
-  root["mapping"]["max_ba_shift_deg"] = o.mapping.max_ba_shift_deg;
-  root["mapping"]["thread_priority"] = o.mapping.thread_priority.to_string();
-  root["loop"]["enabled"] = o.loop.enabled;
-  root["loop"]["vocabulary"] = o.loop.vocabulary.string();
-  root["loop"]["min_keyframes"] = o.loop.min_keyframes;
-  root["loop"]["min_inliers"] = o.loop.min_inliers;
-  root["loop"]["consistency"] = o.loop.consistency;
-  root["loop"]["global_ba"] = o.loop.global_ba;
+YAML::Node slam_options_to_yaml(const SlamOptions& options) {
+  SlamOptions o = options;  // the field tables take mutable fields
+  YAML::Node root, orb, tracking, mapping, loop;
+  visit_orb(o.orb, yaml_writer(orb));
+  visit_tracking(o.tracking, yaml_writer(tracking));
+  visit_mapping(o.mapping, yaml_writer(mapping));
+  mapping["thread_priority"] = o.mapping.thread_priority.to_string();
+  visit_loop(o.loop, yaml_writer(loop));
+  loop["vocabulary"] = o.loop.vocabulary.string();
+  root["orb"] = orb;
+  root["tracking"] = tracking;
+  root["mapping"] = mapping;
+  root["loop"] = loop;
   root["sequential"] = o.sequential;
   return root;
 }
