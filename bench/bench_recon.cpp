@@ -2,7 +2,12 @@
 // Baselines doing the same steps with Open3D / PCL live in bench_recon_open3d.cpp
 // and bench_recon_pcl.cpp (compiled in when the packages are found).
 
+#include <algorithm>
+#include <string_view>
+
 #include <benchmark/benchmark.h>
+
+#include "core/heap_reserve.h"
 
 #include "recon/icp.h"
 #include "recon/normals.h"
@@ -91,4 +96,21 @@ BENCHMARK(BM_Orslam_KeyframeUpdateNewSurface)->Unit(benchmark::kMillisecond)->Mi
 }  // namespace
 }  // namespace orslam::bench
 
-BENCHMARK_MAIN();
+// Every kernel, orslam's and the baselines', runs with freed heap memory kept resident, as
+// in a threaded `orslam run` (core/heap_reserve.h); otherwise a call that allocates its
+// output afresh is timed mostly on page faults, ~8 us each on these VMs (voxel_downsample
+// of 100k points: 13 ms with them, 2.5 ms without). --fresh_heap keeps glibc's default.
+int main(int argc, char** argv) {
+  const auto fresh_heap = std::find(argv + 1, argv + argc, std::string_view("--fresh_heap"));
+  if (fresh_heap != argv + argc) {
+    std::rotate(fresh_heap, fresh_heap + 1, argv + argc);
+    --argc;
+  } else {
+    orslam::keep_freed_heap_memory();
+  }
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

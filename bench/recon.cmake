@@ -21,6 +21,9 @@ find_package(OpenMP QUIET)
 if(PCL_BENCH_INCLUDE AND PCL_BENCH_COMMON AND PCL_BENCH_FILTERS AND PCL_BENCH_SEARCH AND PCL_BENCH_KDTREE
    AND PCL_BENCH_FEATURES AND PCL_BENCH_REGISTRATION AND OpenMP_CXX_FOUND)
   target_sources(bench_recon PRIVATE ${CMAKE_CURRENT_LIST_DIR}/bench_recon_pcl.cpp)
+  # PCL's templates instantiate Eigen code on float 3-vectors that GCC 12 flags with
+  # -Warray-bounds inside Eigen's headers (Umeyama, cross products), not in this file.
+  set_source_files_properties(${CMAKE_CURRENT_LIST_DIR}/bench_recon_pcl.cpp PROPERTIES COMPILE_OPTIONS -Wno-array-bounds)
   target_include_directories(bench_recon SYSTEM PRIVATE ${PCL_BENCH_INCLUDE})
   target_link_libraries(bench_recon PRIVATE ${PCL_BENCH_REGISTRATION} ${PCL_BENCH_FEATURES} ${PCL_BENCH_FILTERS}
                         ${PCL_BENCH_SEARCH} ${PCL_BENCH_KDTREE} ${PCL_BENCH_COMMON} OpenMP::OpenMP_CXX)

@@ -1,9 +1,19 @@
 #!/usr/bin/env bash
 # Installs the Debian packages orslam needs (only those missing; quiet otherwise)
 # and builds it in Release into build/. Idempotent: a second run only rebuilds
-# what changed. Usage: scripts/setup.sh
+# what changed. Usage: scripts/setup.sh [--baselines]
+#   --baselines: also Open3D and PCL, which bench/bench_recon then runs beside orslam's
+#   kernels as the baselines (benchmark only; never linked into orslam itself).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+
+baselines=false
+for arg in "$@"; do
+  case "$arg" in
+    --baselines) baselines=true ;;
+    *) echo "setup: unknown argument '$arg' (usage: scripts/setup.sh [--baselines])" >&2; exit 2 ;;
+  esac
+done
 
 packages=(
   build-essential cmake ninja-build pkg-config git
@@ -12,6 +22,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox
 )
+$baselines && packages+=(libopen3d-dev libpcl-dev)
 
 missing=()
 for p in "${packages[@]}"; do
@@ -26,7 +37,8 @@ if [ ${#missing[@]} -gt 0 ]; then
   $sudo_cmd apt-get install -y -qq --no-install-recommends "${missing[@]}" > /dev/null
 fi
 
-if [ ! -f build/build.ninja ]; then
+# Configured once; again with --baselines, so that bench_recon finds the packages just installed.
+if [ ! -f build/build.ninja ] || $baselines; then
   cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release > /dev/null
 fi
 cmake --build build --parallel "$(nproc)"
