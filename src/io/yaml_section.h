@@ -4,7 +4,10 @@
 // names the file, the line and the key instead of a setting quietly left at its default.
 #include <filesystem>
 #include <string>
+#include <type_traits>
 #include <vector>
+
+#include <fmt/format.h>
 
 #include <yaml-cpp/yaml.h>
 
@@ -63,7 +66,13 @@ inline auto yaml_reader(YamlSection& section) {
   return [&section](const char* key, auto& field) { section.read(key, field); };
 }
 inline auto yaml_writer(YAML::Node& node) {
-  return [&node](const char* key, const auto& field) { node[key] = field; };
+  return [&node](const char* key, const auto& field) {
+    if constexpr (std::is_floating_point_v<std::decay_t<decltype(field)>>) {
+      node[key] = fmt::format("{}", field);  // the shortest text that reads back exactly: 0.03, not 0.0299...
+    } else {
+      node[key] = field;
+    }
+  };
 }
 
 // section[key] as a thread priority ("idle" or a nice value 0..19) into value when the key

@@ -102,13 +102,13 @@ YAML::Node segmenter_config_to_yaml(const SegmenterConfig& config) {
   onnx["input_size"].push_back(config.onnx.input_width);
   onnx["input_size"].push_back(config.onnx.input_height);
   onnx["transform"] = to_string(config.onnx.transform);
-  onnx["scale"] = config.onnx.scale;
-  onnx["mean"] = config.onnx.mean;
-  onnx["std"] = config.onnx.std;
+  onnx["scale"] = yaml_number(config.onnx.scale);
+  onnx["mean"] = yaml_number_list(config.onnx.mean);
+  onnx["std"] = yaml_number_list(config.onnx.std);
   onnx["class_map"] = config.onnx.class_map;
   node["onnx"] = onnx;
   node["labels"]["dir"] = config.labels_dir.string();
-  node["labels"]["max_difference"] = config.labels_max_difference;
+  node["labels"]["max_difference"] = yaml_number(config.labels_max_difference);
   node["refinement"]["disc_radius_px"] = config.refinement.disc_radius_px;
   return node;
 }
