@@ -52,13 +52,8 @@ InputError YamlSection::bad_value(const std::string& key, const YAML::Node& valu
 }
 
 void read_thread_priority(YamlSection& section, const std::string& key, ThreadPriority& value) {
-  std::string text;
-  if (!section.read(key, text)) return;
-  try {
-    value = ThreadPriority::parse(text, section.where() + key);
-  } catch (const ConfigError& e) {
-    throw section.error_at(key, e.what());
-  }
+  section.read_parsed(key, value,
+                      [&](const std::string& text) { return ThreadPriority::parse(text, section.where() + key); });
 }
 
 }  // namespace orslam

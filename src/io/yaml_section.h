@@ -38,6 +38,20 @@ class YamlSection {
     return true;
   }
 
+  // section[key], a text, through parse (which throws ConfigError for a bad one) into value
+  // when the key is there (true); the ConfigError becomes an InputError at the key's line.
+  template <typename T, typename Parse>
+  bool read_parsed(const std::string& key, T& value, Parse&& parse) {
+    std::string text;
+    if (!read(key, text)) return false;
+    try {
+      value = parse(text);
+    } catch (const ConfigError& e) {
+      throw error_at(key, e.what());
+    }
+    return true;
+  }
+
   // The node at key, for a reader that parses it itself (null when absent).
   YAML::Node take(const std::string& key);
   // The mapping at key as a section of its own.

@@ -62,18 +62,18 @@ SegmenterConfig segmenter_config_from_yaml(YamlSection& node) {
   const std::filesystem::path& file = node.path();
   SegmenterConfig config;
   std::string text;
-  if (node.read("kind", text)) config.kind = parse_segmenter_kind(text);
+  node.read_parsed("kind", config.kind, parse_segmenter_kind);
   YamlSection onnx = node.section("onnx"), labels = node.section("labels"), refinement = node.section("refinement");
   auto& o = config.onnx;
   if (onnx.read("model", text)) o.model = resolve(text, file);
-  if (onnx.read("input_channel", text)) o.input_channel = parse_input_channel(text);
+  onnx.read_parsed("input_channel", o.input_channel, parse_input_channel);
   std::vector<int> size;
   if (onnx.read("input_size", size)) {
     if (size.size() != 2) throw onnx.error_at("input_size", "onnx.input_size must be [width, height]");
     o.input_width = size[0];
     o.input_height = size[1];
   }
-  if (onnx.read("transform", text)) o.transform = parse_input_transform(text);
+  onnx.read_parsed("transform", o.transform, parse_input_transform);
   onnx.read("scale", o.scale);
   onnx.read("mean", o.mean);
   onnx.read("std", o.std);
@@ -82,7 +82,11 @@ SegmenterConfig segmenter_config_from_yaml(YamlSection& node) {
   labels.read("max_difference", config.labels_max_difference);
   refinement.read("disc_radius_px", config.refinement.disc_radius_px);
   for (const YamlSection* section : {&node, &onnx, &labels, &refinement}) section->reject_unknown_keys();
-  config.validate();
+  try {
+    config.validate();
+  } catch (const ConfigError& e) {
+    throw ConfigError(file.string() + ": " + e.what());
+  }
   return config;
 }
 

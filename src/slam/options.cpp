@@ -139,7 +139,11 @@ SlamOptions read_slam_options(YamlSection& root, const SlamOptions& defaults) {
   if (!vocabulary.empty()) o.loop.vocabulary = vocabulary;
   root.read("sequential", o.sequential);
   for (const YamlSection* section : {&orb, &tracking, &mapping, &loop}) section->reject_unknown_keys();
-  o.validate();
+  try {
+    o.validate();
+  } catch (const ConfigError& e) {
+    throw ConfigError(root.path().string() + ": " + e.what());
+  }
   return o;
 }
 

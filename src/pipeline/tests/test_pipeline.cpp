@@ -413,6 +413,23 @@ TEST(PipelineOptions, WrittenConfigReadsBackAndUnknownKeysAreErrors) {
   }
 }
 
+// Every bad value in a config file, whichever reader finds it, names the file.
+TEST(PipelineOptions, BadValuesNameTheFile) {
+  const auto file = scratch() / "values.yaml";
+  for (const std::string text : {"segmenter:\n  kind: magic\n", "segmenter:\n  onnx:\n    input_channel: xyz\n",
+                                 "tracking:\n  dynamic_mode: wild\n", "segmenter:\n  kind: labels\n",
+                                 "mapping:\n  thread_priority: lowest\n", "fusion:\n  outlier_k: 0\n"}) {
+    std::ofstream(file) << text;
+    std::string message;
+    try {
+      read_pipeline_options(file);
+    } catch (const Error& e) {
+      message = e.what();
+    }
+    EXPECT_NE(message.find("values.yaml"), std::string::npos) << text << " -> '" << message << "'";
+  }
+}
+
 // SLAM's per-frame warnings (spdlog) reach run.log while a run lasts, and only then.
 TEST(RunLog, TakesTheLibrariesWarningsWhileTheRunLasts) {
   const auto file = scratch() / "capture" / "run.log";

@@ -59,8 +59,8 @@ TEST(SegmenterConfig, ReadsYamlUnderSegmenterKeyWithRelativePaths) {
 
 TEST(SegmenterConfig, BadValuesAreConfigErrors) {
   const auto file = scratch() / "bad.yaml";
-  std::ofstream(file) << "kind: magic\n";
-  EXPECT_THROW(read_segmenter_config(file), ConfigError);
+  std::ofstream(file) << "kind: magic\n";  // a bad name: an error at its line
+  EXPECT_THROW(read_segmenter_config(file), InputError);
   std::ofstream(file) << "kind: labels\n";  // no dir
   EXPECT_THROW(read_segmenter_config(file), ConfigError);
   std::ofstream(file) << "onnx:\n  input_channel: rgb\n  mean: [0.5, 0.5]\n";
