@@ -382,6 +382,18 @@ TEST(PipelineOptions, YamlOverridesAndValidation) {
   EXPECT_THROW(read_pipeline_options(file), ConfigError);
 }
 
+// Writes text to file and returns the message of the error read_pipeline_options throws
+// for it ("" when it reads).
+std::string config_error_of(const std::filesystem::path& file, const std::string& text) {
+  std::ofstream(file) << text;
+  try {
+    read_pipeline_options(file);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
 // The config.yaml a run writes reads back as the same options, and a misspelt key, at
 // the top level or in any section, is an error naming it instead of a default kept.
 TEST(PipelineOptions, WrittenConfigReadsBackAndUnknownKeysAreErrors) {
@@ -401,13 +413,7 @@ TEST(PipelineOptions, WrittenConfigReadsBackAndUnknownKeysAreErrors) {
            {"tracking:\n  max_sped: 1\n", "'tracking.max_sped'"},
            {"segmenter:\n  refinement:\n    disc_radius: 3\n", "'segmenter.refinement.disc_radius'"},
            {"icp:\n  max_iterations: 5\n", "'icp'"}}) {
-    std::ofstream(bad) << text;
-    std::string message;
-    try {
-      read_pipeline_options(bad);
-    } catch (const InputError& e) {
-      message = e.what();
-    }
+    const std::string message = config_error_of(bad, text);
     EXPECT_NE(message.find("misspelt.yaml:"), std::string::npos) << message;
     EXPECT_NE(message.find("unknown option " + key), std::string::npos) << message;
   }
@@ -419,13 +425,7 @@ TEST(PipelineOptions, BadValuesNameTheFile) {
   for (const std::string text : {"segmenter:\n  kind: magic\n", "segmenter:\n  onnx:\n    input_channel: xyz\n",
                                  "tracking:\n  dynamic_mode: wild\n", "segmenter:\n  kind: labels\n",
                                  "mapping:\n  thread_priority: lowest\n", "fusion:\n  outlier_k: 0\n"}) {
-    std::ofstream(file) << text;
-    std::string message;
-    try {
-      read_pipeline_options(file);
-    } catch (const Error& e) {
-      message = e.what();
-    }
+    const std::string message = config_error_of(file, text);
     EXPECT_NE(message.find("values.yaml"), std::string::npos) << text << " -> '" << message << "'";
   }
 }
