@@ -21,6 +21,7 @@
 #include "io/trajectory.h"
 #include "io/tum_sequence.h"
 #include "io/yaml_util.h"
+#include "pipeline/pipeline_options.h"
 #include "slam/system.h"
 
 namespace {
@@ -103,6 +104,9 @@ int run_slam(const SlamArgs& args) {
   // A rig's cameras ride on the robot; a TUM sequence's is hand-held.
   const slam::SlamOptions defaults = args.rig.empty() ? slam::SlamOptions{} : slam::robot_mounted_slam_options();
   slam::SlamOptions options = args.config.empty() ? defaults : slam::read_slam_options(args.config, defaults);
+  // One file serves `orslam run` and `orslam slam`: read as run's, its keys outside the
+  // SLAM sections are checked too (a misspelt one is an error, not ignored).
+  if (!args.config.empty()) pipeline::read_pipeline_options(args.config);
   if (args.sequential) options.sequential = true;
   if (!args.dynamic.empty()) options.tracking.dynamic_mode = args.dynamic;
   options.validate();

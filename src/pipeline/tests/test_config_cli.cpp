@@ -50,5 +50,17 @@ TEST_F(ConfigCli, AMisspeltKeyFailsWithOneLineNamingIt) {
   EXPECT_EQ(r.output.find('\n'), r.output.size() - 1) << r.output;  // one line
 }
 
+// `orslam slam --config` reads the same file: a misspelt key outside its own sections
+// fails there too, before any frame is read.
+TEST_F(ConfigCli, SlamRejectsAMisspeltTopLevelKey) {
+  const auto bad = dir_ / "slam_bad.yaml";
+  std::ofstream(bad) << "trackng:\n  max_speed: 1\n";
+  const std::string tum = std::string(ORSLAM_SHARED_DATA) + "/tum_fr1_xyz_head";
+  const auto r = test::run_orslam("slam --tum " + tum + " --intrinsics fr1 --out " + (dir_ / "slam_out").string() +
+                                  " --config " + bad.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("slam_bad.yaml:1: unknown option 'trackng'"), std::string::npos) << r.output;
+}
+
 }  // namespace
 }  // namespace orslam::pipeline
