@@ -43,7 +43,8 @@ void YamlSection::reject_unknown_keys() const {
 }
 
 InputError YamlSection::error_at(const std::string& key, const std::string& problem) const {
-  const YAML::Node value = node_.IsMap() ? static_cast<const YAML::Node&>(node_)[key] : YAML::Node();
+  if (!node_.IsMap()) return InputError(path_, line_of(node_), problem);
+  const YAML::Node value = static_cast<const YAML::Node&>(node_)[key];
   return InputError(path_, value ? line_of(value) : line_of(node_), problem);
 }
 

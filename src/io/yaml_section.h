@@ -7,12 +7,11 @@
 #include <type_traits>
 #include <vector>
 
-#include <fmt/format.h>
-
 #include <yaml-cpp/yaml.h>
 
 #include "core/error.h"
 #include "core/thread_priority.h"
+#include "io/yaml_util.h"
 
 namespace orslam {
 
@@ -81,8 +80,8 @@ inline auto yaml_reader(YamlSection& section) {
 }
 inline auto yaml_writer(YAML::Node& node) {
   return [&node](const char* key, const auto& field) {
-    if constexpr (std::is_floating_point_v<std::decay_t<decltype(field)>>) {
-      node[key] = fmt::format("{}", field);  // the shortest text that reads back exactly: 0.03, not 0.0299...
+    if constexpr (std::is_same_v<std::decay_t<decltype(field)>, double>) {
+      node[key] = yaml_number(field);  // 0.03, not 0.029999999999999999
     } else {
       node[key] = field;
     }

@@ -105,7 +105,7 @@ PipelineOptions read_pipeline_options(const std::filesystem::path& file) {
   YamlSection root(load_yaml_file(file), file);
   o.slam = slam::read_slam_options(root, o.slam);
   YamlSection segmenter = root.section("segmenter");
-  if (root.has("segmenter")) o.segmenter = segmenter_config_from_yaml(segmenter);
+  o.segmenter = segmenter_config_from_yaml(segmenter);  // absent: the defaults
   YamlSection m = root.section("semantic_map"), f = root.section("fusion"), r = root.section("reprojection"),
               e = root.section("evaluation");
   visit_semantic_map(o.semantic_map, yaml_reader(m));

@@ -61,10 +61,10 @@ void SegmenterConfig::validate() const {
 SegmenterConfig segmenter_config_from_yaml(YamlSection& node) {
   const std::filesystem::path& file = node.path();
   SegmenterConfig config;
-  std::string text;
   node.read_parsed("kind", config.kind, parse_segmenter_kind);
   YamlSection onnx = node.section("onnx"), labels = node.section("labels"), refinement = node.section("refinement");
   auto& o = config.onnx;
+  std::string text;
   if (onnx.read("model", text)) o.model = resolve(text, file);
   onnx.read_parsed("input_channel", o.input_channel, parse_input_channel);
   std::vector<int> size;
