@@ -12,6 +12,7 @@
 #include "recon/icp.h"
 #include "recon/normals.h"
 #include "recon/outlier_removal.h"
+#include "recon/reprojection.h"
 #include "recon/semantic_map.h"
 #include "recon/voxel_grid.h"
 #include "recon_scene.h"
@@ -58,6 +59,24 @@ void BM_Orslam_Icp(benchmark::State& state) {
   state.counters["error_mm"] = error * 1000.0;
 }
 BENCHMARK(BM_Orslam_Icp)->Unit(benchmark::kMillisecond);
+
+// Reprojection of a 10 mm table cloud (46.6k points) into a 640x480 keyframe with its
+// depth (occlusion test, hole filling, closing): twice per evaluated frame in `orslam run`
+// (the camera's cloud and the fused one).
+void BM_Orslam_Reproject(benchmark::State& state) {
+  const recon::Points cloud = recon::voxel_downsample(table_cloud(100000), {.voxel_size = 0.01});
+  const Keyframe kf = table_keyframes(8).at(4);
+  const Pose cam_from_world = kf.world_from_cam.inverse();
+  std::size_t covered = 0;
+  for (auto _ : state) {
+    const recon::Reprojection r = recon::reproject(cloud, vga_camera(), cam_from_world, {}, kf.depth, 1000.0);
+    covered = static_cast<std::size_t>(cv::countNonZero(r.mask));
+    benchmark::DoNotOptimize(r.mask.data);
+  }
+  state.counters["points"] = static_cast<double>(cloud.size());
+  state.counters["mask_fraction"] = static_cast<double>(covered) / static_cast<double>(kf.mask.total());
+}
+BENCHMARK(BM_Orslam_Reproject)->Unit(benchmark::kMillisecond);
 
 // time_keyframe_updates with the semantic map; also reports the last update's steps.
 void time_orslam_updates(benchmark::State& state, const std::vector<Keyframe>& frames, int warm_up_passes,

@@ -1,3 +1,6 @@
+#include <algorithm>
+#include <random>
+
 #include <gtest/gtest.h>
 
 #include <opencv2/imgproc.hpp>
@@ -32,6 +35,44 @@ TEST(Reprojection, KnownPlaneGivesItsRectangle) {
   // No holes inside: the splats (radius f * 5 mm / z = 1.3 px) plus closing cover the 2.6 px spacing.
   EXPECT_EQ(cv::countNonZero(r.mask(cv::Rect(230, 170, 180, 140))), 180 * 140);
   EXPECT_NEAR(r.depth.at<float>(240, 320), 2.0f, 1e-4f);
+}
+
+// Without depth, hole filling or closing, the mask is the union of the splats and the
+// z-buffer the nearest splat at each pixel: both against a pixel-by-pixel disc test,
+// for points of every splat size, near the image's borders too.
+TEST(Reprojection, SplatsAreTheDiscsOfTheirPoints) {
+  const PinholeCamera camera = testing::vga_camera();
+  const ReprojectionOptions options{.closing_radius = 0};
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> lateral(-1.4f, 1.4f), depth(0.25f, 4.0f);
+  Points points;
+  for (int i = 0; i < 400; ++i) {
+    const float z = depth(rng);
+    points.emplace_back(lateral(rng) * z * 0.5f, lateral(rng) * z * 0.4f, z);
+  }
+  const Reprojection r = reproject(points, camera, Pose::Identity(), options);
+  cv::Mat mask = cv::Mat::zeros(camera.height, camera.width, CV_8UC1);
+  cv::Mat nearest = cv::Mat::zeros(camera.height, camera.width, CV_32FC1);
+  for (const Eigen::Vector3f& p : points) {
+    const Eigen::Vector2d pixel = camera.project(p.cast<double>());
+    const double radius = std::clamp(0.5 * options.point_spacing * camera.fx / p.z(), options.min_splat_radius,
+                                     options.max_splat_radius);
+    const auto draw = [&](int u, int v) {
+      mask.at<std::uint8_t>(v, u) = options.label;
+      float& z = nearest.at<float>(v, u);
+      if (z == 0.0f || p.z() < z) z = p.z();
+    };
+    const int u_near = static_cast<int>(std::lround(pixel.x())), v_near = static_cast<int>(std::lround(pixel.y()));
+    if (u_near >= 0 && v_near >= 0 && u_near < camera.width && v_near < camera.height) draw(u_near, v_near);
+    for (int v = 0; v < camera.height; ++v) {
+      for (int u = 0; u < camera.width; ++u) {
+        if ((u - pixel.x()) * (u - pixel.x()) + (v - pixel.y()) * (v - pixel.y()) <= radius * radius) draw(u, v);
+      }
+    }
+  }
+  EXPECT_GT(cv::countNonZero(mask), 2000);
+  EXPECT_EQ(cv::countNonZero(r.mask != mask), 0);
+  EXPECT_EQ(cv::countNonZero(r.depth != nearest), 0);
 }
 
 TEST(Reprojection, MeasuredDepthInFrontOccludes) {
