@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include <fmt/format.h>
 
 #include "core/error.h"
 #include "io/association.h"
+#include "io/yaml_section.h"
 #include "io/yaml_util.h"
 
 namespace orslam {
@@ -14,30 +16,28 @@ namespace {
 
 constexpr double kMaxAssociationDifference = 0.02;
 
-std::optional<Pose> optional_pose(const YAML::Node& node, const std::string& key, const std::filesystem::path& path) {
-  if (!node || !node[key]) return std::nullopt;
-  return yaml_pose(node[key], path, key);
+std::optional<Pose> optional_pose(YamlSection& section, const std::string& key) {
+  const YAML::Node node = section.take(key);
+  if (!node) return std::nullopt;
+  return yaml_pose(node, section.path(), section.where() + key);
 }
 
 void put_pose(YAML::Node& node, const std::string& key, const std::optional<Pose>& pose) {
   if (pose) node[key] = pose_to_yaml(*pose);
 }
 
-// X, Y and the per-camera `cameras:` poses of a calibration: or ground_truth: node.
-void read_extrinsics(const YAML::Node& node, const std::filesystem::path& path, const std::string& where,
-                     RigExtrinsics& e) {
-  e.X_cam_op_from_op = optional_pose(node, "X_cam_op_from_op", path);
-  e.Y_cam_base_from_base = optional_pose(node, "Y_cam_base_from_base", path);
-  if (!node) return;
-  const YAML::Node cameras = node["cameras"];
+// X, Y and the per-camera `cameras:` poses of a calibration: or ground_truth: section.
+void read_extrinsics(YamlSection& section, RigExtrinsics& e) {
+  e.X_cam_op_from_op = optional_pose(section, "X_cam_op_from_op");
+  e.Y_cam_base_from_base = optional_pose(section, "Y_cam_base_from_base");
+  const YAML::Node cameras = section.take("cameras");
   if (!cameras) return;
   if (!cameras.IsMap()) {
-    throw InputError(path, static_cast<std::size_t>(cameras.Mark().line + 1),
-                     fmt::format("'{}.cameras' must map camera names to cam_from_mount poses", where));
+    throw section.error_at("cameras", fmt::format("'{}cameras' must map camera names to cam_from_mount poses", section.where()));
   }
   for (const auto& kv : cameras) {
     const std::string name = kv.first.as<std::string>();
-    e.cam_from_mount[name] = yaml_pose(kv.second, path, where + ".cameras." + name);
+    e.cam_from_mount[name] = yaml_pose(kv.second, section.path(), section.where() + "cameras." + name);
   }
 }
 
@@ -47,36 +47,35 @@ void write_extrinsics(YAML::Node& node, const RigExtrinsics& e) {
   for (const auto& [name, pose] : e.cam_from_mount) node["cameras"][name] = pose_to_yaml(pose);
 }
 
-RigCamera parse_camera(const YAML::Node& n, const std::filesystem::path& path, std::size_t index) {
-  const std::string where = fmt::format("cameras[{}].", index);
+RigCamera parse_camera(YamlSection n) {
   RigCamera cam;
-  cam.name = yaml_required<std::string>(n, "name", path, where);
+  n.read_required("name", cam.name);
   PinholeCamera& c = cam.intrinsics.camera;
-  c.width = yaml_required<int>(n, "width", path, where);
-  c.height = yaml_required<int>(n, "height", path, where);
-  c.fx = yaml_required<double>(n, "fx", path, where);
-  c.fy = yaml_required<double>(n, "fy", path, where);
-  c.cx = yaml_required<double>(n, "cx", path, where);
-  c.cy = yaml_required<double>(n, "cy", path, where);
-  if (n["distortion"]) {
+  n.read_required("width", c.width);
+  n.read_required("height", c.height);
+  n.read_required("fx", c.fx);
+  n.read_required("fy", c.fy);
+  n.read_required("cx", c.cx);
+  n.read_required("cy", c.cy);
+  if (const YAML::Node distortion = n.take("distortion")) {
     try {
-      c.distortion = n["distortion"].as<std::vector<double>>();
+      c.distortion = distortion.as<std::vector<double>>();
     } catch (const YAML::Exception&) {
-      throw InputError(path, static_cast<std::size_t>(n["distortion"].Mark().line + 1),
-                       fmt::format("'{}distortion' must be a list of numbers", where));
+      throw n.error_at("distortion", fmt::format("'{}distortion' must be a list of numbers", n.where()));
     }
   }
-  cam.intrinsics.depth_scale = n["depth_scale"] ? yaml_required<double>(n, "depth_scale", path, where) : 1000.0;
-  const std::string mount = n["mount"] ? yaml_required<std::string>(n, "mount", path, where) : "base";
+  n.read("depth_scale", cam.intrinsics.depth_scale);
+  std::string mount = "base";
+  n.read("mount", mount);
   if (mount != "base" && mount != "op") {
-    throw InputError(path, static_cast<std::size_t>(n["mount"].Mark().line + 1),
-                     fmt::format("'{}mount' must be base or op, found '{}'", where, mount));
+    throw n.error_at("mount", fmt::format("'{}mount' must be base or op, found '{}'", n.where(), mount));
   }
   cam.mount = mount == "op" ? Mount::op : Mount::base;
+  n.reject_unknown_keys();
   try {
     c.validate();
   } catch (const ConfigError& e) {
-    throw InputError(path, static_cast<std::size_t>(n.Mark().line + 1), fmt::format("camera '{}': {}", cam.name, e.what()));
+    throw n.error_at("name", fmt::format("camera '{}': {}", cam.name, e.what()));
   }
   return cam;
 }
@@ -145,7 +144,9 @@ std::optional<Pose> camera_on_mount(const RigExtrinsics& extrinsics, const std::
 
 RigExtrinsics read_rig_calibration(const std::filesystem::path& path) {
   RigExtrinsics c;
-  read_extrinsics(load_yaml_file(path)["calibration"], path, "calibration", c);
+  YamlSection calibration(load_yaml_file(path)["calibration"], path, "calibration.");
+  read_extrinsics(calibration, c);
+  calibration.reject_unknown_keys();
   if (c.empty()) {
     throw InputError(path, "no 'calibration:' with X_cam_op_from_op, Y_cam_base_from_base or cameras (orslam calibrate "
                            "--out writes one)");
@@ -153,40 +154,51 @@ RigExtrinsics read_rig_calibration(const std::filesystem::path& path) {
   return c;
 }
 
+// rig.yaml is written by hand for recorded data: every key is checked, so that a misspelt
+// one (`depth_scal: 5000`) is an error instead of a default silently taken.
 RigConfig read_rig_yaml(const std::filesystem::path& path) {
-  const YAML::Node root = load_yaml_file(path);
+  YamlSection root(load_yaml_file(path), path);
   RigConfig config;
-  const YAML::Node cameras = root["cameras"];
+  const YAML::Node cameras = root.take("cameras");
   if (!cameras || !cameras.IsSequence() || cameras.size() == 0) {
     throw InputError(path, "'cameras' must be a non-empty list");
   }
   for (std::size_t i = 0; i < cameras.size(); ++i) {
-    RigCamera cam = parse_camera(cameras[i], path, i);
+    RigCamera cam = parse_camera(YamlSection(cameras[i], path, fmt::format("cameras[{}].", i)));
     for (const RigCamera& other : config.cameras) {
       if (other.name == cam.name) throw InputError(path, fmt::format("camera name '{}' appears twice", cam.name));
     }
     config.cameras.push_back(std::move(cam));
   }
-  if (const YAML::Node classes = root["classes"]) {
+  if (const YAML::Node classes = root.take("classes")) {
     config.classes.clear();
     try {
       for (const auto& kv : classes) config.classes[kv.first.as<int>()] = kv.second.as<std::string>();
     } catch (const YAML::Exception&) {
-      throw InputError(path, static_cast<std::size_t>(classes.Mark().line + 1), "'classes' must map integer ids to names");
+      throw root.error_at("classes", "'classes' must map integer ids to names");
     }
   }
-  read_extrinsics(root["calibration"], path, "calibration", config.calibration);
-  if (const YAML::Node gt = root["ground_truth"]) {
+  YamlSection calibration = root.section("calibration");
+  read_extrinsics(calibration, config.calibration);
+  calibration.reject_unknown_keys();
+  if (root.has("ground_truth")) {
+    YamlSection gt = root.section("ground_truth");
     RigGroundTruth g;
-    read_extrinsics(gt, path, "ground_truth", g);
+    read_extrinsics(gt, g);
     check_camera_names(g, config.cameras, path, "ground_truth");
-    g.marker_from_base = optional_pose(gt, "marker_from_base", path);
-    g.board_from_base = optional_pose(gt, "board_from_base", path);
-    if (gt["square_size"]) g.square_size = yaml_required<double>(gt, "square_size", path, "ground_truth.");
-    if (gt["board_rows"]) g.board_rows = yaml_required<int>(gt, "board_rows", path, "ground_truth.");
-    if (gt["board_cols"]) g.board_cols = yaml_required<int>(gt, "board_cols", path, "ground_truth.");
+    g.marker_from_base = optional_pose(gt, "marker_from_base");
+    g.board_from_base = optional_pose(gt, "board_from_base");
+    const auto read_optional = [&gt](const char* key, auto& value) {
+      typename std::decay_t<decltype(value)>::value_type read_value{};
+      if (gt.read(key, read_value)) value = read_value;
+    };
+    read_optional("square_size", g.square_size);
+    read_optional("board_rows", g.board_rows);
+    read_optional("board_cols", g.board_cols);
+    gt.reject_unknown_keys();
     config.ground_truth = g;
   }
+  root.reject_unknown_keys();
   check_camera_names(config.calibration, config.cameras, path, "calibration");
   return config;
 }

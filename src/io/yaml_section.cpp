@@ -21,8 +21,8 @@ YamlSection::YamlSection(const YAML::Node& node, std::filesystem::path path, std
   node_ = node;
   if (!node_.IsMap() && !node_.IsNull()) {
     const std::string_view key = std::string_view(where_).substr(0, where_.empty() ? 0 : where_.size() - 1);  // no '.'
-    throw InputError(path_, line_of(node_), key.empty() ? std::string("the file must be a mapping of options")
-                                                        : fmt::format("'{}' must be a mapping of options", key));
+    throw InputError(path_, line_of(node_), key.empty() ? std::string("the file must be a mapping")
+                                                        : fmt::format("'{}' must be a mapping", key));
   }
 }
 
@@ -38,7 +38,7 @@ void YamlSection::reject_unknown_keys() const {
     const auto key = entry.first.as<std::string>();
     if (std::find(known_.begin(), known_.end(), key) != known_.end()) continue;
     throw InputError(path_, line_of(entry.first),
-                     fmt::format("unknown option '{}{}' (known here: {})", where_, key, fmt::join(known_, ", ")));
+                     fmt::format("unknown key '{}{}' (known here: {})", where_, key, fmt::join(known_, ", ")));
   }
 }
 

@@ -7,6 +7,7 @@
 #include <type_traits>
 #include <vector>
 
+#include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
 #include "core/error.h"
@@ -35,6 +36,12 @@ class YamlSection {
       throw bad_value(key, v);
     }
     return true;
+  }
+
+  // read(), with InputError "missing key" when the key is absent.
+  template <typename T>
+  void read_required(const std::string& key, T& value) {
+    if (!read(key, value)) throw error_at(key, fmt::format("missing key '{}{}'", where_, key));
   }
 
   // section[key], a text, through parse (which throws ConfigError for a bad one) into value

@@ -144,7 +144,7 @@ TEST(Rig, BadYamlIsReported) {
   const auto pose = test::write_file(
       dir / "c.yaml",
       "cameras:\n  - {name: a, width: 640, height: 480, fx: 1, fy: 1, cx: 0, cy: 0}\nground_truth:\n  marker_from_base: [1, 2, 3]\n");
-  EXPECT_NE(test::input_error_of([&] { read_rig_yaml(pose); }).find("'marker_from_base' must be [tx, ty, tz, qx, qy, qz, qw]"),
+  EXPECT_NE(test::input_error_of([&] { read_rig_yaml(pose); }).find("'ground_truth.marker_from_base' must be [tx, ty, tz, qx, qy, qz, qw]"),
             std::string::npos);
   const auto unknown = test::write_file(
       dir / "d.yaml",
@@ -156,6 +156,31 @@ TEST(Rig, BadYamlIsReported) {
       dir / "e.yaml",
       "cameras:\n  - {name: a, width: 640, height: 480, fx: 1, fy: 1, cx: 0, cy: 0}\ncalibration:\n  cameras: [1, 2]\n");
   EXPECT_NE(test::input_error_of([&] { read_rig_yaml(list); }).find("'calibration.cameras' must map camera names"),
+            std::string::npos);
+}
+
+// rig.yaml is written by hand for recorded data: a misspelt key anywhere (a default
+// quietly taken instead: depth in the wrong unit, no calibration) is an error at its line.
+TEST(Rig, MisspeltKeysAreErrors) {
+  const auto dir = test::scratch_dir("rig_misspelt");
+  const std::string camera = "cameras:\n  - name: a\n    width: 640\n    height: 480\n    fx: 1\n    fy: 1\n    cx: 0\n    cy: 0\n";
+  const auto good = test::write_file(dir / "good.yaml", camera + "    depth_scale: 5000\n");
+  EXPECT_EQ(read_rig_yaml(good).cameras.at(0).intrinsics.depth_scale, 5000.0);
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {camera + "    depth_scal: 5000\n", "bad.yaml:9: unknown key 'cameras[0].depth_scal' (known here: name, width"},
+      {camera + "calibraton:\n  X_cam_op_from_op: [0, 0, 0, 0, 0, 0, 1]\n", "bad.yaml:9: unknown key 'calibraton'"},
+      {camera + "calibration:\n  X_cam_op_from_ops: [0, 0, 0, 0, 0, 0, 1]\n", "bad.yaml:10: unknown key 'calibration.X_cam_op_from_ops'"},
+      {camera + "ground_truth:\n  square: 0.04\n", "bad.yaml:10: unknown key 'ground_truth.square'"},
+      {camera + "ground_truth:\n  board_rows: six\n", "bad.yaml:10: bad value for 'ground_truth.board_rows'"},
+      {"cameras:\n  - name: a\n    width: 640\n", "missing key 'cameras[0].height'"},
+  };
+  for (const auto& [text, expected] : cases) {
+    const auto path = test::write_file(dir / "bad.yaml", text);
+    const std::string message = test::input_error_of([&] { read_rig_yaml(path); });
+    EXPECT_NE(message.find(expected), std::string::npos) << message;
+  }
+  const auto calibration = test::write_file(dir / "calibration.yaml", "calibration:\n  Y_cam_base_from_bas: [0, 0, 0, 0, 0, 0, 1]\n");
+  EXPECT_NE(test::input_error_of([&] { read_rig_calibration(calibration); }).find("unknown key 'calibration.Y_cam_base_from_bas'"),
             std::string::npos);
 }
 

@@ -32,7 +32,7 @@ TEST(YamlSection, UnknownKeyNamesFileLineAndFullKey) {
   EXPECT_NO_THROW(root.reject_unknown_keys());
   const auto message = test::input_error_of([&] { b.reject_unknown_keys(); });
   EXPECT_NE(message.find("options.yaml:4"), std::string::npos) << message;
-  EXPECT_NE(message.find("unknown option 'b.cc' (known here: c)"), std::string::npos) << message;
+  EXPECT_NE(message.find("unknown key 'b.cc' (known here: c)"), std::string::npos) << message;
 }
 
 TEST(YamlSection, KeyNeverReadIsUnknownEvenWhenItsSectionIsAbsent) {
@@ -41,7 +41,7 @@ TEST(YamlSection, KeyNeverReadIsUnknownEvenWhenItsSectionIsAbsent) {
   int v = 0;
   EXPECT_FALSE(absent.read("v", v));
   EXPECT_NO_THROW(absent.reject_unknown_keys());
-  EXPECT_NE(test::input_error_of([&] { root.reject_unknown_keys(); }).find("unknown option 'x'"), std::string::npos);
+  EXPECT_NE(test::input_error_of([&] { root.reject_unknown_keys(); }).find("unknown key 'x'"), std::string::npos);
 }
 
 TEST(YamlSection, BadValueAndNonMappingSectionAreErrors) {

@@ -46,7 +46,7 @@ TEST_F(ConfigCli, AMisspeltKeyFailsWithOneLineNamingIt) {
   std::ofstream(bad) << "fusion:\n  every_keyframe: 3\n";
   const auto r = test::run_orslam("config --config " + bad.string());
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.output.find("bad.yaml:2: unknown option 'fusion.every_keyframe'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("bad.yaml:2: unknown key 'fusion.every_keyframe'"), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find('\n'), r.output.size() - 1) << r.output;  // one line
 }
 
@@ -59,7 +59,7 @@ TEST_F(ConfigCli, SlamRejectsAMisspeltTopLevelKey) {
   const auto r = test::run_orslam("slam --tum " + tum + " --intrinsics fr1 --out " + (dir_ / "slam_out").string() +
                                   " --config " + bad.string());
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.output.find("slam_bad.yaml:1: unknown option 'trackng'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("slam_bad.yaml:1: unknown key 'trackng'"), std::string::npos) << r.output;
 }
 
 }  // namespace

@@ -415,7 +415,7 @@ TEST(PipelineOptions, WrittenConfigReadsBackAndUnknownKeysAreErrors) {
            {"icp:\n  max_iterations: 5\n", "'icp'"}}) {
     const std::string message = config_error_of(bad, text);
     EXPECT_NE(message.find("misspelt.yaml:"), std::string::npos) << message;
-    EXPECT_NE(message.find("unknown option " + key), std::string::npos) << message;
+    EXPECT_NE(message.find("unknown key " + key), std::string::npos) << message;
   }
 }
 
