@@ -61,6 +61,13 @@ Pose yaml_pose(const YAML::Node& node, const std::filesystem::path& path, const 
 
 YAML::Node yaml_number(double value) { return YAML::Node(fmt::format("{}", value)); }
 
+YAML::Node yaml_flow_list(const std::vector<int>& values) {
+  YAML::Node n(YAML::NodeType::Sequence);
+  for (int v : values) n.push_back(v);
+  n.SetStyle(YAML::EmitterStyle::Flow);
+  return n;
+}
+
 YAML::Node yaml_number_list(const std::vector<double>& values) {
   YAML::Node n(YAML::NodeType::Sequence);
   for (double v : values) n.push_back(yaml_number(v));

@@ -27,6 +27,8 @@ YAML::Node pose_to_yaml(const Pose& pose);
 YAML::Node yaml_number(double value);
 // A flow-style list of numbers.
 YAML::Node yaml_number_list(const std::vector<double>& values);
+// A flow-style list of integers, like the number lists: [256, 256].
+YAML::Node yaml_flow_list(const std::vector<int>& values);
 
 // Writes with a flow-style sequence for pose lists; creates parent folders.
 void save_yaml_file(const std::filesystem::path& path, const YAML::Node& node);

@@ -103,13 +103,12 @@ YAML::Node segmenter_config_to_yaml(const SegmenterConfig& config) {
   YAML::Node onnx;
   onnx["model"] = config.onnx.model.string();
   onnx["input_channel"] = to_string(config.onnx.input_channel);
-  onnx["input_size"].push_back(config.onnx.input_width);
-  onnx["input_size"].push_back(config.onnx.input_height);
+  onnx["input_size"] = yaml_flow_list(std::vector<int>{config.onnx.input_width, config.onnx.input_height});
   onnx["transform"] = to_string(config.onnx.transform);
   onnx["scale"] = yaml_number(config.onnx.scale);
   onnx["mean"] = yaml_number_list(config.onnx.mean);
   onnx["std"] = yaml_number_list(config.onnx.std);
-  onnx["class_map"] = config.onnx.class_map;
+  onnx["class_map"] = yaml_flow_list(config.onnx.class_map);
   node["onnx"] = onnx;
   node["labels"]["dir"] = config.labels_dir.string();
   node["labels"]["max_difference"] = yaml_number(config.labels_max_difference);
