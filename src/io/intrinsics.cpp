@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "io/yaml_section.h"
 #include "io/yaml_util.h"
 
 namespace orslam {
@@ -27,30 +28,38 @@ CameraIntrinsics tum_intrinsics_preset(const std::string& name) {
   return in;
 }
 
-CameraIntrinsics read_intrinsics_yaml(const std::filesystem::path& path) {
-  const YAML::Node root = load_yaml_file(path);
+CameraIntrinsics read_intrinsics(YamlSection& section) {
   CameraIntrinsics in;
   PinholeCamera& c = in.camera;
-  c.width = yaml_required<int>(root, "width", path);
-  c.height = yaml_required<int>(root, "height", path);
-  c.fx = yaml_required<double>(root, "fx", path);
-  c.fy = yaml_required<double>(root, "fy", path);
-  c.cx = yaml_required<double>(root, "cx", path);
-  c.cy = yaml_required<double>(root, "cy", path);
-  if (const YAML::Node d = root["distortion"]) {
+  section.read_required("width", c.width);
+  section.read_required("height", c.height);
+  section.read_required("fx", c.fx);
+  section.read_required("fy", c.fy);
+  section.read_required("cx", c.cx);
+  section.read_required("cy", c.cy);
+  if (const YAML::Node d = section.take("distortion")) {
     try {
       c.distortion = d.as<std::vector<double>>();
     } catch (const YAML::Exception&) {
-      throw InputError(path, static_cast<std::size_t>(d.Mark().line + 1), "'distortion' must be a list of numbers");
+      throw section.error_at("distortion", fmt::format("'{}distortion' must be a list of numbers", section.where()));
     }
   }
-  if (root["depth_scale"]) in.depth_scale = yaml_required<double>(root, "depth_scale", path);
+  section.read("depth_scale", in.depth_scale);
+  if (!(in.depth_scale > 0.0)) {
+    throw section.error_at("depth_scale", fmt::format("'{}depth_scale' = {} must be positive", section.where(), in.depth_scale));
+  }
   try {
     c.validate();
   } catch (const ConfigError& e) {
-    throw InputError(path, e.what());
+    throw section.error_at("width", e.what());
   }
-  if (!(in.depth_scale > 0.0)) throw InputError(path, "depth_scale must be positive");
+  return in;
+}
+
+CameraIntrinsics read_intrinsics_yaml(const std::filesystem::path& path) {
+  YamlSection root(load_yaml_file(path), path);
+  const CameraIntrinsics in = read_intrinsics(root);
+  root.reject_unknown_keys();
   return in;
 }
 

@@ -25,6 +25,11 @@ struct CameraIntrinsics {
 // (640x480, depth factor 5000). Throws ConfigError for an unknown name.
 CameraIntrinsics tum_intrinsics_preset(const std::string& name);
 
+class YamlSection;
+// The keys above of one section (a file, or a camera of rig.yaml), validated; InputError
+// naming the file, the line and the key (or what is wrong with the camera).
+CameraIntrinsics read_intrinsics(YamlSection& section);
+// A file of those keys and no others (a misspelt one is an error, not a default taken).
 CameraIntrinsics read_intrinsics_yaml(const std::filesystem::path& path);
 void write_intrinsics_yaml(const std::filesystem::path& path, const CameraIntrinsics& intrinsics);
 

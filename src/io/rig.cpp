@@ -50,21 +50,7 @@ void write_extrinsics(YAML::Node& node, const RigExtrinsics& e) {
 RigCamera parse_camera(YamlSection n) {
   RigCamera cam;
   n.read_required("name", cam.name);
-  PinholeCamera& c = cam.intrinsics.camera;
-  n.read_required("width", c.width);
-  n.read_required("height", c.height);
-  n.read_required("fx", c.fx);
-  n.read_required("fy", c.fy);
-  n.read_required("cx", c.cx);
-  n.read_required("cy", c.cy);
-  if (const YAML::Node distortion = n.take("distortion")) {
-    try {
-      c.distortion = distortion.as<std::vector<double>>();
-    } catch (const YAML::Exception&) {
-      throw n.error_at("distortion", fmt::format("'{}distortion' must be a list of numbers", n.where()));
-    }
-  }
-  n.read("depth_scale", cam.intrinsics.depth_scale);
+  cam.intrinsics = read_intrinsics(n);
   std::string mount = "base";
   n.read("mount", mount);
   if (mount != "base" && mount != "op") {
@@ -72,11 +58,6 @@ RigCamera parse_camera(YamlSection n) {
   }
   cam.mount = mount == "op" ? Mount::op : Mount::base;
   n.reject_unknown_keys();
-  try {
-    c.validate();
-  } catch (const ConfigError& e) {
-    throw n.error_at("name", fmt::format("camera '{}': {}", cam.name, e.what()));
-  }
   return cam;
 }
 

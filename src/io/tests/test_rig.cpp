@@ -173,6 +173,7 @@ TEST(Rig, MisspeltKeysAreErrors) {
       {camera + "ground_truth:\n  square: 0.04\n", "bad.yaml:10: unknown key 'ground_truth.square'"},
       {camera + "ground_truth:\n  board_rows: six\n", "bad.yaml:10: bad value for 'ground_truth.board_rows'"},
       {"cameras:\n  - name: a\n    width: 640\n", "missing key 'cameras[0].height'"},
+      {camera + "    depth_scale: -1\n", "bad.yaml:9: 'cameras[0].depth_scale' = -1 must be positive"},
   };
   for (const auto& [text, expected] : cases) {
     const auto path = test::write_file(dir / "bad.yaml", text);

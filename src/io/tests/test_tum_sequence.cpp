@@ -53,6 +53,13 @@ TEST(Intrinsics, BadYamlNamesFileAndKey) {
   const auto bad = test::write_file(dir / "b.yaml", "width: 640\nheight: 480\nfx: abc\nfy: 500\ncx: 320\ncy: 240\n");
   EXPECT_NE(test::input_error_of([&] { read_intrinsics_yaml(bad); }).find("b.yaml:3: bad value for 'fx'"),
             std::string::npos);
+  const std::string complete = "width: 640\nheight: 480\nfx: 500\nfy: 500\ncx: 320\ncy: 240\n";
+  const auto misspelt = test::write_file(dir / "k.yaml", complete + "depth_scal: 5000\n");
+  EXPECT_NE(test::input_error_of([&] { read_intrinsics_yaml(misspelt); }).find("k.yaml:7: unknown key 'depth_scal'"),
+            std::string::npos);
+  const auto zero = test::write_file(dir / "z.yaml", complete + "depth_scale: 0\n");
+  EXPECT_NE(test::input_error_of([&] { read_intrinsics_yaml(zero); }).find("z.yaml:7: 'depth_scale' = 0 must be positive"),
+            std::string::npos);
   const auto syntax = test::write_file(dir / "s.yaml", "width: [640\n");
   EXPECT_NE(test::input_error_of([&] { read_intrinsics_yaml(syntax); }).find("YAML syntax error"), std::string::npos);
 }
