@@ -64,6 +64,7 @@ int run_segment(const SegmentArgs& args) {
 
   const RigSequence sequence = open_rig_sequence(args.rig);
   const RigCameraStream& stream = sequence.stream(args.camera);
+  check_first_frame(stream);
   const auto segmenter = make_segmenter(config);
   const std::filesystem::path out = args.out;
   std::filesystem::create_directories(out);

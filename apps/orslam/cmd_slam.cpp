@@ -122,6 +122,7 @@ int run_slam(const SlamArgs& args) {
     if (args.camera.empty()) throw ConfigError("--rig needs --camera NAME");
     RigSequence seq = open_rig_sequence(args.rig);
     const RigCameraStream& stream = seq.stream(args.camera);
+    check_first_frame(stream);
     intrinsics = stream.camera.intrinsics;
     frames = stream.frames;
   }

@@ -20,10 +20,12 @@ class InputError : public Error {
 
   const std::filesystem::path& file() const { return file_; }
   std::size_t line() const { return line_; }
+  const std::string& problem() const { return problem_; }  // what() without the file and line
 
  private:
   std::filesystem::path file_;
   std::size_t line_ = 0;
+  std::string problem_;
 };
 
 // Invalid option or configuration value (Options::validate()).

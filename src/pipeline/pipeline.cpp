@@ -89,6 +89,7 @@ json run_logged(const RunRequest& request, PipelineOptions options, RunLog& log,
   if (sequence.streams.empty()) throw InputError(request.rig / "rig.yaml", "the rig has no cameras");
   for (const RigCameraStream& s : sequence.streams) {
     if (s.frames.empty()) throw InputError(rig_camera_dir(request.rig, s.camera.name), "the camera has no frames");
+    check_first_frame(s);
   }
   json calibration_report = json::object();
   const RigExtrinsics calibration = choose_calibration(sequence.config, request.calibration, log, calibration_report);

@@ -332,8 +332,8 @@ void Renderer::resolve(const MaterialLibrary& materials, const Lighting& lightin
           if (lambert <= 0) continue;
           float cone = 1.0f;
           if (cutoff[k] > -1.0f) {
-            const float c = -spot[k].dot(d) * inv_d;
-            cone = std::clamp((c - cutoff[k]) * 3.0f / (1.0f - cutoff[k]), 0.0f, 1.0f);
+            const float cos_off_axis = -spot[k].dot(d) * inv_d;
+            cone = std::clamp((cos_off_axis - cutoff[k]) * 3.0f / (1.0f - cutoff[k]), 0.0f, 1.0f);
           }
           irradiance += intensity[k] * cone * lambert / std::max(d2, 0.25f);
         }

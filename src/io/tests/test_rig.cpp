@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
 
 #include "core/error.h"
 #include "io/frame_list.h"
@@ -182,6 +183,43 @@ TEST(Rig, MisspeltKeysAreErrors) {
   }
   const auto calibration = test::write_file(dir / "calibration.yaml", "calibration:\n  Y_cam_base_from_bas: [0, 0, 0, 0, 0, 0, 1]\n");
   EXPECT_NE(test::input_error_of([&] { read_rig_calibration(calibration); }).find("unknown key 'calibration.Y_cam_base_from_bas'"),
+            std::string::npos);
+}
+
+// Frames of `size` (colour and depth) written for a one-camera rig of 640x480 in rig.yaml;
+// the frames listed in `missing` have no colour file.
+RigCameraStream stream_of_frames(const std::filesystem::path& dir, cv::Size size, std::vector<int> missing = {}) {
+  RigConfig config = two_camera_rig();
+  config.cameras.resize(1);
+  write_rig_yaml(dir / "rig.yaml", config);
+  const auto cam = rig_camera_dir(dir, "base");
+  std::vector<StampedFile> rgb, depth;
+  for (int i = 0; i < 6; ++i) {
+    const double t = 10.0 + i / 30.0;
+    const std::string file = timestamp_file_name(t);
+    rgb.push_back({t, cam / "rgb" / file});
+    depth.push_back({t, cam / "depth" / file});
+    std::filesystem::create_directories(cam / "rgb");
+    std::filesystem::create_directories(cam / "depth");
+    if (std::find(missing.begin(), missing.end(), i) == missing.end()) cv::imwrite((cam / "rgb" / file).string(), cv::Mat(size, CV_8UC3, cv::Scalar(90, 90, 90)));
+    cv::imwrite((cam / "depth" / file).string(), cv::Mat(size, CV_16UC1, cv::Scalar(1500)));
+  }
+  write_frame_list(cam / "rgb.txt", rgb, "rgb");
+  write_frame_list(cam / "depth.txt", depth, "depth");
+  return open_rig_sequence(dir).stream("base");
+}
+
+// Images of another size than rig.yaml's in every frame: one error before the run, not a
+// warning per frame; a broken first frame alone is the run's warning, not an error.
+TEST(Rig, FirstFramesOfAnotherSizeAreOneError) {
+  const RigCameraStream small = stream_of_frames(test::scratch_dir("rig_small"), cv::Size(320, 240));
+  const std::string message = test::input_error_of([&] { check_first_frame(small); });
+  EXPECT_NE(message.find("rgb/10.000000.png: image is 320x240, expected 640x480 (camera 'base' of rig.yaml)"), std::string::npos)
+      << message;
+  EXPECT_NO_THROW(check_first_frame(stream_of_frames(test::scratch_dir("rig_fits"), cv::Size(640, 480), {0, 1})));
+  EXPECT_NE(test::input_error_of([&] {
+              check_first_frame(stream_of_frames(test::scratch_dir("rig_gone"), cv::Size(640, 480), {0, 1, 2, 3, 4}));
+            }).find("rgb/10.000000.png: image not found"),
             std::string::npos);
 }
 
