@@ -20,6 +20,7 @@
 #include "eval/eval_json.h"
 #include "eval/rpe.h"
 #include "eval/statistics.h"
+#include "fusion/rig_frames.h"
 #include "io/ply.h"
 #include "io/rig.h"
 #include "io/yaml_util.h"
@@ -55,13 +56,21 @@ json table_json(const fusion::TableGeometry& t) {
           {"pose", pose_json(t.base_from_table)}};
 }
 
-// Why the fusion could not put camera c in the robot-base frame.
-std::string unplaced_reason(const RigSequence& sequence, const RigExtrinsics& calibration, std::size_t c) {
+// Why the fusion could not put camera c in the robot-base frame at time t.
+std::string unplaced_reason(const RigSequence& sequence, const RigExtrinsics& calibration, std::size_t c, double t) {
   const RigCamera& camera = sequence.streams[c].camera;
   std::string why;
   if (!camera_on_mount(calibration, sequence.config.cameras, camera, &why)) return why;
-  if (camera.mount == Mount::op && sequence.kinematics.empty()) return "the rig has no kinematics.txt";
-  return "no tracked pose or kinematics near that time";
+  if (camera.mount == Mount::op) {
+    if (sequence.kinematics.empty()) return "the rig has no kinematics.txt";
+    try {
+      fusion::op_from_base_at(sequence.kinematics, t);
+    } catch (const DegenerateInputError& e) {
+      // Often a clock apart from the cameras' (kinematics stamped on another machine).
+      return fmt::format("kinematics.txt: {}", e.what());
+    }
+  }
+  return "no tracked pose near that time";
 }
 
 // The default ONNX model, or ground-truth labels with a warning when it is absent.
@@ -173,7 +182,7 @@ json run_logged(const RunRequest& request, PipelineOptions options, RunLog& log,
   for (std::size_t c = 0; c < cameras.size(); ++c) {
     if (fused.global_from_world[c] || cameras[c].table.empty()) continue;
     log.warn(fmt::format("{}: no place in the robot-base frame at t = {:.3f} ({}): its fused masks are its SLAM masks",
-                         cameras[c].name, fused.timestamp, unplaced_reason(sequence, calibration, c)));
+                         cameras[c].name, fused.timestamp, unplaced_reason(sequence, calibration, c, fused.timestamp)));
   }
 
   // Reprojection of each camera's cloud and of the fused cloud into the evaluated frames.

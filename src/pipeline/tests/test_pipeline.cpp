@@ -194,9 +194,9 @@ TEST(Pipeline, CamerasThatNeverTrackEndTheRunWithoutATable) {
   EXPECT_NE(text.find("base: no table points were reconstructed"), std::string::npos);
 }
 
-// A camera the fusion cannot place in the robot-base frame (the rig has no Y for BASE
-// and no kinematics for OP) keeps its SLAM masks as its fused ones, with a warning
-// that says why; the run still writes everything else.
+// A camera the fusion cannot place in the robot-base frame (the rig has no Y for BASE;
+// OP's kinematics were stamped on a clock 100 s ahead) keeps its SLAM masks as its fused
+// ones, with a warning that says why; the run still writes everything else.
 TEST(Pipeline, CamerasWithoutAPlaceInTheBaseFrameHandOnTheirSlamMasks) {
   const std::filesystem::path rig = scratch() / "unplaceable_seq";
   std::filesystem::create_directories(rig);
@@ -204,6 +204,9 @@ TEST(Pipeline, CamerasWithoutAPlaceInTheBaseFrameHandOnTheirSlamMasks) {
   config.ground_truth->Y_cam_base_from_base.reset();
   write_rig_yaml(rig / "rig.yaml", config);
   if (!std::filesystem::exists(rig / "cameras")) std::filesystem::create_directory_symlink(sequence() / "cameras", rig / "cameras");
+  Trajectory kinematics = read_trajectory(sequence() / "kinematics.txt");
+  for (StampedPose& sample : kinematics) sample.timestamp += 100.0;
+  write_trajectory(rig / "kinematics.txt", kinematics);
   RunRequest request = sequential_request("run_unplaceable");
   request.rig = rig;
   const nlohmann::json m = run_pipeline(request);
@@ -217,7 +220,7 @@ TEST(Pipeline, CamerasWithoutAPlaceInTheBaseFrameHandOnTheirSlamMasks) {
   EXPECT_NE(text.find("camera 'base' takes no part in the fusion: no calibration Y (cam_base_from_base)"), std::string::npos);
   EXPECT_NE(text.find("base: no place in the robot-base frame"), std::string::npos);
   EXPECT_NE(text.find("op: no place in the robot-base frame at t = "), std::string::npos);
-  EXPECT_NE(text.find("(the rig has no kinematics.txt)"), std::string::npos);
+  EXPECT_NE(text.find("(kinematics.txt: no kinematics at t = "), std::string::npos) << text;
 }
 
 // A second BASE camera, placed with its own pose: it is fused where it sits (its cloud
