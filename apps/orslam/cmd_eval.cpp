@@ -6,6 +6,7 @@
 #include "eval/ate.h"
 #include "eval/ate_plot.h"
 #include "eval/dice.h"
+#include "eval/dice_overlay.h"
 #include "eval/eval_json.h"
 #include "eval/rpe.h"
 #include "io/trajectory.h"
@@ -19,7 +20,8 @@ struct EvalArgs {
   AteOptions ate;
   RpeOptions rpe;
   std::string unit = "s";
-  std::string pred_dir, gt_dir;
+  std::vector<std::string> pred_dirs;
+  std::string gt_dir, overlay_dir, image_dir;
   int class_id = 1;
 };
 
@@ -57,21 +59,47 @@ int run_rpe(EvalArgs a) {
   return 0;
 }
 
+nlohmann::json dice_json(const DiceSummary& dice, int class_id) {
+  nlohmann::json frames = nlohmann::json::object();
+  for (const FrameDice& f : dice.per_frame) frames[f.frame] = f.dice ? nlohmann::json(*f.dice) : nlohmann::json();
+  nlohmann::json j = dice_to_json(dice);
+  j["class"] = class_id;
+  j["per_frame"] = frames;
+  return j;
+}
+
+// One --pred: as before; several: one summary each (JSON: a list, each with its "pred").
 int run_dice(const EvalArgs& a) {
-  const DiceSummary dice = evaluate_dice_folders(a.pred_dir, a.gt_dir, a.class_id);
+  std::vector<DiceSummary> summaries;
+  for (const std::string& pred : a.pred_dirs) summaries.push_back(evaluate_dice_folders(pred, a.gt_dir, a.class_id));
+  std::size_t overlays = 0;
+  if (!a.overlay_dir.empty()) {
+    const std::vector<std::filesystem::path> preds(a.pred_dirs.begin(), a.pred_dirs.end());
+    overlays = write_dice_overlays(preds, a.gt_dir, a.image_dir, a.class_id, a.overlay_dir);
+  }
   if (a.json) {
-    nlohmann::json frames = nlohmann::json::object();
-    for (const FrameDice& f : dice.per_frame) frames[f.frame] = f.dice ? nlohmann::json(*f.dice) : nlohmann::json();
-    nlohmann::json j = dice_to_json(dice);
-    j["class"] = a.class_id;
-    j["per_frame"] = frames;
+    nlohmann::json j;
+    if (summaries.size() == 1) {
+      j = dice_json(summaries.front(), a.class_id);
+    } else {
+      for (std::size_t i = 0; i < summaries.size(); ++i) {
+        nlohmann::json one = dice_json(summaries[i], a.class_id);
+        one["pred"] = a.pred_dirs[i];
+        j.push_back(one);
+      }
+    }
     fmt::print("{}\n", nlohmann::json{{"dice", j}}.dump(2));
     return 0;
   }
-  fmt::print("class {}: DICE mean {:.4f} std {:.4f} median {:.4f} over {} frames\n", a.class_id, dice.mean, dice.std,
-             dice.median, dice.frames);
-  fmt::print("frames left out: {} with the class in neither mask, {} without a prediction\n", dice.frames_both_empty,
-             dice.frames_missing_prediction);
+  for (std::size_t i = 0; i < summaries.size(); ++i) {
+    const DiceSummary& dice = summaries[i];
+    const std::string prefix = summaries.size() > 1 ? a.pred_dirs[i] + ": " : "";
+    fmt::print("{}class {}: DICE mean {:.4f} std {:.4f} median {:.4f} over {} frames\n", prefix, a.class_id, dice.mean, dice.std,
+               dice.median, dice.frames);
+    fmt::print("{}frames left out: {} with the class in neither mask, {} without a prediction\n", prefix, dice.frames_both_empty,
+               dice.frames_missing_prediction);
+  }
+  if (!a.overlay_dir.empty()) fmt::print("overlays of {} frames in {}\n", overlays, a.overlay_dir);
   return 0;
 }
 
@@ -102,10 +130,15 @@ const CommandRegistration kEval{
           ->capture_default_str();
       rpe->add_option("--offset", args->rpe.offset, "time offset added to the estimate (s)")->capture_default_str();
       CLI::App* dice = app.add_subcommand("dice", "DICE of one class between folders of label PNGs");
-      dice->add_option("--pred", args->pred_dir, "predicted label PNGs")->required();
+      dice->add_option("--pred", args->pred_dirs, "predicted label PNGs (repeat to compare several, e.g. masks/network, masks/fused)")
+          ->required();
       dice->add_option("--gt", args->gt_dir, "ground-truth label PNGs (same file names)")->required();
       dice->add_option("--class", args->class_id, "class id (1 = or_table, 2 = human)")->required();
       dice->add_flag("--json", args->json, "print JSON");
+      dice->add_option("--overlay", args->overlay_dir,
+                       "write DIR/<frame>.png: each prediction against the ground truth (green: both, red: only predicted, "
+                       "blue: missed), side by side");
+      dice->add_option("--image", args->image_dir, "with --overlay: the frames' images beneath (e.g. cameras/<name>/ir)");
       return [args, ate, rpe, dice] {
         if (ate->parsed()) return run_ate(*args);
         if (rpe->parsed()) return run_rpe(*args);

@@ -66,6 +66,8 @@ void require(const std::filesystem::path& path, const cv::Mat& image, int depth,
 
 }  // namespace
 
+cv::Mat read_image(const std::filesystem::path& path) { return read_checked(path, 0, 0); }
+
 cv::Mat read_color_image(const std::filesystem::path& path, int width, int height) {
   cv::Mat image = read_checked(path, width, height);
   if (image.depth() != CV_8U) {

@@ -9,6 +9,7 @@
 namespace orslam {
 
 cv::Mat read_color_image(const std::filesystem::path& path, int width = 0, int height = 0);  // CV_8UC3 (BGR)
+cv::Mat read_image(const std::filesystem::path& path);  // as stored: 8 or 16 bits, grey or colour (BGR)
 cv::Mat read_gray_image(const std::filesystem::path& path, int width = 0, int height = 0);   // CV_8UC1
 cv::Mat read_depth_image(const std::filesystem::path& path, int width = 0, int height = 0);  // CV_16UC1
 cv::Mat read_ir_image(const std::filesystem::path& path, int width = 0, int height = 0);     // CV_16UC1

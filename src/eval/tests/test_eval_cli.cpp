@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "eval_test_util.h"
+#include "io/images.h"
 #include "../../io/tests/test_util.h"
 
 namespace orslam {
@@ -74,6 +75,25 @@ TEST_F(EvalCli, PlotWritesAnSvg) {
   const std::string svg((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(svg.find("<svg"), std::string::npos);
   EXPECT_NE(svg.find("ground truth"), std::string::npos);
+}
+
+// Several --pred folders: one summary each, and with --overlay one picture per frame.
+TEST_F(EvalCli, DiceComparesSeveralPredictionsAndDrawsThem) {
+  cv::Mat truth(8, 8, CV_8UC1, cv::Scalar(0)), half = truth.clone();
+  truth(cv::Rect(0, 0, 4, 8)).setTo(1);
+  half(cv::Rect(0, 0, 2, 8)).setTo(1);  // DICE 2 * 16 / (32 + 16)
+  write_png(dir_ / "gt" / "1.000000.png", truth);
+  write_png(dir_ / "a" / "1.000000.png", half);
+  write_png(dir_ / "b" / "1.000000.png", truth);
+  const CommandResult r = run(fmt::format("eval dice --pred {} --pred {} --gt {} --class 1 --json --overlay {}", (dir_ / "a").string(),
+                                          (dir_ / "b").string(), (dir_ / "gt").string(), (dir_ / "overlay").string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output)["dice"];
+  ASSERT_EQ(j.size(), 2u);
+  EXPECT_NEAR(j[0]["mean"].get<double>(), 2.0 / 3.0, 1e-9);
+  EXPECT_EQ(j[1]["mean"].get<double>(), 1.0);
+  EXPECT_EQ(j[1]["pred"], (dir_ / "b").string());
+  EXPECT_TRUE(std::filesystem::exists(dir_ / "overlay" / "1.000000.png"));
 }
 
 }  // namespace
