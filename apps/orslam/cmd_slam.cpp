@@ -117,6 +117,7 @@ int run_slam(const SlamArgs& args) {
     if (args.intrinsics.empty()) throw ConfigError("--tum needs --intrinsics fr1|fr2|fr3|FILE");
     intrinsics = intrinsics_from_argument(args.intrinsics);
     TumSequence seq = open_tum_sequence(args.tum, intrinsics);
+    check_first_frames(seq.frames, intrinsics.camera, fmt::format("the size of --intrinsics {}", args.intrinsics));
     frames = std::move(seq.frames);
   } else {
     if (args.camera.empty()) throw ConfigError("--rig needs --camera NAME");

@@ -8,7 +8,6 @@
 
 #include "core/error.h"
 #include "io/association.h"
-#include "io/images.h"
 #include "io/yaml_section.h"
 #include "io/yaml_util.h"
 
@@ -233,24 +232,7 @@ const RigCameraStream& RigSequence::stream(const std::string& camera_name) const
 }
 
 void check_first_frame(const RigCameraStream& stream) {
-  constexpr std::size_t kFramesTried = 5;
-  const PinholeCamera& camera = stream.camera.intrinsics.camera;
-  std::optional<InputError> first_error;
-  for (std::size_t i = 0; i < std::min(kFramesTried, stream.frames.size()); ++i) {
-    const RgbdFrame& frame = stream.frames[i];
-    try {
-      read_gray_image(frame.rgb, camera.width, camera.height);
-      read_depth_image(frame.depth, camera.width, camera.height);
-      if (!frame.ir.empty()) read_ir_image(frame.ir);  // any size: the network scales its mask
-      if (!frame.labels.empty()) read_label_image(frame.labels, camera.width, camera.height);
-      return;
-    } catch (const InputError& e) {
-      if (!first_error) {
-        first_error.emplace(e.file(), e.line(), fmt::format("{} (camera '{}' of rig.yaml)", e.problem(), stream.camera.name));
-      }
-    }
-  }
-  if (first_error) throw *first_error;
+  check_first_frames(stream.frames, stream.camera.intrinsics.camera, fmt::format("camera '{}' of rig.yaml", stream.camera.name));
 }
 
 std::filesystem::path rig_camera_dir(const std::filesystem::path& dir, const std::string& camera_name) {

@@ -109,11 +109,7 @@ struct RigSequence {
 // Reads rig.yaml, kinematics.txt and every camera's lists (not the images).
 RigSequence open_rig_sequence(const std::filesystem::path& dir);
 
-// Reads the camera's first frames (colour, depth, and IR and labels where listed) until
-// one reads whole, and throws InputError naming the file when none of the first few does
-// (not found, another size than rig.yaml gives the camera, a wrong pixel type): a
-// recording whose every frame is so fails here in one line, not with a warning for each
-// frame, while one broken frame stays the run's warning.
+// check_first_frames (tum_sequence.h) of the camera's frames against its rig.yaml size.
 void check_first_frame(const RigCameraStream& stream);
 
 // Paths inside a rig sequence.

@@ -1,6 +1,7 @@
 #pragma once
 // TUM RGB-D sequences (rgb.txt, depth.txt, optional groundtruth.txt), read as is.
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "io/frame_list.h"
@@ -33,5 +34,12 @@ std::vector<RgbdFrame> associate_rgb_depth(const std::vector<StampedFile>& rgb, 
 // Throws InputError when the folder or a list is missing or malformed.
 TumSequence open_tum_sequence(const std::filesystem::path& dir, const CameraIntrinsics& intrinsics,
                               double max_difference = 0.02);
+
+// Reads the first frames (colour, depth, and IR and labels where listed) until one reads
+// whole, and throws InputError naming the file when none of the first few does (not
+// found, another size than `camera`, a wrong pixel type): a recording whose every frame
+// is so fails in one line before the work, not with a warning for each frame, while one
+// broken frame stays a warning. size_source says where the size came from, for the message.
+void check_first_frames(const std::vector<RgbdFrame>& frames, const PinholeCamera& camera, const std::string& size_source);
 
 }  // namespace orslam
