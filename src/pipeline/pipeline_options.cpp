@@ -51,6 +51,7 @@ void visit_reprojection(recon::ReprojectionOptions& r, Visitor&& v) {
   v("occlusion_tolerance", r.occlusion_tolerance);
   v("occlusion_tolerance_quadratic", r.occlusion_tolerance_quadratic);
   v("reject_seen_through", r.reject_seen_through);
+  v("splat_depth_gap", r.splat_depth_gap);
 }
 
 template <typename Visitor>

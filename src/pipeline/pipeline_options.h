@@ -11,7 +11,7 @@
 //   fusion: {voxel_size, outlier_k, outlier_std_ratio, icp_iterations, use_icp, every_keyframes, object_gap,
 //            min_object_fraction, single_camera_object_gap, single_camera_min_object_fraction, label_evidence,
 //            evidence_view_weighting, own_camera_votes}
-//   reprojection: {closing_radius, occlusion_tolerance, occlusion_tolerance_quadratic, reject_seen_through}
+//   reprojection: {closing_radius, occlusion_tolerance, occlusion_tolerance_quadratic, reject_seen_through, splat_depth_gap}
 //   evaluation: {dice_stride, truth_tolerance}
 //   semantic_label_stride: 0 (keyframes only; n: also every n-th frame)
 //   keyframe_max_person_fraction: 0.5 (1: every keyframe enters its camera's map)

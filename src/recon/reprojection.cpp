@@ -22,6 +22,7 @@ void ReprojectionOptions::validate() const {
   if (hole_fill_radius < 0) throw ConfigError(fmt::format("hole_fill_radius = {} must be non-negative", hole_fill_radius));
   if (closing_radius < 0) throw ConfigError(fmt::format("closing_radius = {} must be non-negative", closing_radius));
   if (label == 0) throw ConfigError("the mask label must be non-zero");
+  if (!(splat_depth_gap >= 0.0)) throw ConfigError(fmt::format("splat_depth_gap = {} must be non-negative", splat_depth_gap));
 }
 
 Reprojection reproject(const Points& points_world, const PinholeCamera& camera, const Pose& cam_from_world,
@@ -69,7 +70,13 @@ Reprojection reproject(const Points& points_world, const PinholeCamera& camera, 
     const int u1 = std::min(camera.width - 1, static_cast<int>(std::floor(pixel.x() + radius)));
     const int v0 = std::max(0, static_cast<int>(std::ceil(pixel.y() - radius)));
     const int v1 = std::min(camera.height - 1, static_cast<int>(std::floor(pixel.y() + radius)));
+    const bool gap_test = !depth.empty() && options.splat_depth_gap > 0.0;
+    const auto gap = static_cast<float>(options.splat_depth_gap);
     const auto draw = [&](int u, int v) {
+      if (gap_test) {
+        const float reading = measured_at(u, v);
+        if (reading > 0.0f && (reading < z - gap || (options.reject_seen_through && reading > z + gap))) return;
+      }
       float& stored = out.depth.at<float>(v, u);
       if (stored == 0.0f || z < stored) stored = z;
       target->at<std::uint8_t>(v, u) = 255;

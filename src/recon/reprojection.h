@@ -4,10 +4,11 @@
 // for a point_spacing-wide patch: radius = f * spacing / 2 / z pixels) into a
 // z-buffer. With the frame's depth, each point is first checked at its own pixel:
 // a reading closer than the point means something in front (a person), a farther
-// one that the camera sees through the cloud there (a point off the true surface,
-// a splat past the table's edge); both drop the point. Checking the point rather
-// than the splat's pixels keeps surfaces seen at a grazing angle, where a splat's
-// one depth differs from its pixels' readings. Points at pixels without a reading
+// one that the camera sees through the cloud there (a point off the true surface);
+// both drop the point. The splat's other pixels take a wider test (splat_depth_gap):
+// the point's tolerance would cut surfaces seen at a grazing angle, where a splat's one
+// depth differs from its pixels' readings, but a reading far from it is the floor past
+// the table's edge or a person's outline in front. Points at pixels without a reading
 // fill the sensor's holes, but only next to points the depth confirmed: a large
 // region without readings is usually something too close for the sensor. Small
 // holes of the mask are closed morphologically.
@@ -29,6 +30,12 @@ struct ReprojectionOptions {
   double occlusion_tolerance = 0.02;
   double occlusion_tolerance_quadratic = 0.004;
   bool reject_seen_through = true;  // false: only closer readings hide the cloud
+  // A splat's pixel whose reading lies more than this in front of its point (metres), or
+  // behind it (with reject_seen_through), shows something else: a person's outline in
+  // front, the floor past the table's edge. 0: splats cover their discs whatever the depth
+  // there. Wider than the point's own test, so that a surface seen at a grazing angle,
+  // whose depth changes across a splat, keeps its pixels.
+  double splat_depth_gap = 0.1;
   int hole_fill_radius = 4;          // pixels: unmeasured points kept this close to confirmed ones
   int closing_radius = 2;             // pixels (0: no closing)
   std::uint8_t label = 255;           // mask value of covered pixels

@@ -75,6 +75,25 @@ TEST(Reprojection, SplatsAreTheDiscsOfTheirPoints) {
   EXPECT_EQ(cv::countNonZero(r.depth != nearest), 0);
 }
 
+// The plane's splats reach a pixel past its outline, where the depth reads the floor
+// 1 m behind: those pixels are left out; with the gap test off they are drawn.
+TEST(Reprojection, SplatPixelsOverTheBackgroundAreLeftOut) {
+  const PinholeCamera camera = testing::vga_camera();
+  cv::Mat depth(camera.height, camera.width, CV_16UC1, cv::Scalar(3000));
+  for (int v = 0; v < camera.height; ++v) {
+    for (int u = 0; u < camera.width; ++u) {
+      if (std::abs(u - 319.5) <= 105.0 && std::abs(v - 239.5) <= 78.75) depth.at<std::uint16_t>(v, u) = 2000;
+    }
+  }
+  const cv::Mat background = depth == 3000;
+  const auto outside = [&](const ReprojectionOptions& options) {
+    const Reprojection r = reproject(plane_points(), camera, Pose::Identity(), options, depth, 1000.0);
+    return cv::countNonZero(r.mask & background);
+  };
+  EXPECT_EQ(outside({.closing_radius = 0}), 0);
+  EXPECT_GT(outside({.splat_depth_gap = 0.0, .closing_radius = 0}), 300);  // about a pixel round the 210 x 158 px outline
+}
+
 TEST(Reprojection, MeasuredDepthInFrontOccludes) {
   const PinholeCamera camera = testing::vga_camera();
   cv::Mat depth(camera.height, camera.width, CV_16UC1, cv::Scalar(2000));
