@@ -19,29 +19,6 @@ YAML::Node load_yaml_file(const std::filesystem::path& path) {
   }
 }
 
-template <typename T>
-T yaml_required(const YAML::Node& node, const std::string& key, const std::filesystem::path& path,
-                const std::string& where) {
-  const YAML::Node value = node[key];
-  if (!value) {
-    throw InputError(path, node.Mark().line >= 0 ? static_cast<std::size_t>(node.Mark().line + 1) : 0,
-                     fmt::format("missing key '{}{}'", where, key));
-  }
-  try {
-    return value.as<T>();
-  } catch (const YAML::Exception&) {
-    throw InputError(path, static_cast<std::size_t>(value.Mark().line + 1),
-                     fmt::format("bad value for '{}{}'", where, key));
-  }
-}
-
-template double yaml_required<double>(const YAML::Node&, const std::string&, const std::filesystem::path&,
-                                      const std::string&);
-template int yaml_required<int>(const YAML::Node&, const std::string&, const std::filesystem::path&,
-                                const std::string&);
-template std::string yaml_required<std::string>(const YAML::Node&, const std::string&, const std::filesystem::path&,
-                                                const std::string&);
-
 Pose yaml_pose(const YAML::Node& node, const std::filesystem::path& path, const std::string& key) {
   const std::size_t line = static_cast<std::size_t>(node.Mark().line + 1);
   if (!node.IsSequence() || node.size() != 7) {

@@ -1,5 +1,6 @@
 #pragma once
-// Typed reads from yaml-cpp nodes with errors that name the file and key.
+// YAML files: loading with the syntax error's line, poses, numbers written exactly, saving.
+// Reading a mapping key by key, unknown keys rejected: io/yaml_section.h.
 #include <array>
 #include <filesystem>
 #include <string>
@@ -13,12 +14,6 @@ namespace orslam {
 
 // Loads a YAML file; InputError with the parser's line on a syntax error.
 YAML::Node load_yaml_file(const std::filesystem::path& path);
-
-// node[key] as T, or InputError(path, line, "missing/bad 'key'"). `where` prefixes the key
-// in messages (e.g. "cameras[1].").
-template <typename T>
-T yaml_required(const YAML::Node& node, const std::string& key, const std::filesystem::path& path,
-                const std::string& where = "");
 
 // A pose written as [tx, ty, tz, qx, qy, qz, qw].
 Pose yaml_pose(const YAML::Node& node, const std::filesystem::path& path, const std::string& key);
