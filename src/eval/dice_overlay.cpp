@@ -6,6 +6,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "core/error.h"
 #include "eval/dice.h"
 #include "io/images.h"
 
@@ -86,6 +87,11 @@ cv::Mat side_by_side(const std::vector<OverlayPanel>& panels) {
 
 std::size_t write_dice_overlays(const std::vector<std::filesystem::path>& predicted_dirs, const std::filesystem::path& gt_dir,
                                 const std::filesystem::path& image_dir, int class_id, const std::filesystem::path& out_dir) {
+  for (const auto& dir : predicted_dirs) {
+    if (!std::filesystem::is_directory(dir)) throw InputError(dir, "folder not found");
+  }
+  if (!std::filesystem::is_directory(gt_dir)) throw InputError(gt_dir, "folder not found");
+  if (!image_dir.empty() && !std::filesystem::is_directory(image_dir)) throw InputError(image_dir, "image folder not found");
   std::vector<std::filesystem::path> gt_files;
   for (const auto& entry : std::filesystem::directory_iterator(gt_dir)) {
     if (entry.path().extension() == ".png") gt_files.push_back(entry.path());

@@ -30,7 +30,8 @@ cv::Mat side_by_side(const std::vector<OverlayPanel>& panels);
 // For every ground-truth frame (*.png of gt_dir) that each predicted folder has:
 // out_dir/<frame>.png with the predictions side by side, captioned with the folder's
 // name and the frame's DICE, over image_dir's image of the same name where there is one
-// (empty image_dir: grey). Returns how many frames were written.
+// (empty image_dir: grey). Returns how many frames were written; InputError naming a
+// folder that does not exist.
 std::size_t write_dice_overlays(const std::vector<std::filesystem::path>& predicted_dirs, const std::filesystem::path& gt_dir,
                                 const std::filesystem::path& image_dir, int class_id, const std::filesystem::path& out_dir);
 

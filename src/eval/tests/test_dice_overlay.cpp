@@ -56,6 +56,9 @@ TEST(DiceOverlay, FramesEveryFolderHasAreWrittenSideBySide) {
   EXPECT_EQ(picture.cols, 2 * 10 + 6);  // two panels and the gap
   EXPECT_GT(picture.rows, 10);          // and the captions above them
   EXPECT_FALSE(std::filesystem::exists(dir / "out" / "2.000000.png"));
+  EXPECT_NE(test::input_error_of([&] { write_dice_overlays({dir / "network"}, dir / "gt", dir / "ir", 1, dir / "out"); })
+                .find("ir: image folder not found"),
+            std::string::npos);
 }
 
 }  // namespace
