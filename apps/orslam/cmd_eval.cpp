@@ -1,4 +1,6 @@
 // `orslam eval ate|rpe|dice`: the evaluation library on files (issue 2).
+#include <cstdio>
+
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
@@ -69,14 +71,10 @@ nlohmann::json dice_json(const DiceSummary& dice, int class_id) {
 }
 
 // One --pred: as before; several: one summary each (JSON: a list, each with its "pred").
+// The overlays come after the figures are printed: a bad --image folder loses none.
 int run_dice(const EvalArgs& a) {
   std::vector<DiceSummary> summaries;
   for (const std::string& pred : a.pred_dirs) summaries.push_back(evaluate_dice_folders(pred, a.gt_dir, a.class_id));
-  std::size_t overlays = 0;
-  if (!a.overlay_dir.empty()) {
-    const std::vector<std::filesystem::path> preds(a.pred_dirs.begin(), a.pred_dirs.end());
-    overlays = write_dice_overlays(preds, a.gt_dir, a.image_dir, a.class_id, a.overlay_dir);
-  }
   if (a.json) {
     nlohmann::json j;
     if (summaries.size() == 1) {
@@ -89,17 +87,22 @@ int run_dice(const EvalArgs& a) {
       }
     }
     fmt::print("{}\n", nlohmann::json{{"dice", j}}.dump(2));
-    return 0;
+  } else {
+    for (std::size_t i = 0; i < summaries.size(); ++i) {
+      const DiceSummary& dice = summaries[i];
+      const std::string prefix = summaries.size() > 1 ? a.pred_dirs[i] + ": " : "";
+      fmt::print("{}class {}: DICE mean {:.4f} std {:.4f} median {:.4f} over {} frames\n", prefix, a.class_id, dice.mean,
+                 dice.std, dice.median, dice.frames);
+      fmt::print("{}frames left out: {} with the class in neither mask, {} without a prediction\n", prefix,
+                 dice.frames_both_empty, dice.frames_missing_prediction);
+    }
   }
-  for (std::size_t i = 0; i < summaries.size(); ++i) {
-    const DiceSummary& dice = summaries[i];
-    const std::string prefix = summaries.size() > 1 ? a.pred_dirs[i] + ": " : "";
-    fmt::print("{}class {}: DICE mean {:.4f} std {:.4f} median {:.4f} over {} frames\n", prefix, a.class_id, dice.mean, dice.std,
-               dice.median, dice.frames);
-    fmt::print("{}frames left out: {} with the class in neither mask, {} without a prediction\n", prefix, dice.frames_both_empty,
-               dice.frames_missing_prediction);
+  std::fflush(stdout);
+  if (!a.overlay_dir.empty()) {
+    const std::vector<std::filesystem::path> preds(a.pred_dirs.begin(), a.pred_dirs.end());
+    const std::size_t overlays = write_dice_overlays(preds, a.gt_dir, a.image_dir, a.class_id, a.overlay_dir);
+    if (!a.json) fmt::print("overlays of {} frames in {}\n", overlays, a.overlay_dir);
   }
-  if (!a.overlay_dir.empty()) fmt::print("overlays of {} frames in {}\n", overlays, a.overlay_dir);
   return 0;
 }
 
