@@ -36,7 +36,7 @@ const CommandRegistration kRun{
       auto args = std::make_shared<RunArgs>();
       sub.add_option("--rig", args->rig, "rig sequence folder")->required();
       sub.add_option("--out", args->out, "output folder")->required();
-      sub.add_option("--config", args->config, "pipeline YAML (see pipeline/pipeline_options.h)");
+      sub.add_option("--config", args->config, "pipeline YAML: the keys to change (orslam config prints them all with their defaults)");
       sub.add_option("--calibration", args->calibration,
                      "X, Y and per-camera poses from this file's calibration: (a rig.yaml from orslam calibrate "
                      "--out) instead of the rig.yaml's");
