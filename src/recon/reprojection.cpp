@@ -42,6 +42,8 @@ Reprojection reproject(const Points& points_world, const PinholeCamera& camera, 
   const Eigen::Matrix3d rotation = cam_from_world.rotation();
   const Eigen::Vector3d translation = cam_from_world.translation();
   const double half_patch = 0.5 * options.point_spacing * std::max(camera.fx, camera.fy);
+  const bool gap_test = !depth.empty() && options.splat_depth_gap > 0.0;
+  const auto gap = static_cast<float>(options.splat_depth_gap);
   for (const Eigen::Vector3f& pw : points_world) {
     const Eigen::Vector3d p = rotation * pw.cast<double>() + translation;
     if (p.z() < options.min_depth) continue;
@@ -70,8 +72,6 @@ Reprojection reproject(const Points& points_world, const PinholeCamera& camera, 
     const int u1 = std::min(camera.width - 1, static_cast<int>(std::floor(pixel.x() + radius)));
     const int v0 = std::max(0, static_cast<int>(std::ceil(pixel.y() - radius)));
     const int v1 = std::min(camera.height - 1, static_cast<int>(std::floor(pixel.y() + radius)));
-    const bool gap_test = !depth.empty() && options.splat_depth_gap > 0.0;
-    const auto gap = static_cast<float>(options.splat_depth_gap);
     const auto draw = [&](int u, int v) {
       if (gap_test) {
         const float reading = measured_at(u, v);
