@@ -43,17 +43,21 @@ DiceSummary summarize_dice(const std::vector<FrameDice>& per_frame) {
   return s;
 }
 
+std::vector<std::filesystem::path> label_frames(const std::filesystem::path& dir) {
+  if (!std::filesystem::is_directory(dir)) throw InputError(dir, "folder not found");
+  std::vector<std::filesystem::path> files;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().extension() == ".png") files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
 DiceSummary evaluate_dice_folders(const std::filesystem::path& predicted_dir, const std::filesystem::path& gt_dir,
                                   int class_id) {
-  for (const auto& dir : {predicted_dir, gt_dir}) {
-    if (!std::filesystem::is_directory(dir)) throw InputError(dir, "folder not found");
-  }
+  if (!std::filesystem::is_directory(predicted_dir)) throw InputError(predicted_dir, "folder not found");
   if (class_id < 0 || class_id > 255) throw ConfigError(fmt::format("class id {} is not in 0..255", class_id));
-  std::vector<std::filesystem::path> gt_files;
-  for (const auto& entry : std::filesystem::directory_iterator(gt_dir)) {
-    if (entry.path().extension() == ".png") gt_files.push_back(entry.path());
-  }
-  std::sort(gt_files.begin(), gt_files.end());
+  const std::vector<std::filesystem::path> gt_files = label_frames(gt_dir);
   std::vector<FrameDice> per_frame;
   std::size_t missing = 0;
   for (const auto& gt_file : gt_files) {

@@ -30,6 +30,10 @@ struct DiceSummary {
 
 DiceSummary summarize_dice(const std::vector<FrameDice>& per_frame);
 
+// The frames of a folder of label PNGs: its *.png files, sorted; InputError when the
+// folder is absent.
+std::vector<std::filesystem::path> label_frames(const std::filesystem::path& dir);
+
 // Frames are the *.png files of gt_dir; a frame without a prediction is counted as
 // missing (not scored). Throws InputError when a folder is absent or no frame matches.
 DiceSummary evaluate_dice_folders(const std::filesystem::path& predicted_dir, const std::filesystem::path& gt_dir,

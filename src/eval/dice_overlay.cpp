@@ -90,13 +90,8 @@ std::size_t write_dice_overlays(const std::vector<std::filesystem::path>& predic
   for (const auto& dir : predicted_dirs) {
     if (!std::filesystem::is_directory(dir)) throw InputError(dir, "folder not found");
   }
-  if (!std::filesystem::is_directory(gt_dir)) throw InputError(gt_dir, "folder not found");
   if (!image_dir.empty() && !std::filesystem::is_directory(image_dir)) throw InputError(image_dir, "image folder not found");
-  std::vector<std::filesystem::path> gt_files;
-  for (const auto& entry : std::filesystem::directory_iterator(gt_dir)) {
-    if (entry.path().extension() == ".png") gt_files.push_back(entry.path());
-  }
-  std::sort(gt_files.begin(), gt_files.end());
+  const std::vector<std::filesystem::path> gt_files = label_frames(gt_dir);
   std::size_t written = 0;
   for (const auto& gt_file : gt_files) {
     const auto frame = gt_file.filename();
