@@ -1,0 +1,213 @@
+#include "pipeline/run_outputs.h"
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+#include "core/percentile.h"
+#include "eval/ate.h"
+#include "eval/eval_json.h"
+#include "eval/rpe.h"
+#include "eval/statistics.h"
+#include "io/ply.h"
+#include "recon/point_cloud.h"
+
+namespace orslam::pipeline {
+
+namespace {
+
+using nlohmann::json;
+
+double median_of(std::vector<double> values) { return values.empty() ? 0.0 : compute_statistics(std::move(values)).median; }
+
+json pose_json(const Pose& pose) {
+  const auto tq = pose_to_tq(pose);
+  return json(std::vector<double>(tq.begin(), tq.end()));
+}
+
+json vector_json(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+json table_json(const fusion::TableGeometry& t) {
+  return {{"plane", {{"normal", vector_json(t.normal)}, {"offset", t.offset}, {"inliers", t.plane_inliers},
+                     {"rmse", t.plane_rmse}}},
+          {"box", {{"centre", vector_json(t.box_centre_base)}, {"size", vector_json(t.size)}}},
+          {"pose", pose_json(t.base_from_table)}};
+}
+
+// One camera's files and metrics.json entry; network_eval_ms gets the network's runs
+// on evaluated frames that were no keyframes.
+json camera_outputs(const RigCameraStream& stream, const CameraResult& cam, const std::vector<FrameMasks>& masks,
+                    Segmenter& segmenter, const std::filesystem::path& dir, RunLog& log,
+                    std::vector<double>& network_eval_ms) {
+  std::filesystem::create_directories(dir);
+  write_trajectory(dir / "trajectory.txt", cam.trajectory, "orslam run: world_from_cam of every tracked frame");
+  write_trajectory(dir / "keyframes.txt", cam.keyframes, "orslam run: world_from_cam of the keyframes");
+  write_ply(dir / "table.ply", PointCloudData{cam.table, {}, {}});
+  json j;
+  j["frames"] = cam.slam_stats.frames;
+  j["tracked"] = cam.slam_stats.tracked;
+  j["lost"] = cam.slam_stats.lost;
+  j["keyframes"] = cam.keyframes.size();
+  j["loops_closed"] = cam.slam_stats.loops_closed;
+  j["relocalizations"] = cam.slam_stats.relocalizations;
+  j["ba_held_keyframes"] = cam.slam_stats.mapping.held_keyframes;  // local BA moves refused
+  j["table_points"] = cam.table.size();
+  j["keyframes_crowded"] = std::count_if(cam.steps.begin(), cam.steps.end(), [](const KeyframeStep& s) { return s.crowded; });
+  if (!stream.ground_truth.empty() && cam.trajectory.size() >= 3) {
+    try {
+      j["ate"] = ate_to_json(compute_ate(stream.ground_truth, cam.trajectory), false);
+      const RpeOptions rpe_options;  // delta 1 s: deg/s and m/s as the paper reports them
+      j["rpe"] = rpe_to_json(compute_rpe(stream.ground_truth, cam.trajectory, rpe_options), rpe_options);
+    } catch (const DegenerateInputError& e) {
+      log.warn(fmt::format("{}: no ATE/RPE ({})", cam.name, e.what()));
+    }
+  }
+  // Evaluated frames SLAM lost whose fused mask came from the rest of the rig.
+  const auto fused_by_rig = std::count_if(masks.begin(), masks.end(), [](const FrameMasks& m) { return m.fused_by_rig; });
+  j["lost_frames_fused_by_rig"] = fused_by_rig;
+  if (fused_by_rig > 0) {
+    log.info(fmt::format("{}: {} evaluated frames its SLAM lost show the fused cloud from where the rig places the camera",
+                         cam.name, fused_by_rig));
+  }
+  const CameraDice dice = evaluate_camera_masks(stream, cam, masks, segmenter, dir);
+  if (dice.network) {
+    j["dice"] = {{"network", dice_to_json(*dice.network)}, {"slam", dice_to_json(*dice.slam)},
+                 {"fused", dice_to_json(*dice.fused)}};
+  }
+  network_eval_ms.insert(network_eval_ms.end(), dice.network_eval_ms.begin(), dice.network_eval_ms.end());
+  return j;
+}
+
+// The completeness curve (the paper's Fig. 6: every cloud after each keyframe as a
+// fraction of the final fused cloud) and the table of each fusion.
+void add_keyframe_curves(const RunResults& r, json& metrics) {
+  const double final_points = static_cast<double>(r.fused.fusion.points.size());
+  json completeness = json::array();
+  json table_steps = json::array();
+  for (const FusionStep& s : r.fused.steps) {
+    json row = {{"timestamp", s.timestamp}, {"keyframe_of", s.camera}};
+    for (std::size_t c = 0; c < r.cameras.size(); ++c) {
+      row["cameras"][r.cameras[c].name] = final_points > 0 ? s.camera_points[c] / final_points : 0.0;
+    }
+    row["fused"] = final_points > 0 ? s.fused_points / final_points : 0.0;
+    completeness.push_back(row);
+    if (s.fused && s.table) {
+      json t = table_json(*s.table);
+      t["timestamp"] = s.timestamp;
+      table_steps.push_back(t);
+    }
+  }
+  metrics["completeness"] = {{"final_fused_points", r.fused.fusion.points.size()}, {"per_keyframe", completeness}};
+  if (r.fused.table) {
+    metrics["table"] = table_json(*r.fused.table);
+    metrics["table"]["timestamp"] = r.fused.timestamp;
+    metrics["table"]["per_keyframe"] = table_steps;
+  }
+}
+
+json fusion_json(const FusedMap& fused) {
+  json j = {{"points", fused.fusion.points.size()}, {"outliers_removed", fused.fusion.outliers_removed},
+            {"timestamp", fused.timestamp}};
+  for (const fusion::CameraAlignment& a : fused.fusion.cameras) {
+    j["cameras"][a.name] = {{"points", a.points}, {"icp_applied", a.icp_applied}, {"icp_iterations", a.icp.iterations},
+                            {"icp_rmse", a.icp.rmse}, {"correction", pose_json(a.correction)}};
+  }
+  return j;
+}
+
+// The fused cloud's and each camera's share within tolerance of the true table
+// surface; null without ground truth for the base or the table.
+json accuracy_json(const RunResults& r, const EvaluationOptions& options) {
+  const std::optional<Pose> room_from_base = room_from_base_at(r.sequence, r.fused.timestamp);
+  if (!room_from_base || r.fused.fusion.points.empty()) return nullptr;
+  const std::optional<recon::Points> truth = true_table_surface(r.sequence, options);
+  if (!truth) return nullptr;
+  const recon::Points fused_room = recon::transform_points(*room_from_base, r.fused.fusion.points);
+  json j = {{"fused_within_tolerance", fraction_within(fused_room, *truth, options.truth_tolerance)},
+            {"tolerance", options.truth_tolerance},
+            {"truth_points", truth->size()}};
+  for (std::size_t c = 0; c < r.cameras.size(); ++c) {
+    if (!r.fused.global_from_world[c]) continue;
+    const recon::Points cam_room = recon::transform_points(*room_from_base * *r.fused.global_from_world[c], r.cameras[c].table);
+    j["cameras"][r.cameras[c].name] = fraction_within(cam_room, *truth, options.truth_tolerance);
+  }
+  return j;
+}
+
+// Per-stage medians over frames and keyframes, and the stages' wall times.
+json timing_json(const RunResults& r, const std::vector<double>& network_eval_ms, const StageSeconds& seconds) {
+  std::vector<double> read_ms, tracking_ms, segment_ms, recon_ms, reproject_ms, latency_ms, fusion_ms, table_ms;
+  std::map<std::string, std::vector<double>> recon_step_ms;  // Algorithm 1's steps
+  std::vector<double> recon_recomputed;                      // voxels whose outlier statistics were recomputed
+  for (std::size_t c = 0; c < r.cameras.size(); ++c) {
+    const CameraResult& cam = r.cameras[c];
+    read_ms.insert(read_ms.end(), cam.read_ms.begin(), cam.read_ms.end());
+    latency_ms.insert(latency_ms.end(), cam.latency_ms.begin(), cam.latency_ms.end());
+    tracking_ms.push_back(cam.slam_stats.tracking_ms_median);
+    for (const KeyframeStep& s : cam.steps) {
+      segment_ms.push_back(s.segment_ms);
+      if (s.crowded) continue;
+      recon_ms.push_back(s.update.total_ms);
+      recon_step_ms["back_project"].push_back(s.update.back_project_ms);
+      recon_step_ms["icp"].push_back(s.update.icp_ms);
+      recon_step_ms["label_evidence"].push_back(s.update.evidence_ms);
+      recon_step_ms["merge"].push_back(s.update.merge_ms);
+      recon_step_ms["outlier_removal"].push_back(s.update.outlier_ms);
+      recon_recomputed.push_back(static_cast<double>(s.update.outlier_recomputed));
+    }
+    for (const FrameMasks& m : r.masks[c]) {
+      if (m.tracked) reproject_ms.push_back(m.reproject_ms);
+    }
+  }
+  for (const FusionStep& s : r.fused.steps) {
+    if (s.fused) fusion_ms.push_back(s.fusion_ms), table_ms.push_back(s.table_ms);
+  }
+  json j = {{"read_ms", median_of(read_ms)},
+            {"tracking_ms", median_of(tracking_ms)},
+            {"segment_ms", median_of(segment_ms)},
+            {"recon_ms", median_of(recon_ms)},
+            {"fusion_ms", median_of(fusion_ms)},
+            {"table_ms", median_of(table_ms)},
+            {"reproject_ms", median_of(reproject_ms)},
+            {"network_eval_ms", median_of(network_eval_ms)},
+            {"cameras_s", seconds.cameras},
+            {"fusion_s", seconds.fusion},
+            {"reprojection_s", seconds.reprojection},
+            {"pipeline_s", seconds.pipeline}};
+  for (const auto& [step, ms] : recon_step_ms) j["recon_steps_ms"][step] = median_of(ms);
+  j["recon_outlier_recomputed"] = median_of(recon_recomputed);
+  if (!latency_ms.empty()) {
+    // A live run keeps up when frames are tracked within about one frame interval.
+    j["latency_ms"] = median_of(latency_ms);
+    j["latency_p95_ms"] = percentile(latency_ms, 0.95);
+  }
+  return j;
+}
+
+}  // namespace
+
+json write_run_outputs(const std::filesystem::path& out, const RunResults& results,
+                       const std::vector<std::unique_ptr<Segmenter>>& segmenters, const PipelineOptions& options,
+                       const StageSeconds& seconds, RunLog& log) {
+  const auto start = std::chrono::steady_clock::now();
+  json metrics;
+  std::vector<double> network_eval_ms;
+  for (std::size_t c = 0; c < results.cameras.size(); ++c) {
+    const CameraResult& cam = results.cameras[c];
+    metrics["cameras"][cam.name] = camera_outputs(results.sequence.streams[c], cam, results.masks[c], *segmenters[c],
+                                                  out / cam.name, log, network_eval_ms);
+  }
+  write_ply(out / "global_table.ply", PointCloudData{results.fused.fusion.points, {}, {}});
+  add_keyframe_curves(results, metrics);
+  metrics["fusion"] = fusion_json(results.fused);
+  if (json accuracy = accuracy_json(results, options.evaluation); !accuracy.is_null()) metrics["accuracy"] = accuracy;
+  metrics["timing"] = timing_json(results, network_eval_ms, seconds);
+  metrics["timing"]["evaluation_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return metrics;
+}
+
+}  // namespace orslam::pipeline
