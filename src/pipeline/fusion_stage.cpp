@@ -59,56 +59,98 @@ std::optional<Pose> base_from_world_at(Mount mount, const std::optional<Pose>& c
   return fusion::base_from_world(mount, *cam_from_mount, *op_from_base, world_from_cam);
 }
 
-FusedMap run_fusion(const RigSequence& sequence, const RigExtrinsics& calibration,
-                    const std::vector<CameraResult>& cameras, const PipelineOptions& options) {
-  const std::size_t n = cameras.size();
-  std::vector<const RigCamera*> rig_cameras;
-  std::vector<std::optional<Pose>> cam_from_mount;
-  for (const CameraResult& camera : cameras) {
-    rig_cameras.push_back(&sequence.config.camera(camera.name));
-    cam_from_mount.push_back(camera_on_mount(calibration, sequence.config.cameras, *rig_cameras.back()));
+namespace {
+
+// Every camera's cloud as it stood at time t (final: its last cloud) in the base frame
+// at t, and the keyframes up to t of the cameras taking part for the label evidence.
+struct Gathered {
+  std::vector<fusion::CameraCloud> clouds;
+  std::vector<std::optional<Pose>> base_from_world;  // per camera: which ones took part
+  std::vector<fusion::EvidenceView> views;
+};
+
+Gathered gather(const RigSequence& sequence, const RigExtrinsics& calibration, const std::vector<CameraResult>& cameras,
+                double t, bool final_clouds) {
+  Gathered g;
+  g.base_from_world.assign(cameras.size(), std::nullopt);
+  for (std::size_t c = 0; c < cameras.size(); ++c) {
+    const KeyframeStep* step =
+        final_clouds ? (cameras[c].steps.empty() ? nullptr : &cameras[c].steps.back()) : step_at(cameras[c], t);
+    if (!step || !step->cloud || step->cloud->empty()) continue;
+    const RigCamera& camera = sequence.config.camera(cameras[c].name);
+    const auto base_from_world = base_from_world_at(camera.mount, camera_on_mount(calibration, sequence.config.cameras, camera),
+                                                    sequence.kinematics, cameras[c].trajectory, t);
+    if (!base_from_world) continue;
+    g.clouds.push_back({cameras[c].name, *step->cloud, *base_from_world, step->normals ? *step->normals : recon::Normals{}});
+    g.base_from_world[c] = base_from_world;
+    const CameraIntrinsics& intrinsics = camera.intrinsics;
+    for (const KeyframeStep& s : cameras[c].steps) {
+      if (!final_clouds && s.timestamp > t + 1e-9) break;
+      g.views.push_back({g.clouds.size() - 1, s.update.world_from_cam_refined, intrinsics.camera, intrinsics.depth_scale,
+                         s.depth, s.table_mask});
+    }
   }
+  return g;
+}
+
+struct Fusion {
+  Gathered gathered;
+  fusion::FusionResult result;
+  std::optional<fusion::TableGeometry> table;
+  double fusion_ms = 0.0, table_ms = 0.0;
+};
+
+// One fusion (Algorithm 2) of the clouds as they stood at time t, and the table in it.
+Fusion fuse(const RigSequence& sequence, const RigExtrinsics& calibration, const std::vector<CameraResult>& cameras,
+            const PipelineOptions& options, double t, bool final_clouds) {
+  Fusion f;
+  auto start = std::chrono::steady_clock::now();
+  f.gathered = gather(sequence, calibration, cameras, t, final_clouds);
+  if (!f.gathered.clouds.empty()) f.result = fusion::fuse_clouds(f.gathered.clouds, options.fusion, f.gathered.views);
+  f.fusion_ms = ms_since(start);
+  start = std::chrono::steady_clock::now();
+  try {
+    f.table = fusion::estimate_table_geometry(f.result.points, options.table);
+  } catch (const DegenerateInputError&) {
+    f.table = std::nullopt;
+  }
+  f.table_ms = ms_since(start);
+  return f;
+}
+
+void record(FusionStep& step, const Fusion& f) {
+  step.fused = true;
+  step.fused_points = f.result.points.size();
+  step.table = f.table;
+  step.fusion_ms = f.fusion_ms;
+  step.table_ms = f.table_ms;
+}
+
+}  // namespace
+
+FusionStep fuse_keyframe(const RigSequence& sequence, const RigExtrinsics& calibration,
+                         const std::vector<CameraResult>& cameras, const PipelineOptions& options, std::size_t camera,
+                         double t) {
+  FusionStep step;
+  step.timestamp = t;
+  step.camera = cameras[camera].name;
+  for (const CameraResult& c : cameras) {
+    const KeyframeStep* at = step_at(c, t);
+    step.camera_points.push_back(at && at->cloud ? at->cloud->size() : 0);
+  }
+  record(step, fuse(sequence, calibration, cameras, options, t, false));
+  return step;
+}
+
+FusedMap run_fusion(const RigSequence& sequence, const RigExtrinsics& calibration,
+                    const std::vector<CameraResult>& cameras, const PipelineOptions& options,
+                    const std::vector<FusionStep>* fused_live) {
+  const std::size_t n = cameras.size();
   std::vector<Event> events;
   for (std::size_t c = 0; c < n; ++c) {
     for (std::size_t s = 0; s < cameras[c].steps.size(); ++s) events.push_back({cameras[c].steps[s].timestamp, c, s});
   }
   std::stable_sort(events.begin(), events.end(), [](const Event& a, const Event& b) { return a.timestamp < b.timestamp; });
-
-  // Every camera's cloud as it stood at time t (final: its last cloud) in the base
-  // frame at t; base_from_world[c] says which cameras took part.
-  struct Gathered {
-    std::vector<fusion::CameraCloud> clouds;
-    std::vector<std::optional<Pose>> base_from_world;
-    std::vector<fusion::EvidenceView> views;  // the keyframes up to t of the cameras taking part
-  };
-  auto gather = [&](double t, bool final_clouds) {
-    Gathered g;
-    g.base_from_world.assign(n, std::nullopt);
-    for (std::size_t c = 0; c < n; ++c) {
-      const KeyframeStep* step =
-          final_clouds ? (cameras[c].steps.empty() ? nullptr : &cameras[c].steps.back()) : step_at(cameras[c], t);
-      if (!step || !step->cloud || step->cloud->empty()) continue;
-      const auto base_from_world =
-          base_from_world_at(rig_cameras[c]->mount, cam_from_mount[c], sequence.kinematics, cameras[c].trajectory, t);
-      if (!base_from_world) continue;
-      g.clouds.push_back({cameras[c].name, *step->cloud, *base_from_world, step->normals ? *step->normals : recon::Normals{}});
-      g.base_from_world[c] = base_from_world;
-      const CameraIntrinsics& intrinsics = rig_cameras[c]->intrinsics;
-      for (const KeyframeStep& s : cameras[c].steps) {
-        if (!final_clouds && s.timestamp > t + 1e-9) break;
-        g.views.push_back({g.clouds.size() - 1, s.update.world_from_cam_refined, intrinsics.camera, intrinsics.depth_scale, s.depth,
-                           s.table_mask});
-      }
-    }
-    return g;
-  };
-  auto table_of = [&](const recon::Points& points) -> std::optional<fusion::TableGeometry> {
-    try {
-      return fusion::estimate_table_geometry(points, options.table);
-    } catch (const DegenerateInputError&) {
-      return std::nullopt;
-    }
-  };
 
   FusedMap map;
   map.global_from_world.assign(n, std::nullopt);  // none until the final fusion aligns a camera
@@ -122,34 +164,20 @@ FusedMap run_fusion(const RigSequence& sequence, const RigExtrinsics& calibratio
       step.camera_points.push_back(at && at->cloud ? at->cloud->size() : 0);
     }
     const bool last = e + 1 == events.size();
-    if ((e + 1) % static_cast<std::size_t>(options.fusion_every_keyframes) == 0 && !last) fused_steps.push_back(e);
+    const auto live = !fused_live ? std::vector<FusionStep>::const_iterator{}
+                                  : std::find_if(fused_live->begin(), fused_live->end(), [&](const FusionStep& f) {
+                                      return f.camera == step.camera && f.timestamp == step.timestamp;
+                                    });
+    if (fused_live && live != fused_live->end() && !last) {
+      // A live run fused this keyframe as it came, with the poses known then.
+      std::vector<std::size_t> camera_points = std::move(step.camera_points);
+      step = *live;
+      step.camera_points = std::move(camera_points);
+    } else if (!fused_live && (e + 1) % static_cast<std::size_t>(options.fusion_every_keyframes) == 0 && !last) {
+      fused_steps.push_back(e);
+    }
     map.steps.push_back(std::move(step));
   }
-  // One fusion (Algorithm 2) of the clouds as they stood at time t, and the table in it.
-  struct Fusion {
-    Gathered gathered;
-    fusion::FusionResult result;
-    std::optional<fusion::TableGeometry> table;
-    double fusion_ms = 0.0, table_ms = 0.0;
-  };
-  const auto fuse_at = [&](double t, bool final_clouds) {
-    Fusion f;
-    auto start = std::chrono::steady_clock::now();
-    f.gathered = gather(t, final_clouds);
-    if (!f.gathered.clouds.empty()) f.result = fusion::fuse_clouds(f.gathered.clouds, options.fusion, f.gathered.views);
-    f.fusion_ms = ms_since(start);
-    start = std::chrono::steady_clock::now();
-    f.table = table_of(f.result.points);
-    f.table_ms = ms_since(start);
-    return f;
-  };
-  const auto record = [](FusionStep& step, const Fusion& f) {
-    step.fused = true;
-    step.fused_points = f.result.points.size();
-    step.table = f.table;
-    step.fusion_ms = f.fusion_ms;
-    step.table_ms = f.table_ms;
-  };
 
   // The final fusion: all clouds complete, at the latest time every camera has a pose.
   double t_final = std::numeric_limits<double>::infinity();
@@ -160,12 +188,12 @@ FusedMap run_fusion(const RigSequence& sequence, const RigExtrinsics& calibratio
   // The fusions at different times share nothing: they run in parallel.
   tbb::parallel_invoke(
       [&] {
-        if (std::isfinite(t_final)) final_fusion = fuse_at(t_final, true);
+        if (std::isfinite(t_final)) final_fusion = fuse(sequence, calibration, cameras, options, t_final, true);
       },
       [&] {
         tbb::parallel_for(std::size_t{0}, fused_steps.size(), [&](std::size_t f) {
           FusionStep& step = map.steps[fused_steps[f]];
-          record(step, fuse_at(step.timestamp, false));
+          record(step, fuse(sequence, calibration, cameras, options, step.timestamp, false));
         });
       });
   std::size_t fused_points = 0;

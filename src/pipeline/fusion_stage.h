@@ -23,6 +23,7 @@ struct FusionStep {
   bool fused = false;
   std::optional<fusion::TableGeometry> table;  // when fused and a table plane was found
   double fusion_ms = 0.0, table_ms = 0.0;
+  std::optional<double> latency_ms;  // live runs: from the keyframe's arrival to its table
 };
 
 struct FusedMap {
@@ -41,8 +42,18 @@ struct FusedMap {
 std::optional<Pose> base_from_world_at(Mount mount, const std::optional<Pose>& cam_from_mount,
                                        const Trajectory& kinematics, const Trajectory& trajectory, double t);
 
+// fused_live: the keyframes a live run fused as they came (live_fusion.h); the others
+// are not fused again. Null: every fusion_every_keyframes-th keyframe is fused here.
+// The last keyframe's fusion is the final one, of every camera's final cloud.
 FusedMap run_fusion(const RigSequence& sequence, const RigExtrinsics& calibration,
-                    const std::vector<CameraResult>& cameras, const PipelineOptions& options);
+                    const std::vector<CameraResult>& cameras, const PipelineOptions& options,
+                    const std::vector<FusionStep>* fused_live = nullptr);
+
+// The fusion of camera `camera`'s keyframe at time t: every camera's cloud and keyframes
+// as they stood at t, placed with its trajectory's pose at t.
+FusionStep fuse_keyframe(const RigSequence& sequence, const RigExtrinsics& calibration,
+                         const std::vector<CameraResult>& cameras, const PipelineOptions& options, std::size_t camera,
+                         double t);
 
 // Camera c's pose in its own SLAM world at time t from another camera of the rig that
 // has a pose near t: that camera's pose, both mounts' calibration and the kinematics at
