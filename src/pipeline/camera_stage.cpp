@@ -143,14 +143,31 @@ struct NewKeyframe {
 class KeyframeIntegrator {
  public:
   KeyframeIntegrator(const RigCameraStream& stream, const PipelineOptions& options, SharedSegmenter& segmenter,
-                     CameraResult& result)
+                     CameraResult& result, CameraObserver* observer)
       : stream_(stream),
         options_(options),
         segmenter_(segmenter),
         result_(result),
+        observer_(observer),
         map_(stream.camera.intrinsics.camera, stream.camera.intrinsics.depth_scale, options.semantic_map) {}
 
+  // Integrates the keyframe and tells the observer what it added.
   void integrate(NewKeyframe kf) {
+    const double timestamp = stream_.frames[kf.index].timestamp;
+    const std::size_t steps = result_.steps.size();
+    try {
+      add_step(std::move(kf));
+    } catch (...) {
+      if (observer_) observer_->keyframe_done(timestamp, nullptr);
+      throw;
+    }
+    if (observer_) observer_->keyframe_done(timestamp, result_.steps.size() > steps ? &result_.steps.back() : nullptr);
+  }
+  double recon_ms() const { return recon_ms_; }
+  recon::Points table_points() const { return map_.table_points(); }
+
+ private:
+  void add_step(NewKeyframe kf) {
     const auto start = std::chrono::steady_clock::now();
     const PinholeCamera& camera = stream_.camera.intrinsics.camera;
     const RgbdFrame& frame = stream_.frames[kf.index];
@@ -189,14 +206,12 @@ class KeyframeIntegrator {
     result_.steps.push_back(std::move(s));
     recon_ms_ += ms_since(start);
   }
-  double recon_ms() const { return recon_ms_; }
-  recon::Points table_points() const { return map_.table_points(); }
 
- private:
   const RigCameraStream& stream_;
   const PipelineOptions& options_;
   SharedSegmenter& segmenter_;
   CameraResult& result_;
+  CameraObserver* observer_;
   recon::SemanticMap map_;
   std::shared_ptr<const recon::Points> cloud_;
   std::shared_ptr<const recon::Normals> normals_;
@@ -266,7 +281,7 @@ class KeyframeWorker {
 }  // namespace
 
 CameraResult run_camera(const RigCameraStream& stream, const PipelineOptions& options, Segmenter& segmenter,
-                        const std::function<void()>& step, const LiveClock* live) {
+                        const std::function<void()>& step, const LiveClock* live, CameraObserver* observer) {
   CameraResult result;
   result.name = stream.camera.name;
   const CameraIntrinsics& intrinsics = stream.camera.intrinsics;
@@ -287,7 +302,7 @@ CameraResult run_camera(const RigCameraStream& stream, const PipelineOptions& op
   auto slam_start = std::chrono::steady_clock::now();
   slam::System system(slam_options, intrinsics);
   SharedSegmenter shared_segmenter(segmenter);
-  KeyframeIntegrator integrator(stream, options, shared_segmenter, result);
+  KeyframeIntegrator integrator(stream, options, shared_segmenter, result, observer);
   std::optional<KeyframeWorker> worker;
   if (!slam_options.sequential) worker.emplace(integrator, static_cast<std::size_t>(options.keyframe_worker_heap_mb) << 20);
   // After the worker's thread exists (it keeps this thread's priority); the frame reader,
@@ -320,7 +335,12 @@ CameraResult run_camera(const RigCameraStream& stream, const PipelineOptions& op
       if (labels.empty() && !segmented) labels = shared_segmenter.segment(stream.frames[item.input.index], size);
       if (!labels.empty()) lost_labels[static_cast<std::size_t>(item.input.index)] = labels;
     }
-    if (record.tracked && record.new_keyframe) {
+    const bool new_keyframe = record.tracked && record.new_keyframe;
+    if (observer) {
+      observer->frame_done(item.input.timestamp, record.tracked ? std::optional<Pose>(record.world_from_cam) : std::nullopt,
+                           new_keyframe);
+    }
+    if (new_keyframe) {
       if (!item.input.labels.empty()) keyframe_labels = item.input.labels;
       NewKeyframe kf{static_cast<std::size_t>(item.input.index), record.world_from_cam,
                      labels_from_segmenter ? keyframe_labels : cv::Mat(), segmented, item.input.depth};
@@ -345,6 +365,7 @@ CameraResult run_camera(const RigCameraStream& stream, const PipelineOptions& op
   }
   system.finish();
   if (worker) worker->finish();
+  if (observer) observer->camera_done();
   result.network_labels.merge(lost_labels);
   result.trajectory = system.trajectory();
   result.keyframes = system.keyframe_trajectory();

@@ -9,6 +9,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -66,9 +67,27 @@ struct LiveClock {
   }
 };
 
+// What a camera's threads report as they go, for a fusion that follows them (a live
+// run's: live_fusion.h). Calls come from the camera's tracking thread and its keyframe
+// worker, never two at once for one frame's keyframe: frame_done announces it first.
+class CameraObserver {
+ public:
+  virtual ~CameraObserver() = default;
+  // After each frame (tracking's thread): its pose when tracked, and whether it became a
+  // keyframe, whose keyframe_done follows.
+  virtual void frame_done(double timestamp, const std::optional<Pose>& world_from_cam, bool new_keyframe) = 0;
+  // After each keyframe (the worker's thread): the step it added to the camera's map,
+  // valid during the call; null when it added none (the frame could not be read or segmented).
+  virtual void keyframe_done(double timestamp, const KeyframeStep* step) = 0;
+  // The camera's frames are all tracked and its keyframes integrated.
+  virtual void camera_done() = 0;
+};
+
 // step(): called once per frame tracked (for progress; may be called from this thread only).
 // live: frames go to tracking no earlier than their arrival (nullptr: as fast as they decode).
+// observer: told of every frame and keyframe as the camera goes (nullptr: none).
 CameraResult run_camera(const RigCameraStream& stream, const PipelineOptions& options, Segmenter& segmenter,
-                        const std::function<void()>& step, const LiveClock* live = nullptr);
+                        const std::function<void()>& step, const LiveClock* live = nullptr,
+                        CameraObserver* observer = nullptr);
 
 }  // namespace orslam::pipeline
