@@ -21,6 +21,7 @@
 #include "pipeline/camera_stage.h"
 #include "pipeline/evaluation.h"
 #include "pipeline/fusion_stage.h"
+#include "pipeline/live_fusion.h"
 #include "pipeline/run_log.h"
 #include "pipeline/run_outputs.h"
 #include "recon/point_cloud.h"
@@ -112,6 +113,9 @@ json run_logged(const RunRequest& request, PipelineOptions options, RunLog& log,
       live->first_timestamp = std::min(live->first_timestamp, s.frames.front().timestamp);
     }
   }
+  // Live, the fusion follows the keyframes as the cameras make them.
+  std::optional<LiveFusion> live_fusion;
+  if (live) live_fusion.emplace(sequence, calibration, options, *live);
   std::size_t total_frames = 0;
   for (const RigCameraStream& s : sequence.streams) total_frames += s.frames.size();
   std::vector<CameraResult> cameras(sequence.streams.size());
@@ -125,7 +129,8 @@ json run_logged(const RunRequest& request, PipelineOptions options, RunLog& log,
     std::vector<std::exception_ptr> errors(cameras.size());
     auto work = [&](std::size_t c) {
       try {
-        cameras[c] = run_camera(sequence.streams[c], options, *segmenters[c], step, live ? &*live : nullptr);
+        cameras[c] = run_camera(sequence.streams[c], options, *segmenters[c], step, live ? &*live : nullptr,
+                                live_fusion ? &live_fusion->camera(c) : nullptr);
       } catch (...) {
         errors[c] = std::current_exception();
       }
@@ -153,7 +158,9 @@ json run_logged(const RunRequest& request, PipelineOptions options, RunLog& log,
 
   // Fusion in the robot-base frame.
   const auto fusion_start = Clock::now();
-  const FusedMap fused = run_fusion(sequence, calibration, cameras, options);
+  std::optional<std::vector<FusionStep>> fused_live;
+  if (live_fusion) fused_live = live_fusion->finish();
+  const FusedMap fused = run_fusion(sequence, calibration, cameras, options, fused_live ? &*fused_live : nullptr);
   const double fusion_s = seconds_since(fusion_start);
   log.info(fmt::format("fusion: {} points in the base frame at t = {:.3f} ({} outliers removed)",
                        fused.fusion.points.size(), fused.timestamp, fused.fusion.outliers_removed));

@@ -98,6 +98,7 @@ void add_keyframe_curves(const RunResults& r, json& metrics) {
     if (s.fused && s.table) {
       json t = table_json(*s.table);
       t["timestamp"] = s.timestamp;
+      if (s.latency_ms) t["latency_ms"] = *s.latency_ms;
       table_steps.push_back(t);
     }
   }
@@ -140,7 +141,8 @@ json accuracy_json(const RunResults& r, const EvaluationOptions& options) {
 
 // Per-stage medians over frames and keyframes, and the stages' wall times.
 json timing_json(const RunResults& r, const std::vector<double>& network_eval_ms, const StageSeconds& seconds) {
-  std::vector<double> read_ms, tracking_ms, segment_ms, recon_ms, reproject_ms, latency_ms, fusion_ms, table_ms;
+  std::vector<double> read_ms, tracking_ms, segment_ms, recon_ms, reproject_ms, latency_ms, fusion_ms, table_ms,
+      table_latency_ms;
   std::map<std::string, std::vector<double>> recon_step_ms;  // Algorithm 1's steps
   std::vector<double> recon_recomputed;                      // voxels whose outlier statistics were recomputed
   for (std::size_t c = 0; c < r.cameras.size(); ++c) {
@@ -165,6 +167,7 @@ json timing_json(const RunResults& r, const std::vector<double>& network_eval_ms
   }
   for (const FusionStep& s : r.fused.steps) {
     if (s.fused) fusion_ms.push_back(s.fusion_ms), table_ms.push_back(s.table_ms);
+    if (s.latency_ms) table_latency_ms.push_back(*s.latency_ms);
   }
   json j = {{"read_ms", median_of(read_ms)},
             {"tracking_ms", median_of(tracking_ms)},
@@ -184,6 +187,11 @@ json timing_json(const RunResults& r, const std::vector<double>& network_eval_ms
     // A live run keeps up when frames are tracked within about one frame interval.
     j["latency_ms"] = median_of(latency_ms);
     j["latency_p95_ms"] = percentile(latency_ms, 0.95);
+  }
+  if (!table_latency_ms.empty()) {
+    // Live: from a keyframe's arrival to the table pose of its fusion.
+    j["table_latency_ms"] = median_of(table_latency_ms);
+    j["table_latency_p95_ms"] = percentile(table_latency_ms, 0.95);
   }
   return j;
 }

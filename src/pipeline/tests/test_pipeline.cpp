@@ -155,7 +155,8 @@ TEST(Pipeline, CrowdedKeyframesStayOutOfTheCameraMaps) {
 }
 
 // A live run hands each frame to tracking at its timestamp: the cameras cannot finish
-// before the sequence's last frame arrives, and every frame's latency is measured.
+// before the sequence's last frame arrives, and every frame's latency is measured, as
+// is every keyframe's from its arrival to its fused table.
 TEST(Pipeline, LiveRunTakesFramesAtTheirTimestamps) {
   RunRequest request = sequential_request("run_live");
   request.options.sequential = false;
@@ -174,6 +175,17 @@ TEST(Pipeline, LiveRunTakesFramesAtTheirTimestamps) {
   EXPECT_GE(t["latency_p95_ms"].get<double>(), t["latency_ms"].get<double>());
   for (const char* cam : {"base", "op"}) EXPECT_GE(m["cameras"][cam]["tracked"].get<int>(), 55) << cam;
   EXPECT_TRUE(read_pipeline_options(request.out / "config.yaml").live);
+  // The keyframes were fused as they came, each with its latency; the last one's
+  // fusion is the final one, after the cameras.
+  const auto& tables = m["table"]["per_keyframe"];
+  ASSERT_GE(tables.size(), 3u);
+  for (std::size_t i = 0; i + 1 < tables.size(); ++i) {
+    ASSERT_TRUE(tables[i].contains("latency_ms")) << i;
+    EXPECT_GT(tables[i]["latency_ms"].get<double>(), 0.0) << i;
+  }
+  EXPECT_FALSE(tables.back().contains("latency_ms"));
+  EXPECT_EQ(tables.size(), m["completeness"]["per_keyframe"].size());
+  EXPECT_GE(t["table_latency_p95_ms"].get<double>(), t["table_latency_ms"].get<double>());
 }
 
 // A rig whose cameras never initialize (too few features with depth) still ends with

@@ -1,0 +1,128 @@
+#include "pipeline/live_fusion.h"
+
+#include <algorithm>
+#include <chrono>
+#include <limits>
+
+#include <tbb/task_arena.h>
+
+#include "core/thread_priority.h"
+
+namespace orslam::pipeline {
+
+// One camera's reports, into the shared state.
+class LiveFusion::Feed : public CameraObserver {
+ public:
+  Feed(LiveFusion& fusion, std::size_t camera) : fusion_(fusion), camera_(camera) {}
+
+  void frame_done(double timestamp, const std::optional<Pose>& world_from_cam, bool new_keyframe) override {
+    std::lock_guard lock(fusion_.mutex_);
+    if (world_from_cam) fusion_.cameras_[camera_].trajectory.push_back({timestamp, *world_from_cam});
+    Progress& progress = fusion_.progress_[camera_];
+    progress.tracked_until = timestamp;
+    if (new_keyframe) progress.announced.push_back(timestamp);
+    fusion_.changed_.notify_all();
+  }
+
+  void keyframe_done(double timestamp, const KeyframeStep* step) override {
+    std::lock_guard lock(fusion_.mutex_);
+    std::deque<double>& announced = fusion_.progress_[camera_].announced;
+    if (const auto it = std::find(announced.begin(), announced.end(), timestamp); it != announced.end()) announced.erase(it);
+    if (step) {
+      fusion_.cameras_[camera_].steps.push_back(*step);
+      ++fusion_.keyframes_seen_;
+      if (fusion_.keyframes_seen_ % static_cast<std::size_t>(fusion_.options_.fusion_every_keyframes) == 0) {
+        fusion_.queue_.push_back({camera_, step->timestamp});
+      }
+    }
+    fusion_.changed_.notify_all();
+  }
+
+  void camera_done() override {
+    std::lock_guard lock(fusion_.mutex_);
+    fusion_.progress_[camera_].done = true;
+    fusion_.progress_[camera_].announced.clear();
+    fusion_.changed_.notify_all();
+  }
+
+ private:
+  LiveFusion& fusion_;
+  std::size_t camera_;
+};
+
+LiveFusion::LiveFusion(const RigSequence& sequence, const RigExtrinsics& calibration, const PipelineOptions& options,
+                       const LiveClock& clock)
+    : sequence_(sequence), calibration_(calibration), options_(options), clock_(clock) {
+  for (std::size_t c = 0; c < sequence.streams.size(); ++c) {
+    feeds_.push_back(std::make_unique<Feed>(*this, c));
+    cameras_.emplace_back().name = sequence.streams[c].camera.name;
+  }
+  progress_.resize(sequence.streams.size());
+  thread_ = std::thread([this] { run(); });
+}
+
+CameraObserver& LiveFusion::camera(std::size_t c) { return *feeds_.at(c); }
+
+bool LiveFusion::ready(const Pending& keyframe) const {
+  return std::all_of(progress_.begin(), progress_.end(), [&](const Progress& p) {
+    const bool tracked_past = p.done || p.tracked_until >= keyframe.timestamp;
+    const bool integrated = p.announced.empty() || p.announced.front() > keyframe.timestamp;
+    return tracked_past && integrated;
+  });
+}
+
+void LiveFusion::run() {
+  lower_this_thread_priority(options_.background_priority);
+  // One core: the fusion's parallel loops stay on this thread, below tracking's priority.
+  tbb::task_arena one_core(1);
+  std::unique_lock lock(mutex_);
+  for (;;) {
+    changed_.wait(lock, [this] { return stop_ || finishing_ || (!queue_.empty() && ready(queue_.front())); });
+    if (stop_ || queue_.empty()) return;  // finishing: every camera is done, so the front is ready
+    const Pending keyframe = queue_.front();
+    queue_.pop_front();
+    const std::vector<CameraResult> cameras = cameras_;  // the state at the keyframe's time (and a little more)
+    lock.unlock();
+    FusionStep step;
+    one_core.execute([&] { step = fuse_keyframe(sequence_, calibration_, cameras, options_, keyframe.camera, keyframe.timestamp); });
+    step.latency_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -
+                                                                clock_.arrival(keyframe.timestamp))
+                          .count();
+    lock.lock();
+    fused_.push_back(std::move(step));
+  }
+}
+
+std::size_t LiveFusion::waiting() const {
+  std::lock_guard lock(mutex_);
+  return queue_.size();
+}
+
+std::vector<FusionStep> LiveFusion::finish() {
+  {
+    std::lock_guard lock(mutex_);
+    for (Progress& p : progress_) p.done = true, p.announced.clear();
+    // The latest keyframe's fusion is the run's final one (run_fusion), of the final clouds.
+    double latest = -std::numeric_limits<double>::infinity();
+    for (const CameraResult& c : cameras_) {
+      if (!c.steps.empty()) latest = std::max(latest, c.steps.back().timestamp);
+    }
+    std::erase_if(queue_, [&](const Pending& p) { return p.timestamp == latest; });
+    finishing_ = true;
+    changed_.notify_all();
+  }
+  if (thread_.joinable()) thread_.join();
+  std::lock_guard lock(mutex_);
+  return fused_;
+}
+
+LiveFusion::~LiveFusion() {
+  {
+    std::lock_guard lock(mutex_);
+    stop_ = true;
+    changed_.notify_all();
+  }
+  if (thread_.joinable()) thread_.join();
+}
+
+}  // namespace orslam::pipeline

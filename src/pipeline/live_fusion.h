@@ -1,0 +1,77 @@
+#pragma once
+// The fusion of a live run (`orslam run --live`): each keyframe's fusion (Algorithm 2)
+// and table geometry while the cameras run, on a thread of its own, instead of after
+// they end: the table's pose in the robot-base frame that a moving robot navigates by.
+// A keyframe at time t is fused once every camera has tracked past t and integrated
+// its keyframes up to t, with the poses tracking gave the cameras then (a batch run's
+// fusions take the final trajectories, after local BA and loop closing). The thread
+// runs at options.background_priority on one core: tracking goes first.
+#include <condition_variable>
+#include <deque>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "io/rig.h"
+#include "pipeline/camera_stage.h"
+#include "pipeline/fusion_stage.h"
+#include "pipeline/pipeline_options.h"
+
+namespace orslam::pipeline {
+
+class LiveFusion {
+ public:
+  // sequence, calibration, options and clock must outlive the object.
+  LiveFusion(const RigSequence& sequence, const RigExtrinsics& calibration, const PipelineOptions& options,
+             const LiveClock& clock);
+  ~LiveFusion();  // abandons the keyframes not fused yet
+  LiveFusion(const LiveFusion&) = delete;
+  LiveFusion& operator=(const LiveFusion&) = delete;
+
+  // The observer for camera c (rig order), to hand to run_camera.
+  CameraObserver& camera(std::size_t c);
+
+  // Keyframes integrated and not fused yet.
+  std::size_t waiting() const;
+
+  // After the cameras' threads end: fuses the keyframes still waiting but the latest
+  // (the run's final fusion stands for it) and returns every keyframe fused, in the
+  // order fused, each with its latency.
+  std::vector<FusionStep> finish();
+
+ private:
+  class Feed;
+  struct Pending {
+    std::size_t camera;
+    double timestamp;
+  };
+  // Whether every camera has tracked past the keyframe and integrated its keyframes up to it.
+  bool ready(const Pending& keyframe) const;
+  void run();
+
+  const RigSequence& sequence_;
+  const RigExtrinsics& calibration_;
+  const PipelineOptions& options_;
+  const LiveClock& clock_;
+  std::vector<std::unique_ptr<Feed>> feeds_;
+  // Per camera: how far tracking got and the keyframes it announced that are not integrated yet.
+  struct Progress {
+    double tracked_until = -std::numeric_limits<double>::infinity();
+    std::deque<double> announced;
+    bool done = false;
+  };
+  std::vector<CameraResult> cameras_;  // per camera: its name, poses as tracked, integrated keyframes
+  std::vector<Progress> progress_;
+  mutable std::mutex mutex_;
+  std::condition_variable changed_;
+  std::deque<Pending> queue_;          // keyframes to fuse, in the order integrated
+  std::size_t keyframes_seen_ = 0;     // for fusion_every_keyframes
+  std::vector<FusionStep> fused_;
+  bool finishing_ = false;  // finish(): every camera is done, the queue is emptied
+  bool stop_ = false;       // the destructor: the queue is abandoned
+  std::thread thread_;
+};
+
+}  // namespace orslam::pipeline
