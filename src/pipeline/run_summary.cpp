@@ -43,6 +43,10 @@ std::string format_run_summary(const nlohmann::json& m) {
     s += fmt::format("  live: frames tracked {:.1f} ms after they arrived (median; 95% within {:.1f} ms)\n",
                      t["latency_ms"].get<double>(), t["latency_p95_ms"].get<double>());
   }
+  if (t.contains("table_latency_ms")) {
+    s += fmt::format("  live: table pose {:.0f} ms after its keyframe arrived (median; 95% within {:.0f} ms)\n",
+                     t["table_latency_ms"].get<double>(), t["table_latency_p95_ms"].get<double>());
+  }
   s += fmt::format("  time: pipeline {:.2f} s, total {:.2f} s (wall medians{}: tracking {:.1f} ms/frame, "
                    "reconstruction {:.1f} ms/keyframe)\n",
                    t["pipeline_s"].get<double>(), t["total_s"].get<double>(),

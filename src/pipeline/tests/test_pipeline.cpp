@@ -21,6 +21,7 @@
 #include "pipeline/pipeline.h"
 #include "pipeline/pipeline_options.h"
 #include "pipeline/run_log.h"
+#include "pipeline/run_summary.h"
 #include "sim/simulate.h"
 
 namespace orslam::pipeline {
@@ -186,6 +187,9 @@ TEST(Pipeline, LiveRunTakesFramesAtTheirTimestamps) {
   EXPECT_FALSE(tables.back().contains("latency_ms"));
   EXPECT_EQ(tables.size(), m["completeness"]["per_keyframe"].size());
   EXPECT_GE(t["table_latency_p95_ms"].get<double>(), t["table_latency_ms"].get<double>());
+  const std::string summary = format_run_summary(m);
+  EXPECT_NE(summary.find("frames tracked"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("table pose"), std::string::npos) << summary;
 }
 
 // A rig whose cameras never initialize (too few features with depth) still ends with
