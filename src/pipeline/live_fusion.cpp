@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <limits>
 
 #include <tbb/task_arena.h>
 
@@ -32,7 +31,9 @@ class LiveFusion::Feed : public CameraObserver {
       fusion_.cameras_[camera_].steps.push_back(*step);
       ++fusion_.keyframes_seen_;
       if (fusion_.keyframes_seen_ % static_cast<std::size_t>(fusion_.options_.fusion_every_keyframes) == 0) {
-        fusion_.queue_.push_back({camera_, step->timestamp});
+        auto& queue = fusion_.queue_;  // in time order
+        const auto later = std::find_if(queue.begin(), queue.end(), [&](const Pending& p) { return p.timestamp > step->timestamp; });
+        queue.insert(later, {camera_, step->timestamp});
       }
     }
     fusion_.changed_.notify_all();
@@ -77,10 +78,15 @@ void LiveFusion::run() {
   tbb::task_arena one_core(1);
   std::unique_lock lock(mutex_);
   for (;;) {
-    changed_.wait(lock, [this] { return stop_ || finishing_ || (!queue_.empty() && ready(queue_.front())); });
-    if (stop_ || queue_.empty()) return;  // finishing: every camera is done, so the front is ready
-    const Pending keyframe = queue_.front();
-    queue_.pop_front();
+    // Readiness grows with time: when any keyframe is ready, the earliest is.
+    changed_.wait(lock, [this] { return stop_ || (!queue_.empty() && ready(queue_.front())); });
+    if (stop_) return;
+    // The latest ready keyframe; the earlier ones would only give older tables (the
+    // fusion fell behind, e.g. with four cameras on two cores).
+    std::size_t latest = 0;
+    while (latest + 1 < queue_.size() && ready(queue_[latest + 1])) ++latest;
+    const Pending keyframe = queue_[latest];
+    queue_.erase(queue_.begin(), queue_.begin() + static_cast<std::ptrdiff_t>(latest) + 1);
     const std::vector<CameraResult> cameras = cameras_;  // the state at the keyframe's time (and a little more)
     lock.unlock();
     FusionStep step;
@@ -99,24 +105,12 @@ std::size_t LiveFusion::waiting() const {
 }
 
 std::vector<FusionStep> LiveFusion::finish() {
-  {
-    std::lock_guard lock(mutex_);
-    for (Progress& p : progress_) p.done = true, p.announced.clear();
-    // The latest keyframe's fusion is the run's final one (run_fusion), of the final clouds.
-    double latest = -std::numeric_limits<double>::infinity();
-    for (const CameraResult& c : cameras_) {
-      if (!c.steps.empty()) latest = std::max(latest, c.steps.back().timestamp);
-    }
-    std::erase_if(queue_, [&](const Pending& p) { return p.timestamp == latest; });
-    finishing_ = true;
-    changed_.notify_all();
-  }
-  if (thread_.joinable()) thread_.join();
+  stop();
   std::lock_guard lock(mutex_);
   return fused_;
 }
 
-LiveFusion::~LiveFusion() {
+void LiveFusion::stop() {
   {
     std::lock_guard lock(mutex_);
     stop_ = true;
@@ -124,5 +118,7 @@ LiveFusion::~LiveFusion() {
   }
   if (thread_.joinable()) thread_.join();
 }
+
+LiveFusion::~LiveFusion() { stop(); }
 
 }  // namespace orslam::pipeline

@@ -5,7 +5,9 @@
 // A keyframe at time t is fused once every camera has tracked past t and integrated
 // its keyframes up to t, with the poses tracking gave the cameras then (a batch run's
 // fusions take the final trajectories, after local BA and loop closing). The thread
-// runs at options.background_priority on one core: tracking goes first.
+// runs at options.background_priority on one core: tracking goes first. When it falls
+// behind, it fuses the latest keyframe ready and skips the earlier ones: a robot
+// wants the newest table, not every one.
 #include <condition_variable>
 #include <deque>
 #include <limits>
@@ -26,7 +28,7 @@ class LiveFusion {
   // sequence, calibration, options and clock must outlive the object.
   LiveFusion(const RigSequence& sequence, const RigExtrinsics& calibration, const PipelineOptions& options,
              const LiveClock& clock);
-  ~LiveFusion();  // abandons the keyframes not fused yet
+  ~LiveFusion();  // as finish(), without the results
   LiveFusion(const LiveFusion&) = delete;
   LiveFusion& operator=(const LiveFusion&) = delete;
 
@@ -36,9 +38,9 @@ class LiveFusion {
   // Keyframes integrated and not fused yet.
   std::size_t waiting() const;
 
-  // After the cameras' threads end: fuses the keyframes still waiting but the latest
-  // (the run's final fusion stands for it) and returns every keyframe fused, in the
-  // order fused, each with its latency.
+  // After the cameras' threads end: lets the fusion under way end and returns every
+  // keyframe fused, in the order fused, each with its latency. The keyframes still
+  // waiting are left to the run's final fusion, of every camera's final cloud.
   std::vector<FusionStep> finish();
 
  private:
@@ -50,6 +52,7 @@ class LiveFusion {
   // Whether every camera has tracked past the keyframe and integrated its keyframes up to it.
   bool ready(const Pending& keyframe) const;
   void run();
+  void stop();
 
   const RigSequence& sequence_;
   const RigExtrinsics& calibration_;
@@ -66,11 +69,10 @@ class LiveFusion {
   std::vector<Progress> progress_;
   mutable std::mutex mutex_;
   std::condition_variable changed_;
-  std::deque<Pending> queue_;          // keyframes to fuse, in the order integrated
+  std::deque<Pending> queue_;          // keyframes to fuse, in time order
   std::size_t keyframes_seen_ = 0;     // for fusion_every_keyframes
   std::vector<FusionStep> fused_;
-  bool finishing_ = false;  // finish(): every camera is done, the queue is emptied
-  bool stop_ = false;       // the destructor: the queue is abandoned
+  bool stop_ = false;
   std::thread thread_;
 };
 

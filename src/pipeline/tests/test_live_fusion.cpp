@@ -27,6 +27,7 @@ class LiveFusionTest : public ::testing::Test {
     calibration.X_cam_op_from_op = pose(-0.3, 0.1, 0.2, 0.0, 0.05, 0.1);
     for (int i = 0; i <= 30; ++i) sequence.kinematics.push_back({0.1 * i, op_from_base});
     options.fusion.label_evidence.enabled = false;  // the steps below carry no depth images
+    options.background_priority = ThreadPriority{};  // the fusion thread's: not starved beside other tests
     // At the 10 mm voxels' centres: both clouds fall into the same voxels despite rounding.
     for (double x = 0.005; x < 1.0; x += 0.01) {
       for (double y = 0.005; y < 0.5; y += 0.01) table_room.emplace_back(x, y, 0.905f);
@@ -77,6 +78,12 @@ class LiveFusionTest : public ::testing::Test {
   const LiveClock clock{std::chrono::steady_clock::now() - std::chrono::seconds(10), 0.0};
 };
 
+// Waits (up to 10 s) until the fusion has taken every keyframe ready.
+void wait_until_taken(const LiveFusion& live, std::size_t left = 0) {
+  for (int i = 0; i < 1000 && live.waiting() > left; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_EQ(live.waiting(), left);
+}
+
 TEST_F(LiveFusionTest, AKeyframeWaitsUntilEveryCameraHasTrackedPastIt) {
   LiveFusion live(sequence, calibration, options, clock);
   CameraObserver& base = live.camera(0);
@@ -89,10 +96,9 @@ TEST_F(LiveFusionTest, AKeyframeWaitsUntilEveryCameraHasTrackedPastIt) {
   track(op, 1, 1.05, 1.25);
   EXPECT_EQ(live.waiting(), 2u);  // op's keyframe at 0.95 s is not integrated yet
   op.keyframe_done(0.95, nullptr);  // it added nothing (say, the frame could not be segmented)
-  for (int i = 0; i < 1000 && live.waiting() > 1; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  EXPECT_EQ(live.waiting(), 1u);  // the keyframe at 1.0 s is fused, the one at 1.5 s waits for op
+  wait_until_taken(live, 1);        // the keyframe at 1.0 s; the one at 1.5 s waits for op
   const std::vector<FusionStep> fused = live.finish();
-  // The latest keyframe is left to the run's final fusion.
+  // What still waits is left to the run's final fusion.
   ASSERT_EQ(fused.size(), 1u);
   EXPECT_EQ(fused[0].camera, "base");
   EXPECT_DOUBLE_EQ(fused[0].timestamp, 1.0);
@@ -108,16 +114,13 @@ TEST_F(LiveFusionTest, TheCamerasAreFusedWithTheirTrackedPosesInTheBaseFrame) {
   CameraObserver& op = live.camera(1);
   track(op, 1, 0.0, 0.4);
   keyframe(op, 1, 0.5);
-  track(base, 0, 0.0, 0.9);
+  track(base, 0, 0.0, 0.9);  // op's keyframe is ready
+  wait_until_taken(live);
   keyframe(base, 0, 1.0);
-  track(op, 1, 0.6, 1.2);
-  track(base, 0, 1.1, 1.4);
-  keyframe(base, 0, 1.5);
-  base.camera_done();
-  op.camera_done();
-  std::vector<FusionStep> fused = live.finish();
+  track(op, 1, 0.6, 1.2);  // base's is
+  wait_until_taken(live);
+  const std::vector<FusionStep> fused = live.finish();
   ASSERT_EQ(fused.size(), 2u);
-  std::sort(fused.begin(), fused.end(), [](const FusionStep& a, const FusionStep& b) { return a.timestamp < b.timestamp; });
   EXPECT_EQ(fused[0].camera, "op");
   EXPECT_EQ(fused[0].camera_points, (std::vector<std::size_t>{0, seen_by(1).size()}));
   EXPECT_EQ(fused[1].camera, "base");
@@ -134,6 +137,20 @@ TEST_F(LiveFusionTest, TheCamerasAreFusedWithTheirTrackedPosesInTheBaseFrame) {
   EXPECT_NEAR(fused[1].table->size.x(), 1.0, 0.02);
   EXPECT_NEAR(static_cast<double>(fused[1].fused_points), static_cast<double>(table_room.size()),
               0.02 * static_cast<double>(table_room.size()));
+}
+
+TEST_F(LiveFusionTest, OfKeyframesReadyTogetherOnlyTheLatestIsFused) {
+  LiveFusion live(sequence, calibration, options, clock);
+  CameraObserver& base = live.camera(0);
+  CameraObserver& op = live.camera(1);
+  track(op, 1, 0.0, 0.9);
+  keyframe(base, 0, 1.0);
+  keyframe(base, 0, 1.5);
+  op.frame_done(1.6, world_from_cam(1), false);  // both ready at once
+  wait_until_taken(live);
+  const std::vector<FusionStep> fused = live.finish();
+  ASSERT_EQ(fused.size(), 1u);
+  EXPECT_DOUBLE_EQ(fused[0].timestamp, 1.5);
 }
 
 }  // namespace

@@ -162,6 +162,8 @@ TEST(Pipeline, LiveRunTakesFramesAtTheirTimestamps) {
   RunRequest request = sequential_request("run_live");
   request.options.sequential = false;
   request.options.live = true;
+  // The live fusion's thread is not to starve beside the other tests (idle: it would).
+  request.options.background_priority = ThreadPriority{};
   const nlohmann::json m = run_pipeline(request);
   EXPECT_EQ(m["mode"], "live");
   const RigSequence rig = open_rig_sequence(request.rig);
@@ -176,8 +178,8 @@ TEST(Pipeline, LiveRunTakesFramesAtTheirTimestamps) {
   EXPECT_GE(t["latency_p95_ms"].get<double>(), t["latency_ms"].get<double>());
   for (const char* cam : {"base", "op"}) EXPECT_GE(m["cameras"][cam]["tracked"].get<int>(), 55) << cam;
   EXPECT_TRUE(read_pipeline_options(request.out / "config.yaml").live);
-  // The keyframes were fused as they came, each with its latency; the last one's
-  // fusion is the final one, after the cameras.
+  // The keyframes were fused as they came (the latest ready when the fusion fell
+  // behind), each with its latency; the last one's fusion is the final one, after the cameras.
   const auto& tables = m["table"]["per_keyframe"];
   ASSERT_GE(tables.size(), 3u);
   for (std::size_t i = 0; i + 1 < tables.size(); ++i) {
@@ -185,7 +187,6 @@ TEST(Pipeline, LiveRunTakesFramesAtTheirTimestamps) {
     EXPECT_GT(tables[i]["latency_ms"].get<double>(), 0.0) << i;
   }
   EXPECT_FALSE(tables.back().contains("latency_ms"));
-  EXPECT_EQ(tables.size(), m["completeness"]["per_keyframe"].size());
   EXPECT_GE(t["table_latency_p95_ms"].get<double>(), t["table_latency_ms"].get<double>());
   const std::string summary = format_run_summary(m);
   EXPECT_NE(summary.find("frames tracked"), std::string::npos) << summary;
