@@ -90,7 +90,13 @@ void LiveFusion::run() {
     const std::vector<CameraResult> cameras = cameras_;  // the state at the keyframe's time (and a little more)
     lock.unlock();
     FusionStep step;
-    one_core.execute([&] { step = fuse_keyframe(sequence_, calibration_, cameras, options_, keyframe.camera, keyframe.timestamp); });
+    try {
+      one_core.execute([&] { step = fuse_keyframe(sequence_, calibration_, cameras, options_, keyframe.camera, keyframe.timestamp); });
+    } catch (...) {
+      lock.lock();
+      error_ = std::current_exception();  // for finish()
+      return;
+    }
     step.latency_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -
                                                                 clock_.arrival(keyframe.timestamp))
                           .count();
@@ -107,6 +113,7 @@ std::size_t LiveFusion::waiting() const {
 std::vector<FusionStep> LiveFusion::finish() {
   stop();
   std::lock_guard lock(mutex_);
+  if (error_) std::rethrow_exception(error_);
   return fused_;
 }
 

@@ -10,6 +10,7 @@
 // wants the newest table, not every one.
 #include <condition_variable>
 #include <deque>
+#include <exception>
 #include <limits>
 #include <memory>
 #include <mutex>
@@ -40,7 +41,8 @@ class LiveFusion {
 
   // After the cameras' threads end: lets the fusion under way end and returns every
   // keyframe fused, in the order fused, each with its latency. The keyframes still
-  // waiting are left to the run's final fusion, of every camera's final cloud.
+  // waiting are left to the run's final fusion, of every camera's final cloud. Rethrows
+  // what stopped a fusion.
   std::vector<FusionStep> finish();
 
  private:
@@ -48,6 +50,12 @@ class LiveFusion {
   struct Pending {
     std::size_t camera;
     double timestamp;
+  };
+  // Per camera: how far tracking got and the keyframes it announced that are not integrated yet.
+  struct Progress {
+    double tracked_until = -std::numeric_limits<double>::infinity();
+    std::deque<double> announced;
+    bool done = false;
   };
   // Whether every camera has tracked past the keyframe and integrated its keyframes up to it.
   bool ready(const Pending& keyframe) const;
@@ -59,12 +67,6 @@ class LiveFusion {
   const PipelineOptions& options_;
   const LiveClock& clock_;
   std::vector<std::unique_ptr<Feed>> feeds_;
-  // Per camera: how far tracking got and the keyframes it announced that are not integrated yet.
-  struct Progress {
-    double tracked_until = -std::numeric_limits<double>::infinity();
-    std::deque<double> announced;
-    bool done = false;
-  };
   std::vector<CameraResult> cameras_;  // per camera: its name, poses as tracked, integrated keyframes
   std::vector<Progress> progress_;
   mutable std::mutex mutex_;
@@ -72,6 +74,7 @@ class LiveFusion {
   std::deque<Pending> queue_;          // keyframes to fuse, in time order
   std::size_t keyframes_seen_ = 0;     // for fusion_every_keyframes
   std::vector<FusionStep> fused_;
+  std::exception_ptr error_;  // a fusion's: the thread stopped
   bool stop_ = false;
   std::thread thread_;
 };

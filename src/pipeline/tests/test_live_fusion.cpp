@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/error.h"
 #include "geometry/se3.h"
 #include "pipeline/live_fusion.h"
 
@@ -151,6 +152,21 @@ TEST_F(LiveFusionTest, OfKeyframesReadyTogetherOnlyTheLatestIsFused) {
   const std::vector<FusionStep> fused = live.finish();
   ASSERT_EQ(fused.size(), 1u);
   EXPECT_DOUBLE_EQ(fused[0].timestamp, 1.5);
+}
+
+// A fusion that fails stops the thread; finish() reports it rather than a partial result.
+TEST_F(LiveFusionTest, AFailedFusionIsRethrownByFinish) {
+  LiveFusion live(sequence, calibration, options, clock);
+  CameraObserver& base = live.camera(0);
+  CameraObserver& op = live.camera(1);
+  base.frame_done(1.0, world_from_cam(0), true);
+  KeyframeStep broken = step(0, 1.0);
+  broken.normals = std::make_shared<const recon::Normals>(3, Eigen::Vector3f::UnitZ());  // 3 normals for 3000 points
+  base.keyframe_done(1.0, &broken);
+  keyframe(base, 0, 1.5);
+  track(op, 1, 0.0, 1.2);
+  wait_until_taken(live, 1);
+  EXPECT_THROW(live.finish(), DegenerateInputError);
 }
 
 }  // namespace
