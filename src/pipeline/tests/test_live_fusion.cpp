@@ -33,7 +33,10 @@ class LiveFusionTest : public ::testing::Test {
     for (double x = 0.005; x < 1.0; x += 0.01) {
       for (double y = 0.005; y < 0.5; y += 0.01) table_room.emplace_back(x, y, 0.905f);
     }
+    live = std::make_unique<LiveFusion>(sequence, calibration, options, clock);
   }
+  CameraObserver& base() { return live->camera(0); }
+  CameraObserver& op() { return live->camera(1); }
   // Camera c's pose in its SLAM world (the robot stands still).
   Pose world_from_cam(std::size_t c) const {
     const Pose cam_from_room = c == 0 ? *calibration.Y_cam_base_from_base : *calibration.X_cam_op_from_op * op_from_base;
@@ -58,15 +61,26 @@ class LiveFusionTest : public ::testing::Test {
     s.normals = std::make_shared<const recon::Normals>(s.cloud->size(), up);
     return s;
   }
-  // Frames from `from` to `to` (10 Hz), tracked.
-  void track(CameraObserver& camera, std::size_t c, double from, double to) const {
-    for (double t = from; t <= to + 1e-9; t += 0.1) camera.frame_done(t, world_from_cam(c), false);
+  // Camera c's frames from `from` to `to` (10 Hz), tracked.
+  void track(std::size_t c, double from, double to) {
+    for (double t = from; t <= to + 1e-9; t += 0.1) live->camera(c).frame_done(t, world_from_cam(c), false);
   }
-  // A keyframe at t, announced by tracking and integrated.
-  void keyframe(CameraObserver& camera, std::size_t c, double t) const {
-    camera.frame_done(t, world_from_cam(c), true);
+  // A keyframe of camera c at t, announced by tracking and integrated.
+  void keyframe(std::size_t c, double t) {
+    live->camera(c).frame_done(t, world_from_cam(c), true);
     const KeyframeStep s = step(c, t);
-    camera.keyframe_done(t, &s);
+    live->camera(c).keyframe_done(t, &s);
+  }
+  // Waits (up to 10 s) until the fusion has taken every keyframe ready but `left`.
+  void wait_until_taken(std::size_t left = 0) {
+    for (int i = 0; i < 1000 && live->waiting() > left; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    ASSERT_EQ(live->waiting(), left);
+  }
+  // OP tracked up to 0.9 s, BASE with keyframes at 1.0 and 1.5 s: both wait for OP.
+  void base_ahead_of_op() {
+    track(1, 0.0, 0.9);
+    keyframe(0, 1.0);
+    keyframe(0, 1.5);
   }
 
   RigSequence sequence;
@@ -77,28 +91,18 @@ class LiveFusionTest : public ::testing::Test {
   recon::Points table_room;
   // Every frame arrived 10 s ago: latencies are positive.
   const LiveClock clock{std::chrono::steady_clock::now() - std::chrono::seconds(10), 0.0};
+  std::unique_ptr<LiveFusion> live;
 };
 
-// Waits (up to 10 s) until the fusion has taken every keyframe ready.
-void wait_until_taken(const LiveFusion& live, std::size_t left = 0) {
-  for (int i = 0; i < 1000 && live.waiting() > left; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  ASSERT_EQ(live.waiting(), left);
-}
-
 TEST_F(LiveFusionTest, AKeyframeWaitsUntilEveryCameraHasTrackedPastIt) {
-  LiveFusion live(sequence, calibration, options, clock);
-  CameraObserver& base = live.camera(0);
-  CameraObserver& op = live.camera(1);
-  track(op, 1, 0.0, 0.9);
-  keyframe(base, 0, 1.0);
-  keyframe(base, 0, 1.5);
-  EXPECT_EQ(live.waiting(), 2u);  // op has not reached 1.0 s
-  op.frame_done(0.95, world_from_cam(1), true);
-  track(op, 1, 1.05, 1.25);
-  EXPECT_EQ(live.waiting(), 2u);  // op's keyframe at 0.95 s is not integrated yet
-  op.keyframe_done(0.95, nullptr);  // it added nothing (say, the frame could not be segmented)
-  wait_until_taken(live, 1);        // the keyframe at 1.0 s; the one at 1.5 s waits for op
-  const std::vector<FusionStep> fused = live.finish();
+  base_ahead_of_op();
+  EXPECT_EQ(live->waiting(), 2u);  // op has not reached 1.0 s
+  op().frame_done(0.95, world_from_cam(1), true);
+  track(1, 1.05, 1.25);
+  EXPECT_EQ(live->waiting(), 2u);  // op's keyframe at 0.95 s is not integrated yet
+  op().keyframe_done(0.95, nullptr);  // it added nothing (say, the frame could not be segmented)
+  wait_until_taken(1);  // the keyframe at 1.0 s; the one at 1.5 s waits for op
+  const std::vector<FusionStep> fused = live->finish();
   // What still waits is left to the run's final fusion.
   ASSERT_EQ(fused.size(), 1u);
   EXPECT_EQ(fused[0].camera, "base");
@@ -110,17 +114,14 @@ TEST_F(LiveFusionTest, AKeyframeWaitsUntilEveryCameraHasTrackedPastIt) {
 }
 
 TEST_F(LiveFusionTest, TheCamerasAreFusedWithTheirTrackedPosesInTheBaseFrame) {
-  LiveFusion live(sequence, calibration, options, clock);
-  CameraObserver& base = live.camera(0);
-  CameraObserver& op = live.camera(1);
-  track(op, 1, 0.0, 0.4);
-  keyframe(op, 1, 0.5);
-  track(base, 0, 0.0, 0.9);  // op's keyframe is ready
-  wait_until_taken(live);
-  keyframe(base, 0, 1.0);
-  track(op, 1, 0.6, 1.2);  // base's is
-  wait_until_taken(live);
-  const std::vector<FusionStep> fused = live.finish();
+  track(1, 0.0, 0.4);
+  keyframe(1, 0.5);
+  track(0, 0.0, 0.9);  // op's keyframe is ready
+  wait_until_taken();
+  keyframe(0, 1.0);
+  track(1, 0.6, 1.2);  // base's is
+  wait_until_taken();
+  const std::vector<FusionStep> fused = live->finish();
   ASSERT_EQ(fused.size(), 2u);
   EXPECT_EQ(fused[0].camera, "op");
   EXPECT_EQ(fused[0].camera_points, (std::vector<std::size_t>{0, seen_by(1).size()}));
@@ -141,32 +142,24 @@ TEST_F(LiveFusionTest, TheCamerasAreFusedWithTheirTrackedPosesInTheBaseFrame) {
 }
 
 TEST_F(LiveFusionTest, OfKeyframesReadyTogetherOnlyTheLatestIsFused) {
-  LiveFusion live(sequence, calibration, options, clock);
-  CameraObserver& base = live.camera(0);
-  CameraObserver& op = live.camera(1);
-  track(op, 1, 0.0, 0.9);
-  keyframe(base, 0, 1.0);
-  keyframe(base, 0, 1.5);
-  op.frame_done(1.6, world_from_cam(1), false);  // both ready at once
-  wait_until_taken(live);
-  const std::vector<FusionStep> fused = live.finish();
+  base_ahead_of_op();
+  op().frame_done(1.6, world_from_cam(1), false);  // both ready at once
+  wait_until_taken();
+  const std::vector<FusionStep> fused = live->finish();
   ASSERT_EQ(fused.size(), 1u);
   EXPECT_DOUBLE_EQ(fused[0].timestamp, 1.5);
 }
 
 // A fusion that fails stops the thread; finish() reports it rather than a partial result.
 TEST_F(LiveFusionTest, AFailedFusionIsRethrownByFinish) {
-  LiveFusion live(sequence, calibration, options, clock);
-  CameraObserver& base = live.camera(0);
-  CameraObserver& op = live.camera(1);
-  base.frame_done(1.0, world_from_cam(0), true);
+  base().frame_done(1.0, world_from_cam(0), true);
   KeyframeStep broken = step(0, 1.0);
   broken.normals = std::make_shared<const recon::Normals>(3, Eigen::Vector3f::UnitZ());  // 3 normals for 3000 points
-  base.keyframe_done(1.0, &broken);
-  keyframe(base, 0, 1.5);
-  track(op, 1, 0.0, 1.2);
-  wait_until_taken(live, 1);
-  EXPECT_THROW(live.finish(), DegenerateInputError);
+  base().keyframe_done(1.0, &broken);
+  keyframe(0, 1.5);
+  track(1, 0.0, 1.2);
+  wait_until_taken(1);
+  EXPECT_THROW(live->finish(), DegenerateInputError);
 }
 
 }  // namespace
