@@ -3,7 +3,8 @@
 // frame (Algorithm 2, fusion/fusion.h) replayed over the keyframes of all cameras in
 // time order, fusing after every n-th keyframe (default: each) and at the end, with the table
 // geometry of each fused cloud (issue 8: "per keyframe") and the growth of every
-// cloud for the completeness curve (the paper's Fig. 6).
+// cloud for the completeness curve (the paper's Fig. 6). A live run fuses the
+// keyframes as they come instead (live_fusion.h) and leaves only the final fusion here.
 #include <optional>
 #include <vector>
 

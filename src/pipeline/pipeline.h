@@ -1,8 +1,9 @@
 #pragma once
 // `orslam run` (issue 8): all cameras of a rig sequence, each on its own thread
 // (camera_stage.h: SLAM, segmentation at keyframes, semantic map), then fusion in
-// the robot-base frame (fusion_stage.h), reprojection of the clouds into the
-// evaluated frames and, where ground truth exists, evaluation (evaluation.h).
+// the robot-base frame (fusion_stage.h; live, the keyframes' fusions follow the cameras:
+// live_fusion.h), reprojection of the clouds into the evaluated frames and, where
+// ground truth exists, evaluation (evaluation.h, run_outputs.h).
 // Writes DESIGN.md's run outputs: DIR/<camera>/{trajectory.txt, keyframes.txt,
 // table.ply, masks/{network,slam,fused}/}, DIR/global_table.ply, DIR/metrics.json,
 // DIR/run.log and DIR/config.yaml (the effective configuration).
