@@ -49,8 +49,8 @@ const CommandRegistration kRun{
       sub.add_option("--dynamic", args->dynamic, "dynamic landmark rejection: none|semantic|crf|crf+semantic");
       sub.add_flag("--sequential", args->sequential, "cameras and stages in order on one thread (deterministic)")
           ->excludes(sub.add_flag("--live", args->live,
-                                  "hand each frame to tracking at its timestamp, as a live camera would (timing and "
-                                  "latency as on the robot)"));
+                                  "hand each frame to tracking at its timestamp, as a live camera would, and fuse "
+                                  "the keyframes as they come (timing and latencies as on the robot)"));
       sub.add_flag("--json", args->json, "print metrics.json instead of the summary");
       sub.add_flag("--quiet", args->quiet, "no progress output");
       return [args]() {
