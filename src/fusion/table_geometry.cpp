@@ -106,6 +106,63 @@ std::pair<double, double> solid_extent(const std::vector<Eigen::Vector3d>& point
   return {low, high};
 }
 
+// The long axis: the direction within 45 degrees of `pca_axis` (in the plane of
+// `normal`) along and across which the points' projections pile up most sharply (the
+// largest sum of squared counts in plane_threshold-wide slabs): the drapes hanging from
+// the edges, and the edges of the top, project onto a few slabs when the axes lie along
+// them. The PCA axis leans towards whatever part of the table the cloud holds more of (a
+// patient off centre, a side no camera saw): 1-3 degrees off the simulated table's true
+// axis, on the true surface as on the fused cloud; this one 0.04-0.08. Searched in 1
+// degree steps, then 0.1 and 0.02 around the best, on at most ransac_max_points points.
+Eigen::Vector3d sharpest_axis(const recon::Points& points, const Eigen::Vector3d& mean, const Eigen::Vector3d& normal,
+                              const Eigen::Vector3d& pca_axis, const TableGeometryOptions& options) {
+  const std::size_t stride = (points.size() + options.ransac_max_points - 1) / options.ransac_max_points;
+  std::vector<Eigen::Vector2d> flat;  // in the plane: along pca_axis, across it
+  const Eigen::Vector3d across = normal.cross(pca_axis);
+  double reach = 0.0;
+  for (std::size_t i = 0; i < points.size(); i += stride) {
+    const Eigen::Vector3d d = points[i].cast<double>() - mean;
+    flat.emplace_back(d.dot(pca_axis), d.dot(across));
+    reach = std::max(reach, flat.back().norm());
+  }
+  const auto slabs = static_cast<std::size_t>(2.0 * reach / options.plane_threshold) + 3;
+  std::vector<double> along_count(slabs), across_count(slabs);
+  // Each point shares its count between the two nearest slabs: points on a lattice (the
+  // voxel grid's centroids) would otherwise pile up at angles where the lattice's rows
+  // line up with the slabs.
+  const auto add = [&](std::vector<double>& count, double position) {
+    const double at = (position + reach) / options.plane_threshold;
+    const auto slab = static_cast<std::size_t>(at);
+    const double share = at - static_cast<double>(slab);
+    count[slab] += 1.0 - share;
+    count[slab + 1] += share;
+  };
+  const auto sharpness = [&](double angle) {
+    const double c = std::cos(angle), s = std::sin(angle);
+    std::fill(along_count.begin(), along_count.end(), 0.0);
+    std::fill(across_count.begin(), across_count.end(), 0.0);
+    for (const Eigen::Vector2d& q : flat) {
+      add(along_count, c * q.x() + s * q.y());
+      add(across_count, -s * q.x() + c * q.y());
+    }
+    double sum = 0.0;
+    for (std::size_t b = 0; b < slabs; ++b) sum += along_count[b] * along_count[b] + across_count[b] * across_count[b];
+    return sum;
+  };
+  const double degree = M_PI / 180.0;
+  double best = 0.0, best_sharpness = sharpness(0.0);
+  const auto search = [&](double from, double to, double step) {
+    const double centre = best;
+    for (double a = from; a <= to + 1e-12; a += step) {
+      if (const double value = sharpness(centre + a); value > best_sharpness) best_sharpness = value, best = centre + a;
+    }
+  };
+  search(-45.0 * degree, 44.0 * degree, degree);
+  search(-1.0 * degree, 1.0 * degree, 0.1 * degree);
+  search(-0.1 * degree, 0.1 * degree, 0.02 * degree);
+  return (std::cos(best) * pca_axis + std::sin(best) * across).normalized();
+}
+
 }  // namespace
 
 void TableGeometryOptions::validate() const {
@@ -248,7 +305,7 @@ TableGeometry estimate_table_geometry(const recon::Points& cloud, const TableGeo
   }
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> solver2(covariance);
   const Eigen::Vector2d major = solver2.eigenvectors().col(1);  // largest eigenvalue
-  const Eigen::Vector3d x_axis = (major.x() * e1 + major.y() * e2).normalized();
+  const Eigen::Vector3d x_axis = sharpest_axis(points, mean, best.normal, (major.x() * e1 + major.y() * e2).normalized(), options);
   const Eigen::Vector3d y_axis = best.normal.cross(x_axis);
   std::vector<Eigen::Vector3d> local;
   local.reserve(points.size());
@@ -269,6 +326,20 @@ TableGeometry estimate_table_geometry(const recon::Points& cloud, const TableGeo
   table.size = high - low;
   table.box_centre_base = top_centre + centre.z() * best.normal;
   return table;
+}
+
+TablePoseError table_pose_error(const TableGeometry& estimate, const TableGeometry& truth) {
+  TablePoseError e;
+  e.centre = (estimate.box_centre_base - truth.box_centre_base).norm();
+  const Eigen::Vector3d true_top = truth.base_from_table.translation();
+  e.top = std::abs(estimate.normal.dot(true_top) + estimate.offset);
+  e.tilt = std::acos(std::clamp(estimate.normal.dot(truth.normal), -1.0, 1.0));
+  // The estimate's long side in the true top plane, against the true long side.
+  const Eigen::Matrix3d true_axes = truth.base_from_table.rotation();
+  const Eigen::Vector3d x = estimate.base_from_table.rotation().col(0);
+  e.yaw = std::atan2(std::abs(x.dot(true_axes.col(1))), std::abs(x.dot(true_axes.col(0))));
+  e.size = estimate.size - truth.size;
+  return e;
 }
 
 }  // namespace orslam::fusion

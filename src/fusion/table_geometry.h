@@ -51,4 +51,15 @@ struct TableGeometry {
 // Throws DegenerateInputError when no plane with min_plane_points inliers exists.
 TableGeometry estimate_table_geometry(const recon::Points& points_base, const TableGeometryOptions& options = {});
 
+// How far an estimate lies from the true table (both in one frame): what a robot that
+// navigates by it would be off by.
+struct TablePoseError {
+  double centre = 0.0;  // metres between the boxes' centres
+  double top = 0.0;     // metres from the true top's centre to the estimated top plane
+  double tilt = 0.0;    // radians between the normals
+  double yaw = 0.0;     // radians between the long sides about the normal, in [0, pi/2] (a box has no front)
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();  // estimate minus truth, metres
+};
+TablePoseError table_pose_error(const TableGeometry& estimate, const TableGeometry& truth);
+
 }  // namespace orslam::fusion

@@ -2,9 +2,12 @@
 
 #include <cmath>
 
+#include <Eigen/Eigenvalues>
+
 #include "box_cloud.h"
 #include "core/error.h"
 #include "fusion/table_geometry.h"
+#include "recon/voxel_grid.h"
 
 namespace orslam::fusion {
 namespace {
@@ -110,6 +113,86 @@ TEST(TableGeometry, RejectsTooFewPoints) {
   TableGeometryOptions options;
   options.ransac_iterations = 0;
   EXPECT_THROW(options.validate(), ConfigError);
+}
+
+// The long axis follows the table's edges, not the bulk of the points: with a corner of
+// the top and the sides next to it unseen, the points' principal axis turns by more
+// than 5 degrees.
+TEST(TableGeometry, TheLongAxisFollowsTheEdgesWhereACornerIsMissing) {
+  const double yaw = 0.5;
+  const Pose base_from_true = make_pose(so3_exp(Eigen::Vector3d(0.0, 0.0, yaw)), Eigen::Vector3d(1.5, -0.4, 0.9));
+  const unsigned faces = testing::kTop | testing::kMinusX | testing::kPlusX | testing::kMinusY | testing::kPlusY;
+  recon::Points seen;
+  for (const Eigen::Vector3f& p : testing::box_faces(2.0, 0.6, 0.5, faces, 0.01, 0.002f)) {
+    if (!(p.x() > 0.3f && p.y() > -0.1f)) seen.push_back(p);
+  }
+  Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const Eigen::Vector3f& p : seen) mean += p.head<2>().cast<double>();
+  mean /= static_cast<double>(seen.size());
+  for (const Eigen::Vector3f& p : seen) covariance += (p.head<2>().cast<double>() - mean) * (p.head<2>().cast<double>() - mean).transpose();
+  const Eigen::Vector2d principal = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(covariance).eigenvectors().col(1);
+  const double degree = M_PI / 180.0;
+  ASSERT_GT(std::atan2(std::abs(principal.y()), std::abs(principal.x())), 5.0 * degree);  // the scene as described
+  const TableGeometry table = estimate_table_geometry(recon::transform_points(base_from_true, seen));
+  const Eigen::Vector3d x = table.base_from_table.rotation().col(0);
+  const Eigen::Vector3d true_x = base_from_true.rotation().col(0), true_y = base_from_true.rotation().col(1);
+  EXPECT_LT(std::atan2(std::abs(x.dot(true_y)), std::abs(x.dot(true_x))), 0.1 * degree);
+  EXPECT_NEAR(table.size.x(), 2.0, 0.02);
+  EXPECT_NEAR(table.size.y(), 0.6, 0.02);
+}
+
+// Fused clouds are 10 mm voxel centroids on a lattice of the base frame: the long axis
+// follows the table's edges at any yaw, not the lattice's rows.
+TEST(TableGeometry, TheLongAxisIgnoresTheVoxelLattice) {
+  const unsigned faces = testing::kTop | testing::kMinusX | testing::kPlusX | testing::kMinusY | testing::kPlusY;
+  const recon::Points fine = testing::box_faces(2.0, 0.6, 0.5, faces, 0.004, 0.001f);
+  const double degree = M_PI / 180.0;
+  for (const double yaw : {3.0 * degree, 17.0 * degree, 45.0 * degree, 62.0 * degree}) {
+    const Pose base_from_true = make_pose(so3_exp(Eigen::Vector3d(0.0, 0.0, yaw)), Eigen::Vector3d(1.5, -0.4, 0.9));
+    const recon::Points voxels = recon::voxel_downsample(recon::transform_points(base_from_true, fine), {.voxel_size = 0.01});
+    const TableGeometry table = estimate_table_geometry(voxels);
+    const Eigen::Vector3d x = table.base_from_table.rotation().col(0);
+    const Eigen::Vector3d true_x = base_from_true.rotation().col(0), true_y = base_from_true.rotation().col(1);
+    // Within a quarter of a degree (4 mm at the table's ends); rows of the lattice would
+    // pull it to the nearest multiple of 45 degrees.
+    EXPECT_LT(std::atan2(std::abs(x.dot(true_y)), std::abs(x.dot(true_x))), 0.25 * degree) << yaw / degree;
+    EXPECT_NEAR(table.size.x(), 2.0, 0.02) << yaw / degree;
+    EXPECT_NEAR(table.size.y(), 0.6, 0.02) << yaw / degree;
+  }
+}
+
+// A table as estimate_table_geometry describes it: top centre, long side along yaw.
+TableGeometry table_at(const Eigen::Vector3d& top_centre, double yaw, double tilt, const Eigen::Vector3d& size) {
+  TableGeometry t;
+  const Eigen::Matrix3d rotation = so3_exp(Eigen::Vector3d(tilt, 0.0, 0.0)) * so3_exp(Eigen::Vector3d(0.0, 0.0, yaw));
+  t.base_from_table = make_pose(rotation, top_centre);
+  t.normal = rotation.col(2);
+  t.offset = -t.normal.dot(top_centre);
+  t.size = size;
+  t.box_centre_base = top_centre - 0.5 * size.z() * t.normal;
+  return t;
+}
+
+TEST(TableGeometry, PoseErrorAgainstTheTruth) {
+  const Eigen::Vector3d size(2.0, 0.6, 0.7);
+  const TableGeometry truth = table_at({1.5, -0.4, 0.95}, 0.3, 0.0, size);
+  const double deg = M_PI / 180.0;
+  // 2 cm along the base's x, 1 cm higher, turned 3 degrees, 5 cm longer.
+  const TableGeometry estimate = table_at({1.52, -0.4, 0.96}, 0.3 + 3.0 * deg, 0.0, size + Eigen::Vector3d(0.05, 0.0, 0.0));
+  const TablePoseError e = table_pose_error(estimate, truth);
+  EXPECT_NEAR(e.centre, std::hypot(0.02, 0.01), 1e-9);
+  EXPECT_NEAR(e.top, 0.01, 1e-9);
+  EXPECT_NEAR(e.tilt, 0.0, 1e-6);
+  EXPECT_NEAR(e.yaw, 3.0 * deg, 1e-9);
+  EXPECT_NEAR(e.size.x(), 0.05, 1e-12);
+  // The same box with its x axis the other way round: no yaw error.
+  EXPECT_NEAR(table_pose_error(table_at({1.5, -0.4, 0.95}, 0.3 + M_PI, 0.0, size), truth).yaw, 0.0, 1e-9);
+  // Tilted 2 degrees about the base's x axis, on the same top centre.
+  const TablePoseError tilted = table_pose_error(table_at({1.5, -0.4, 0.95}, 0.3, 2.0 * deg, size), truth);
+  EXPECT_NEAR(tilted.tilt, 2.0 * deg, 1e-9);
+  EXPECT_NEAR(tilted.top, 0.0, 1e-9);
+  EXPECT_NEAR(tilted.yaw, 0.0, 1e-3);
 }
 
 }  // namespace
