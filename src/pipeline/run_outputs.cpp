@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <map>
 #include <string>
 
@@ -36,6 +37,25 @@ json table_json(const fusion::TableGeometry& t) {
                      {"rmse", t.plane_rmse}}},
           {"box", {{"centre", vector_json(t.box_centre_base)}, {"size", vector_json(t.size)}}},
           {"pose", pose_json(t.base_from_table)}};
+}
+
+json table_error_json(const fusion::TablePoseError& e) {
+  return {{"centre", e.centre}, {"top", e.top}, {"tilt_deg", e.tilt * 180.0 / M_PI}, {"yaw_deg", e.yaw * 180.0 / M_PI},
+          {"size", vector_json(e.size)}};
+}
+
+// The true table in the robot-base frame at time t (estimate_table_geometry on the true
+// surface, so both sides are measured alike); nullopt without ground truth there.
+std::optional<fusion::TableGeometry> true_table_at(const RunResults& r, const recon::Points* truth_room,
+                                                   const PipelineOptions& options, double t) {
+  if (!truth_room) return std::nullopt;
+  const std::optional<Pose> room_from_base = room_from_base_at(r.sequence, t);
+  if (!room_from_base) return std::nullopt;
+  try {
+    return fusion::estimate_table_geometry(recon::transform_points(room_from_base->inverse(), *truth_room), options.table);
+  } catch (const DegenerateInputError&) {
+    return std::nullopt;
+  }
 }
 
 // One camera's files and metrics.json entry; network_eval_ms gets the network's runs
@@ -83,8 +103,10 @@ json camera_outputs(const RigCameraStream& stream, const CameraResult& cam, cons
 }
 
 // The completeness curve (the paper's Fig. 6: every cloud after each keyframe as a
-// fraction of the final fused cloud) and the table of each fusion.
-void add_keyframe_curves(const RunResults& r, json& metrics) {
+// fraction of the final fused cloud) and the table of each fusion, with its error
+// against the true table where the sequence has one (truth_room: its surface).
+void add_keyframe_curves(const RunResults& r, const recon::Points* truth_room, const PipelineOptions& options,
+                         json& metrics) {
   const double final_points = static_cast<double>(r.fused.fusion.points.size());
   json completeness = json::array();
   json table_steps = json::array();
@@ -99,6 +121,9 @@ void add_keyframe_curves(const RunResults& r, json& metrics) {
       json t = table_json(*s.table);
       t["timestamp"] = s.timestamp;
       if (s.latency_ms) t["latency_ms"] = *s.latency_ms;
+      if (const auto truth = true_table_at(r, truth_room, options, s.timestamp)) {
+        t["error"] = table_error_json(fusion::table_pose_error(*s.table, *truth));
+      }
       table_steps.push_back(t);
     }
   }
@@ -106,6 +131,9 @@ void add_keyframe_curves(const RunResults& r, json& metrics) {
   if (r.fused.table) {
     metrics["table"] = table_json(*r.fused.table);
     metrics["table"]["timestamp"] = r.fused.timestamp;
+    if (const auto truth = true_table_at(r, truth_room, options, r.fused.timestamp)) {
+      metrics["table"]["error"] = table_error_json(fusion::table_pose_error(*r.fused.table, *truth));
+    }
     metrics["table"]["per_keyframe"] = table_steps;
   }
 }
@@ -121,12 +149,10 @@ json fusion_json(const FusedMap& fused) {
 }
 
 // The fused cloud's and each camera's share within tolerance of the true table
-// surface; null without ground truth for the base or the table.
-json accuracy_json(const RunResults& r, const EvaluationOptions& options) {
+// surface (truth_room); null without ground truth for the base or the table.
+json accuracy_json(const RunResults& r, const recon::Points* truth, const EvaluationOptions& options) {
   const std::optional<Pose> room_from_base = room_from_base_at(r.sequence, r.fused.timestamp);
-  if (!room_from_base || r.fused.fusion.points.empty()) return nullptr;
-  const std::optional<recon::Points> truth = true_table_surface(r.sequence, options);
-  if (!truth) return nullptr;
+  if (!room_from_base || r.fused.fusion.points.empty() || !truth) return nullptr;
   const recon::Points fused_room = recon::transform_points(*room_from_base, r.fused.fusion.points);
   json j = {{"fused_within_tolerance", fraction_within(fused_room, *truth, options.truth_tolerance)},
             {"tolerance", options.truth_tolerance},
@@ -210,9 +236,14 @@ json write_run_outputs(const std::filesystem::path& out, const RunResults& resul
                                                   out / cam.name, log, network_eval_ms);
   }
   write_ply(out / "global_table.ply", PointCloudData{results.fused.fusion.points, {}, {}});
-  add_keyframe_curves(results, metrics);
+  // The true table surface, in the room frame (ground-truth labels, depth and poses).
+  const std::optional<recon::Points> truth = true_table_surface(results.sequence, options.evaluation);
+  const recon::Points* truth_room = truth ? &*truth : nullptr;
+  add_keyframe_curves(results, truth_room, options, metrics);
   metrics["fusion"] = fusion_json(results.fused);
-  if (json accuracy = accuracy_json(results, options.evaluation); !accuracy.is_null()) metrics["accuracy"] = accuracy;
+  if (json accuracy = accuracy_json(results, truth_room, options.evaluation); !accuracy.is_null()) {
+    metrics["accuracy"] = accuracy;
+  }
   metrics["timing"] = timing_json(results, network_eval_ms, seconds);
   metrics["timing"]["evaluation_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return metrics;
