@@ -154,7 +154,7 @@ FusedMap run_fusion(const RigSequence& sequence, const RigExtrinsics& calibratio
 
   FusedMap map;
   map.global_from_world.assign(n, std::nullopt);  // none until the final fusion aligns a camera
-  std::vector<std::size_t> fused_steps;  // every fusion_every_keyframes-th keyframe (the last: the final fusion below)
+  std::vector<std::size_t> fused_steps;  // every fusion_every_keyframes-th keyframe
   for (std::size_t e = 0; e < events.size(); ++e) {
     FusionStep step;
     step.timestamp = events[e].timestamp;
@@ -163,17 +163,16 @@ FusedMap run_fusion(const RigSequence& sequence, const RigExtrinsics& calibratio
       const KeyframeStep* at = step_at(cameras[c], step.timestamp);
       step.camera_points.push_back(at && at->cloud ? at->cloud->size() : 0);
     }
-    const bool last = e + 1 == events.size();
     const auto live = !fused_live ? std::vector<FusionStep>::const_iterator{}
                                   : std::find_if(fused_live->begin(), fused_live->end(), [&](const FusionStep& f) {
                                       return f.camera == step.camera && f.timestamp == step.timestamp;
                                     });
-    if (fused_live && live != fused_live->end() && !last) {
+    if (fused_live && live != fused_live->end()) {
       // A live run fused this keyframe as it came, with the poses known then.
       std::vector<std::size_t> camera_points = std::move(step.camera_points);
       step = *live;
       step.camera_points = std::move(camera_points);
-    } else if (!fused_live && (e + 1) % static_cast<std::size_t>(options.fusion_every_keyframes) == 0 && !last) {
+    } else if (!fused_live && (e + 1) % static_cast<std::size_t>(options.fusion_every_keyframes) == 0) {
       fused_steps.push_back(e);
     }
     map.steps.push_back(std::move(step));
@@ -203,7 +202,6 @@ FusedMap run_fusion(const RigSequence& sequence, const RigExtrinsics& calibratio
   }
   if (!std::isfinite(t_final)) return map;
   map.timestamp = t_final;
-  if (!map.steps.empty()) record(map.steps.back(), final_fusion);
   map.fusion = std::move(final_fusion.result);
   map.table = final_fusion.table;
   const Gathered& g = final_fusion.gathered;

@@ -45,7 +45,8 @@ std::optional<Pose> base_from_world_at(Mount mount, const std::optional<Pose>& c
 
 // fused_live: the keyframes a live run fused as they came (live_fusion.h); the others
 // are not fused again. Null: every fusion_every_keyframes-th keyframe is fused here.
-// The last keyframe's fusion is the final one, of every camera's final cloud.
+// Each in the base frame at its own time; the final fusion, of every camera's final
+// cloud, in the base frame at FusedMap::timestamp.
 FusedMap run_fusion(const RigSequence& sequence, const RigExtrinsics& calibration,
                     const std::vector<CameraResult>& cameras, const PipelineOptions& options,
                     const std::vector<FusionStep>* fused_live = nullptr);

@@ -88,9 +88,10 @@ TEST(Pipeline, EndToEndOnSimulatedDynamicSequence) {
   }
   EXPECT_GT(m["accuracy"]["fused_within_tolerance"].get<double>(), 0.9);
   EXPECT_EQ(read_ply(request.out / "global_table.ply").points.size(), m["fusion"]["points"].get<std::size_t>());
-  // The fused cloud is the union: it holds more than either camera's cloud (Fig. 6 ends at 1).
+  // The fused cloud is the union: it holds more than either camera's cloud (Fig. 6 ends
+  // near 1: the last keyframe's fusion holds the final clouds, placed at its own time).
   const auto& last = m["completeness"]["per_keyframe"].back();
-  EXPECT_DOUBLE_EQ(last["fused"].get<double>(), 1.0);
+  EXPECT_NEAR(last["fused"].get<double>(), 1.0, 0.05);
   EXPECT_LT(last["cameras"]["base"].get<double>(), 1.0);
   // The table geometry at every keyframe where the fused cloud has a table plane.
   const std::size_t keyframes = m["completeness"]["per_keyframe"].size();
@@ -179,14 +180,13 @@ TEST(Pipeline, LiveRunTakesFramesAtTheirTimestamps) {
   for (const char* cam : {"base", "op"}) EXPECT_GE(m["cameras"][cam]["tracked"].get<int>(), 55) << cam;
   EXPECT_TRUE(read_pipeline_options(request.out / "config.yaml").live);
   // The keyframes were fused as they came (the latest ready when the fusion fell
-  // behind), each with its latency; the last one's fusion is the final one, after the cameras.
+  // behind), each with its latency; the final fusion came after the cameras.
   const auto& tables = m["table"]["per_keyframe"];
   ASSERT_GE(tables.size(), 3u);
-  for (std::size_t i = 0; i + 1 < tables.size(); ++i) {
+  for (std::size_t i = 0; i < tables.size(); ++i) {
     ASSERT_TRUE(tables[i].contains("latency_ms")) << i;
     EXPECT_GT(tables[i]["latency_ms"].get<double>(), 0.0) << i;
   }
-  EXPECT_FALSE(tables.back().contains("latency_ms"));
   EXPECT_GE(t["table_latency_p95_ms"].get<double>(), t["table_latency_ms"].get<double>());
   const std::string summary = format_run_summary(m);
   EXPECT_NE(summary.find("frames tracked"), std::string::npos) << summary;
