@@ -81,6 +81,11 @@ double span_area(const recon::Points& points, const std::vector<std::uint32_t>& 
   return area;
 }
 
+// A horizontal surface's level holds this many times the points of the levels
+// kPeakReach bins (plane_threshold each) above and below it.
+constexpr double kSurfacePeak = 1.5;
+constexpr long kPeakReach = 5;
+
 // Extent of the points along one axis, from the outermost slabs (`slab` thick) that
 // hold at least min_fraction of the densest slab's points, and the slab beyond each
 // (the faces' last sliver). The table's faces fill whole slabs; a small blob joined to
@@ -192,13 +197,16 @@ TableGeometry estimate_table_geometry(const recon::Points& cloud, const TableGeo
   Plane best;
   std::size_t best_count = 0;
   if (up) {
-    // Up known: the top is the broadest level, found by a histogram of heights along
-    // up (bins of plane_threshold): of the levels (three bins around a local maximum)
-    // holding at least min_plane_points and a third of the most populated level's
-    // points, the one whose points span the largest area. A patient or a pillow on
-    // the table and the pedestal's foot below it are horizontal too, and may hold more
-    // points than the uncovered rim of the top; the sides' points span the footprint
-    // at every height but are few at any one. RANSAC's three-point planes tilt
+    // Up known: the top from a histogram of heights along up (bins of plane_threshold),
+    // whose levels are three bins around a local maximum, holding at least
+    // min_plane_points and a third of the most populated level's points. Horizontal
+    // surfaces are sharp peaks of it: a level with kSurfacePeak times the points of the
+    // levels kPeakReach bins above and below, where drapes and sides give about as many
+    // at every height (a slice through them, or between the top and a patient on it,
+    // spans the table too). The top is the lowest surface spanning at least half the
+    // broadest surface's area: a patient or a pillow lies on it, often spanning more than
+    // the uncovered rim that a camera sees of the top; the pedestal's foot below spans
+    // less. Without a surface, the broadest level. RANSAC's three-point planes tilt
     // towards drape folds.
     const double bin = options.plane_threshold;
     std::map<long, std::vector<std::uint32_t>> levels;
@@ -212,8 +220,13 @@ TableGeometry estimate_table_geometry(const recon::Points& cloud, const TableGeo
     const auto around = [&](long key) { return size_at(key - 1) + size_at(key) + size_at(key + 1); };
     std::size_t most = 0;
     for (const auto& [key, members] : levels) most = std::max(most, around(key));
-    double best_area = -1.0;
-    long mode = 0;
+    struct Level {
+      long key;
+      std::size_t count;
+      double area;
+      bool surface;
+    };
+    std::vector<Level> candidates;  // by height
     for (const auto& [key, members] : levels) {
       const std::size_t count = around(key);
       if (count < options.min_plane_points || 3 * count < most || count < around(key - 1) || count < around(key + 1)) {
@@ -223,10 +236,25 @@ TableGeometry estimate_table_geometry(const recon::Points& cloud, const TableGeo
       for (long k = key - 1; k <= key + 1; ++k) {
         if (const auto it = levels.find(k); it != levels.end()) level.insert(level.end(), it->second.begin(), it->second.end());
       }
-      const double area = span_area(points, level, *up);
-      if (area > best_area) best_area = area, best_count = count, mode = key;
+      const std::size_t beside = std::max(around(key - kPeakReach), around(key + kPeakReach));
+      candidates.push_back({key, count, span_area(points, level, *up),
+                            static_cast<double>(count) >= kSurfacePeak * static_cast<double>(beside)});
     }
-    if (best_area < 0.0) {  // no level holds min_plane_points: the most populated one, refused below
+    const bool any_surface = std::any_of(candidates.begin(), candidates.end(), [](const Level& l) { return l.surface; });
+    double broadest = 0.0;
+    for (const Level& l : candidates) {
+      if (l.surface || !any_surface) broadest = std::max(broadest, l.area);
+    }
+    long mode = 0;
+    if (any_surface) {
+      const auto top = std::find_if(candidates.begin(), candidates.end(),
+                                    [&](const Level& l) { return l.surface && l.area >= 0.5 * broadest; });
+      mode = top->key, best_count = top->count;
+    } else if (!candidates.empty()) {
+      const auto top = std::max_element(candidates.begin(), candidates.end(),
+                                        [](const Level& a, const Level& b) { return a.area < b.area; });
+      mode = top->key, best_count = top->count;
+    } else {  // no level holds min_plane_points: the most populated one, refused below
       for (const auto& [key, members] : levels) {
         if (around(key) > best_count) best_count = around(key), mode = key;
       }
@@ -326,6 +354,15 @@ TableGeometry estimate_table_geometry(const recon::Points& cloud, const TableGeo
   table.size = high - low;
   table.box_centre_base = top_centre + centre.z() * best.normal;
   return table;
+}
+
+TableGeometry transformed(const TableGeometry& table, const Pose& new_from_old) {
+  TableGeometry t = table;
+  t.normal = new_from_old.rotation() * table.normal;
+  t.offset = table.offset - t.normal.dot(new_from_old.translation());
+  t.base_from_table = new_from_old * table.base_from_table;
+  t.box_centre_base = new_from_old * table.box_centre_base;
+  return t;
 }
 
 TablePoseError table_pose_error(const TableGeometry& estimate, const TableGeometry& truth) {

@@ -51,6 +51,9 @@ struct TableGeometry {
 // Throws DegenerateInputError when no plane with min_plane_points inliers exists.
 TableGeometry estimate_table_geometry(const recon::Points& points_base, const TableGeometryOptions& options = {});
 
+// The same table in another frame (new_from_old: a rigid motion).
+TableGeometry transformed(const TableGeometry& table, const Pose& new_from_old);
+
 // How far an estimate lies from the true table (both in one frame): what a robot that
 // navigates by it would be off by.
 struct TablePoseError {

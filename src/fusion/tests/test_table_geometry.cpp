@@ -195,5 +195,21 @@ TEST(TableGeometry, PoseErrorAgainstTheTruth) {
   EXPECT_NEAR(tilted.yaw, 0.0, 1e-3);
 }
 
+// Moving the points moves the table they give.
+TEST(TableGeometry, TransformedIsTheTableOfTheMovedPoints) {
+  const unsigned faces = testing::kTop | testing::kMinusX | testing::kPlusX | testing::kMinusY | testing::kPlusY;
+  const recon::Points points = recon::transform_points(make_pose(so3_exp(Eigen::Vector3d(0.0, 0.0, 0.4)), Eigen::Vector3d(1.0, 0.5, 0.9)),
+                                                       testing::box_faces(2.0, 0.6, 0.5, faces, 0.01, 0.002f));
+  const Pose moved = make_pose(so3_exp(Eigen::Vector3d(0.0, 0.0, -0.7)), Eigen::Vector3d(-0.3, 0.8, 0.0));  // the robot drove on
+  const TableGeometry expected = estimate_table_geometry(recon::transform_points(moved, points));
+  const TableGeometry table = transformed(estimate_table_geometry(points), moved);
+  EXPECT_LT((table.normal - expected.normal).norm(), 1e-6);
+  EXPECT_NEAR(table.offset, expected.offset, 1e-6);
+  EXPECT_LT((table.box_centre_base - expected.box_centre_base).norm(), 1e-5);
+  const TablePoseError e = table_pose_error(table, expected);
+  EXPECT_LT(e.centre, 1e-5);
+  EXPECT_LT(e.yaw, 1e-4);
+}
+
 }  // namespace
 }  // namespace orslam::fusion
