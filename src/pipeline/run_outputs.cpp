@@ -44,19 +44,35 @@ json table_error_json(const fusion::TablePoseError& e) {
           {"size", vector_json(e.size)}};
 }
 
-// The true table in the robot-base frame at time t (estimate_table_geometry on the true
-// surface, so both sides are measured alike); nullopt without ground truth there.
-std::optional<fusion::TableGeometry> true_table_at(const RunResults& r, const recon::Points* truth_room,
-                                                   const PipelineOptions& options, double t) {
-  if (!truth_room) return std::nullopt;
-  const std::optional<Pose> room_from_base = room_from_base_at(r.sequence, t);
-  if (!room_from_base) return std::nullopt;
-  try {
-    return fusion::estimate_table_geometry(recon::transform_points(room_from_base->inverse(), *truth_room), options.table);
-  } catch (const DegenerateInputError&) {
-    return std::nullopt;
+// The true table: estimate_table_geometry on the true surface (so both sides are
+// measured alike), in the robot-base frame at time t; computed once, in the base frame
+// of the final fusion, and moved with the base from there.
+class TrueTable {
+ public:
+  TrueTable(const RunResults& r, const recon::Points* truth_room, const PipelineOptions& options) : results_(r) {
+    if (!truth_room) return;
+    room_from_final_base_ = room_from_base_at(r.sequence, r.fused.timestamp);
+    if (!room_from_final_base_) return;
+    try {
+      table_ = fusion::estimate_table_geometry(recon::transform_points(room_from_final_base_->inverse(), *truth_room),
+                                               options.table);
+    } catch (const DegenerateInputError&) {
+      // no table in the true surface: no errors to give
+    }
   }
-}
+  // nullopt without ground truth at t.
+  std::optional<fusion::TableGeometry> at(double t) const {
+    if (!table_) return std::nullopt;
+    const std::optional<Pose> room_from_base = room_from_base_at(results_.sequence, t);
+    if (!room_from_base) return std::nullopt;
+    return fusion::transformed(*table_, room_from_base->inverse() * *room_from_final_base_);
+  }
+
+ private:
+  const RunResults& results_;
+  std::optional<Pose> room_from_final_base_;
+  std::optional<fusion::TableGeometry> table_;
+};
 
 // One camera's files and metrics.json entry; network_eval_ms gets the network's runs
 // on evaluated frames that were no keyframes.
@@ -104,9 +120,8 @@ json camera_outputs(const RigCameraStream& stream, const CameraResult& cam, cons
 
 // The completeness curve (the paper's Fig. 6: every cloud after each keyframe as a
 // fraction of the final fused cloud) and the table of each fusion, with its error
-// against the true table where the sequence has one (truth_room: its surface).
-void add_keyframe_curves(const RunResults& r, const recon::Points* truth_room, const PipelineOptions& options,
-                         json& metrics) {
+// against the true table where the sequence has one.
+void add_keyframe_curves(const RunResults& r, const TrueTable& true_table, json& metrics) {
   const double final_points = static_cast<double>(r.fused.fusion.points.size());
   json completeness = json::array();
   json table_steps = json::array();
@@ -121,7 +136,7 @@ void add_keyframe_curves(const RunResults& r, const recon::Points* truth_room, c
       json t = table_json(*s.table);
       t["timestamp"] = s.timestamp;
       if (s.latency_ms) t["latency_ms"] = *s.latency_ms;
-      if (const auto truth = true_table_at(r, truth_room, options, s.timestamp)) {
+      if (const auto truth = true_table.at(s.timestamp)) {
         t["error"] = table_error_json(fusion::table_pose_error(*s.table, *truth));
       }
       table_steps.push_back(t);
@@ -131,7 +146,7 @@ void add_keyframe_curves(const RunResults& r, const recon::Points* truth_room, c
   if (r.fused.table) {
     metrics["table"] = table_json(*r.fused.table);
     metrics["table"]["timestamp"] = r.fused.timestamp;
-    if (const auto truth = true_table_at(r, truth_room, options, r.fused.timestamp)) {
+    if (const auto truth = true_table.at(r.fused.timestamp)) {
       metrics["table"]["error"] = table_error_json(fusion::table_pose_error(*r.fused.table, *truth));
     }
     metrics["table"]["per_keyframe"] = table_steps;
@@ -239,7 +254,7 @@ json write_run_outputs(const std::filesystem::path& out, const RunResults& resul
   // The true table surface, in the room frame (ground-truth labels, depth and poses).
   const std::optional<recon::Points> truth = true_table_surface(results.sequence, options.evaluation);
   const recon::Points* truth_room = truth ? &*truth : nullptr;
-  add_keyframe_curves(results, truth_room, options, metrics);
+  add_keyframe_curves(results, TrueTable(results, truth_room, options), metrics);
   metrics["fusion"] = fusion_json(results.fused);
   if (json accuracy = accuracy_json(results, truth_room, options.evaluation); !accuracy.is_null()) {
     metrics["accuracy"] = accuracy;
