@@ -35,6 +35,12 @@ std::string format_run_summary(const nlohmann::json& m) {
     const auto& size = m["table"]["box"]["size"];
     s += fmt::format("  table box: {:.2f} x {:.2f} x {:.2f} m\n", size[0].get<double>(), size[1].get<double>(),
                      size[2].get<double>());
+    if (m["table"].contains("error")) {
+      const auto& e = m["table"]["error"];
+      s += fmt::format("  table pose against the true table: centre {:.1f} mm, top {:.1f} mm, tilt {:.2f} deg, yaw {:.2f} deg\n",
+                       e["centre"].get<double>() * 1000.0, e["top"].get<double>() * 1000.0, e["tilt_deg"].get<double>(),
+                       e["yaw_deg"].get<double>());
+    }
   }
   const auto& t = m["timing"];
   // Stage medians are wall clock on threads that share the cores (threaded mode), not CPU time.

@@ -100,6 +100,14 @@ TEST(Pipeline, EndToEndOnSimulatedDynamicSequence) {
   // The table top is horizontal in the base frame and about a metre above the floor.
   const auto& normal = m["table"]["plane"]["normal"];
   EXPECT_GT(normal[2].get<double>(), 0.95);
+  // Where the robot would go by it: the final table against the true one, and every
+  // keyframe's compared too.
+  const auto& error = m["table"]["error"];
+  EXPECT_LT(error["centre"].get<double>(), 0.05);
+  EXPECT_LT(error["top"].get<double>(), 0.01);
+  EXPECT_LT(error["yaw_deg"].get<double>(), 1.0);
+  for (const auto& t : m["table"]["per_keyframe"]) EXPECT_TRUE(t.contains("error"));
+  EXPECT_NE(format_run_summary(m).find("table pose against the true table"), std::string::npos);
   EXPECT_GT(m["timing"]["pipeline_s"].get<double>(), 0.0);
   EXPECT_GE(m["timing"]["total_s"].get<double>(), m["timing"]["pipeline_s"].get<double>());
   EXPECT_TRUE(std::filesystem::exists(request.out / "metrics.json"));
