@@ -317,9 +317,10 @@ TableGeometry estimate_table_geometry(const recon::Points& cloud, const TableGeo
   for (std::uint32_t i : inliers) squared += best.distance(points[i]) * best.distance(points[i]);
   table.plane_rmse = std::sqrt(squared / static_cast<double>(inliers.size()));
 
-  // In-plane axes from the PCA of the object's points projected onto the plane (the
-  // top may be partly covered, e.g. by a draped patient); extents along the normal
-  // and in the plane from all of them, less sparse blobs at the ends (solid_extent).
+  // In-plane axes from the object's points projected onto the plane (the top may be
+  // partly covered, e.g. by a draped patient): their PCA, turned onto the table's edges
+  // (sharpest_axis); extents along the normal and in the plane from all of them, less
+  // sparse blobs at the ends (solid_extent).
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (const auto& p : points) mean += p.cast<double>();
   mean /= static_cast<double>(points.size());

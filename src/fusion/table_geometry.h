@@ -2,11 +2,12 @@
 // Table geometry for navigation, from the fused cloud in the robot-base frame: the
 // table object (the cloud's largest connected part: stray points elsewhere, such as
 // a patch of floor the network took for table, neither pick the plane nor stretch
-// the box), its top plane (with the up direction: the broadest level in a histogram
-// of heights; without: RANSAC; then a least-squares refit on its inliers), an
-// oriented bounding box aligned with the plane (PCA of the object's points projected
-// onto it gives the long axis; extents from all of them, so drapes and a patient on
-// the table count, except sparse blobs at the ends: see extent_min_fraction), and the
+// the box), its top plane (with the up direction: the lowest broad horizontal surface
+// in a histogram of heights; without: RANSAC; then a least-squares refit on its
+// inliers), an oriented bounding box aligned with the plane (the long axis along the
+// table's edges, where the object's points projected onto the plane pile up most
+// sharply; extents from all of them, so drapes and a patient on the table count,
+// except sparse blobs at the ends: see extent_min_fraction), and the
 // table's pose base_from_table (origin on the top plane above the box centre, z up
 // along the plane normal, x along the long side).
 #include <cstdint>
