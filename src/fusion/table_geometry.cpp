@@ -39,19 +39,53 @@ Plane fit_plane(const recon::Points& points, const std::vector<std::uint32_t>& i
   return plane;
 }
 
+// Two unit vectors spanning the plane normal to `normal` (with it, a right-handed frame).
+std::pair<Eigen::Vector3d, Eigen::Vector3d> in_plane_axes(const Eigen::Vector3d& normal) {
+  const Eigen::Vector3d helper = std::abs(normal.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d e1 = normal.cross(helper).normalized();
+  return {e1, normal.cross(e1)};
+}
+
+// The plane through the points (indices) nearly level with `up`, as heights along up
+// over the plane: h = a + b u + c v by least squares, the slopes b and c shrunk towards
+// level by kSlopeSpread^2 / (var + kSlopeSpread^2) where the points spread little (var,
+// along u or v). A camera often sees the top only in a rim a few centimetres wide
+// beside the patient: across it, a free fit tilts by degrees towards the patient's or
+// the drapes' points in the band (up to 7 degrees on early keyframes of the simulated
+// sequences, 1.3 on final ones); along a table-long rim the tilt stays free.
+constexpr double kSlopeSpread = 0.05;  // metres
+
+Plane fit_near_level(const recon::Points& points, const std::vector<std::uint32_t>& indices, const Eigen::Vector3d& up) {
+  const auto [e1, e2] = in_plane_axes(up);
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();  // u, v, h
+  for (std::uint32_t i : indices) {
+    const Eigen::Vector3d p = points[i].cast<double>();
+    mean += Eigen::Vector3d(p.dot(e1), p.dot(e2), p.dot(up));
+  }
+  const auto n = static_cast<double>(indices.size());
+  mean /= n;
+  Eigen::Matrix2d spread = Eigen::Matrix2d::Zero();
+  Eigen::Vector2d with_height = Eigen::Vector2d::Zero();
+  for (std::uint32_t i : indices) {
+    const Eigen::Vector3d p = points[i].cast<double>();
+    const Eigen::Vector2d q(p.dot(e1) - mean.x(), p.dot(e2) - mean.y());
+    spread += q * q.transpose();
+    with_height += q * (p.dot(up) - mean.z());
+  }
+  const Eigen::Vector2d slope =
+      (spread + n * kSlopeSpread * kSlopeSpread * Eigen::Matrix2d::Identity()).ldlt().solve(with_height);
+  Plane plane;
+  plane.normal = (up - slope.x() * e1 - slope.y() * e2).normalized();
+  plane.offset = -plane.normal.dot(mean.x() * e1 + mean.y() * e2 + mean.z() * up);
+  return plane;
+}
+
 std::vector<std::uint32_t> plane_inliers(const recon::Points& points, const Plane& plane, double threshold) {
   std::vector<std::uint32_t> inliers;
   for (std::uint32_t i = 0; i < points.size(); ++i) {
     if (std::abs(plane.distance(points[i])) <= threshold) inliers.push_back(i);
   }
   return inliers;
-}
-
-// Two unit vectors spanning the plane normal to `normal` (with it, a right-handed frame).
-std::pair<Eigen::Vector3d, Eigen::Vector3d> in_plane_axes(const Eigen::Vector3d& normal) {
-  const Eigen::Vector3d helper = std::abs(normal.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
-  const Eigen::Vector3d e1 = normal.cross(helper).normalized();
-  return {e1, normal.cross(e1)};
 }
 
 // Area spanned by the points (indices) in the plane normal to `normal`: the product
@@ -81,10 +115,39 @@ double span_area(const recon::Points& points, const std::vector<std::uint32_t>& 
   return area;
 }
 
+// The principal axis of the points in the plane normal to `normal`.
+Eigen::Vector3d principal_in_plane_axis(const recon::Points& points, const Eigen::Vector3d& normal) {
+  const auto [e1, e2] = in_plane_axes(normal);
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const auto& p : points) mean += Eigen::Vector2d(p.cast<double>().dot(e1), p.cast<double>().dot(e2));
+  mean /= static_cast<double>(points.size());
+  Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
+  for (const auto& p : points) {
+    const Eigen::Vector2d q = Eigen::Vector2d(p.cast<double>().dot(e1), p.cast<double>().dot(e2)) - mean;
+    covariance += q * q.transpose();
+  }
+  const Eigen::Vector2d major = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(covariance).eigenvectors().col(1);
+  return (major.x() * e1 + major.y() * e2).normalized();
+}
+
+// The 2nd-98th percentile extent of the points (indices; all when empty) along `axis`.
+double extent_along(const recon::Points& points, const std::vector<std::uint32_t>& indices, const Eigen::Vector3d& axis) {
+  std::vector<double> along;
+  if (indices.empty()) {
+    for (const auto& p : points) along.push_back(axis.dot(p.cast<double>()));
+  } else {
+    for (std::uint32_t i : indices) along.push_back(axis.dot(points[i].cast<double>()));
+  }
+  std::sort(along.begin(), along.end());
+  return along[along.size() * 98 / 100] - along[along.size() * 2 / 100];
+}
+
 // A horizontal surface's level holds this many times the points of the levels
 // kPeakReach bins (plane_threshold each) above and below it.
 constexpr double kSurfacePeak = 1.5;
 constexpr long kPeakReach = 5;
+// The top spans the table's length: at least this fraction of the whole object's.
+constexpr double kTopLength = 0.85;
 
 // Extent of the points along one axis, from the outermost slabs (`slab` thick) that
 // hold at least min_fraction of the densest slab's points, and the slab beyond each
@@ -203,11 +266,12 @@ TableGeometry estimate_table_geometry(const recon::Points& cloud, const TableGeo
     // surfaces are sharp peaks of it: a level with kSurfacePeak times the points of the
     // levels kPeakReach bins above and below, where drapes and sides give about as many
     // at every height (a slice through them, or between the top and a patient on it,
-    // spans the table too). The top is the lowest surface spanning at least half the
-    // broadest surface's area: a patient or a pillow lies on it, often spanning more than
-    // the uncovered rim that a camera sees of the top; the pedestal's foot below spans
-    // less. Without a surface, the broadest level. RANSAC's three-point planes tilt
-    // towards drape folds.
+    // spans the table too). The top is the lowest surface as long as the table (drapes
+    // and all, kTopLength): a patient or a pillow lies on it, shorter but often spanning
+    // more than the narrow rim a camera sees of the top; the pedestal's foot below is
+    // shorter too. Else the lowest surface spanning half the broadest surface's area;
+    // without a surface, the broadest level. RANSAC's three-point planes tilt towards
+    // drape folds.
     const double bin = options.plane_threshold;
     std::map<long, std::vector<std::uint32_t>> levels;
     for (std::uint32_t i = 0; i < points.size(); ++i) {
@@ -223,9 +287,11 @@ TableGeometry estimate_table_geometry(const recon::Points& cloud, const TableGeo
     struct Level {
       long key;
       std::size_t count;
-      double area;
+      double area, length;
       bool surface;
     };
+    const Eigen::Vector3d long_axis = principal_in_plane_axis(points, *up);
+    const double object_length = extent_along(points, {}, long_axis);
     std::vector<Level> candidates;  // by height
     for (const auto& [key, members] : levels) {
       const std::size_t count = around(key);
@@ -237,7 +303,7 @@ TableGeometry estimate_table_geometry(const recon::Points& cloud, const TableGeo
         if (const auto it = levels.find(k); it != levels.end()) level.insert(level.end(), it->second.begin(), it->second.end());
       }
       const std::size_t beside = std::max(around(key - kPeakReach), around(key + kPeakReach));
-      candidates.push_back({key, count, span_area(points, level, *up),
+      candidates.push_back({key, count, span_area(points, level, *up), extent_along(points, level, long_axis),
                             static_cast<double>(count) >= kSurfacePeak * static_cast<double>(beside)});
     }
     const bool any_surface = std::any_of(candidates.begin(), candidates.end(), [](const Level& l) { return l.surface; });
@@ -247,8 +313,12 @@ TableGeometry estimate_table_geometry(const recon::Points& cloud, const TableGeo
     }
     long mode = 0;
     if (any_surface) {
-      const auto top = std::find_if(candidates.begin(), candidates.end(),
-                                    [&](const Level& l) { return l.surface && l.area >= 0.5 * broadest; });
+      auto top = std::find_if(candidates.begin(), candidates.end(),
+                              [&](const Level& l) { return l.surface && l.length >= kTopLength * object_length; });
+      if (top == candidates.end()) {
+        top = std::find_if(candidates.begin(), candidates.end(),
+                           [&](const Level& l) { return l.surface && l.area >= 0.5 * broadest; });
+      }
       mode = top->key, best_count = top->count;
     } else if (!candidates.empty()) {
       const auto top = std::max_element(candidates.begin(), candidates.end(),
@@ -287,7 +357,7 @@ TableGeometry estimate_table_geometry(const recon::Points& cloud, const TableGeo
   // full band (2 degrees on the simulator's draped table), the core of the top does not.
   std::vector<std::uint32_t> inliers = plane_inliers(points, best, options.plane_threshold);
   for (int round = 0; round < 3 && inliers.size() >= 3; ++round) {
-    const Plane refit = fit_plane(points, inliers);
+    const Plane refit = up ? fit_near_level(points, inliers, *up) : fit_plane(points, inliers);
     if (up && std::abs(refit.normal.dot(*up)) < min_up_cos) break;
     best = refit;
     inliers = plane_inliers(points, best, 0.5 * options.plane_threshold);

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Eigenvalues>
@@ -73,7 +74,7 @@ TEST(TableGeometry, SparseBlobsJoinedToTheTableDoNotStretchTheBox) {
   EXPECT_NEAR(estimate_table_geometry(points, options).size.z(), 0.67, 0.01);
 }
 
-TEST(TableGeometry, TheTopIsTheBroadestLevelNotTheMostPopulated) {
+TEST(TableGeometry, TheTopIsTheTablesLevelNotThePatientsNorTheMostPopulated) {
   // A patient covers the middle of the top; the uncovered rim holds fewer points than
   // the patient's top (joined to it by the patient's sides) and than a floor-level
   // patch below (sampled more densely, not joined: not part of the table).
@@ -96,6 +97,44 @@ TEST(TableGeometry, TheTopIsTheBroadestLevelNotTheMostPopulated) {
   EXPECT_NEAR(-table.offset, 0.9, 0.005);
   EXPECT_NEAR(table.size.x(), 2.0, 0.02);
   EXPECT_NEAR(table.size.z(), 1.06 - 0.6, 0.02);  // patient's top to the sides' lower edge
+}
+
+// A camera that sees the top only in a strip beside the patient, and the near side's
+// drape: the patient's top spans more area than the strip, but not the table's length.
+// The pedestal's foot, joined to the top by the column and seen whole, is shorter too.
+TEST(TableGeometry, TheTopIsTheTableLongSurfaceBelowThePatientAboveTheFoot) {
+  const auto at = [](double z) { return make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.0, 0.0, z)); };
+  recon::Points points;
+  const auto add = [&](double z, double l, double w, double h, unsigned faces, double spacing, float min_y = -1.0f) {
+    for (const Eigen::Vector3f& p : recon::transform_points(at(z), testing::box_faces(l, w, h, faces, spacing, 0.002f))) {
+      if (p.y() >= min_y) points.push_back(p);
+    }
+  };
+  add(0.9, 2.0, 0.6, 0.5, testing::kMinusY, 0.01);                        // the near drape
+  for (double x = -1.0; x <= 1.0; x += 0.01) {                              // the rim: 8 cm beside the patient
+    for (double y = -0.3; y <= -0.22; y += 0.01) points.emplace_back(x, y, 0.9f + 0.002f * std::sin(37.0f * x));
+  }
+  const unsigned sides = testing::kMinusX | testing::kPlusX | testing::kMinusY | testing::kPlusY;
+  add(1.06, 1.45, 0.42, 0.13, testing::kTop | sides, 0.015);  // the patient (its sides seen down to 3 cm above the top)
+  add(0.86, 0.3, 0.25, 0.74, sides, 0.01);                      // the column, 4 cm below the top
+  add(0.12, 0.9, 0.55, 0.12, testing::kTop | sides, 0.02);      // the foot
+  const TableGeometry table = estimate_table_geometry(points);
+  EXPECT_NEAR(-table.offset, 0.9, 0.005);
+  EXPECT_NEAR(table.size.x(), 2.0, 0.02);
+}
+
+// An OR table tilted on purpose keeps its tilt: head down along its length
+// (Trendelenburg), or to one side, by a degree.
+TEST(TableGeometry, ATiltedTopKeepsItsTilt) {
+  const unsigned faces = testing::kTop | testing::kMinusX | testing::kPlusX | testing::kMinusY | testing::kPlusY;
+  const double degree = M_PI / 180.0;
+  for (const Eigen::Vector3d& tilt : {Eigen::Vector3d(0.0, 1.0 * degree, 0.0), Eigen::Vector3d(1.0 * degree, 0.0, 0.0)}) {
+    const Pose base_from_true = make_pose(so3_exp(tilt), Eigen::Vector3d(1.5, -0.4, 0.9));
+    const TableGeometry table =
+        estimate_table_geometry(recon::transform_points(base_from_true, testing::box_faces(2.0, 0.6, 0.5, faces, 0.01, 0.002f)));
+    const double angle = std::acos(std::clamp(table.normal.dot(base_from_true.rotation().col(2)), -1.0, 1.0));
+    EXPECT_LT(angle, 0.15 * degree) << tilt.transpose() / degree;
+  }
 }
 
 TEST(TableGeometry, WithoutUpTheLargestPlaneWinsAndFacesAwayFromTheBody) {
