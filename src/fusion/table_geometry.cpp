@@ -270,8 +270,7 @@ TableGeometry estimate_table_geometry(const recon::Points& cloud, const TableGeo
     // and all, kTopLength): a patient or a pillow lies on it, shorter but often spanning
     // more than the narrow rim a camera sees of the top; the pedestal's foot below is
     // shorter too. Else the lowest surface spanning half the broadest surface's area;
-    // without a surface, the broadest level. RANSAC's three-point planes tilt towards
-    // drape folds.
+    // without a surface, no table. RANSAC's three-point planes tilt towards drape folds.
     const double bin = options.plane_threshold;
     std::map<long, std::vector<std::uint32_t>> levels;
     for (std::uint32_t i = 0; i < points.size(); ++i) {
@@ -309,7 +308,7 @@ TableGeometry estimate_table_geometry(const recon::Points& cloud, const TableGeo
     const bool any_surface = std::any_of(candidates.begin(), candidates.end(), [](const Level& l) { return l.surface; });
     double broadest = 0.0;
     for (const Level& l : candidates) {
-      if (l.surface || !any_surface) broadest = std::max(broadest, l.area);
+      if (l.surface) broadest = std::max(broadest, l.area);
     }
     long mode = 0;
     if (any_surface) {
@@ -321,9 +320,9 @@ TableGeometry estimate_table_geometry(const recon::Points& cloud, const TableGeo
       }
       mode = top->key, best_count = top->count;
     } else if (!candidates.empty()) {
-      const auto top = std::max_element(candidates.begin(), candidates.end(),
-                                        [](const Level& a, const Level& b) { return a.area < b.area; });
-      mode = top->key, best_count = top->count;
+      // Drapes and sides only (a first keyframe's cloud, say): their broadest slice, the
+      // top before, lay up to 38 cm off. No table rather than a wrong one.
+      throw DegenerateInputError("table geometry: no horizontal surface among the levels");
     } else {  // no level holds min_plane_points: the most populated one, refused below
       for (const auto& [key, members] : levels) {
         if (around(key) > best_count) best_count = around(key), mode = key;

@@ -49,7 +49,8 @@ struct TableGeometry {
   Eigen::Vector3d box_centre_base = Eigen::Vector3d::Zero();
 };
 
-// Throws DegenerateInputError when no plane with min_plane_points inliers exists.
+// Throws DegenerateInputError when no plane with min_plane_points inliers exists (with
+// `up`: no horizontal surface among the levels of the height histogram).
 TableGeometry estimate_table_geometry(const recon::Points& points_base, const TableGeometryOptions& options = {});
 
 // The same table in another frame (new_from_old: a rigid motion).

@@ -147,6 +147,13 @@ TEST(TableGeometry, WithoutUpTheLargestPlaneWinsAndFacesAwayFromTheBody) {
   EXPECT_NEAR(table.size.z(), 0.3, 0.02);
 }
 
+// A first keyframe may see only a drape: no horizontal surface, no table (the
+// broadest slice through the drape lay up to 38 cm below the top).
+TEST(TableGeometry, ADrapeAloneIsNoTable) {
+  const recon::Points drape = testing::box_faces(2.0, 0.6, 0.5, testing::kMinusY | testing::kMinusX, 0.01, 0.002f);
+  EXPECT_THROW(estimate_table_geometry(drape), DegenerateInputError);
+}
+
 TEST(TableGeometry, RejectsTooFewPoints) {
   EXPECT_THROW(estimate_table_geometry(recon::Points(10, Eigen::Vector3f::Zero())), DegenerateInputError);
   TableGeometryOptions options;
