@@ -88,58 +88,48 @@ std::vector<std::uint32_t> plane_inliers(const recon::Points& points, const Plan
   return inliers;
 }
 
-// Area spanned by the points (indices) in the plane normal to `normal`: the product
-// of their 2nd-98th percentile extents along their principal axes in that plane.
-double span_area(const recon::Points& points, const std::vector<std::uint32_t>& indices, const Eigen::Vector3d& normal) {
-  const auto [e1, e2] = in_plane_axes(normal);
-  std::vector<Eigen::Vector2d> q;
-  q.reserve(indices.size());
-  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-  for (std::uint32_t i : indices) {
-    const Eigen::Vector3d p = points[i].cast<double>();
-    q.emplace_back(p.dot(e1), p.dot(e2));
-    mean += q.back();
+// Visits the points (indices; all when empty) in double precision.
+template <class Visit>
+void for_each_point(const recon::Points& points, const std::vector<std::uint32_t>& indices, const Visit& visit) {
+  if (indices.empty()) {
+    for (const auto& p : points) visit(p.cast<double>());
+  } else {
+    for (std::uint32_t i : indices) visit(points[i].cast<double>());
   }
-  mean /= static_cast<double>(q.size());
-  Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
-  for (const auto& v : q) covariance += (v - mean) * (v - mean).transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> solver(covariance);
-  double area = 1.0;
-  for (int axis = 0; axis < 2; ++axis) {
-    std::vector<double> along;
-    along.reserve(q.size());
-    for (const auto& v : q) along.push_back(v.dot(solver.eigenvectors().col(axis)));
-    std::sort(along.begin(), along.end());
-    area *= along[along.size() * 98 / 100] - along[along.size() * 2 / 100];
-  }
-  return area;
-}
-
-// The principal axis of the points in the plane normal to `normal`.
-Eigen::Vector3d principal_in_plane_axis(const recon::Points& points, const Eigen::Vector3d& normal) {
-  const auto [e1, e2] = in_plane_axes(normal);
-  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-  for (const auto& p : points) mean += Eigen::Vector2d(p.cast<double>().dot(e1), p.cast<double>().dot(e2));
-  mean /= static_cast<double>(points.size());
-  Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
-  for (const auto& p : points) {
-    const Eigen::Vector2d q = Eigen::Vector2d(p.cast<double>().dot(e1), p.cast<double>().dot(e2)) - mean;
-    covariance += q * q.transpose();
-  }
-  const Eigen::Vector2d major = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(covariance).eigenvectors().col(1);
-  return (major.x() * e1 + major.y() * e2).normalized();
 }
 
 // The 2nd-98th percentile extent of the points (indices; all when empty) along `axis`.
 double extent_along(const recon::Points& points, const std::vector<std::uint32_t>& indices, const Eigen::Vector3d& axis) {
   std::vector<double> along;
-  if (indices.empty()) {
-    for (const auto& p : points) along.push_back(axis.dot(p.cast<double>()));
-  } else {
-    for (std::uint32_t i : indices) along.push_back(axis.dot(points[i].cast<double>()));
-  }
+  for_each_point(points, indices, [&](const Eigen::Vector3d& p) { along.push_back(axis.dot(p)); });
   std::sort(along.begin(), along.end());
   return along[along.size() * 98 / 100] - along[along.size() * 2 / 100];
+}
+
+// The principal axes (major, minor) of the points (indices; all when empty) projected
+// onto the plane normal to `normal`.
+std::pair<Eigen::Vector3d, Eigen::Vector3d> principal_in_plane_axes(const recon::Points& points,
+                                                                   const std::vector<std::uint32_t>& indices,
+                                                                   const Eigen::Vector3d& normal) {
+  const auto [e1, e2] = in_plane_axes(normal);
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for_each_point(points, indices, [&](const Eigen::Vector3d& p) { mean += Eigen::Vector2d(p.dot(e1), p.dot(e2)); });
+  mean /= static_cast<double>(indices.empty() ? points.size() : indices.size());
+  Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
+  for_each_point(points, indices, [&](const Eigen::Vector3d& p) {
+    const Eigen::Vector2d q = Eigen::Vector2d(p.dot(e1), p.dot(e2)) - mean;
+    covariance += q * q.transpose();
+  });
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> solver(covariance);
+  const auto lift = [&](const Eigen::Vector2d& v) { return Eigen::Vector3d((v.x() * e1 + v.y() * e2).normalized()); };
+  return {lift(solver.eigenvectors().col(1)), lift(solver.eigenvectors().col(0))};
+}
+
+// Area spanned by the points (indices) in the plane normal to `normal`: the product
+// of their 2nd-98th percentile extents along their principal axes in that plane.
+double span_area(const recon::Points& points, const std::vector<std::uint32_t>& indices, const Eigen::Vector3d& normal) {
+  const auto [major, minor] = principal_in_plane_axes(points, indices, normal);
+  return extent_along(points, indices, major) * extent_along(points, indices, minor);
 }
 
 // A horizontal surface's level holds this many times the points of the levels
@@ -289,7 +279,7 @@ TableGeometry estimate_table_geometry(const recon::Points& cloud, const TableGeo
       double area, length;
       bool surface;
     };
-    const Eigen::Vector3d long_axis = principal_in_plane_axis(points, *up);
+    const Eigen::Vector3d long_axis = principal_in_plane_axes(points, {}, *up).first;
     const double object_length = extent_along(points, {}, long_axis);
     std::vector<Level> candidates;  // by height
     for (const auto& [key, members] : levels) {
@@ -394,16 +384,8 @@ TableGeometry estimate_table_geometry(const recon::Points& cloud, const TableGeo
   for (const auto& p : points) mean += p.cast<double>();
   mean /= static_cast<double>(points.size());
   mean -= best.normal * best.distance(mean.cast<float>());  // onto the top plane
-  const auto [e1, e2] = in_plane_axes(best.normal);
-  Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
-  for (const auto& p : points) {
-    const Eigen::Vector3d d = p.cast<double>() - mean;
-    const Eigen::Vector2d q(d.dot(e1), d.dot(e2));
-    covariance += q * q.transpose();
-  }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> solver2(covariance);
-  const Eigen::Vector2d major = solver2.eigenvectors().col(1);  // largest eigenvalue
-  const Eigen::Vector3d x_axis = sharpest_axis(points, mean, best.normal, (major.x() * e1 + major.y() * e2).normalized(), options);
+  const Eigen::Vector3d x_axis =
+      sharpest_axis(points, mean, best.normal, principal_in_plane_axes(points, {}, best.normal).first, options);
   const Eigen::Vector3d y_axis = best.normal.cross(x_axis);
   std::vector<Eigen::Vector3d> local;
   local.reserve(points.size());
