@@ -126,11 +126,8 @@ void record(FusionStep& step, const Fusion& f) {
   step.table_ms = f.table_ms;
 }
 
-}  // namespace
-
-FusionStep fuse_keyframe(const RigSequence& sequence, const RigExtrinsics& calibration,
-                         const std::vector<CameraResult>& cameras, const PipelineOptions& options, std::size_t camera,
-                         double t) {
+// Camera `camera`'s keyframe at t, not fused yet: every camera's cloud size then.
+FusionStep keyframe_step(const std::vector<CameraResult>& cameras, std::size_t camera, double t) {
   FusionStep step;
   step.timestamp = t;
   step.camera = cameras[camera].name;
@@ -138,6 +135,15 @@ FusionStep fuse_keyframe(const RigSequence& sequence, const RigExtrinsics& calib
     const KeyframeStep* at = step_at(c, t);
     step.camera_points.push_back(at && at->cloud ? at->cloud->size() : 0);
   }
+  return step;
+}
+
+}  // namespace
+
+FusionStep fuse_keyframe(const RigSequence& sequence, const RigExtrinsics& calibration,
+                         const std::vector<CameraResult>& cameras, const PipelineOptions& options, std::size_t camera,
+                         double t) {
+  FusionStep step = keyframe_step(cameras, camera, t);
   record(step, fuse(sequence, calibration, cameras, options, t, false));
   return step;
 }
@@ -156,13 +162,7 @@ FusedMap run_fusion(const RigSequence& sequence, const RigExtrinsics& calibratio
   map.global_from_world.assign(n, std::nullopt);  // none until the final fusion aligns a camera
   std::vector<std::size_t> fused_steps;  // every fusion_every_keyframes-th keyframe
   for (std::size_t e = 0; e < events.size(); ++e) {
-    FusionStep step;
-    step.timestamp = events[e].timestamp;
-    step.camera = cameras[events[e].camera].name;
-    for (std::size_t c = 0; c < n; ++c) {
-      const KeyframeStep* at = step_at(cameras[c], step.timestamp);
-      step.camera_points.push_back(at && at->cloud ? at->cloud->size() : 0);
-    }
+    FusionStep step = keyframe_step(cameras, events[e].camera, events[e].timestamp);
     const auto live = !fused_live ? std::vector<FusionStep>::const_iterator{}
                                   : std::find_if(fused_live->begin(), fused_live->end(), [&](const FusionStep& f) {
                                       return f.camera == step.camera && f.timestamp == step.timestamp;
