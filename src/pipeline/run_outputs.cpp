@@ -251,8 +251,11 @@ json write_run_outputs(const std::filesystem::path& out, const RunResults& resul
                                                   out / cam.name, log, network_eval_ms);
   }
   write_ply(out / "global_table.ply", PointCloudData{results.fused.fusion.points, {}, {}});
-  // The true table surface, in the room frame (ground-truth labels, depth and poses).
-  const std::optional<recon::Points> truth = true_table_surface(results.sequence, options.evaluation);
+  // The true table surface, in the room frame (ground-truth labels, depth and poses),
+  // read only where the base's ground truth can bring it into the base frame.
+  const bool base_placed = room_from_base_at(results.sequence, results.fused.timestamp).has_value();
+  const std::optional<recon::Points> truth =
+      base_placed ? true_table_surface(results.sequence, options.evaluation) : std::nullopt;
   const recon::Points* truth_room = truth ? &*truth : nullptr;
   add_keyframe_curves(results, TrueTable(results, truth_room, options), metrics);
   metrics["fusion"] = fusion_json(results.fused);
