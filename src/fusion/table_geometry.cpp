@@ -143,17 +143,42 @@ constexpr double kTopLength = 0.85;
 // hold at least min_fraction of the densest slab's points, and the slab beyond each
 // (the faces' last sliver). The table's faces fill whole slabs; a small blob joined to
 // it (points over the table that the network took for table) adds a few points to each
-// slab it spans and no extent.
-std::pair<double, double> solid_extent(const std::vector<Eigen::Vector3d>& points, int axis, double slab, double min_fraction) {
+// slab it spans and no extent. Outwards from the densest slab, gap_slabs sparse slabs
+// in a row with fewer than kDetachedFraction of the points beyond them end the extent:
+// a dense patch hanging on the table by a sparse strip (a person's torso beside the
+// far side, taken for table, and an arm over the drape: 33 cm wider in a lowlight
+// run). Beyond a gap with more (a stretch of table no camera saw) the table goes on.
+constexpr double kDetachedFraction = 0.1;
+std::pair<double, double> solid_extent(const std::vector<Eigen::Vector3d>& points, int axis, double slab, double min_fraction,
+                                       std::size_t gap_slabs) {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (const auto& p : points) lo = std::min(lo, p[axis]), hi = std::max(hi, p[axis]);
   const auto slab_of = [&](const Eigen::Vector3d& p) { return static_cast<std::size_t>((p[axis] - lo) / slab); };
   std::vector<std::size_t> count(static_cast<std::size_t>((hi - lo) / slab) + 1, 0);
   for (const auto& p : points) ++count[slab_of(p)];
-  const double need = min_fraction * static_cast<double>(*std::max_element(count.begin(), count.end()));
-  std::size_t first = 0, last = count.size() - 1;
-  while (static_cast<double>(count[first]) < need) ++first;  // the densest slab stops both scans
-  while (static_cast<double>(count[last]) < need) --last;
+  const auto densest = static_cast<std::size_t>(std::max_element(count.begin(), count.end()) - count.begin());
+  const double need = min_fraction * static_cast<double>(count[densest]);
+  const double detached = kDetachedFraction * static_cast<double>(points.size());
+  // The outermost solid slab from the densest one in direction step (+1 or -1).
+  const auto outermost_solid = [&](long step) {
+    std::size_t solid = densest, run = 0;
+    for (long i = static_cast<long>(densest) + step; i >= 0 && i < static_cast<long>(count.size()); i += step) {
+      const auto at = static_cast<std::size_t>(i);
+      if (static_cast<double>(count[at]) >= need) {
+        solid = at, run = 0;
+        continue;
+      }
+      if (++run == gap_slabs) {
+        double beyond = 0.0;  // points in the slabs past `solid`
+        for (long j = static_cast<long>(solid) + step; j >= 0 && j < static_cast<long>(count.size()); j += step) {
+          beyond += static_cast<double>(count[static_cast<std::size_t>(j)]);
+        }
+        if (beyond < detached) break;
+      }
+    }
+    return solid;
+  };
+  std::size_t first = outermost_solid(-1), last = outermost_solid(+1);
   first = first > 0 ? first - 1 : 0;
   last = std::min(last + 1, count.size() - 1);
   double low = std::numeric_limits<double>::infinity(), high = -low;
@@ -393,9 +418,10 @@ TableGeometry estimate_table_geometry(const recon::Points& cloud, const TableGeo
     const Eigen::Vector3d d = p.cast<double>() - mean;
     local.emplace_back(d.dot(x_axis), d.dot(y_axis), d.dot(best.normal));
   }
+  const auto gap_slabs = static_cast<std::size_t>(std::max(1.0, std::round(options.object_gap / options.plane_threshold)));
   Eigen::Vector3d low, high;
   for (int axis = 0; axis < 3; ++axis) {
-    const auto [lo, hi] = solid_extent(local, axis, options.plane_threshold, options.extent_min_fraction);
+    const auto [lo, hi] = solid_extent(local, axis, options.plane_threshold, options.extent_min_fraction, gap_slabs);
     low[axis] = lo, high[axis] = hi;
   }
   const Eigen::Vector3d centre = 0.5 * (low + high);

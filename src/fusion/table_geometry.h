@@ -7,9 +7,9 @@
 // inliers), an oriented bounding box aligned with the plane (the long axis along the
 // table's edges, where the object's points projected onto the plane pile up most
 // sharply; extents from all of them, so drapes and a patient on the table count,
-// except sparse blobs at the ends: see extent_min_fraction), and the
-// table's pose base_from_table (origin on the top plane above the box centre, z up
-// along the plane normal, x along the long side).
+// except sparse blobs at the ends and patches hanging on it by a sparse strip: see
+// extent_min_fraction), and the table's pose base_from_table (origin on the top plane
+// above the box centre, z up along the plane normal, x along the long side).
 #include <cstdint>
 #include <optional>
 
@@ -23,18 +23,22 @@ struct TableGeometryOptions {
   std::size_t ransac_max_points = 5000;  // evenly subsampled for scoring hypotheses
   std::uint32_t seed = 1;
   // Up direction in the base frame (the robot base's z axis points up): the top is
-  // the broadest level along it, refits stay within max_up_angle of it, and the
-  // normal points along it. It must be accurate to about plane_threshold / table length. Without it the
-  // largest plane wins and its normal points away from the bulk of the off-plane
-  // points (the table's body hangs below its top).
+  // the lowest surface along it as long as the table, refits stay within max_up_angle
+  // of it, and the normal points along it. It must be accurate to about
+  // plane_threshold / table length. Without it the largest plane wins and its normal
+  // points away from the bulk of the off-plane points (the table's body hangs below
+  // its top).
   std::optional<Eigen::Vector3d> up = Eigen::Vector3d::UnitZ();
   double max_up_angle = 0.17;  // radians (~10 deg)
   std::size_t min_plane_points = 50;
-  double object_gap = 0.05;  // metres: points closer than about this belong to one object
+  // Metres: points closer than about this belong to one object; as many sparse slabs in
+  // a row cut off a patch beyond them (see extent_min_fraction).
+  double object_gap = 0.05;
   // The box ends where slabs (plane_threshold thick) along each axis hold fewer than
   // this fraction of the densest slab's points: 51 points 10-15 cm above the patient
   // that the network took for table (dynamic, seed 31) stretched the height from 0.67
-  // to 0.82 m.
+  // to 0.82 m. Sparse slabs over object_gap in a row, with less than a tenth of the
+  // points beyond, end it there too.
   double extent_min_fraction = 0.01;
   void validate() const;
 };

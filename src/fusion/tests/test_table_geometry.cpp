@@ -74,6 +74,44 @@ TEST(TableGeometry, SparseBlobsJoinedToTheTableDoNotStretchTheBox) {
   EXPECT_NEAR(estimate_table_geometry(points, options).size.z(), 0.67, 0.01);
 }
 
+// A person's torso beside the far side, 20 cm out, that the network took for table,
+// joined to the table by an arm reaching over the top: a dense face that alone would
+// widen the box by 20 cm, hanging on it by a strip of a few points a slab.
+TEST(TableGeometry, ADensePatchOnASparseStripDoesNotWidenTheBox) {
+  const unsigned faces = testing::kTop | testing::kMinusX | testing::kPlusX | testing::kMinusY | testing::kPlusY;
+  recon::Points points = recon::transform_points(make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.0, 0.0, 0.9)),
+                                                 testing::box_faces(2.0, 0.6, 0.5, faces, 0.01, 0.002f));
+  const std::size_t table_points = points.size();
+  for (int i = 0; i < 50; ++i) {  // the torso: 0.5 x 0.3 m at y = 0.5
+    for (int k = 0; k < 30; ++k) points.emplace_back(0.01f * static_cast<float>(i), 0.5f, 0.82f + 0.01f * static_cast<float>(k));
+  }
+  for (int i = 0; i <= 30; ++i) {  // the arm: from over the top (y = 0.2) to the torso's top
+    const float t = static_cast<float>(i) / 30.0f;
+    for (const float x : {0.09f, 0.1f, 0.11f}) points.emplace_back(x, 0.2f + 0.3f * t, 0.91f + 0.2f * t);
+  }
+  ASSERT_LT(static_cast<double>(points.size() - table_points), 0.05 * static_cast<double>(points.size()));
+  const TableGeometry table = estimate_table_geometry(points);
+  EXPECT_GT(table.size.y(), 0.59);
+  EXPECT_LT(table.size.y(), 0.6 + 0.035);  // at most the slab beyond the side's (and noise)
+  EXPECT_NEAR(table.size.x(), 2.0, 0.02);
+  EXPECT_LT(std::abs(table.box_centre_base.y()), 0.02);
+}
+
+// A 40 cm stretch of the table that no camera saw but for the near drape's hem (a
+// person in front of it in every view) leaves a sparse gap with a third of the table
+// beyond it: the table goes on.
+TEST(TableGeometry, AStretchNoCameraSawDoesNotShortenTheTable) {
+  const unsigned faces = testing::kTop | testing::kMinusX | testing::kPlusX | testing::kMinusY | testing::kPlusY;
+  recon::Points points;
+  for (const Eigen::Vector3f& p : testing::box_faces(2.0, 0.6, 0.5, faces, 0.01, 0.002f)) {
+    const bool hidden = p.x() > 0.1f && p.x() < 0.5f && !(p.y() < -0.29f && p.z() < -0.45f);
+    if (!hidden) points.emplace_back(p.x(), p.y(), p.z() + 0.9f);
+  }
+  const TableGeometry table = estimate_table_geometry(points);
+  EXPECT_NEAR(table.size.x(), 2.0, 0.02);
+  EXPECT_NEAR(table.size.y(), 0.6, 0.02);
+}
+
 TEST(TableGeometry, TheTopIsTheTablesLevelNotThePatientsNorTheMostPopulated) {
   // A patient covers the middle of the top; the uncovered rim holds fewer points than
   // the patient's top (joined to it by the patient's sides) and than a floor-level
