@@ -60,23 +60,25 @@ void BM_Orslam_Icp(benchmark::State& state) {
 }
 BENCHMARK(BM_Orslam_Icp)->Unit(benchmark::kMillisecond);
 
-// Reprojection of a 10 mm table cloud (46.6k points) into a 640x480 keyframe with its
-// depth (occlusion test, hole filling, closing): twice per evaluated frame in `orslam run`
-// (the camera's cloud and the fused one).
+// Reprojection of a 10 mm table cloud (46.6k points) into a keyframe with its depth
+// (occlusion test, hole filling, closing): twice per evaluated frame in `orslam run`
+// (the camera's cloud and the fused one). Argument: image height, 480 (640x480, the
+// Kinect-like camera) or 720 (1280x720, the simulator's default).
 void BM_Orslam_Reproject(benchmark::State& state) {
   const recon::Points cloud = recon::voxel_downsample(table_cloud(100000), {.voxel_size = 0.01});
-  const Keyframe kf = table_keyframes(8).at(4);
+  const PinholeCamera camera = state.range(0) == 720 ? hd_camera() : vga_camera();
+  const Keyframe kf = table_keyframes(8, 0.08, 2, camera).at(4);
   const Pose cam_from_world = kf.world_from_cam.inverse();
   std::size_t covered = 0;
   for (auto _ : state) {
-    const recon::Reprojection r = recon::reproject(cloud, vga_camera(), cam_from_world, {}, kf.depth, 1000.0);
-    covered = static_cast<std::size_t>(cv::countNonZero(r.mask));
-    benchmark::DoNotOptimize(r.mask.data);
+    const cv::Mat mask = recon::reproject_mask(cloud, camera, cam_from_world, {}, kf.depth, 1000.0);
+    covered = static_cast<std::size_t>(cv::countNonZero(mask));
+    benchmark::DoNotOptimize(mask.data);
   }
   state.counters["points"] = static_cast<double>(cloud.size());
   state.counters["mask_fraction"] = static_cast<double>(covered) / static_cast<double>(kf.mask.total());
 }
-BENCHMARK(BM_Orslam_Reproject)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Orslam_Reproject)->Arg(480)->Arg(720)->Unit(benchmark::kMillisecond);
 
 // time_keyframe_updates with the semantic map; also reports the last update's steps.
 void time_orslam_updates(benchmark::State& state, const std::vector<Keyframe>& frames, int warm_up_passes,

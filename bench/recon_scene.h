@@ -48,11 +48,22 @@ struct Keyframe {
   double mask_fraction = 0.0;
 };
 
+// The simulator's 1280 x 720 camera (a RealSense-like 834 px focal length).
+inline PinholeCamera hd_camera() {
+  PinholeCamera camera;
+  camera.width = 1280;
+  camera.height = 720;
+  camera.fx = camera.fy = 834.0;
+  camera.cx = 639.5;
+  camera.cy = 359.5;
+  return camera;
+}
+
 // Keyframes of the 1.8 x 0.6 x 0.9 m table (a box on the floor, z up) from an arc of
 // camera positions 2 m from its centre, 1.9 m up, angle_step radians apart, with 2 mm
 // depth noise.
-inline std::vector<Keyframe> table_keyframes(int count, double angle_step = 0.08, unsigned seed = 2) {
-  const PinholeCamera camera = vga_camera();
+inline std::vector<Keyframe> table_keyframes(int count, double angle_step = 0.08, unsigned seed = 2,
+                                             const PinholeCamera& camera = vga_camera()) {
   const Eigen::Vector3d low(-0.9, -0.3, 0.0), high(0.9, 0.3, 0.9);
   std::mt19937 rng(seed);
   std::normal_distribution<double> noise(0.0, 0.002);

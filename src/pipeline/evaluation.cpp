@@ -62,7 +62,7 @@ std::vector<FrameMasks> reproject_camera(const RigCameraStream& stream, const Ca
       }
     }
     const auto render = [&](const recon::Points& points, const Pose& world_from_this_cam) {
-      return recon::reproject(points, intrinsics.camera, world_from_this_cam.inverse(), ro, depth, intrinsics.depth_scale).mask;
+      return recon::reproject_mask(points, intrinsics.camera, world_from_this_cam.inverse(), ro, depth, intrinsics.depth_scale);
     };
     if (world_from_cam) {
       m.tracked = true;

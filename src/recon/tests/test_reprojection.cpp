@@ -147,6 +147,24 @@ TEST(Reprojection, GrazingSurfaceSurvivesTheDepthTest) {
   EXPECT_GE(cv::countNonZero(r.mask(band)), 0.98 * band.area());
 }
 
+// The pipeline's masks come from reproject_mask, without the z-buffer: the same mask
+// as reproject's, with each of the depth tests in play.
+TEST(Reprojection, TheMaskAloneIsReprojectsMask) {
+  const PinholeCamera camera = testing::vga_camera();
+  cv::Mat depth(camera.height, camera.width, CV_16UC1, cv::Scalar(2000));
+  depth(cv::Rect(0, 0, 200, 480)).setTo(1000);    // in front
+  depth(cv::Rect(200, 0, 100, 480)).setTo(3000);  // seen through
+  depth(cv::Rect(330, 200, 6, 6)).setTo(0);       // a hole
+  Points points = plane_points();
+  for (int i = 0; i < 40; ++i) points.emplace_back(0.01f * static_cast<float>(i), 0.0f, 1.5f + 0.01f * static_cast<float>(i));
+  for (const cv::Mat& frame_depth : {cv::Mat(), depth}) {
+    const cv::Mat alone = reproject_mask(points, camera, Pose::Identity(), {}, frame_depth, 1000.0);
+    const Reprojection full = reproject(points, camera, Pose::Identity(), {}, frame_depth, 1000.0);
+    ASSERT_GT(cv::countNonZero(alone), 0);
+    EXPECT_EQ(cv::countNonZero(alone != full.mask), 0);
+  }
+}
+
 TEST(Reprojection, CameraPoseMovesTheMask) {
   const PinholeCamera camera = testing::vga_camera();
   // Camera 0.2 m to the right: the plane shifts left by 525 * 0.2 / 2 = 52.5 px.
