@@ -49,15 +49,7 @@ struct Keyframe {
 };
 
 // The simulator's 1280 x 720 camera (a RealSense-like 834 px focal length).
-inline PinholeCamera hd_camera() {
-  PinholeCamera camera;
-  camera.width = 1280;
-  camera.height = 720;
-  camera.fx = camera.fy = 834.0;
-  camera.cx = 639.5;
-  camera.cy = 359.5;
-  return camera;
-}
+inline PinholeCamera hd_camera() { return orslam::test::centred_camera(1280, 720, 834.0); }
 
 // Keyframes of the 1.8 x 0.6 x 0.9 m table (a box on the floor, z up) from an arc of
 // camera positions 2 m from its centre, 1.9 m up, angle_step radians apart, with 2 mm
