@@ -7,7 +7,6 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
-#include "recon/depth_points.h"
 
 namespace orslam::recon {
 
@@ -43,7 +42,7 @@ Reprojection render(const Points& points_world, const PinholeCamera& camera, con
   cv::Mat confirmed = cv::Mat::zeros(camera.height, camera.width, CV_8UC1);
   cv::Mat unmeasured = cv::Mat::zeros(camera.height, camera.width, CV_8UC1);
   // Raw pointers and strides, held in locals: through cv::Mat's members every pixel
-  // reloaded them (writes to the masks may alias them), a third of the drawing's time.
+  // reloaded them (writes to the masks may alias them), a tenth of the drawing's time.
   const bool depth_mm = depth.type() == CV_16UC1;
   const auto* const depth_data = depth.data;
   const std::size_t depth_step = depth.empty() ? 0 : depth.step[0];
