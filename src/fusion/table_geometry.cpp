@@ -149,8 +149,8 @@ constexpr double kTopLength = 0.85;
 // far side, taken for table, and an arm over the drape: 33 cm wider in a lowlight
 // run). Beyond a gap with more (a stretch of table no camera saw) the table goes on.
 constexpr double kDetachedFraction = 0.1;
-std::pair<double, double> solid_extent(const std::vector<Eigen::Vector3d>& points, int axis, double slab, double min_fraction,
-                                       std::size_t gap_slabs) {
+std::pair<double, double> solid_extent(const std::vector<Eigen::Vector3d>& points, int axis, double slab,
+                                       double min_fraction, std::size_t gap_slabs) {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (const auto& p : points) lo = std::min(lo, p[axis]), hi = std::max(hi, p[axis]);
   const auto slab_of = [&](const Eigen::Vector3d& p) { return static_cast<std::size_t>((p[axis] - lo) / slab); };
@@ -418,7 +418,8 @@ TableGeometry estimate_table_geometry(const recon::Points& cloud, const TableGeo
     const Eigen::Vector3d d = p.cast<double>() - mean;
     local.emplace_back(d.dot(x_axis), d.dot(y_axis), d.dot(best.normal));
   }
-  const auto gap_slabs = static_cast<std::size_t>(std::max(1.0, std::round(options.object_gap / options.plane_threshold)));
+  const auto gap_slabs =
+      static_cast<std::size_t>(std::max(1.0, std::round(options.object_gap / options.plane_threshold)));
   Eigen::Vector3d low, high;
   for (int axis = 0; axis < 3; ++axis) {
     const auto [lo, hi] = solid_extent(local, axis, options.plane_threshold, options.extent_min_fraction, gap_slabs);
