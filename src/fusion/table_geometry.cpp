@@ -145,9 +145,9 @@ constexpr double kTopLength = 0.85;
 // it (points over the table that the network took for table) adds a few points to each
 // slab it spans and no extent. Outwards from the densest slab, gap_slabs sparse slabs
 // in a row with fewer than kDetachedFraction of the points beyond them end the extent:
-// a dense patch hanging on the table by a sparse strip (a person's torso beside the
-// far side, taken for table, and an arm over the drape: 33 cm wider in a lowlight
-// run). Beyond a gap with more (a stretch of table no camera saw) the table goes on.
+// a dense patch hanging on the table by a sparse strip (20 cm beyond the far side, by
+// its shape a person's torso taken for table, joined by a strip over the drape: 33 cm
+// wider in a lowlight run). Beyond a gap with more (a stretch of table no camera saw) the table goes on.
 constexpr double kDetachedFraction = 0.1;
 std::pair<double, double> solid_extent(const std::vector<Eigen::Vector3d>& points, int axis, double slab,
                                        double min_fraction, std::size_t gap_slabs) {
