@@ -12,17 +12,24 @@
 namespace orslam::recon {
 
 // A depth image's reading at a pixel in metres, read in place: CV_16UC1 in units of
-// 1/depth_scale metres, or CV_32FC1 in metres (the caller checks the type).
+// 1/depth_scale metres, or CV_32FC1 in metres (the caller checks the type). The data
+// pointer and row stride are held by value: read through the cv::Mat, every call
+// reloaded them (the caller's writes to other images may alias them), a tenth of
+// reprojection's drawing time. The image must outlive the reader.
 class DepthInMetres {
  public:
   DepthInMetres(const cv::Mat& depth, double depth_scale)
-      : depth_(depth), scaled_(depth.type() == CV_16UC1), scale_(static_cast<float>(1.0 / depth_scale)) {}
+      : data_(depth.data), step_(depth.empty() ? 0 : depth.step[0]), scaled_(depth.type() == CV_16UC1),
+        scale_(static_cast<float>(1.0 / depth_scale)) {}
   float operator()(int u, int v) const {
-    return scaled_ ? static_cast<float>(depth_.ptr<std::uint16_t>(v)[u]) * scale_ : depth_.ptr<float>(v)[u];
+    const std::uint8_t* row = data_ + static_cast<std::size_t>(v) * step_;
+    return scaled_ ? static_cast<float>(reinterpret_cast<const std::uint16_t*>(row)[u]) * scale_
+                   : reinterpret_cast<const float*>(row)[u];
   }
 
  private:
-  const cv::Mat& depth_;
+  const std::uint8_t* data_;
+  std::size_t step_;
   bool scaled_;
   float scale_;
 };

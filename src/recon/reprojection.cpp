@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
+#include "recon/depth_points.h"
 
 namespace orslam::recon {
 
@@ -41,17 +42,9 @@ Reprojection render(const Points& points_world, const PinholeCamera& camera, con
   if (with_depth) out.depth = cv::Mat::zeros(camera.height, camera.width, CV_32FC1);
   cv::Mat confirmed = cv::Mat::zeros(camera.height, camera.width, CV_8UC1);
   cv::Mat unmeasured = cv::Mat::zeros(camera.height, camera.width, CV_8UC1);
-  // Raw pointers and strides, held in locals: through cv::Mat's members every pixel
-  // reloaded them (writes to the masks may alias them), a tenth of the drawing's time.
-  const bool depth_mm = depth.type() == CV_16UC1;
-  const auto* const depth_data = depth.data;
-  const std::size_t depth_step = depth.empty() ? 0 : depth.step[0];
-  const auto scale = static_cast<float>(1.0 / depth_scale);
-  const auto measured_at = [=](int u, int v) {
-    const std::uint8_t* row = depth_data + static_cast<std::size_t>(v) * depth_step;
-    return depth_mm ? static_cast<float>(reinterpret_cast<const std::uint16_t*>(row)[u]) * scale
-                    : reinterpret_cast<const float*>(row)[u];
-  };
+  const DepthInMetres measured_at(depth, depth_scale);
+  // The images' pixels through raw pointers (continuous, made here): through cv::Mat's
+  // members every write reloaded them.
   float* const zbuffer = with_depth ? out.depth.ptr<float>() : nullptr;
   const auto width = static_cast<std::size_t>(camera.width);
   const Eigen::Matrix3d rotation = cam_from_world.rotation();
