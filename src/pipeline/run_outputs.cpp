@@ -44,17 +44,32 @@ json table_error_json(const fusion::TablePoseError& e) {
           {"size", vector_json(e.size)}};
 }
 
+// The true table surface in the room frame (ground-truth labels, depth and poses), and
+// where the base stood at the final fusion.
+struct TrueSurface {
+  Pose room_from_final_base;
+  recon::Points points_room;
+};
+
+// Read only where the base's ground truth places the base at the final fusion.
+std::optional<TrueSurface> true_surface(const RunResults& r, const EvaluationOptions& options) {
+  const std::optional<Pose> room_from_final_base = room_from_base_at(r.sequence, r.fused.timestamp);
+  if (!room_from_final_base) return std::nullopt;
+  std::optional<recon::Points> points = true_table_surface(r.sequence, options);
+  if (!points) return std::nullopt;
+  return TrueSurface{*room_from_final_base, std::move(*points)};
+}
+
 // The true table: estimate_table_geometry on the true surface (so both sides are
 // measured alike), in the robot-base frame at time t; computed once, in the base frame
 // of the final fusion, and moved with the base from there.
 class TrueTable {
  public:
-  TrueTable(const RunResults& r, const recon::Points* truth_room, const PipelineOptions& options) : results_(r) {
-    if (!truth_room) return;
-    room_from_final_base_ = room_from_base_at(r.sequence, r.fused.timestamp);
-    if (!room_from_final_base_) return;
+  TrueTable(const RunResults& r, const TrueSurface* truth, const PipelineOptions& options) : results_(r) {
+    if (!truth) return;
+    room_from_final_base_ = truth->room_from_final_base;
     try {
-      table_ = fusion::estimate_table_geometry(recon::transform_points(room_from_final_base_->inverse(), *truth_room),
+      table_ = fusion::estimate_table_geometry(recon::transform_points(room_from_final_base_.inverse(), truth->points_room),
                                                options.table);
     } catch (const DegenerateInputError&) {
       // no table in the true surface: no errors to give
@@ -65,12 +80,12 @@ class TrueTable {
     if (!table_) return std::nullopt;
     const std::optional<Pose> room_from_base = room_from_base_at(results_.sequence, t);
     if (!room_from_base) return std::nullopt;
-    return fusion::transformed(*table_, room_from_base->inverse() * *room_from_final_base_);
+    return fusion::transformed(*table_, room_from_base->inverse() * room_from_final_base_);
   }
 
  private:
   const RunResults& results_;
-  std::optional<Pose> room_from_final_base_;
+  Pose room_from_final_base_ = Pose::Identity();
   std::optional<fusion::TableGeometry> table_;
 };
 
@@ -164,18 +179,19 @@ json fusion_json(const FusedMap& fused) {
 }
 
 // The fused cloud's and each camera's share within tolerance of the true table
-// surface (truth_room); null without ground truth for the base or the table.
-json accuracy_json(const RunResults& r, const recon::Points* truth, const EvaluationOptions& options) {
-  const std::optional<Pose> room_from_base = room_from_base_at(r.sequence, r.fused.timestamp);
-  if (!room_from_base || r.fused.fusion.points.empty() || !truth) return nullptr;
-  const recon::Points fused_room = recon::transform_points(*room_from_base, r.fused.fusion.points);
-  json j = {{"fused_within_tolerance", fraction_within(fused_room, *truth, options.truth_tolerance)},
+// surface; null without it or without a fused cloud.
+json accuracy_json(const RunResults& r, const TrueSurface* truth, const EvaluationOptions& options) {
+  if (!truth || r.fused.fusion.points.empty()) return nullptr;
+  const Pose& room_from_base = truth->room_from_final_base;
+  const recon::Points& truth_room = truth->points_room;
+  const recon::Points fused_room = recon::transform_points(room_from_base, r.fused.fusion.points);
+  json j = {{"fused_within_tolerance", fraction_within(fused_room, truth_room, options.truth_tolerance)},
             {"tolerance", options.truth_tolerance},
-            {"truth_points", truth->size()}};
+            {"truth_points", truth_room.size()}};
   for (std::size_t c = 0; c < r.cameras.size(); ++c) {
     if (!r.fused.global_from_world[c]) continue;
-    const recon::Points cam_room = recon::transform_points(*room_from_base * *r.fused.global_from_world[c], r.cameras[c].table);
-    j["cameras"][r.cameras[c].name] = fraction_within(cam_room, *truth, options.truth_tolerance);
+    const recon::Points cam_room = recon::transform_points(room_from_base * *r.fused.global_from_world[c], r.cameras[c].table);
+    j["cameras"][r.cameras[c].name] = fraction_within(cam_room, truth_room, options.truth_tolerance);
   }
   return j;
 }
@@ -251,15 +267,11 @@ json write_run_outputs(const std::filesystem::path& out, const RunResults& resul
                                                   out / cam.name, log, network_eval_ms);
   }
   write_ply(out / "global_table.ply", PointCloudData{results.fused.fusion.points, {}, {}});
-  // The true table surface, in the room frame (ground-truth labels, depth and poses),
-  // read only where the base's ground truth can bring it into the base frame.
-  const bool base_placed = room_from_base_at(results.sequence, results.fused.timestamp).has_value();
-  const std::optional<recon::Points> truth =
-      base_placed ? true_table_surface(results.sequence, options.evaluation) : std::nullopt;
-  const recon::Points* truth_room = truth ? &*truth : nullptr;
-  add_keyframe_curves(results, TrueTable(results, truth_room, options), metrics);
+  const std::optional<TrueSurface> truth = true_surface(results, options.evaluation);
+  const TrueSurface* truth_surface = truth ? &*truth : nullptr;
+  add_keyframe_curves(results, TrueTable(results, truth_surface, options), metrics);
   metrics["fusion"] = fusion_json(results.fused);
-  if (json accuracy = accuracy_json(results, truth_room, options.evaluation); !accuracy.is_null()) {
+  if (json accuracy = accuracy_json(results, truth_surface, options.evaluation); !accuracy.is_null()) {
     metrics["accuracy"] = accuracy;
   }
   metrics["timing"] = timing_json(results, network_eval_ms, seconds);
