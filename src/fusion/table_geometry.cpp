@@ -147,7 +147,8 @@ constexpr double kTopLength = 0.85;
 // in a row with fewer than kDetachedFraction of the points beyond them end the extent:
 // a dense patch hanging on the table by a sparse strip (20 cm beyond the far side, by
 // its shape a person's torso taken for table, joined by a strip over the drape: 33 cm
-// wider in a lowlight run). Beyond a gap with more (a stretch of table no camera saw) the table goes on.
+// wider in a lowlight run). Beyond a gap with more (a stretch of table no camera saw)
+// the table goes on.
 constexpr double kDetachedFraction = 0.1;
 std::pair<double, double> solid_extent(const std::vector<Eigen::Vector3d>& points, int axis, double slab,
                                        double min_fraction, std::size_t gap_slabs) {

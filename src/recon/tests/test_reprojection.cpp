@@ -149,7 +149,7 @@ TEST(Reprojection, GrazingSurfaceSurvivesTheDepthTest) {
 
 // The pipeline's masks come from reproject_mask, without the z-buffer: the same mask
 // as reproject's, with each of the depth tests in play.
-TEST(Reprojection, TheMaskAloneIsReprojectsMask) {
+TEST(Reprojection, TheMaskAloneEqualsReprojectsMask) {
   const PinholeCamera camera = testing::vga_camera();
   cv::Mat depth(camera.height, camera.width, CV_16UC1, cv::Scalar(2000));
   depth(cv::Rect(0, 0, 200, 480)).setTo(1000);    // in front
