@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <tuple>
 
 #include <fmt/format.h>
 
@@ -13,6 +12,13 @@
 
 namespace orslam::fusion {
 
+recon::ObjectRule FusionOptions::single_camera_objects() const {
+  recon::ObjectRule rule = objects;
+  rule.gap = single_camera_object_gap;
+  rule.min_fraction = single_camera_min_object_fraction;
+  return rule;
+}
+
 void FusionOptions::validate() const {
   voxel_grid.validate();
   outlier_removal.validate();
@@ -20,14 +26,8 @@ void FusionOptions::validate() const {
   label_evidence.validate();
   if (normal_k < 2) throw ConfigError(fmt::format("fusion normal_k = {} must be at least 2", normal_k));
   if (icp_max_source_points < 1) throw ConfigError("fusion icp_max_source_points must be at least 1");
-  for (const auto& [name, gap, fraction] : {std::tuple{"", object_gap, min_object_fraction},
-                                             std::tuple{"single_camera_", single_camera_object_gap,
-                                                        single_camera_min_object_fraction}}) {
-    if (!(gap > 0.0)) throw ConfigError(fmt::format("fusion {}object_gap = {} must be positive", name, gap));
-    if (!(fraction >= 0.0 && fraction <= 1.0)) {
-      throw ConfigError(fmt::format("fusion {}min_object_fraction = {} must lie in [0, 1]", name, fraction));
-    }
-  }
+  objects.validate("fusion");
+  single_camera_objects().validate("fusion single_camera_");
   if (!(icp_min_inlier_fraction >= 0.0 && icp_min_inlier_fraction <= 1.0)) {
     throw ConfigError(fmt::format("fusion icp_min_inlier_fraction = {} must lie in [0, 1]", icp_min_inlier_fraction));
   }
@@ -139,12 +139,10 @@ FusionResult fuse_clouds(const std::vector<CameraCloud>& clouds, const FusionOpt
   }
   const bool one_camera =
       std::count_if(clouds.begin(), clouds.end(), [](const CameraCloud& c) { return !c.points.empty(); }) == 1;
-  const double object_gap = one_camera ? options.single_camera_object_gap : options.object_gap;
-  const double min_object_fraction = one_camera ? options.single_camera_min_object_fraction : options.min_object_fraction;
-  if (min_object_fraction > 0.0 && !result.points.empty()) {
+  const recon::ObjectRule object_rule = one_camera ? options.single_camera_objects() : options.objects;
+  if ((object_rule.min_fraction > 0.0 || object_rule.far_min_fraction > 0.0) && !result.points.empty()) {
     const std::size_t before = result.points.size();
-    result.points =
-        recon::select(result.points, recon::object_sizes_at_least(result.points, object_gap, min_object_fraction));
+    result.points = recon::select(result.points, recon::kept_objects(result.points, object_rule));
     result.detached_removed = before - result.points.size();
   }
   result.total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

@@ -18,6 +18,7 @@
 
 #include "recon/icp.h"
 #include "recon/label_evidence.h"
+#include "recon/objects.h"
 #include "recon/outlier_removal.h"
 #include "recon/voxel_grid.h"
 
@@ -59,21 +60,22 @@ struct FusionOptions {
   // its own camera's cloud lacks (those every cloud holds get no votes).
   bool own_camera_votes = false;
   // Ours: the table is one object (objects.h). Objects with fewer than
-  // min_object_fraction of the largest one's points leave the fused cloud (a patch of
+  // min_fraction of the largest one's points leave the fused cloud (a patch of
   // floor several views took for table); 0 keeps every object. The table's pedestal is
   // an object of its own too (the drapes end more than 10 cm above it): 19.8-27% of the
   // largest on 4 sequences, the floor patches at most 3.5%. A fifth of the largest cut
   // the pedestal on a 320x240 rig (BASE fused DICE 0.908, SLAM 0.971; 0.979 with a
-  // tenth); 12 other sequences gave the same outputs with both.
-  double object_gap = 0.05;  // metres
-  double min_object_fraction = 0.1;
+  // tenth); 12 other sequences gave the same outputs with both. Objects apart from the
+  // table by more than about far_gap need far_min_fraction (ObjectRule).
+  recon::ObjectRule objects{.gap = 0.05, .min_fraction = 0.1};
   // With one camera's cloud, nothing links a part of the table that camera sees apart
   // from the rest (past a person or the instrument tray), as the other cameras' clouds
   // do in a multi-camera fusion: the camera map's own, looser filter applies
-  // (semantic_map.h). With the filter above, OP-only runs of 4 sequences lost 0.002-0.025
-  // fused DICE below SLAM DICE.
+  // (semantic_map.h), with the far rule above. With the filter above, OP-only runs of 4
+  // sequences lost 0.002-0.025 fused DICE below SLAM DICE.
   double single_camera_object_gap = 0.1;
   double single_camera_min_object_fraction = 0.05;
+  recon::ObjectRule single_camera_objects() const;
   void validate() const;
 };
 

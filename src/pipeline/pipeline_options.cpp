@@ -18,8 +18,10 @@ void visit_cloud_steps(CloudOptions& c, Visitor&& v) {
   v("outlier_std_ratio", c.outlier_removal.std_ratio);
   v("icp_iterations", c.icp.max_iterations);
   v("use_icp", c.use_icp);
-  v("object_gap", c.object_gap);
-  v("min_object_fraction", c.min_object_fraction);
+  v("object_gap", c.objects.gap);
+  v("min_object_fraction", c.objects.min_fraction);
+  v("far_object_gap", c.objects.far_gap);
+  v("far_min_object_fraction", c.objects.far_min_fraction);
   v("label_evidence", c.label_evidence.enabled);
 }
 

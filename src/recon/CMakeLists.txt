@@ -5,5 +5,5 @@ orslam_add_module(recon
 target_include_directories(orslam_recon PUBLIC ${OpenCV_INCLUDE_DIRS})
 orslam_add_test(recon
   SOURCES tests/test_voxel_grid.cpp tests/test_point_grid.cpp tests/test_outlier_removal.cpp tests/test_icp.cpp
-          tests/test_semantic_map.cpp tests/test_reprojection.cpp tests/test_label_evidence.cpp
+          tests/test_semantic_map.cpp tests/test_reprojection.cpp tests/test_label_evidence.cpp tests/test_objects.cpp
   DEPS orslam_recon)

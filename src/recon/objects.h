@@ -4,14 +4,31 @@
 // a stray patch of floor, a person's arm or another surface at the same height is not
 // linked to it.
 #include <cstdint>
+#include <string_view>
 #include <vector>
 
 #include "recon/point_cloud.h"
 
 namespace orslam::recon {
 
-// Per point: 1 when its object has at least min_fraction times the points of the largest.
-std::vector<std::uint8_t> object_sizes_at_least(const Points& points, double gap, double min_fraction);
+// Which objects a table cloud keeps besides the largest (the table): those with at least
+// min_fraction of its points. An object not linked to it even through points less than
+// far_gap apart (or, depending on where they fall in the cells, up to 2.6 times that)
+// needs far_min_fraction: the pedestal stands 20-30 cm below the drapes and
+// holds a fifth to a third of the table's points, while a patch of wall metres away that
+// one keyframe's network took for table held 12-14% (600-frame dynamic sequence).
+struct ObjectRule {
+  double gap = 0.05;  // metres
+  double min_fraction = 0.1;
+  double far_gap = 0.5;  // metres
+  double far_min_fraction = 0.25;
+  // Throws ConfigError naming `owner` (e.g. "fusion") on a non-positive gap or a
+  // fraction outside [0, 1].
+  void validate(std::string_view owner) const;
+};
+
+// Per point: 1 when the rule keeps its object.
+std::vector<std::uint8_t> kept_objects(const Points& points, const ObjectRule& rule);
 
 // The points of the largest object (of all of them on a tie).
 Points largest_object(const Points& points, double gap);

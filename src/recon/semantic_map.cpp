@@ -43,10 +43,7 @@ void SemanticMapOptions::validate() const {
   if (!(icp_min_rmse_reduction >= 0.0 && icp_min_rmse_reduction < 1.0)) {
     throw ConfigError(fmt::format("icp_min_rmse_reduction = {} must lie in [0, 1)", icp_min_rmse_reduction));
   }
-  if (!(object_gap > 0.0)) throw ConfigError(fmt::format("object_gap = {} must be positive", object_gap));
-  if (!(min_object_fraction >= 0.0 && min_object_fraction <= 1.0)) {
-    throw ConfigError(fmt::format("min_object_fraction = {} must lie in [0, 1]", min_object_fraction));
-  }
+  objects.validate("semantic_map");
   if (icp_source_normal_k < 2) throw ConfigError(fmt::format("icp_source_normal_k = {} must be at least 2", icp_source_normal_k));
   if (icp_source_normal_step < 1) throw ConfigError(fmt::format("icp_source_normal_step = {} must be at least 1", icp_source_normal_step));
   if (!(icp_source_normal_max_jump > 0.0)) throw ConfigError("icp_source_normal_max_jump must be positive");
@@ -223,8 +220,8 @@ KeyframeUpdate SemanticMap::integrate_points(const Points& points_world, const P
 }
 
 Points SemanticMap::table_points() const {
-  if (options_.min_object_fraction <= 0.0) return points_;
-  return select(points_, object_sizes_at_least(points_, options_.object_gap, options_.min_object_fraction));
+  if (options_.objects.min_fraction <= 0.0 && options_.objects.far_min_fraction <= 0.0) return points_;
+  return select(points_, kept_objects(points_, options_.objects));
 }
 
 std::size_t SemanticMap::remove_contradicted(const cv::Mat& depth, const cv::Mat& mask, const Pose& world_from_cam) {

@@ -27,6 +27,7 @@
 #include "recon/icp.h"
 #include "recon/kdtree.h"
 #include "recon/label_evidence.h"
+#include "recon/objects.h"
 #include "recon/outlier_removal.h"
 #include "recon/voxel_grid.h"
 
@@ -56,11 +57,11 @@ struct SemanticMapOptions {
   // residual (lowlight seed 92, base camera), shifting the map off the surface.
   double icp_min_rmse_reduction = 0.1;
   // Ours, for table_points(): the table is one object (objects.h). Objects with fewer
-  // than min_object_fraction of the largest one's voxels (a dense patch of floor one
+  // than min_fraction of the largest one's voxels (a dense patch of floor one
   // keyframe's network took for table) are left out; 0 keeps all. Wider and milder than
-  // the fusion's: one camera sees parts of the table apart from the rest.
-  double object_gap = 0.1;  // metres
-  double min_object_fraction = 0.05;
+  // the fusion's: one camera sees parts of the table apart from the rest. Objects apart
+  // from it by more than about far_gap need far_min_fraction.
+  ObjectRule objects{.gap = 0.1, .min_fraction = 0.05};
   int normal_k = 20;                              // <= outlier_removal.k
   bool incremental_outlier_removal = true;         // false: every voxel, every keyframe
   double outlier_statistic_tolerance = 0.002;      // metres, see above
@@ -93,7 +94,7 @@ class SemanticMap {
   KeyframeUpdate integrate_points(const Points& points_world, const Pose& world_from_cam);
 
   const Points& points() const { return points_; }    // P_c, world frame
-  // P_c without the objects detached from the table (min_object_fraction): the camera's
+  // P_c without the objects detached from the table (objects): the camera's
   // own result. The fusion takes all of P_c: another camera's view may link a part.
   Points table_points() const;
   const Normals& normals() const { return normals_; }

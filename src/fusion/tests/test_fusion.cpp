@@ -140,7 +140,8 @@ TEST(Fusion, ViewsVoteOutOneCamerasMistake) {
   const std::vector<CameraCloud> clouds{{"a", top, Pose::Identity(), {}}, {"b", with_patch, Pose::Identity(), {}}};
   FusionOptions options;
   options.use_icp = false;
-  options.min_object_fraction = 0.0;  // the votes alone (the patch is also a detached object)
+  options.objects.min_fraction = 0.0;  // the votes alone (the patch is also a detached object)
+  options.objects.far_min_fraction = 0.0;
   const FusionResult plain = fuse_clouds(clouds, options);
   const EvidenceView view = top_down_view(0);
   const FusionResult voted = fuse_clouds(clouds, options, {view, view});
@@ -160,7 +161,8 @@ TEST(Fusion, ACamerasOwnViewsDoNotVoteAgainOnItsCloud) {
                                         {"b", table_top(), Pose::Identity(), {}}};
   FusionOptions options;
   options.use_icp = false;
-  options.min_object_fraction = 0.0;
+  options.objects.min_fraction = 0.0;
+  options.objects.far_min_fraction = 0.0;
   const auto beyond = [](const FusionResult& fused) {
     return std::count_if(fused.points.begin(), fused.points.end(), [](const Eigen::Vector3f& p) { return p.x() > 0.32f; });
   };
@@ -175,8 +177,8 @@ TEST(Fusion, ACamerasOwnViewsDoNotVoteAgainOnItsCloud) {
 
 TEST(Fusion, SmallObjectsApartFromTheTableLeave) {
   // A table top in two halves 20 cm apart (a person leaned over its middle in every
-  // view), a patch of floor 0.9 m below, and the table's pedestal below its middle,
-  // apart from the top as well (the drapes end above it).
+  // view), a patch of floor 0.9 m below, and the table's pedestal 25 cm below its
+  // middle, apart from the top as well (the drapes end above it).
   recon::Points left, right, patch, pedestal;
   for (int i = 0; i <= 40; ++i) {
     for (int j = -20; j <= 20; ++j) {
@@ -188,7 +190,7 @@ TEST(Fusion, SmallObjectsApartFromTheTableLeave) {
     for (int j = 0; j < 12; ++j) patch.emplace_back(0.8f + 0.01f * static_cast<float>(i), 0.01f * static_cast<float>(j), -0.9f);
   }
   for (int i = 0; i < 18; ++i) {  // 324 points: 19% of a half
-    for (int j = 0; j < 18; ++j) pedestal.emplace_back(-0.1f + 0.01f * static_cast<float>(i), 0.01f * static_cast<float>(j), -0.9f);
+    for (int j = 0; j < 18; ++j) pedestal.emplace_back(-0.1f + 0.01f * static_cast<float>(i), 0.01f * static_cast<float>(j), -0.25f);
   }
   recon::Points cloud = left;
   cloud.insert(cloud.end(), right.begin(), right.end());
@@ -196,7 +198,7 @@ TEST(Fusion, SmallObjectsApartFromTheTableLeave) {
   const auto count_where = [](const recon::Points& points, auto predicate) {
     return std::count_if(points.begin(), points.end(), predicate);
   };
-  const std::vector<std::uint8_t> keep = recon::object_sizes_at_least(cloud, 0.05, 0.2);
+  const std::vector<std::uint8_t> keep = recon::kept_objects(cloud, {.gap = 0.05, .min_fraction = 0.2});
   EXPECT_EQ(std::count(keep.begin(), keep.end(), 1), static_cast<std::ptrdiff_t>(left.size() + right.size()));
   EXPECT_EQ(recon::largest_object(cloud, 0.05).size(), left.size() + right.size());  // a tie: both halves
   EXPECT_EQ(recon::largest_object(cloud, 0.2).size(), cloud.size() - patch.size());  // a wider gap joins the halves
@@ -212,24 +214,30 @@ TEST(Fusion, SmallObjectsApartFromTheTableLeave) {
   FusionOptions options;
   options.use_icp = false;
   const FusionResult fused = fuse_clouds(two, options);
-  EXPECT_EQ(count_where(fused.points, [](const Eigen::Vector3f& p) { return p.z() < -0.5f && p.x() > 0.5f; }), 0);
-  EXPECT_GT(count_where(fused.points, [](const Eigen::Vector3f& p) { return p.z() < -0.5f && p.x() < 0.5f; }), 150);
+  const auto on_floor = [](const Eigen::Vector3f& p) { return p.z() < -0.5f; };
+  const auto on_pedestal = [](const Eigen::Vector3f& p) { return p.z() < -0.1f && p.z() > -0.5f; };
+  EXPECT_EQ(count_where(fused.points, on_floor), 0);
+  EXPECT_GT(count_where(fused.points, on_pedestal), 150);
   EXPECT_GT(count_where(fused.points, [](const Eigen::Vector3f& p) { return p.x() < -0.2f; }), 600);
   EXPECT_GT(count_where(fused.points, [](const Eigen::Vector3f& p) { return p.x() > 0.2f; }), 600);
   EXPECT_GT(fused.detached_removed, patch.size() / 2);  // the outlier removal takes some of its rim first
-  // One camera: the camera map's looser filter keeps parts with at least 5% of the
-  // largest one's points, and the patch is 12% of a half.
-  const FusionResult one = fuse_clouds({{"a", cloud, Pose::Identity(), {}}}, options);
-  EXPECT_EQ(one.detached_removed, 0u);
-  EXPECT_GT(count_where(one.points, [](const Eigen::Vector3f& p) { return p.z() < -0.5f; }), 100);
+  // One camera: the camera map's looser filter keeps near parts with at least 5% of the
+  // largest one's points (the pedestal); the floor patch, 12% of a half but 0.9 m off,
+  // leaves unless far parts need no more than near ones.
+  recon::Points seen = cloud;
+  seen.insert(seen.end(), pedestal.begin(), pedestal.end());
+  const FusionResult one = fuse_clouds({{"a", seen, Pose::Identity(), {}}}, options);
+  EXPECT_EQ(count_where(one.points, on_floor), 0);
+  EXPECT_GT(count_where(one.points, on_pedestal), 150);
+  options.objects.far_min_fraction = 0.0;
+  EXPECT_GT(count_where(fuse_clouds({{"a", seen, Pose::Identity(), {}}}, options).points, on_floor), 100);
   options.single_camera_min_object_fraction = 0.2;
-  EXPECT_EQ(count_where(fuse_clouds({{"a", cloud, Pose::Identity(), {}}}, options).points,
-                        [](const Eigen::Vector3f& p) { return p.z() < -0.5f; }),
-            0);
-  options.min_object_fraction = 0.0;
+  EXPECT_EQ(count_where(fuse_clouds({{"a", seen, Pose::Identity(), {}}}, options).points, on_floor), 0);
+  options.objects.min_fraction = 0.0;
+  options.objects.far_min_fraction = 0.0;
   const FusionResult all = fuse_clouds(two, options);
   EXPECT_EQ(all.detached_removed, 0u);
-  EXPECT_GT(count_where(all.points, [](const Eigen::Vector3f& p) { return p.z() < -0.5f; }), 100);
+  EXPECT_GT(count_where(all.points, on_floor), 100);
 }
 
 }  // namespace

@@ -269,7 +269,8 @@ TEST(SemanticMap, TablePointsLeaveOutObjectsDetachedFromTheTable) {
   EXPECT_EQ(table.size(), map.size() - on_floor(map.points()));
 
   SemanticMapOptions keep_all;
-  keep_all.min_object_fraction = 0.0;
+  keep_all.objects.min_fraction = 0.0;
+  keep_all.objects.far_min_fraction = 0.0;
   SemanticMap unfiltered(testing::vga_camera(), 1000.0, keep_all);
   unfiltered.integrate_points(points, above);
   EXPECT_EQ(unfiltered.table_points().size(), unfiltered.size());
@@ -286,7 +287,10 @@ TEST(SemanticMap, ValidatesOptions) {
   options.icp_min_rmse_reduction = 1.0;
   EXPECT_THROW(options.validate(), ConfigError);
   options = {};
-  options.min_object_fraction = 1.5;
+  options.objects.min_fraction = 1.5;
+  EXPECT_THROW(options.validate(), ConfigError);
+  options = {};
+  options.objects.far_gap = 0.0;
   EXPECT_THROW(options.validate(), ConfigError);
 }
 
