@@ -27,7 +27,7 @@ void FusionOptions::validate() const {
   if (normal_k < 2) throw ConfigError(fmt::format("fusion normal_k = {} must be at least 2", normal_k));
   if (icp_max_source_points < 1) throw ConfigError("fusion icp_max_source_points must be at least 1");
   objects.validate("fusion");
-  single_camera_objects().validate("fusion single_camera_");
+  single_camera_objects().validate("fusion", "single_camera_");
   if (!(icp_min_inlier_fraction >= 0.0 && icp_min_inlier_fraction <= 1.0)) {
     throw ConfigError(fmt::format("fusion icp_min_inlier_fraction = {} must lie in [0, 1]", icp_min_inlier_fraction));
   }

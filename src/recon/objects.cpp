@@ -61,14 +61,14 @@ Linking link_objects(const Points& points, double cell, int reach) {
 
 }  // namespace
 
-void ObjectRule::validate(std::string_view owner) const {
+void ObjectRule::validate(std::string_view owner, std::string_view key_prefix) const {
   for (const auto& [name, value] : {std::pair{"object_gap", gap}, std::pair{"far_object_gap", far_gap}}) {
-    if (!(value > 0.0)) throw ConfigError(fmt::format("{} {} = {} must be positive", owner, name, value));
+    if (!(value > 0.0)) throw ConfigError(fmt::format("{} {}{} = {} must be positive", owner, key_prefix, name, value));
   }
   for (const auto& [name, value] :
        {std::pair{"min_object_fraction", min_fraction}, std::pair{"far_min_object_fraction", far_min_fraction}}) {
     if (!(value >= 0.0 && value <= 1.0)) {
-      throw ConfigError(fmt::format("{} {} = {} must lie in [0, 1]", owner, name, value));
+      throw ConfigError(fmt::format("{} {}{} = {} must lie in [0, 1]", owner, key_prefix, name, value));
     }
   }
 }

@@ -22,9 +22,9 @@ struct ObjectRule {
   double min_fraction = 0.1;
   double far_gap = 0.5;  // metres
   double far_min_fraction = 0.25;
-  // Throws ConfigError naming `owner` (e.g. "fusion") on a non-positive gap or a
-  // fraction outside [0, 1].
-  void validate(std::string_view owner) const;
+  // Throws ConfigError naming `owner` (e.g. "fusion") and the key (after key_prefix)
+  // on a non-positive gap or a fraction outside [0, 1].
+  void validate(std::string_view owner, std::string_view key_prefix = "") const;
 };
 
 // Per point: 1 when the rule keeps its object.

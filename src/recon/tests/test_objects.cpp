@@ -80,6 +80,14 @@ TEST(Objects, RuleValidationNamesItsOwnerAndKey) {
     EXPECT_STREQ(e.what(), "fusion far_object_gap = 0 must be positive");
   }
   rule = {};
+  rule.gap = -0.1;
+  try {
+    rule.validate("fusion", "single_camera_");
+    FAIL() << "a negative gap passed";
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(), "fusion single_camera_object_gap = -0.1 must be positive");
+  }
+  rule = {};
   rule.far_min_fraction = 1.5;
   EXPECT_THROW(rule.validate("semantic_map"), ConfigError);
 }
