@@ -1,4 +1,7 @@
 orslam_add_module(core
-  SOURCES error.cpp heap_reserve.cpp percentile.cpp progress.cpp text_parse.cpp thread_priority.cpp
+  SOURCES error.cpp heap_reserve.cpp percentile.cpp progress.cpp starvation_watch.cpp text_parse.cpp thread_priority.cpp
   DEPS fmt::fmt)
-orslam_add_test(core SOURCES tests/test_text_parse.cpp tests/test_progress.cpp tests/test_percentile.cpp tests/test_thread_priority.cpp tests/test_heap_reserve.cpp DEPS orslam_core)
+orslam_add_test(core
+  SOURCES tests/test_text_parse.cpp tests/test_progress.cpp tests/test_percentile.cpp tests/test_thread_priority.cpp
+          tests/test_heap_reserve.cpp tests/test_starvation_watch.cpp
+  DEPS orslam_core)
