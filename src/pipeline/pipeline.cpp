@@ -108,6 +108,7 @@ json run_logged(const RunRequest& request, PipelineOptions options, RunLog& log,
   const int opencv_threads = cv::getNumThreads();
   if (!options.sequential) cv::setNumThreads(1);
   const auto pipeline_start = Clock::now();
+  const CpuTimes cpu_at_start = read_cpu_times();
   std::optional<LiveClock> live;
   if (options.live) {
     live.emplace(LiveClock{pipeline_start, sequence.streams.front().frames.front().timestamp});
@@ -216,6 +217,7 @@ json run_logged(const RunRequest& request, PipelineOptions options, RunLog& log,
   }
   const double reprojection_s = seconds_since(reprojection_start);
   const double pipeline_s = seconds_since(pipeline_start);
+  const CpuTimes cpu_at_end = read_cpu_times();
 
   // Outputs and evaluation.
   json metrics = write_run_outputs(request.out, {sequence, cameras, fused, masks}, segmenters, options,
@@ -226,6 +228,13 @@ json run_logged(const RunRequest& request, PipelineOptions options, RunLog& log,
   metrics["dynamic_mode"] = options.slam.tracking.dynamic_mode;
   metrics["calibration"] = calibration_report;
   metrics["timing"]["total_s"] = seconds_since(total_start);
+  // CPU seconds during the pipeline: this run's, and other programs' (a busy machine
+  // makes pipeline_s and the stage medians no measure of orslam alone).
+  metrics["timing"]["pipeline_cpu_s"] = cpu_at_end.process_s - cpu_at_start.process_s;
+  if (cpu_at_end.machine_total_s > 0.0) {
+    metrics["timing"]["other_programs_cpu_s"] = std::max(0.0, (cpu_at_end.machine_busy_s - cpu_at_start.machine_busy_s) -
+                                                                  (cpu_at_end.process_s - cpu_at_start.process_s));
+  }
   std::ofstream(request.out / "metrics.json") << metrics.dump(2) << "\n";
   log.info(fmt::format("done: pipeline {:.2f} s, total {:.2f} s -> {}", pipeline_s, seconds_since(total_start),
                        request.out.string()));

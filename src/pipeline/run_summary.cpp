@@ -58,6 +58,12 @@ std::string format_run_summary(const nlohmann::json& m) {
                    t["pipeline_s"].get<double>(), t["total_s"].get<double>(),
                    threaded ? " on threads sharing the cores" : "", t["tracking_ms"].get<double>(),
                    t["recon_ms"].get<double>());
+  // Figures taken beside other work are no measure of orslam alone: say so.
+  if (t.contains("other_programs_cpu_s") &&
+      t["other_programs_cpu_s"].get<double>() > 0.25 * t["pipeline_s"].get<double>()) {
+    s += fmt::format("  (other programs took {:.1f} CPU s during the pipeline: the times above are not orslam's alone)\n",
+                     t["other_programs_cpu_s"].get<double>());
+  }
   return s;
 }
 

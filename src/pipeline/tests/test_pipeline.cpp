@@ -110,6 +110,13 @@ TEST(Pipeline, EndToEndOnSimulatedDynamicSequence) {
   EXPECT_NE(format_run_summary(m).find("table pose against the true table"), std::string::npos);
   EXPECT_GT(m["timing"]["pipeline_s"].get<double>(), 0.0);
   EXPECT_GE(m["timing"]["total_s"].get<double>(), m["timing"]["pipeline_s"].get<double>());
+  EXPECT_GT(m["timing"]["pipeline_cpu_s"].get<double>(), 0.0);  // and what else ran meanwhile
+  EXPECT_GE(m["timing"]["other_programs_cpu_s"].get<double>(), 0.0);
+  nlohmann::json busy = m;  // the summary says when other programs had the cores
+  busy["timing"]["other_programs_cpu_s"] = 0.0;
+  EXPECT_EQ(format_run_summary(busy).find("other programs took"), std::string::npos);
+  busy["timing"]["other_programs_cpu_s"] = 2.0 * m["timing"]["pipeline_s"].get<double>();
+  EXPECT_NE(format_run_summary(busy).find("other programs took"), std::string::npos);
   EXPECT_TRUE(std::filesystem::exists(request.out / "metrics.json"));
   EXPECT_TRUE(std::filesystem::exists(request.out / "run.log"));
   // The effective configuration reads back.
