@@ -198,18 +198,6 @@ json run_logged(const RunRequest& request, PipelineOptions options, RunLog& log,
     if (options.sequential) {
       for (std::size_t c = 0; c < cameras.size(); ++c) work(c);
     } else {
-      // The lowered threads yield to every other program (background_priority): say so
-      // when that stalls the run, rather than leave it silent for minutes.
-      std::optional<StarvationWatch> watch;
-      if (options.background_priority != ThreadPriority{}) {
-        watch.emplace([&](double cores) {
-          log.warn(fmt::format("other programs keep the cores busy: this run got {:.2f} of a core over the last few "
-                               "seconds, since its {} threads yield to them (background_priority: {}); "
-                               "background_priority: 0 shares the cores with them instead",
-                               cores, options.live ? "mapping" : "tracking and mapping",
-                               options.background_priority.to_string()));
-        });
-      }
       std::vector<std::thread> threads;
       for (std::size_t c = 0; c < cameras.size(); ++c) threads.emplace_back(work, c);
       for (std::thread& t : threads) t.join();
