@@ -140,7 +140,7 @@ FusionResult fuse_clouds(const std::vector<CameraCloud>& clouds, const FusionOpt
   const bool one_camera =
       std::count_if(clouds.begin(), clouds.end(), [](const CameraCloud& c) { return !c.points.empty(); }) == 1;
   const recon::ObjectRule object_rule = one_camera ? options.single_camera_objects() : options.objects;
-  if ((object_rule.min_fraction > 0.0 || object_rule.far_min_fraction > 0.0) && !result.points.empty()) {
+  if (!object_rule.keeps_everything() && !result.points.empty()) {
     const std::size_t before = result.points.size();
     result.points = recon::select(result.points, recon::kept_objects(result.points, object_rule));
     result.detached_removed = before - result.points.size();

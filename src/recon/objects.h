@@ -25,6 +25,8 @@ struct ObjectRule {
   // Throws ConfigError naming `owner` (e.g. "fusion") and the key (after key_prefix)
   // on a non-positive gap or a fraction outside [0, 1].
   void validate(std::string_view owner, std::string_view key_prefix = "") const;
+  // Both fractions 0: every object stays (kept_objects need not run).
+  bool keeps_everything() const { return min_fraction <= 0.0 && far_min_fraction <= 0.0; }
 };
 
 // Per point: 1 when the rule keeps its object.

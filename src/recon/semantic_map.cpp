@@ -220,7 +220,7 @@ KeyframeUpdate SemanticMap::integrate_points(const Points& points_world, const P
 }
 
 Points SemanticMap::table_points() const {
-  if (options_.objects.min_fraction <= 0.0 && options_.objects.far_min_fraction <= 0.0) return points_;
+  if (options_.objects.keeps_everything()) return points_;
   return select(points_, kept_objects(points_, options_.objects));
 }
 
