@@ -9,14 +9,13 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
-#include "recon/kdtree.h"
 #include "recon/point_grid.h"
 
 namespace orslam::recon {
 namespace {
 
 // Cells searched on each side of a point's cell, first and at most (for points near
-// edges, before the k-d tree), and the cell in typical k-th distances: both blocks cover
+// edges, before the coarse pass), and the cell in typical k-th distances: both blocks cover
 // 1.4 typical k-th distances. A cell holds about 0.16 k points of a surface in the fine
 // block and 0.6 k in the coarse one; below kFineFrom the fine block's 125 hash look-ups
 // per cell (80 per point at k = 10) cost more than the coarse block's extra candidates.
@@ -29,6 +28,10 @@ constexpr BlockShape kCoarse{1, 2, 1.4f};
 constexpr std::size_t kFineFrom = 32;
 constexpr int kBins = 64;  // histogram bins of the distance selection
 constexpr float kNearReach = 1.25f;  // first search radius, in typical k-th distances
+// Points whose k-th neighbour lies beyond the largest block (fragments apart from the
+// surfaces: 400-700 of a camera map's 20-50k voxels) are searched again on a grid this
+// many times coarser; the few beyond its blocks too (under 150) visit its cells in order.
+constexpr float kCoarsening = 4.0f;
 
 // Median k-th neighbour distance of a few evenly spread samples, by brute force.
 float typical_kth_distance(const Points& points, std::size_t k) {
@@ -232,15 +235,70 @@ struct Candidates {
   }
 };
 
+// Exact k nearest neighbours of one point by visiting the grid's cells in order of the
+// distance from the point to their boxes, until the next box lies beyond the k-th found:
+// for the few points far from the rest, on a grid of a few hundred cells.
+class ByCellDistance {
+ public:
+  ByCellDistance(const PointGrid& grid, std::size_t k) : grid_(grid), k_(k) {}
+
+  // Point j (a position in grid order): its neighbours, nearest first, in ids() and squared_distances().
+  void search(std::uint32_t j) {
+    const Eigen::Vector3f p(grid_.xs[j], grid_.ys[j], grid_.zs[j]);
+    const float size = grid_.cell_size, pad = PointGrid::kBorderPad * size;
+    cells_.clear();
+    for (std::uint32_t c = 0; c < grid_.cells.size(); ++c) {
+      const Eigen::Vector3f low = grid_.cells[c].cast<float>() * size - Eigen::Vector3f::Constant(pad);
+      const Eigen::Vector3f high = low + Eigen::Vector3f::Constant(size + 2.0f * pad);
+      const Eigen::Vector3f outside = (low - p).cwiseMax(p - high).cwiseMax(0.0f);
+      cells_.emplace_back(outside.squaredNorm(), c);
+    }
+    // A min-heap of the cells by their boxes' squared distance: only the nearest few are popped.
+    std::make_heap(cells_.begin(), cells_.end(), std::greater<>());
+    nearest_.clear();  // a max-heap of the k nearest so far
+    for (auto end = cells_.end(); end != cells_.begin(); --end) {
+      const auto [bound, c] = cells_.front();
+      if (nearest_.size() == k_ && bound >= nearest_.front().first) break;
+      std::pop_heap(cells_.begin(), end, std::greater<>());
+      for (std::uint32_t q = grid_.begin[c]; q < grid_.begin[c + 1]; ++q) {
+        if (q == j) continue;
+        const float ex = grid_.xs[q] - p.x(), ey = grid_.ys[q] - p.y(), ez = grid_.zs[q] - p.z();
+        const float d2 = ex * ex + ey * ey + ez * ez;
+        if (nearest_.size() < k_) {
+          nearest_.emplace_back(d2, grid_.order[q]);
+          std::push_heap(nearest_.begin(), nearest_.end());
+        } else if (d2 < nearest_.front().first) {
+          std::pop_heap(nearest_.begin(), nearest_.end());
+          nearest_.back() = {d2, grid_.order[q]};
+          std::push_heap(nearest_.begin(), nearest_.end());
+        }
+      }
+    }
+    std::sort_heap(nearest_.begin(), nearest_.end());
+    ids_.clear(), d2_.clear();
+    for (const auto& [d2, id] : nearest_) d2_.push_back(d2), ids_.push_back(id);
+  }
+  std::span<const std::uint32_t> ids() const { return ids_; }
+  std::span<const float> squared_distances() const { return d2_; }
+
+ private:
+  const PointGrid& grid_;
+  std::size_t k_;
+  std::vector<std::pair<float, std::uint32_t>> cells_, nearest_;
+  std::vector<std::uint32_t> ids_;
+  std::vector<float> d2_;
+};
+
 // The grid search behind both entry points. make_output(k_eff, first) makes what a
 // worker thread does with a point's neighbours, an object with
 //   from_candidates(point, d2, ids, n, limit): n >= k candidates, all d2 < limit, every
 //     point nearer than sqrt(limit) among them;
-//   from_sorted(point, ids, d2): the k-d tree's neighbours, nearest first;
+//   from_sorted(point, ids, d2): the k neighbours of a sparse point, nearest first;
 //   none(point): a point with no neighbours (a cloud of one).
+// coarse: the pass over the sparse points of a finer one.
 template <class MakeOutput>
 void search(const Points& points, std::size_t k, std::size_t nearest_first, const std::vector<std::uint8_t>* only,
-            const TreeProvider& tree, float typical_kth, const MakeOutput& make_output) {
+            float typical_kth, const MakeOutput& make_output, bool coarse = false) {
   const std::size_t n = points.size();
   const auto wanted = [&](std::size_t i) { return only == nullptr || (*only)[i] != 0; };
   const std::size_t k_eff = n == 0 ? 0 : std::min(k, n - 1);
@@ -253,16 +311,16 @@ void search(const Points& points, std::size_t k, std::size_t nearest_first, cons
     return;
   }
   // Either block covers at least 1.4 times the typical k-th distance, so only sparse points
-  // (edges, outliers) grow it or fall back to the k-d tree.
+  // (edges, outliers) grow it or go to the coarse pass.
   const BlockShape shape = k_eff >= kFineFrom ? kFine : kCoarse;
   float cell = shape.cell_factor * (typical_kth > 0.0f ? typical_kth : typical_kth_distance(points, k_eff));
   if (!(cell > 1e-6f)) cell = 1e-3f;  // duplicates everywhere: any cell works, the check below stays exact
   const PointGrid grid(points, cell);
   const float near_radius = kNearReach * cell / shape.cell_factor;
 
-  // Points the grid cannot settle (sparse outliers), for the k-d tree after the grid pass.
-  std::mutex pending_mutex;
-  std::vector<std::uint32_t> tree_pending;  // positions in grid order
+  // Points the blocks cannot settle (sparse outliers), for the coarse pass after this one.
+  std::mutex sparse_mutex;
+  std::vector<std::uint32_t> sparse;  // positions in grid order
 
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, grid.cells.size(), 8), [&](const tbb::blocked_range<std::size_t>& range) {
     Candidates block, near;
@@ -343,7 +401,7 @@ void search(const Points& points, std::size_t k, std::size_t nearest_first, cons
         if (!solved) pending.push_back(j);
       }
       // Points near the cloud's edges reach further: the cell's block grows ring by ring
-      // for them (still one candidate list for the cell) before the k-d tree takes over.
+      // for them (still one candidate list for the cell) before the coarse pass takes over.
       for (int reach = shape.reach + 1; reach <= shape.max_reach && !pending.empty(); ++reach) {
         whole_block();
         const std::size_t old_runs = runs.size();
@@ -352,28 +410,28 @@ void search(const Points& points, std::size_t k, std::size_t nearest_first, cons
         std::erase_if(pending, [&](std::uint32_t j) { return solve_within(block, j, coverage(j, reach)); });
       }
       if (!pending.empty()) {
-        std::lock_guard lock(pending_mutex);
-        tree_pending.insert(tree_pending.end(), pending.begin(), pending.end());
+        std::lock_guard lock(sparse_mutex);
+        sparse.insert(sparse.end(), pending.begin(), pending.end());
       }
     }
   });
-  if (tree_pending.empty()) return;
-  std::unique_ptr<KdTree> own_tree;
-  const KdTree& kd = tree ? tree() : *(own_tree = std::make_unique<KdTree>(points));
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tree_pending.size(), 16), [&](const tbb::blocked_range<std::size_t>& range) {
+  if (sparse.empty()) return;
+  if (!coarse) {
+    // The sparse points again, on a grid kCoarsening times coarser (its build: a tenth of
+    // a k-d tree's over the cloud, which took 5-8 ms per camera keyframe); the few beyond
+    // its blocks visit its cells in order of distance.
+    std::vector<std::uint8_t> sparse_flags(n, 0);
+    for (std::uint32_t j : sparse) sparse_flags[grid.order[j]] = 1;
+    search(points, k, nearest_first, &sparse_flags, kCoarsening * cell / shape.cell_factor, make_output, true);
+    return;
+  }
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, sparse.size(), 4), [&](const tbb::blocked_range<std::size_t>& range) {
     auto output = make_output(k_eff, first);
-    std::vector<std::uint32_t> neighbours(k_eff + 1);
-    std::vector<float> neighbour_d2(k_eff + 1);
+    ByCellDistance nearest(grid, k_eff);
     for (std::size_t t = range.begin(); t != range.end(); ++t) {
-      const std::uint32_t j = tree_pending[t], id = grid.order[j];
-      const Eigen::Vector3f p(grid.xs[j], grid.ys[j], grid.zs[j]);
-      const std::size_t found = kd.knn(p, k_eff + 1, neighbours.data(), neighbour_d2.data());
-      std::size_t count = 0;
-      for (std::size_t q = 0; q < found && count < k_eff; ++q) {
-        if (neighbours[q] != id) neighbours[count] = neighbours[q], neighbour_d2[count++] = neighbour_d2[q];
-      }
-      output.from_sorted(id, std::span<const std::uint32_t>(neighbours.data(), count),
-                         std::span<const float>(neighbour_d2.data(), count));
+      const std::uint32_t j = sparse[t];
+      nearest.search(j);
+      output.from_sorted(grid.order[j], nearest.ids(), nearest.squared_distances());
     }
   });
 }
@@ -387,7 +445,7 @@ class ListOutput {
     selector_.select(d2, ids, n, limit, ids_.data(), d2_.data());
     visit_(point, std::span<const std::uint32_t>(ids_.data(), k_), std::span<const float>(d2_.data(), k_));
   }
-  // The tree's neighbours come sorted by distance: nearest_first holds as well.
+  // A sparse point's neighbours come sorted by distance: nearest_first holds as well.
   void from_sorted(std::uint32_t point, std::span<const std::uint32_t> ids, std::span<const float> d2) { visit_(point, ids, d2); }
   void none(std::uint32_t point) { visit_(point, {}, {}); }
 
@@ -422,14 +480,14 @@ class SummaryOutput {
 }  // namespace
 
 void for_each_knn(const Points& points, std::size_t k, const KnnVisitor& visit, const std::vector<std::uint8_t>* only,
-                  const TreeProvider& tree, float typical_kth, std::size_t nearest_first) {
-  search(points, k, nearest_first, only, tree, typical_kth,
+                  float typical_kth, std::size_t nearest_first) {
+  search(points, k, nearest_first, only, typical_kth,
                      [&](std::size_t k_eff, std::size_t first) { return ListOutput(visit, k_eff, first); });
 }
 
 void for_each_knn_summary(const Points& points, std::size_t k, std::size_t nearest_first, const KnnSummaryVisitor& visit,
-                          const std::vector<std::uint8_t>* only, const TreeProvider& tree, float typical_kth) {
-  search(points, k, nearest_first, only, tree, typical_kth,
+                          const std::vector<std::uint8_t>* only, float typical_kth) {
+  search(points, k, nearest_first, only, typical_kth,
                         [&](std::size_t k_eff, std::size_t first) { return SummaryOutput(visit, k_eff, first); });
 }
 

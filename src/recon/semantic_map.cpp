@@ -8,7 +8,6 @@
 #include <fmt/format.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
-#include <tbb/task_group.h>
 
 #include "core/error.h"
 #include "recon/knn_grid.h"
@@ -65,7 +64,6 @@ void SemanticMap::clear() {
   map_.clear();
   points_.clear();
   normals_.clear();
-  tree_.reset();
   icp_target_.clear();
   icp_target_normals_.clear();
   mean_distance_.clear();
@@ -272,7 +270,8 @@ KeyframeUpdate SemanticMap::integrate_voxels(const Pose& world_from_cam, Keyfram
         depth.empty() ? estimate_normals(source, {.k = options_.icp_source_normal_k, .viewpoint = std::nullopt})
                       : transform_normals(world_from_cam, projector_.image_normals(depth, mask, source_cam, options_.icp_source_normal_step,
                                                                                     static_cast<float>(options_.icp_source_normal_max_jump)));
-    update.icp = icp_point_to_plane(source, icp_target_, icp_target_normals_, *tree_, Pose::Identity(), options_.icp, source_normals);
+    update.icp = icp_point_to_plane(source, icp_target_, icp_target_normals_, icp_target_grid(icp_target_, options_.icp),
+                                    Pose::Identity(), options_.icp, source_normals);
     const Pose& correction = update.icp.target_from_source;
     update.icp_applied = static_cast<double>(update.icp.num_inliers) >=
                              options_.icp_min_inlier_fraction * static_cast<double>(source.size()) &&
@@ -297,18 +296,10 @@ KeyframeUpdate SemanticMap::integrate_voxels(const Pose& world_from_cam, Keyfram
   const auto merge_start = Clock::now();
   const std::size_t old_size = map_.size();
   for (std::size_t i = 0; i < frame_world.size(); ++i) map_.add(frame_world[i], frame.weight(i));
-  // The merged cloud is also the next ICP's target: one k-d tree serves the outlier
-  // removal's sparse points now and the ICP later. Its build (sequential, ~6 ms) runs
-  // as a task beside the outlier removal's parallel work.
-  tree_.reset();
+  // The merged cloud is also the next ICP's target, searched on a point grid built then
+  // (icp_target_grid): a k-d tree's build took 5-8 ms of a core on 20-50k voxels.
   map_.centroids(icp_target_);
   const Points& merged = icp_target_;
-  tbb::task_group tree_build;
-  tree_build.run([&] { tree_ = std::make_unique<KdTree>(icp_target_); });
-  const auto built_tree = [&]() -> const KdTree& {
-    tree_build.wait();
-    return *tree_;
-  };
   votes_.resize(merged.size());
   update.merge_ms = ms_since(merge_start);
 
@@ -338,8 +329,7 @@ KeyframeUpdate SemanticMap::integrate_voxels(const Pose& world_from_cam, Keyfram
         if (neighbourhood.nearest.size() < 2) return;
         normals_[i] = neighbourhood_normal(merged, i, neighbourhood.nearest);
       },
-      &dirty, built_tree, typical_reach_);
-  tree_build.wait();
+      &dirty, typical_reach_);
   copy_reusing(icp_target_normals_, normals_);
   for (std::uint8_t d : dirty) update.outlier_recomputed += d;
   const OutlierRemovalResult outliers = classify_outliers(mean_distance_, options_.outlier_removal.std_ratio);

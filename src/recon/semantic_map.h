@@ -25,7 +25,6 @@
 
 #include "recon/depth_points.h"
 #include "recon/icp.h"
-#include "recon/kdtree.h"
 #include "recon/label_evidence.h"
 #include "recon/objects.h"
 #include "recon/outlier_removal.h"
@@ -125,11 +124,9 @@ class SemanticMap {
   VoxelAccumulator map_;
   Points points_;
   Normals normals_;
-  // The last merged cloud before outlier removal, its normals and a tree over it: the
-  // next ICP's target.
+  // The last merged cloud before outlier removal and its normals: the next ICP's target.
   Points icp_target_;
   Normals icp_target_normals_;
-  std::unique_ptr<KdTree> tree_;
   // Per voxel of map_ (same order): cached outlier statistics and the centroid they saw.
   std::vector<float> mean_distance_, reach_distance_;  // d_i and the (k+1)-th distance
   Points reference_;

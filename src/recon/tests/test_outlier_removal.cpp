@@ -153,45 +153,69 @@ TEST(KnnGrid, SurfaceNeighboursMatchBruteForceInsideAndAtTheEdges) {
   }
 }
 
-// The caller's tree is asked for after the grid pass, and only when a sparse point needs it.
-TEST(KnnGrid, AsksForTheCallersTreeOnlyForSparsePoints) {
-  Points points = testing::random_cloud(2000, 6, 0.2f);
-  int asked = 0;
-  std::unique_ptr<KdTree> tree;
-  const TreeProvider provider = [&]() -> const KdTree& {
-    ++asked;
-    if (!tree) tree = std::make_unique<KdTree>(points);
-    return *tree;
-  };
-  std::vector<std::uint8_t> interior(points.size(), 0);
-  for (std::size_t i = 0; i < points.size(); ++i) interior[i] = points[i].norm() < 0.1f;
-  std::atomic<std::size_t> visited = 0;  // the visitor runs on several threads
-  for_each_knn(points, 20, [&](std::uint32_t, std::span<const std::uint32_t> nb, std::span<const float>) {
-    EXPECT_EQ(nb.size(), 20u);
-    ++visited;
-  }, &interior, provider);
-  EXPECT_EQ(asked, 0);
-  EXPECT_GT(visited.load(), 50u);
-  EXPECT_EQ(visited.load(), static_cast<std::size_t>(std::count(interior.begin(), interior.end(), 1)));
+// Fragments apart from a surface, at every distance the searches reach: a patch 12 cm
+// off (the blocks' ring growth), clusters 0.5 and 1.5 m off (the coarse pass) and lone
+// points 3 and 8 m off (the coarse grid's cells in order of distance).
+Points surface_with_fragments() {
+  Points points = voxelized_patch(60, 40, 11);
+  for (int i = 0; i < 5; ++i) {
+    for (int j = 0; j < 5; ++j) points.emplace_back(0.2f + 0.01f * static_cast<float>(i), 0.1f + 0.01f * static_cast<float>(j), 0.12f);
+  }
+  const Points blob = testing::random_cloud(40, 12, 0.02f);
+  for (const Eigen::Vector3f& p : blob) points.push_back(p + Eigen::Vector3f(1.1f, 0.2f, 0.3f));
+  for (const Eigen::Vector3f& p : blob) points.push_back(p + Eigen::Vector3f(0.3f, -1.5f, 0.1f));
+  points.emplace_back(3.0f, 0.5f, 0.2f);
+  points.emplace_back(-4.0f, 6.0f, 3.0f);
+  return points;
+}
 
-  points.emplace_back(4.0f, 4.0f, 4.0f);  // isolated: its 20 nearest lie far outside any block
-  tree.reset();
-  float farthest_kth = 0.0f;
-  for_each_knn(points, 20, [&](std::uint32_t i, std::span<const std::uint32_t> nb, std::span<const float> d2) {
-    ASSERT_EQ(nb.size(), 20u);
-    if (i + 1 == points.size()) farthest_kth = *std::max_element(d2.begin(), d2.end());
-  }, nullptr, provider);
-  EXPECT_EQ(asked, 1);
-  std::vector<float> d2;
-  for (std::size_t j = 0; j + 1 < points.size(); ++j) d2.push_back((points[j] - points.back()).squaredNorm());
-  std::nth_element(d2.begin(), d2.begin() + 19, d2.end());
-  EXPECT_FLOAT_EQ(farthest_kth, d2[19]);
+TEST(KnnGrid, FragmentsFarFromTheSurfaceMatchBruteForce) {
+  const Points points = surface_with_fragments();
+  for (const std::size_t k : {std::size_t{101}, std::size_t{10}}) {
+    std::vector<float> kth(points.size(), -1.0f);
+    std::vector<double> sum(points.size(), -1.0);
+    for_each_knn(points, k, [&](std::uint32_t i, std::span<const std::uint32_t> nb, std::span<const float> d2) {
+      ASSERT_EQ(nb.size(), k);
+      sum[i] = 0.0;
+      for (std::size_t q = 0; q < nb.size(); ++q) {
+        ASSERT_NE(nb[q], i);
+        ASSERT_FLOAT_EQ(d2[q], (points[nb[q]] - points[i]).squaredNorm());
+        sum[i] += std::sqrt(d2[q]);
+      }
+      kth[i] = *std::max_element(d2.begin(), d2.end());
+    });
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      std::vector<float> d2;
+      for (std::size_t j = 0; j < points.size(); ++j) {
+        if (j != i) d2.push_back((points[j] - points[i]).squaredNorm());
+      }
+      std::sort(d2.begin(), d2.end());
+      double expected = 0.0;
+      for (std::size_t q = 0; q < k; ++q) expected += std::sqrt(d2[q]);
+      EXPECT_FLOAT_EQ(kth[i], d2[k - 1]) << "k " << k << ", point " << i;
+      EXPECT_NEAR(sum[i], expected, 1e-5 * expected) << "k " << k << ", point " << i;
+    }
+  }
+}
+
+// Only the flagged points are visited, the sparse ones (coarse pass) included.
+TEST(KnnGrid, VisitsOnlyTheFlaggedPoints) {
+  const Points points = surface_with_fragments();
+  std::vector<std::uint8_t> flagged(points.size(), 0);
+  for (std::size_t i = 0; i < points.size(); i += 7) flagged[i] = 1;
+  flagged.back() = 1;  // a lone point 8 m off
+  std::vector<std::atomic<int>> visits(points.size());  // the visitor runs on several threads
+  for_each_knn_summary(points, 101, 0, [&](std::uint32_t i, const KnnSummary& summary) {
+    EXPECT_EQ(summary.count, 101u);
+    ++visits[i];
+  }, &flagged);
+  for (std::size_t i = 0; i < points.size(); ++i) EXPECT_EQ(visits[i].load(), flagged[i]) << "point " << i;
 }
 
 TEST(KnnGrid, NearestFirstPutsTheNearestNeighboursAhead) {
   Points points = testing::random_cloud(3000, 4, 0.2f);
   for (int i = 0; i < 30; ++i) points.push_back(points[static_cast<std::size_t>(i)]);  // ties at distance 0
-  points.emplace_back(3.0f, 3.0f, 3.0f);                                              // found by the k-d tree
+  points.emplace_back(3.0f, 3.0f, 3.0f);                                              // a sparse point
   for (const auto& [k, first] : {std::pair<std::size_t, std::size_t>{101, 20}, {50, 1}, {30, 29}}) {
     std::vector<std::uint8_t> ordered(points.size(), 0);
     for_each_knn(
@@ -202,13 +226,13 @@ TEST(KnnGrid, NearestFirstPutsTheNearestNeighboursAhead) {
           const float rest_min = *std::min_element(d2.begin() + static_cast<std::ptrdiff_t>(first), d2.end());
           ordered[i] = nearest_max <= rest_min;
         },
-        nullptr, nullptr, 0.0f, first);
+        nullptr, 0.0f, first);
     EXPECT_EQ(std::count(ordered.begin(), ordered.end(), 1), static_cast<std::ptrdiff_t>(points.size())) << k << " " << first;
   }
 }
 
 // The summary of a neighbourhood against brute force: a voxelized surface (interior,
-// edges, a sparse line for the k-d tree), exact duplicates (ties), and clouds with fewer
+// edges, a sparse line for the coarse pass), exact duplicates (ties), and clouds with fewer
 // points than k.
 TEST(KnnGrid, SummaryMatchesBruteForce) {
   Points surface = voxelized_patch(45, 35, 8);
