@@ -4,7 +4,6 @@
 #include <atomic>
 #include <cmath>
 #include <memory>
-#include <numeric>
 #include <random>
 
 #include "core/error.h"
@@ -124,33 +123,41 @@ Points voxelized_patch(int nx, int ny, unsigned seed) {
   return points;
 }
 
+// for_each_knn against brute force on every point: the k neighbours' squared distances,
+// their distance sum and the k-th distance.
+void expect_neighbours_match_brute_force(const Points& points, std::size_t k) {
+  std::vector<float> kth(points.size(), -1.0f);
+  std::vector<double> sum(points.size(), -1.0);
+  for_each_knn(points, k, [&](std::uint32_t i, std::span<const std::uint32_t> nb, std::span<const float> d2) {
+    ASSERT_EQ(nb.size(), k);
+    sum[i] = 0.0;
+    for (std::size_t q = 0; q < nb.size(); ++q) {
+      ASSERT_NE(nb[q], i);
+      ASSERT_FLOAT_EQ(d2[q], (points[nb[q]] - points[i]).squaredNorm());
+      sum[i] += std::sqrt(d2[q]);
+    }
+    kth[i] = *std::max_element(d2.begin(), d2.end());
+  });
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    std::vector<float> d2;
+    for (std::size_t j = 0; j < points.size(); ++j) {
+      if (j != i) d2.push_back((points[j] - points[i]).squaredNorm());
+    }
+    std::sort(d2.begin(), d2.end());
+    double expected = 0.0;
+    for (std::size_t q = 0; q < k; ++q) expected += std::sqrt(d2[q]);
+    EXPECT_FLOAT_EQ(kth[i], d2[k - 1]) << "k " << k << ", point " << i;
+    EXPECT_NEAR(sum[i], expected, 1e-5 * expected) << "k " << k << ", point " << i;
+  }
+}
+
 // A voxelized surface like the table's: interior points find their k nearest within the
-// first radius, edge and corner points (k-th 1.4-2x farther) need the wider one or the tree.
-// k = 101 searches the fine block, k = 10 (the ICP's source normals) the coarse one.
+// first radius, edge and corner points (k-th 1.4-2x farther) need the wider one or the
+// coarse pass. k = 101 searches the fine block, k = 10 (the ICP's source normals) the coarse one.
 TEST(KnnGrid, SurfaceNeighboursMatchBruteForceInsideAndAtTheEdges) {
   Points points = voxelized_patch(50, 40, 3);
   for (int i = 0; i < 30; ++i) points.emplace_back(0.6f + 0.02f * static_cast<float>(i), 0.2f, 0.1f);  // a sparse line
-  for (const std::size_t k : {std::size_t{101}, std::size_t{10}}) {
-    std::vector<double> sum(points.size(), -1.0);
-    for_each_knn(points, k, [&](std::uint32_t i, std::span<const std::uint32_t> nb, std::span<const float> d2) {
-      ASSERT_EQ(nb.size(), k);
-      sum[i] = 0.0;
-      for (std::size_t q = 0; q < nb.size(); ++q) {
-        ASSERT_NE(nb[q], i);
-        ASSERT_FLOAT_EQ(d2[q], (points[nb[q]] - points[i]).squaredNorm());
-        sum[i] += std::sqrt(d2[q]);
-      }
-    });
-    for (std::size_t i = 0; i < points.size(); ++i) {
-      std::vector<float> d;
-      for (std::size_t j = 0; j < points.size(); ++j) {
-        if (j != i) d.push_back((points[j] - points[i]).norm());
-      }
-      std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(k - 1), d.end());
-      const double expected = std::accumulate(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(k), 0.0);
-      EXPECT_NEAR(sum[i], expected, 1e-4 * expected) << "k " << k << ", point " << i;
-    }
-  }
+  for (const std::size_t k : {std::size_t{101}, std::size_t{10}}) expect_neighbours_match_brute_force(points, k);
 }
 
 // Fragments apart from a surface, at every distance the searches reach: a patch 12 cm
@@ -171,31 +178,7 @@ Points surface_with_fragments() {
 
 TEST(KnnGrid, FragmentsFarFromTheSurfaceMatchBruteForce) {
   const Points points = surface_with_fragments();
-  for (const std::size_t k : {std::size_t{101}, std::size_t{10}}) {
-    std::vector<float> kth(points.size(), -1.0f);
-    std::vector<double> sum(points.size(), -1.0);
-    for_each_knn(points, k, [&](std::uint32_t i, std::span<const std::uint32_t> nb, std::span<const float> d2) {
-      ASSERT_EQ(nb.size(), k);
-      sum[i] = 0.0;
-      for (std::size_t q = 0; q < nb.size(); ++q) {
-        ASSERT_NE(nb[q], i);
-        ASSERT_FLOAT_EQ(d2[q], (points[nb[q]] - points[i]).squaredNorm());
-        sum[i] += std::sqrt(d2[q]);
-      }
-      kth[i] = *std::max_element(d2.begin(), d2.end());
-    });
-    for (std::size_t i = 0; i < points.size(); ++i) {
-      std::vector<float> d2;
-      for (std::size_t j = 0; j < points.size(); ++j) {
-        if (j != i) d2.push_back((points[j] - points[i]).squaredNorm());
-      }
-      std::sort(d2.begin(), d2.end());
-      double expected = 0.0;
-      for (std::size_t q = 0; q < k; ++q) expected += std::sqrt(d2[q]);
-      EXPECT_FLOAT_EQ(kth[i], d2[k - 1]) << "k " << k << ", point " << i;
-      EXPECT_NEAR(sum[i], expected, 1e-5 * expected) << "k " << k << ", point " << i;
-    }
-  }
+  for (const std::size_t k : {std::size_t{101}, std::size_t{10}}) expect_neighbours_match_brute_force(points, k);
 }
 
 // Only the flagged points are visited, the sparse ones (coarse pass) included.
