@@ -8,6 +8,7 @@
 #include <tbb/parallel_reduce.h>
 
 #include "core/error.h"
+#include "recon/point_grid.h"
 
 namespace orslam::recon {
 namespace {
@@ -119,38 +120,17 @@ IcpResult solve_icp(const Points& source, const Points& target, const Normals& t
 }  // namespace
 
 IcpResult icp_point_to_plane(const Points& source, const Points& target, const Normals& target_normals,
-                             const KdTree& target_tree, const Pose& initial_target_from_source,
-                             const IcpOptions& options, const Normals& source_normals) {
-  options.validate();
-  const float max_d2 = static_cast<float>(options.max_correspondence_distance * options.max_correspondence_distance);
-  const auto find_nearest = [&](const Eigen::Vector3f& p, std::uint32_t& j, float& d2) {
-    return target_tree.nearest(p, j, d2) && d2 <= max_d2;
-  };
-  return solve_icp(source, target, target_normals, target_tree.size(), find_nearest, initial_target_from_source, options,
-                   source_normals);
-}
-
-IcpResult icp_point_to_plane(const Points& source, const Points& target, const Normals& target_normals,
-                             const PointGrid& target_grid, const Pose& initial_target_from_source,
-                             const IcpOptions& options, const Normals& source_normals) {
+                             const Pose& initial_target_from_source, const IcpOptions& options, const Normals& source_normals) {
   options.validate();
   const auto max_distance = static_cast<float>(options.max_correspondence_distance);
+  // Cells as wide as the largest pair distance: a source point reads its own cell and the
+  // neighbours it lies close to, at most 27 (a tenth of a k-d tree's build on the maps).
+  const PointGrid target_grid(target, max_distance);
   const auto find_nearest = [&](const Eigen::Vector3f& p, std::uint32_t& j, float& d2) {
     return target_grid.nearest(p, max_distance, j, d2);
   };
   return solve_icp(source, target, target_normals, target_grid.size(), find_nearest, initial_target_from_source, options,
                    source_normals);
-}
-
-IcpResult icp_point_to_plane(const Points& source, const Points& target, const Normals& target_normals,
-                             const Pose& initial_target_from_source, const IcpOptions& options, const Normals& source_normals) {
-  return icp_point_to_plane(source, target, target_normals, icp_target_grid(target, options), initial_target_from_source,
-                            options, source_normals);
-}
-
-PointGrid icp_target_grid(const Points& target, const IcpOptions& options) {
-  options.validate();
-  return PointGrid(target, static_cast<float>(options.max_correspondence_distance));
 }
 
 }  // namespace orslam::recon

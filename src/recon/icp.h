@@ -5,8 +5,6 @@
 // Returns a result struct like small_gicp's RegistrationResult.
 #include <Eigen/Core>
 
-#include "recon/kdtree.h"
-#include "recon/point_grid.h"
 #include "recon/point_cloud.h"
 
 namespace orslam::recon {
@@ -38,24 +36,11 @@ struct IcpResult {
   Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();  // J^T J, [t; omega]
 };
 
-// target_tree must index target; target_normals are unit normals, one per target point.
-// source_normals (empty, or one per source point, any sign) enable the normal-angle
-// test, which keeps surfaces that only one cloud saw from pulling on the other's.
-IcpResult icp_point_to_plane(const Points& source, const Points& target, const Normals& target_normals,
-                             const KdTree& target_tree, const Pose& initial_target_from_source = Pose::Identity(),
-                             const IcpOptions& options = {}, const Normals& source_normals = {});
-// The same with a grid over target (any cell size; icp_target_grid's suits the search):
-// a tenth of a tree's build, for targets that have no tree already.
-IcpResult icp_point_to_plane(const Points& source, const Points& target, const Normals& target_normals,
-                             const PointGrid& target_grid, const Pose& initial_target_from_source = Pose::Identity(),
-                             const IcpOptions& options = {}, const Normals& source_normals = {});
-// The same, with the target's grid built here.
+// target_normals are unit normals, one per target point (searched on a PointGrid built
+// here). source_normals (empty, or one per source point, any sign) enable the
+// normal-angle test, which keeps surfaces that only one cloud saw from pulling on the other's.
 IcpResult icp_point_to_plane(const Points& source, const Points& target, const Normals& target_normals,
                              const Pose& initial_target_from_source = Pose::Identity(), const IcpOptions& options = {},
                              const Normals& source_normals = {});
-
-// The grid for the correspondence search: cells as wide as the largest pair distance, so
-// a source point reads its own cell and the neighbours it lies close to, at most 27.
-PointGrid icp_target_grid(const Points& target, const IcpOptions& options = {});
 
 }  // namespace orslam::recon

@@ -270,8 +270,7 @@ KeyframeUpdate SemanticMap::integrate_voxels(const Pose& world_from_cam, Keyfram
         depth.empty() ? estimate_normals(source, {.k = options_.icp_source_normal_k, .viewpoint = std::nullopt})
                       : transform_normals(world_from_cam, projector_.image_normals(depth, mask, source_cam, options_.icp_source_normal_step,
                                                                                     static_cast<float>(options_.icp_source_normal_max_jump)));
-    update.icp = icp_point_to_plane(source, icp_target_, icp_target_normals_, icp_target_grid(icp_target_, options_.icp),
-                                    Pose::Identity(), options_.icp, source_normals);
+    update.icp = icp_point_to_plane(source, icp_target_, icp_target_normals_, Pose::Identity(), options_.icp, source_normals);
     const Pose& correction = update.icp.target_from_source;
     update.icp_applied = static_cast<double>(update.icp.num_inliers) >=
                              options_.icp_min_inlier_fraction * static_cast<double>(source.size()) &&
@@ -296,8 +295,8 @@ KeyframeUpdate SemanticMap::integrate_voxels(const Pose& world_from_cam, Keyfram
   const auto merge_start = Clock::now();
   const std::size_t old_size = map_.size();
   for (std::size_t i = 0; i < frame_world.size(); ++i) map_.add(frame_world[i], frame.weight(i));
-  // The merged cloud is also the next ICP's target, searched on a point grid built then
-  // (icp_target_grid): a k-d tree's build took 5-8 ms of a core on 20-50k voxels.
+  // The merged cloud is also the next ICP's target (searched on a point grid built then:
+  // a k-d tree's build took 5-8 ms of a core on 20-50k voxels).
   map_.centroids(icp_target_);
   const Points& merged = icp_target_;
   votes_.resize(merged.size());
