@@ -42,23 +42,21 @@ void IcpOptions::validate() const {
   }
 }
 
-namespace {
-
-// find_nearest(p, j, d2): the target point nearest to p within the correspondence
-// distance, from whichever index the caller has.
-template <class FindNearest>
-IcpResult solve_icp(const Points& source, const Points& target, const Normals& target_normals, std::size_t index_size,
-                    const FindNearest& find_nearest, const Pose& initial_target_from_source, const IcpOptions& options,
-                    const Normals& source_normals) {
+IcpResult icp_point_to_plane(const Points& source, const Points& target, const Normals& target_normals,
+                             const Pose& initial_target_from_source, const IcpOptions& options, const Normals& source_normals) {
+  options.validate();
   if (!source_normals.empty() && source_normals.size() != source.size()) {
     throw DegenerateInputError(fmt::format("icp: {} source normals for {} points", source_normals.size(), source.size()));
   }
+  if (target_normals.size() != target.size()) {
+    throw DegenerateInputError(fmt::format("icp: target has {} points, {} normals", target.size(), target_normals.size()));
+  }
   const bool check_normals = !source_normals.empty();
   const auto min_normal_cos = static_cast<float>(std::cos(options.max_normal_angle));
-  if (target_normals.size() != target.size() || index_size != target.size()) {
-    throw DegenerateInputError(fmt::format("icp: target has {} points, {} normals, an index of {}", target.size(),
-                                           target_normals.size(), index_size));
-  }
+  const auto max_distance = static_cast<float>(options.max_correspondence_distance);
+  // Cells as wide as the largest pair distance: a source point reads its own cell and the
+  // neighbours it lies close to, at most 27 (a tenth of a k-d tree's build on the maps).
+  const PointGrid target_grid(target, max_distance);
   IcpResult result;
   result.target_from_source = initial_target_from_source;
   for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
@@ -71,7 +69,7 @@ IcpResult solve_icp(const Points& source, const Points& target, const Normals& t
             const Eigen::Vector3f p = rotation * source[i] + translation;
             std::uint32_t j = 0;
             float d2 = 0.0f;
-            if (!find_nearest(p, j, d2)) continue;
+            if (!target_grid.nearest(p, max_distance, j, d2)) continue;
             if (check_normals && !source_normals[i].isZero() &&
                 std::abs((rotation * source_normals[i]).dot(target_normals[j])) < min_normal_cos) {
               continue;
@@ -115,22 +113,6 @@ IcpResult solve_icp(const Points& source, const Points& target, const Normals& t
     }
   }
   return result;
-}
-
-}  // namespace
-
-IcpResult icp_point_to_plane(const Points& source, const Points& target, const Normals& target_normals,
-                             const Pose& initial_target_from_source, const IcpOptions& options, const Normals& source_normals) {
-  options.validate();
-  const auto max_distance = static_cast<float>(options.max_correspondence_distance);
-  // Cells as wide as the largest pair distance: a source point reads its own cell and the
-  // neighbours it lies close to, at most 27 (a tenth of a k-d tree's build on the maps).
-  const PointGrid target_grid(target, max_distance);
-  const auto find_nearest = [&](const Eigen::Vector3f& p, std::uint32_t& j, float& d2) {
-    return target_grid.nearest(p, max_distance, j, d2);
-  };
-  return solve_icp(source, target, target_normals, target_grid.size(), find_nearest, initial_target_from_source, options,
-                   source_normals);
 }
 
 }  // namespace orslam::recon
