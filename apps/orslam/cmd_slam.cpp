@@ -1,26 +1,21 @@
 // orslam slam: ORB-feature RGB-D SLAM on a TUM sequence or one camera of a rig sequence.
 #include <chrono>
-#include <condition_variable>
-#include <deque>
 #include <fstream>
-#include <mutex>
-#include <optional>
-#include <thread>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgproc.hpp>
 #include <spdlog/spdlog.h>
 
 #include "command.h"
 #include "core/error.h"
+#include "core/prefetch_queue.h"
 #include "core/progress.h"
-#include "io/images.h"
 #include "io/ply.h"
 #include "io/rig.h"
 #include "io/trajectory.h"
 #include "io/tum_sequence.h"
 #include "io/yaml_util.h"
+#include "pipeline/camera_stage.h"
 #include "pipeline/pipeline_options.h"
 #include "slam/system.h"
 
@@ -32,71 +27,6 @@ struct SlamArgs {
   std::string tum, intrinsics, rig, camera, out, config;
   bool sequential = false, json = false, quiet = false;
   std::string dynamic;
-};
-
-// Reads one frame; a missing or broken file becomes a reported problem, not an exception.
-slam::FrameInput load_frame(const RgbdFrame& f, std::uint64_t index, int width, int height) {
-  slam::FrameInput in;
-  in.index = index;
-  in.timestamp = f.timestamp;
-  try {
-    cv::Mat color = read_color_image(f.rgb, width, height);
-    cv::cvtColor(color, in.gray, cv::COLOR_BGR2GRAY);
-  } catch (const Error& e) {
-    in.problem = e.what();
-    return in;
-  }
-  try {
-    if (!f.depth.empty()) in.depth = read_depth_image(f.depth, width, height);
-  } catch (const Error& e) {
-    in.problem = e.what();
-  }
-  if (!in.depth.empty() && cv::countNonZero(in.depth) == 0) in.depth.release();
-  try {
-    if (!f.labels.empty()) in.labels = read_label_image(f.labels, width, height);
-  } catch (const Error& e) {
-    in.problem = e.what();
-  }
-  return in;
-}
-
-// A reader thread with a bounded queue so that decoding overlaps tracking (threaded mode).
-class FrameReader {
- public:
-  FrameReader(const std::vector<RgbdFrame>& frames, int width, int height)
-      : thread_([this, &frames, width, height] {
-          for (std::size_t i = 0; i < frames.size(); ++i) {
-            slam::FrameInput in = load_frame(frames[i], i, width, height);
-            std::unique_lock lock(mutex_);
-            cv_.wait(lock, [this] { return queue_.size() < 4 || stop_; });
-            if (stop_) return;
-            queue_.push_back(std::move(in));
-            cv_.notify_all();
-          }
-        }) {}
-  ~FrameReader() {
-    {
-      std::lock_guard lock(mutex_);
-      stop_ = true;
-    }
-    cv_.notify_all();
-    thread_.join();
-  }
-  slam::FrameInput next() {
-    std::unique_lock lock(mutex_);
-    cv_.wait(lock, [this] { return !queue_.empty(); });
-    slam::FrameInput in = std::move(queue_.front());
-    queue_.pop_front();
-    cv_.notify_all();
-    return in;
-  }
-
- private:
-  std::mutex mutex_;
-  std::condition_variable cv_;
-  std::deque<slam::FrameInput> queue_;
-  bool stop_ = false;
-  std::thread thread_;
 };
 
 int run_slam(const SlamArgs& args) {
@@ -134,15 +64,19 @@ int run_slam(const SlamArgs& args) {
 
   const int width = intrinsics.camera.width, height = intrinsics.camera.height;
   slam::System system(options, intrinsics);
+  // Label images (where the sequence has them) feed the semantic dynamic rejection only.
+  const bool with_labels = options.tracking.dynamic_mode.find("semantic") != std::string::npos;
   {
     Progress progress("slam", frames.size(), args.quiet || args.json);
     if (options.sequential) {
       for (std::size_t i = 0; i < frames.size(); ++i) {
-        system.process(load_frame(frames[i], i, width, height));
+        system.process(pipeline::load_slam_frame(frames[i], i, width, height, with_labels));
         progress.step();
       }
     } else {
-      FrameReader reader(frames, width, height);
+      // Frames decode ahead of tracking.
+      PrefetchQueue<slam::FrameInput> reader(
+          frames.size(), [&](std::size_t i) { return pipeline::load_slam_frame(frames[i], i, width, height, with_labels); });
       for (std::size_t i = 0; i < frames.size(); ++i) {
         system.process(reader.next());
         progress.step();

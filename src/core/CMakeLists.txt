@@ -3,5 +3,5 @@ orslam_add_module(core
   DEPS fmt::fmt)
 orslam_add_test(core
   SOURCES tests/test_text_parse.cpp tests/test_progress.cpp tests/test_percentile.cpp tests/test_thread_priority.cpp
-          tests/test_heap_reserve.cpp tests/test_starvation_watch.cpp
+          tests/test_heap_reserve.cpp tests/test_starvation_watch.cpp tests/test_prefetch_queue.cpp
   DEPS orslam_core)

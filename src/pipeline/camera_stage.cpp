@@ -14,6 +14,7 @@
 
 #include "core/error.h"
 #include "core/heap_reserve.h"
+#include "core/prefetch_queue.h"
 #include "core/thread_priority.h"
 #include "io/images.h"
 #include "segmentation/mask_refinement.h"
@@ -32,53 +33,6 @@ struct ReadFrame {
   slam::FrameInput input;
   double read_ms = 0.0;
   std::chrono::steady_clock::time_point arrival;
-};
-
-// Decodes frames ahead of tracking on its own thread, through a bounded queue; in a
-// live run a decoded frame waits for its arrival time before tracking may take it.
-class FrameReader {
- public:
-  FrameReader(const std::vector<RgbdFrame>& frames, int width, int height, bool with_labels, const LiveClock* live)
-      : thread_([this, &frames, width, height, with_labels, live] {
-          for (std::size_t i = 0; i < frames.size(); ++i) {
-            const auto start = std::chrono::steady_clock::now();
-            ReadFrame frame{load_slam_frame(frames[i], i, width, height, with_labels), 0.0, {}};
-            frame.read_ms = ms_since(start);
-            if (live) std::this_thread::sleep_until(live->arrival(frames[i].timestamp));
-            frame.arrival = live ? live->arrival(frames[i].timestamp) : std::chrono::steady_clock::now();
-            std::unique_lock lock(mutex_);
-            cv_.wait(lock, [this] { return queue_.size() < 4 || stop_; });
-            if (stop_) return;
-            queue_.push_back(std::move(frame));
-            cv_.notify_all();
-          }
-        }) {}
-  ~FrameReader() {
-    {
-      std::lock_guard lock(mutex_);
-      stop_ = true;
-    }
-    cv_.notify_all();
-    thread_.join();
-  }
-  FrameReader(const FrameReader&) = delete;
-  FrameReader& operator=(const FrameReader&) = delete;
-
-  ReadFrame next() {
-    std::unique_lock lock(mutex_);
-    cv_.wait(lock, [this] { return !queue_.empty(); });
-    auto item = std::move(queue_.front());
-    queue_.pop_front();
-    cv_.notify_all();
-    return item;
-  }
-
- private:
-  std::mutex mutex_;
-  std::condition_variable cv_;
-  std::deque<ReadFrame> queue_;
-  bool stop_ = false;
-  std::thread thread_;
 };
 
 bool needs_labels(const std::string& dynamic_mode) { return dynamic_mode.find("semantic") != std::string::npos; }
@@ -360,7 +314,15 @@ CameraResult run_camera(const RigCameraStream& stream, const PipelineOptions& op
       feed({std::move(in), read_ms, std::chrono::steady_clock::now()});
     }
   } else {
-    FrameReader reader(stream.frames, width, height, labels_from_files, live);
+    // Frames decode ahead of tracking; in a live run a decoded frame waits for its
+    // arrival time before tracking may take it.
+    PrefetchQueue<ReadFrame> reader(stream.frames.size(), [&](std::size_t i) {
+      const auto start = std::chrono::steady_clock::now();
+      ReadFrame frame{load_slam_frame(stream.frames[i], i, width, height, labels_from_files), ms_since(start), {}};
+      if (live) std::this_thread::sleep_until(live->arrival(stream.frames[i].timestamp));
+      frame.arrival = live ? live->arrival(stream.frames[i].timestamp) : std::chrono::steady_clock::now();
+      return frame;
+    });
     for (std::size_t i = 0; i < stream.frames.size(); ++i) feed(reader.next());
   }
   system.finish();
