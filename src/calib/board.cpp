@@ -138,4 +138,10 @@ BoardPose estimate_board_pose(const std::vector<Eigen::Vector2d>& corners, const
   return result;
 }
 
+double rms(const std::vector<double>& errors) {
+  double sum = 0.0;
+  for (double e : errors) sum += e * e;
+  return errors.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(errors.size()));
+}
+
 }  // namespace orslam::calib

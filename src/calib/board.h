@@ -49,4 +49,7 @@ BoardPose estimate_board_pose(const std::vector<Eigen::Vector2d>& corners, const
 std::vector<double> reprojection_errors(const std::vector<Eigen::Vector2d>& corners, const BoardSpec& board,
                                         const PinholeCamera& camera, const Pose& cam_from_board);
 
+// The root mean square of reprojection errors (px); 0 for none.
+double rms(const std::vector<double>& errors);
+
 }  // namespace orslam::calib

@@ -6,15 +6,6 @@
 #include "core/error.h"
 
 namespace orslam::calib {
-namespace {
-
-double rms(const std::vector<double>& errors) {
-  double sum = 0.0;
-  for (double e : errors) sum += e * e;
-  return errors.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(errors.size()));
-}
-
-}  // namespace
 
 void DetectionOptions::validate() const {
   board.validate();

@@ -113,12 +113,6 @@ struct StaticCornerCost {
   }
 };
 
-double rms(const std::vector<double>& errors) {
-  double sum = 0.0;
-  for (double e : errors) sum += e * e;
-  return errors.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(errors.size()));
-}
-
 Eigen::Matrix<double, 6, 6> adjoint(const Pose& pose) {
   Eigen::Matrix<double, 6, 6> ad = Eigen::Matrix<double, 6, 6>::Zero();
   const Eigen::Matrix3d r = pose.linear();

@@ -7,12 +7,6 @@
 namespace orslam::calib {
 namespace {
 
-double rms(const std::vector<double>& errors) {
-  double sum = 0.0;
-  for (double e : errors) sum += e * e;
-  return errors.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(errors.size()));
-}
-
 const RigCamera* first_with_mount(const RigConfig& config, Mount mount) {
   for (const RigCamera& c : config.cameras) {
     if (c.mount == mount) return &c;
