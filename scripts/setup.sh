@@ -17,7 +17,7 @@ done
 
 packages=(
   build-essential cmake ninja-build pkg-config git
-  libeigen3-dev libopencv-dev libceres-dev libtbb-dev libnanoflann-dev libpng-dev zlib1g-dev
+  libeigen3-dev libopencv-dev libceres-dev libtbb-dev libpng-dev zlib1g-dev
   libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox

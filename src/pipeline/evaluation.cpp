@@ -9,7 +9,7 @@
 #include "core/error.h"
 #include "io/images.h"
 #include "recon/depth_points.h"
-#include "recon/kdtree.h"
+#include "recon/point_grid.h"
 #include "recon/reprojection.h"
 #include "recon/voxel_grid.h"
 #include "segmentation/mask_refinement.h"
@@ -179,13 +179,15 @@ std::optional<Pose> room_from_base_at(const RigSequence& sequence, double t) {
 
 double fraction_within(const recon::Points& points, const recon::Points& truth, double tolerance) {
   if (points.empty() || truth.empty()) return 0.0;
-  const recon::KdTree tree(truth);
-  const float limit = static_cast<float>(tolerance * tolerance);
+  // Cells as wide as the tolerance: a query reads its own cell and the few neighbours
+  // within reach.
+  const auto radius = static_cast<float>(tolerance);
+  const recon::PointGrid grid(truth, radius);
   std::size_t within = 0;
   for (const Eigen::Vector3f& p : points) {
     std::uint32_t index = 0;
     float d2 = 0.0f;
-    if (tree.nearest(p, index, d2) && d2 <= limit) ++within;
+    if (grid.nearest(p, radius, index, d2)) ++within;
   }
   return static_cast<double>(within) / static_cast<double>(points.size());
 }

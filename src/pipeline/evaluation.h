@@ -58,7 +58,7 @@ std::optional<recon::Points> true_table_surface(const RigSequence& sequence, con
 // room_from_base(t) from base_groundtruth.txt (world_from_marker) and the rig's marker_from_base.
 std::optional<Pose> room_from_base_at(const RigSequence& sequence, double t);
 
-// Fraction of points within tolerance of their nearest truth point.
+// Fraction of points within tolerance (metres, > 0) of a truth point.
 double fraction_within(const recon::Points& points, const recon::Points& truth, double tolerance);
 
 }  // namespace orslam::pipeline

@@ -1,5 +1,5 @@
 orslam_add_module(recon
-  SOURCES point_cloud.cpp voxel_hash.cpp voxel_grid.cpp point_grid.cpp kdtree.cpp knn_grid.cpp outlier_removal.cpp normals.cpp
+  SOURCES point_cloud.cpp voxel_hash.cpp voxel_grid.cpp point_grid.cpp knn_grid.cpp outlier_removal.cpp normals.cpp
           icp.cpp depth_points.cpp label_evidence.cpp semantic_map.cpp reprojection.cpp objects.cpp
   DEPS orslam_geometry orslam_core opencv_core opencv_imgproc TBB::tbb)
 target_include_directories(orslam_recon PUBLIC ${OpenCV_INCLUDE_DIRS})

@@ -36,5 +36,23 @@ TEST(Evaluation, LostFramesHandOnTheRefinedNetworkMask) {
   EXPECT_EQ(cv::countNonZero(masks[1].slam), 0);
 }
 
+// The share of fused points on the true surface (metrics.json's accuracy): a point
+// counts when a truth point lies within the tolerance, however the truth is spread.
+TEST(Evaluation, FractionWithinCountsPointsNearATruthPoint) {
+  recon::Points truth;  // a 1 m square at z = 0, 4 mm apart
+  for (int i = 0; i <= 250; ++i) {
+    for (int j = 0; j <= 250; ++j) truth.emplace_back(0.004f * static_cast<float>(i), 0.004f * static_cast<float>(j), 0.0f);
+  }
+  // Above truth points at 5 and 9.9 mm (within 10 mm), 10.5 and 30 mm (not), and 5 mm
+  // above the plane but 2 cm beyond its edge (not).
+  const recon::Points points = {{0.4f, 0.4f, 0.005f}, {0.2f, 0.8f, -0.0099f}, {0.6f, 0.1f, 0.0105f}, {0.5f, 0.5f, 0.03f},
+                                {1.02f, 0.5f, 0.005f}};
+  EXPECT_DOUBLE_EQ(fraction_within(points, truth, 0.01), 2.0 / 5.0);
+  EXPECT_DOUBLE_EQ(fraction_within(points, truth, 0.04), 5.0 / 5.0);  // 2 cm from the edge point (1.0, 0.5, 0)
+  EXPECT_DOUBLE_EQ(fraction_within(points, truth, 0.001), 0.0);
+  EXPECT_DOUBLE_EQ(fraction_within({}, truth, 0.01), 0.0);
+  EXPECT_DOUBLE_EQ(fraction_within(points, {}, 0.01), 0.0);
+}
+
 }  // namespace
 }  // namespace orslam::pipeline
