@@ -7,6 +7,7 @@
 #include <string>
 
 #include <fmt/format.h>
+#include <tbb/parallel_for.h>
 
 #include "core/error.h"
 #include "core/percentile.h"
@@ -260,14 +261,31 @@ json write_run_outputs(const std::filesystem::path& out, const RunResults& resul
                        const StageSeconds& seconds, RunLog& log) {
   const auto start = std::chrono::steady_clock::now();
   json metrics;
+  // Each camera's outputs (the network on evaluated frames, the masks' files, DICE) and
+  // the true surface share nothing but the log: in parallel unless the run is sequential.
+  const std::size_t n = results.cameras.size();
+  std::vector<json> camera_metrics(n);
+  std::vector<std::vector<double>> camera_eval_ms(n);
+  std::optional<TrueSurface> truth;
+  const auto job = [&](std::size_t j) {
+    if (j == n) {
+      truth = true_surface(results, options.evaluation);
+      return;
+    }
+    camera_metrics[j] = camera_outputs(results.sequence.streams[j], results.cameras[j], results.masks[j], *segmenters[j],
+                                       out / results.cameras[j].name, log, camera_eval_ms[j]);
+  };
+  if (options.sequential) {
+    for (std::size_t j = 0; j <= n; ++j) job(j);
+  } else {
+    tbb::parallel_for(std::size_t{0}, n + 1, job);
+  }
   std::vector<double> network_eval_ms;
-  for (std::size_t c = 0; c < results.cameras.size(); ++c) {
-    const CameraResult& cam = results.cameras[c];
-    metrics["cameras"][cam.name] = camera_outputs(results.sequence.streams[c], cam, results.masks[c], *segmenters[c],
-                                                  out / cam.name, log, network_eval_ms);
+  for (std::size_t c = 0; c < n; ++c) {
+    metrics["cameras"][results.cameras[c].name] = std::move(camera_metrics[c]);
+    network_eval_ms.insert(network_eval_ms.end(), camera_eval_ms[c].begin(), camera_eval_ms[c].end());
   }
   write_ply(out / "global_table.ply", PointCloudData{results.fused.fusion.points, {}, {}});
-  const std::optional<TrueSurface> truth = true_surface(results, options.evaluation);
   const TrueSurface* truth_surface = truth ? &*truth : nullptr;
   add_keyframe_curves(results, TrueTable(results, truth_surface, options), metrics);
   metrics["fusion"] = fusion_json(results.fused);
