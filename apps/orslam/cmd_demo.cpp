@@ -54,7 +54,10 @@ void ensure_sequence(const std::string& preset, int frames, const DemoArgs& args
   options.height = 480;
   options.quiet = args.quiet;
   const sim::SimSummary s = sim::simulate(options, dir);
-  if (!args.quiet) fmt::print(stderr, "demo: simulated {} frames x {} cameras in {:.1f} s\n", s.frames, s.cameras, s.seconds);
+  if (!args.quiet) {
+    const std::string captures = s.captures > 0 ? fmt::format(" and {} checkerboard captures", s.captures) : "";
+    fmt::print(stderr, "demo: simulated {} frames x {} cameras{} in {:.1f} s\n", s.frames, s.cameras, captures, s.seconds);
+  }
   std::ofstream(marker) << stamp;
 }
 
