@@ -15,7 +15,7 @@ endfunction()
 function(orslam_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
   add_executable(test_${name} ${ARG_SOURCES})
-  target_link_libraries(test_${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main orslam_warnings)
+  target_link_libraries(test_${name} PRIVATE ${ARG_DEPS} orslam_test_main orslam_warnings)
   target_compile_definitions(test_${name} PRIVATE
     ORSLAM_SHARED_DATA="${ORSLAM_SHARED_DATA}"
     ORSLAM_TEST_TMP="${PROJECT_BINARY_DIR}/test_tmp"
