@@ -1,7 +1,8 @@
 #pragma once
 // A hashed grid of cubic cells over a point vector, the points sorted by cell (CSR) with
 // their coordinates copied in that order: the search structure of the kNN grid
-// (knn_grid.h) and of ICP correspondences (icp.h). Built in one pass
+// (knn_grid.h), of ICP correspondences (icp.h) and of the evaluation's search for the
+// nearest true surface point (pipeline/evaluation.h). Built in one pass
 // over the points (a tenth of a k-d tree's build on the maps), read-only and thread-safe
 // afterwards.
 #include <cstdint>
