@@ -42,6 +42,9 @@ FusionResult fuse_clouds(const std::vector<CameraCloud>& clouds, const FusionOpt
   const auto start = std::chrono::steady_clock::now();
   FusionResult result;
   recon::VoxelAccumulator merged(options.voxel_grid);
+  std::size_t total_points = 0;  // at most one voxel each
+  for (const CameraCloud& cloud : clouds) total_points += cloud.points.size();
+  merged.reserve(total_points);
   // The ICP target: the clouds aligned so far, with their own normals when all have them.
   recon::Points aligned_points;
   recon::Normals aligned_normals;

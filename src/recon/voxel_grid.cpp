@@ -71,6 +71,13 @@ void VoxelAccumulator::keep(const std::vector<std::uint8_t>& flags) {
   for (std::size_t i = 0; i < keys_.size(); ++i) index_.insert(keys_[i], static_cast<std::uint32_t>(i));
 }
 
+void VoxelAccumulator::reserve(std::size_t voxels) {
+  index_.reserve(voxels);
+  keys_.reserve(voxels);
+  sums_.reserve(voxels);
+  weights_.reserve(voxels);
+}
+
 void VoxelAccumulator::clear() {
   index_.clear();
   keys_.clear();

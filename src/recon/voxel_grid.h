@@ -38,6 +38,9 @@ class VoxelAccumulator {
   // Keeps the voxels whose flag is non-zero (flags.size() == size()), in order.
   void keep(const std::vector<std::uint8_t>& flags);
   void clear();  // keeps the memory: an accumulator reused per frame touches no fresh pages
+  // Room for this many voxels without growing: a fresh accumulator filled with a known
+  // number of points skips the hash's rehashes on the way (the fusion's: ~0.7% of a run).
+  void reserve(std::size_t voxels);
   const VoxelGridOptions& options() const { return options_; }
 
  private:
