@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "core/prefetch_queue.h"
 #include "core/progress.h"
+#include "dynamic/dynamic_labelling.h"
 #include "io/ply.h"
 #include "io/rig.h"
 #include "io/trajectory.h"
@@ -65,7 +66,7 @@ int run_slam(const SlamArgs& args) {
   const int width = intrinsics.camera.width, height = intrinsics.camera.height;
   slam::System system(options, intrinsics);
   // Label images (where the sequence has them) feed the semantic dynamic rejection only.
-  const bool with_labels = options.tracking.dynamic_mode.find("semantic") != std::string::npos;
+  const bool with_labels = dynamic::uses_semantic(dynamic::parse_dynamic_mode(options.tracking.dynamic_mode));
   {
     Progress progress("slam", frames.size(), args.quiet || args.json);
     if (options.sequential) {

@@ -16,6 +16,7 @@
 #include "core/heap_reserve.h"
 #include "core/prefetch_queue.h"
 #include "core/thread_priority.h"
+#include "dynamic/dynamic_labelling.h"
 #include "io/images.h"
 #include "segmentation/mask_refinement.h"
 #include "segmentation/segmenter_config.h"
@@ -34,8 +35,6 @@ struct ReadFrame {
   double read_ms = 0.0;
   std::chrono::steady_clock::time_point arrival;
 };
-
-bool needs_labels(const std::string& dynamic_mode) { return dynamic_mode.find("semantic") != std::string::npos; }
 
 }  // namespace
 
@@ -244,7 +243,7 @@ CameraResult run_camera(const RigCameraStream& stream, const PipelineOptions& op
   // Semantic dynamic rejection reads labels: the sequence's own on every frame when
   // the segmenter is the ground truth, otherwise the segmenter's on each new keyframe
   // (and on every semantic_label_stride-th frame when that is set).
-  const bool semantic = needs_labels(options.slam.tracking.dynamic_mode);
+  const bool semantic = dynamic::uses_semantic(dynamic::parse_dynamic_mode(options.slam.tracking.dynamic_mode));
   const bool labels_from_files = semantic && segmenter.name() == "ground-truth";
   const bool labels_from_segmenter = semantic && !labels_from_files;
 
