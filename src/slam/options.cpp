@@ -58,6 +58,7 @@ void visit_mapping(MappingOptions& o, Visitor&& v) {
   v("max_new_depth_landmarks", o.max_new_depth_landmarks);
   v("max_ba_shift_m", o.max_ba_shift_m);
   v("max_ba_shift_deg", o.max_ba_shift_deg);
+  v("sequential_busy_frames", o.sequential_busy_frames);
 }
 
 template <typename Visitor>
@@ -98,6 +99,7 @@ void MappingOptions::validate() const {
   require(keyframe_redundancy > 0 && keyframe_redundancy <= 1, "mapping.keyframe_redundancy must be in (0, 1]");
   require(max_new_depth_landmarks >= 0, "mapping.max_new_depth_landmarks must be >= 0");
   require(max_ba_shift_m > 0 && max_ba_shift_deg > 0, "mapping.max_ba_shift_* must be > 0");
+  require(sequential_busy_frames >= 0, "mapping.sequential_busy_frames must be >= 0");
   thread_priority.validate("slam options: mapping.thread_priority");
 }
 

@@ -70,6 +70,13 @@ struct MappingOptions {
   // 8 synthetic seeds, local BA moved keyframes by at most 17 mm and 0.9 deg.
   double max_ba_shift_m = 0.03;
   double max_ba_shift_deg = 3.0;
+  // Sequential runs map each keyframe at once, so tracking would find local mapping idle
+  // at every frame and make a keyframe wherever a quarter of the reference's matches are
+  // lost: on fr3 teddy 87 keyframes and 31 s, against 32 and 2.9 s threaded (a keyframe
+  // every 6 frames there, while the mapping thread works on the last). Sequential runs
+  // therefore count mapping as busy for this many frames after a keyframe (5: 38
+  // keyframes, 6.0 s, ATE 5.1 mm); 0: idle at every frame.
+  int sequential_busy_frames = 5;
   // Priority of the local-mapping thread (threaded SLAM), "idle" or a nice value: local
   // BA refines the map behind tracking, so work that someone waits for may go first.
   ThreadPriority thread_priority;

@@ -151,7 +151,11 @@ const FrameRecord& System::process(const FrameInput& input) {
   frame.features = make_frame_features(at_size(input.gray, size, cv::INTER_AREA),
                                        at_size(input.depth, size, cv::INTER_NEAREST_EXACT), geometry_, extractor_);
   std::size_t queued = 0;
-  if (!options_.sequential) {
+  if (options_.sequential) {
+    // The last keyframe was mapped at once; tracking sees mapping busy as a threaded run would (options.h).
+    const auto busy = static_cast<std::uint64_t>(options_.mapping.sequential_busy_frames);
+    queued = last_mapped_keyframe_frame_ && input.index <= *last_mapped_keyframe_frame_ + busy ? 1 : 0;
+  } else {
     std::lock_guard lock(queue_mutex_);
     queued = mapping_queue_.size() + (mapping_busy_ ? 1 : 0);
   }
@@ -189,6 +193,7 @@ const FrameRecord& System::process(const FrameInput& input) {
   if (outcome.new_keyframe != kNoId && !outcome.initialized_map) {
     if (options_.sequential) {
       map_keyframe(outcome.new_keyframe);
+      last_mapped_keyframe_frame_ = input.index;
     } else {
       std::lock_guard lock(queue_mutex_);
       mapping_queue_.push_back(outcome.new_keyframe);

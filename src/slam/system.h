@@ -14,6 +14,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -123,6 +124,7 @@ class System {
   std::condition_variable queue_cv_;
   std::deque<KeyframeId> mapping_queue_;
   bool mapping_busy_ = false, stopping_ = false;
+  std::optional<std::uint64_t> last_mapped_keyframe_frame_;  // sequential: the frame of the last keyframe mapped
   std::thread mapping_thread_;
   bool finished_ = false;
 };

@@ -38,11 +38,16 @@ double ate_rmse(const Trajectory& estimate, const Trajectory& truth) {
   return std::sqrt(sum / static_cast<double>(a.size()));
 }
 
-double run(const std::string& name, const std::string& preset, std::size_t max_frames, std::size_t& lost) {
+struct SlamRun {
+  double ate = 0.0;
+  std::size_t lost = 0;
+  std::vector<std::uint64_t> keyframe_frames;  // the frames that made a keyframe
+};
+
+SlamRun run(const std::string& name, const std::string& preset, std::size_t max_frames, SlamOptions options = {}) {
   const std::filesystem::path dir = std::filesystem::path(ORSLAM_SHARED_DATA) / name;
   const CameraIntrinsics intrinsics = tum_intrinsics_preset(preset);
   const TumSequence seq = open_tum_sequence(dir, intrinsics);
-  SlamOptions options;
   options.sequential = true;
   System system(options, intrinsics);
   for (std::size_t i = 0; i < std::min(max_frames, seq.frames.size()); ++i) {
@@ -54,24 +59,44 @@ double run(const std::string& name, const std::string& preset, std::size_t max_f
     system.process(in);
   }
   system.finish();
-  lost = system.stats().lost;
-  return ate_rmse(system.trajectory(), seq.ground_truth);
+  SlamRun result{.ate = ate_rmse(system.trajectory(), seq.ground_truth), .lost = system.stats().lost};
+  for (const FrameRecord& record : system.records()) {
+    if (record.new_keyframe) result.keyframe_frames.push_back(record.index);
+  }
+  return result;
 }
 
 TEST(TumRegression, Fr1XyzHead) {
-  std::size_t lost = 0;
-  const double ate = run("tum_fr1_xyz_head", "fr1", 1000, lost);
-  EXPECT_LT(ate, 0.010);
-  EXPECT_EQ(lost, 0u);
+  const SlamRun r = run("tum_fr1_xyz_head", "fr1", 1000);
+  EXPECT_LT(r.ate, 0.010);
+  EXPECT_EQ(r.lost, 0u);
 }
 
 // The first 100 of the 200 frames keep the test quick on a shared machine; the full
 // sequence is measured with `orslam slam` (see the report).
 TEST(TumRegression, Fr3TeddyHead) {
-  std::size_t lost = 0;
-  const double ate = run("tum_fr3_teddy_head", "fr3", 100, lost);
-  EXPECT_LT(ate, 0.006);
-  EXPECT_EQ(lost, 0u);
+  const SlamRun r = run("tum_fr3_teddy_head", "fr3", 100);
+  EXPECT_LT(r.ate, 0.006);
+  EXPECT_EQ(r.lost, 0u);
+}
+
+// A sequential run counts local mapping busy for mapping.sequential_busy_frames after a
+// keyframe, as a threaded run's mapping thread is: on the hand-held teddy, where most
+// frames lose a quarter of the reference's matches, keyframes then come every few frames
+// instead of at nearly every frame (as long as tracking stays strong).
+TEST(TumRegression, SequentialRunsSeeMappingBusyAfterAKeyframe) {
+  SlamOptions always_idle;
+  always_idle.mapping.sequential_busy_frames = 0;
+  const SlamRun idle = run("tum_fr3_teddy_head", "fr3", 60, always_idle);
+  const SlamRun busy = run("tum_fr3_teddy_head", "fr3", 60);
+  EXPECT_LT(static_cast<double>(busy.keyframe_frames.size()), 0.7 * static_cast<double>(idle.keyframe_frames.size()));
+  std::size_t close_pairs = 0;  // keyframes within the busy frames of the one before (allowed when tracking is weak)
+  for (std::size_t k = 1; k < busy.keyframe_frames.size(); ++k) {
+    close_pairs += busy.keyframe_frames[k] <= busy.keyframe_frames[k - 1] + 5 ? 1 : 0;
+  }
+  EXPECT_LE(close_pairs, busy.keyframe_frames.size() / 4);
+  EXPECT_LT(busy.ate, 0.006);
+  EXPECT_EQ(busy.lost, 0u);
 }
 
 }  // namespace
