@@ -59,7 +59,7 @@ SlamRun run(const std::string& name, const std::string& preset, std::size_t max_
     system.process(in);
   }
   system.finish();
-  SlamRun result{.ate = ate_rmse(system.trajectory(), seq.ground_truth), .lost = system.stats().lost};
+  SlamRun result{.ate = ate_rmse(system.trajectory(), seq.ground_truth), .lost = system.stats().lost, .keyframe_frames = {}};
   for (const FrameRecord& record : system.records()) {
     if (record.new_keyframe) result.keyframe_frames.push_back(record.index);
   }
@@ -90,9 +90,10 @@ TEST(TumRegression, SequentialRunsSeeMappingBusyAfterAKeyframe) {
   const SlamRun idle = run("tum_fr3_teddy_head", "fr3", 60, always_idle);
   const SlamRun busy = run("tum_fr3_teddy_head", "fr3", 60);
   EXPECT_LT(static_cast<double>(busy.keyframe_frames.size()), 0.7 * static_cast<double>(idle.keyframe_frames.size()));
+  const auto busy_frames = static_cast<std::uint64_t>(SlamOptions{}.mapping.sequential_busy_frames);
   std::size_t close_pairs = 0;  // keyframes within the busy frames of the one before (allowed when tracking is weak)
   for (std::size_t k = 1; k < busy.keyframe_frames.size(); ++k) {
-    close_pairs += busy.keyframe_frames[k] <= busy.keyframe_frames[k - 1] + 5 ? 1 : 0;
+    close_pairs += busy.keyframe_frames[k] <= busy.keyframe_frames[k - 1] + busy_frames ? 1 : 0;
   }
   EXPECT_LE(close_pairs, busy.keyframe_frames.size() / 4);
   EXPECT_LT(busy.ate, 0.006);
