@@ -253,7 +253,7 @@ CameraResult run_camera(const RigCameraStream& stream, const PipelineOptions& op
   if (options.sequential) slam_options.sequential = true;
   slam_options.mapping.thread_priority = lower_of(slam_options.mapping.thread_priority, options.background_priority);
   auto slam_start = std::chrono::steady_clock::now();
-  slam::System system(slam_options, intrinsics);
+  slam::System system(slam_options, intrinsics, stream.camera.name);
   SharedSegmenter shared_segmenter(segmenter);
   KeyframeIntegrator integrator(stream, options, shared_segmenter, result, observer);
   std::optional<KeyframeWorker> worker;

@@ -87,8 +87,9 @@ void propagate_global_ba(Map& map, const BaJob& job, const std::vector<Pose>& be
 
 }  // namespace
 
-System::System(const SlamOptions& options, const CameraIntrinsics& intrinsics)
+System::System(const SlamOptions& options, const CameraIntrinsics& intrinsics, std::string log_name)
     : options_(options),
+      log_prefix_(log_name.empty() ? std::string{} : std::move(log_name) + ": "),
       extractor_(options.orb),
       geometry_(make_geometry(options, tracking_intrinsics(options, intrinsics), extractor_)),
       tracker_(options, geometry_),
@@ -119,7 +120,7 @@ System::System(const SlamOptions& options, const CameraIntrinsics& intrinsics)
   } else if (!options_.loop.vocabulary.empty()) {
     throw ConfigError("loop.vocabulary: no file " + vocabulary.string());
   } else {
-    spdlog::warn("no vocabulary at {}: no loop closing, relocalization by brute force", vocabulary.string());
+    spdlog::warn("{}no vocabulary at {}: no loop closing, relocalization by brute force", log_prefix_, vocabulary.string());
   }
   if (!options_.sequential) {
     mapping_thread_ = std::thread([this] {
@@ -138,7 +139,7 @@ const FrameRecord& System::process(const FrameInput& input) {
   if (input.gray.empty()) {
     record.note = input.problem.empty() ? "no image" : input.problem;
     records_.push_back(record);
-    spdlog::warn("frame {} ({:.6f}): {}", input.index, input.timestamp, record.note);
+    spdlog::warn("{}frame {} ({:.6f}): {}", log_prefix_, input.index, input.timestamp, record.note);
     return records_.back();
   }
   const auto start = std::chrono::steady_clock::now();
@@ -184,10 +185,10 @@ const FrameRecord& System::process(const FrameInput& input) {
   if (!input.problem.empty()) record.note += (record.note.empty() ? "" : "; ") + input.problem;
   if (outcome.relocalized) {
     ++relocalizations_;
-    spdlog::info("frame {} ({:.6f}): relocalized", input.index, input.timestamp);
+    spdlog::info("{}frame {} ({:.6f}): relocalized", log_prefix_, input.index, input.timestamp);
   }
   if (!outcome.tracked || !outcome.note.empty() || !input.problem.empty()) {
-    spdlog::warn("frame {} ({:.6f}): {}", input.index, input.timestamp, record.note);
+    spdlog::warn("{}frame {} ({:.6f}): {}", log_prefix_, input.index, input.timestamp, record.note);
   }
   records_.push_back(record);
   if (outcome.new_keyframe != kNoId && !outcome.initialized_map) {
@@ -232,7 +233,7 @@ void System::close_loops(KeyframeId id) {
     for (KeyframeId candidate : loop_consistency_.confirm(map_, places_->loop_candidates(map_, id, 10))) {
       const LoopClosure loop = close_loop(map_, id, candidate, geometry_, options_.loop);
       if (loop.closed) {
-        spdlog::info("loop closed: keyframe {} with keyframe {} ({} landmark pairs)", id, candidate, loop.inliers);
+        spdlog::info("{}loop closed: keyframe {} with keyframe {} ({} landmark pairs)", log_prefix_, id, candidate, loop.inliers);
         closed = true;
         break;
       }

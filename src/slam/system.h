@@ -76,7 +76,8 @@ struct SlamStats {
 
 class System {
  public:
-  System(const SlamOptions& options, const CameraIntrinsics& intrinsics);
+  // log_name (a rig camera's name) prefixes this system's log lines: "op: frame 238 ...".
+  System(const SlamOptions& options, const CameraIntrinsics& intrinsics, std::string log_name = {});
   ~System();
   System(const System&) = delete;
   System& operator=(const System&) = delete;
@@ -104,6 +105,7 @@ class System {
   cv::Size tracking_size() const { return {geometry_.camera.width, geometry_.camera.height}; }
 
   SlamOptions options_;
+  std::string log_prefix_;  // "<log_name>: " or empty
   features::OrbExtractor extractor_;
   FrameGeometry geometry_;
   Map map_;
