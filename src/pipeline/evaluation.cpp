@@ -47,8 +47,7 @@ std::vector<FrameMasks> reproject_camera(const RigCameraStream& stream, const Ca
     m.frame_index = i;
     m.timestamp = frame.timestamp;
     const cv::Mat empty = cv::Mat::zeros(height, width, CV_8UC1);
-    m.slam = empty;
-    m.fused = empty;
+    cv::Mat slam = empty, fused = empty;
     const Pose* world_from_cam = pose_at(camera.trajectory, frame.timestamp);
     std::optional<Pose> rig_world_from_cam;
     if (!world_from_cam && fused_world && rig_pose) rig_world_from_cam = rig_pose(frame.timestamp);
@@ -66,27 +65,29 @@ std::vector<FrameMasks> reproject_camera(const RigCameraStream& stream, const Ca
     };
     if (world_from_cam) {
       m.tracked = true;
-      if (!camera.table.empty()) m.slam = render(camera.table, *world_from_cam);
+      if (!camera.table.empty()) slam = render(camera.table, *world_from_cam);
       if (!fused_world) {
-        m.fused = m.slam;
+        fused = slam;
       } else if (!fused_world->empty()) {
-        m.fused = render(*fused_world, *world_from_cam);
+        fused = render(*fused_world, *world_from_cam);
       }
-      m.reproject_ms = ms_since(start);
     } else {
       // SLAM lost this frame: the pipeline handed on its refined network mask, and the
       // fused cloud where the rest of the rig places the camera.
       if (const auto it = camera.network_labels.find(i); it != camera.network_labels.end()) {
         cv::Mat table = empty.clone();
         table.setTo(kOrTable, refine_mask(it->second, options.segmenter.refinement) == kOrTable);
-        m.slam = table;
-        m.fused = table;
+        slam = table;
+        fused = table;
       }
       if (rig_world_from_cam) {
-        m.fused = render(*fused_world, *rig_world_from_cam);
+        fused = render(*fused_world, *rig_world_from_cam);
         m.fused_by_rig = true;
       }
     }
+    m.slam = RunLengthMask::pack(slam);
+    m.fused = fused.data == slam.data ? m.slam : RunLengthMask::pack(fused);
+    if (world_from_cam) m.reproject_ms = ms_since(start);
     out.push_back(std::move(m));
   }
   return out;
@@ -119,8 +120,9 @@ CameraDice evaluate_camera_masks(const RigCameraStream& stream, const CameraResu
     }
     const std::string name = timestamp_file_name(frame.timestamp);
     if (!labels.empty()) write_png(camera_out_dir / "masks" / "network" / name, labels);
-    write_png(camera_out_dir / "masks" / "slam" / name, m.slam);
-    write_png(camera_out_dir / "masks" / "fused" / name, m.fused);
+    const cv::Mat slam_mask = m.slam.unpack(), fused_mask = m.fused.unpack();
+    write_png(camera_out_dir / "masks" / "slam" / name, slam_mask);
+    write_png(camera_out_dir / "masks" / "fused" / name, fused_mask);
     if (frame.labels.empty()) continue;
     const cv::Mat truth = read_label_image(frame.labels, width, height);
     any_labels = true;
@@ -129,8 +131,8 @@ CameraDice evaluate_camera_masks(const RigCameraStream& stream, const CameraResu
     } else {
       network.push_back({name, dice_coefficient(labels, truth, kOrTable)});
     }
-    slam.push_back({name, dice_coefficient(m.slam, truth, kOrTable)});
-    fused.push_back({name, dice_coefficient(m.fused, truth, kOrTable)});
+    slam.push_back({name, dice_coefficient(slam_mask, truth, kOrTable)});
+    fused.push_back({name, dice_coefficient(fused_mask, truth, kOrTable)});
   }
   if (any_labels) {
     result.network = summarize_dice(network);

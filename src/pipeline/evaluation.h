@@ -11,6 +11,7 @@
 #include <opencv2/core.hpp>
 
 #include "eval/dice.h"
+#include "io/run_length_mask.h"
 #include "io/rig.h"
 #include "pipeline/camera_stage.h"
 #include "pipeline/pipeline_options.h"
@@ -24,7 +25,7 @@ struct FrameMasks {
   double timestamp = 0.0;
   bool tracked = false;  // false: no SLAM pose; both masks are the refined network mask (empty without one),
   bool fused_by_rig = false;  // or the fused one is the fused cloud seen from the rig's pose
-  cv::Mat slam, fused;   // CV_8UC1, kOrTable where the cloud is visible
+  RunLengthMask slam, fused;  // CV_8UC1, kOrTable where the cloud is visible
   double reproject_ms = 0.0;
 };
 

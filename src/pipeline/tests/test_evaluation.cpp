@@ -27,13 +27,14 @@ TEST(Evaluation, LostFramesHandOnTheRefinedNetworkMask) {
   const std::vector<FrameMasks> masks = reproject_camera(stream, camera, nullptr, options);
   ASSERT_EQ(masks.size(), 2u);  // frames 0 and 5
   EXPECT_FALSE(masks[0].tracked);
-  const cv::Mat table = masks[0].slam == kOrTable;
+  const cv::Mat slam = masks[0].slam.unpack();
+  const cv::Mat table = slam == kOrTable;
   EXPECT_EQ(table.at<std::uint8_t>(275, 250), 255);
   EXPECT_EQ(table.at<std::uint8_t>(50, 50), 0);
   EXPECT_NEAR(cv::countNonZero(table), 300 * 150, 300 * 150 / 50);
-  EXPECT_EQ(cv::countNonZero(masks[0].fused != masks[0].slam), 0);
+  EXPECT_EQ(cv::countNonZero(masks[0].fused.unpack() != slam), 0);
   // Frame 5 was neither tracked nor segmented: nothing to hand on.
-  EXPECT_EQ(cv::countNonZero(masks[1].slam), 0);
+  EXPECT_EQ(cv::countNonZero(masks[1].slam.unpack()), 0);
 }
 
 // The share of fused points on the true surface (metrics.json's accuracy): a point
