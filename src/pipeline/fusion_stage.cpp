@@ -59,6 +59,14 @@ std::optional<Pose> base_from_world_at(Mount mount, const std::optional<Pose>& c
   return fusion::base_from_world(mount, *cam_from_mount, *op_from_base, world_from_cam);
 }
 
+std::pair<std::size_t, std::size_t> evidence_steps(const CameraResult& camera, double t, bool final_fusion,
+                                                   int max_views) {
+  std::size_t end = 0;
+  while (end < camera.steps.size() && (final_fusion || camera.steps[end].timestamp <= t + 1e-9)) ++end;
+  const auto n = static_cast<std::size_t>(std::max(max_views, 0));
+  return {n == 0 || end <= n ? 0 : end - n, end};
+}
+
 namespace {
 
 // Every camera's cloud as it stood at time t (final: its last cloud) in the base frame
@@ -70,7 +78,7 @@ struct Gathered {
 };
 
 Gathered gather(const RigSequence& sequence, const RigExtrinsics& calibration, const std::vector<CameraResult>& cameras,
-                double t, bool final_clouds) {
+                double t, bool final_clouds, int max_views_per_camera) {
   Gathered g;
   g.base_from_world.assign(cameras.size(), std::nullopt);
   for (std::size_t c = 0; c < cameras.size(); ++c) {
@@ -84,8 +92,9 @@ Gathered gather(const RigSequence& sequence, const RigExtrinsics& calibration, c
     g.clouds.push_back({cameras[c].name, *step->cloud, *base_from_world, step->normals ? *step->normals : recon::Normals{}});
     g.base_from_world[c] = base_from_world;
     const CameraIntrinsics& intrinsics = camera.intrinsics;
-    for (const KeyframeStep& s : cameras[c].steps) {
-      if (!final_clouds && s.timestamp > t + 1e-9) break;
+    const auto [first, end] = evidence_steps(cameras[c], t, final_clouds, max_views_per_camera);
+    for (std::size_t i = first; i < end; ++i) {
+      const KeyframeStep& s = cameras[c].steps[i];
       g.views.push_back({g.clouds.size() - 1, s.update.world_from_cam_refined, intrinsics.camera, intrinsics.depth_scale,
                          s.depth, s.table_mask});
     }
@@ -105,7 +114,7 @@ Fusion fuse(const RigSequence& sequence, const RigExtrinsics& calibration, const
             const PipelineOptions& options, double t, bool final_clouds) {
   Fusion f;
   auto start = std::chrono::steady_clock::now();
-  f.gathered = gather(sequence, calibration, cameras, t, final_clouds);
+  f.gathered = gather(sequence, calibration, cameras, t, final_clouds, options.fusion_max_views_per_camera);
   if (!f.gathered.clouds.empty()) f.result = fusion::fuse_clouds(f.gathered.clouds, options.fusion, f.gathered.views);
   f.fusion_ms = ms_since(start);
   start = std::chrono::steady_clock::now();

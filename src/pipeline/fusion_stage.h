@@ -6,6 +6,7 @@
 // cloud for the completeness curve (the paper's Fig. 6). A live run fuses the
 // keyframes as they come instead (live_fusion.h) and leaves only the final fusion here.
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "fusion/fusion.h"
@@ -42,6 +43,12 @@ struct FusedMap {
 // mount: cam_from_mount, from camera_on_mount in io/rig.h).
 std::optional<Pose> base_from_world_at(Mount mount, const std::optional<Pose>& cam_from_mount,
                                        const Trajectory& kinematics, const Trajectory& trajectory, double t);
+
+// The steps of `camera` whose keyframe views a fusion at time t takes for its label
+// evidence, as [first, end): those up to t (every one for the final fusion), of them the
+// last max_views (0: all).
+std::pair<std::size_t, std::size_t> evidence_steps(const CameraResult& camera, double t, bool final_fusion,
+                                                   int max_views);
 
 // fused_live: the keyframes a live run fused as they came (live_fusion.h); the others
 // are not fused again. Null: every fusion_every_keyframes-th keyframe is fused here.

@@ -45,6 +45,7 @@ void visit_fusion(PipelineOptions& o, Visitor&& v) {
   v("evidence_view_weighting", o.fusion.label_evidence.weight_by_view_angle);
   v("own_camera_votes", o.fusion.own_camera_votes);
   v("every_keyframes", o.fusion_every_keyframes);
+  v("max_views_per_camera", o.fusion_max_views_per_camera);
 }
 
 template <typename Visitor>
@@ -89,6 +90,7 @@ void PipelineOptions::validate() const {
   semantic_map.validate();
   fusion.validate();
   if (fusion_every_keyframes < 1) throw ConfigError("fusion.every_keyframes must be >= 1");
+  if (fusion_max_views_per_camera < 0) throw ConfigError("fusion.max_views_per_camera must be >= 0 (0: all keyframes)");
   if (semantic_label_stride < 0) throw ConfigError("semantic_label_stride must be >= 0 (0: keyframes only)");
   if (!(keyframe_max_person_fraction >= 0.0 && keyframe_max_person_fraction <= 1.0)) {
     throw ConfigError(fmt::format("keyframe_max_person_fraction = {} must lie in [0, 1]", keyframe_max_person_fraction));

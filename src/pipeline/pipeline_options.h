@@ -52,6 +52,14 @@ struct PipelineOptions {
   // the table geometry at its time (issue 8: per keyframe). Every keyframe took 0.4 s
   // more pipeline_s than every fourth on 12 seeds (mean 6.1 s, at most 7.2 s).
   int fusion_every_keyframes = 1;
+  // The label evidence of a fusion at time t (fusion.h) takes each camera's last n
+  // keyframes up to t (0: all of them). All of them made each fusion's votes grow with
+  // the run: the OP camera made 17 keyframes per 20 s after docking on a two-minute
+  // sequence, so ~3000 views after an hour. There, 16 took the median fusion from 127 to
+  // 107 ms with the same fused DICE (+0.00003 BASE, -0.00001 OP; 99.74 -> 99.63% within
+  // 10 mm); 10 s sequences, whose cameras make about 20 keyframes, gave the same to
+  // 0.0001 even with 8.
+  int fusion_max_views_per_camera = 16;
   // Semantic dynamic rejection (--dynamic semantic, crf+semantic) with a network: the
   // network runs on each new keyframe, whose labels keep people out of the landmarks it
   // makes and observes, and, when n > 0, on every n-th frame as well; SLAM keeps

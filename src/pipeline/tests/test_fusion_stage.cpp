@@ -91,5 +91,24 @@ TEST_F(RigPoseTest, NoPoseWithoutAnotherPlacedCameraOrKinematics) {
   EXPECT_FALSE(world_from_camera_by_rig(sequence, calibration, cameras, fused, 2, 1.0));  // base2 has no place on its mount
 }
 
+// A fusion's label evidence: each camera's keyframes up to the fusion's time, the last
+// max_views of them; the final fusion's, the camera's last ones.
+TEST(EvidenceSteps, TheLastViewsUpToTheFusion) {
+  CameraResult camera;
+  for (int i = 1; i <= 5; ++i) {
+    KeyframeStep step;
+    step.timestamp = static_cast<double>(i);
+    camera.steps.push_back(step);
+  }
+  using Range = std::pair<std::size_t, std::size_t>;
+  EXPECT_EQ(evidence_steps(camera, 3.5, false, 2), (Range{1, 3}));
+  EXPECT_EQ(evidence_steps(camera, 3.0, false, 2), (Range{1, 3}));  // a keyframe at t counts
+  EXPECT_EQ(evidence_steps(camera, 3.5, false, 0), (Range{0, 3}));
+  EXPECT_EQ(evidence_steps(camera, 3.5, false, 10), (Range{0, 3}));
+  EXPECT_EQ(evidence_steps(camera, 0.5, false, 2), (Range{0, 0}));
+  EXPECT_EQ(evidence_steps(camera, 0.5, true, 2), (Range{3, 5}));
+  EXPECT_EQ(evidence_steps(CameraResult{}, 3.5, true, 2), (Range{0, 0}));
+}
+
 }  // namespace
 }  // namespace orslam::pipeline

@@ -364,7 +364,7 @@ TEST(PipelineOptions, YamlOverridesAndValidation) {
   EXPECT_EQ(PipelineOptions{}.slam.tracking.max_image_width, 640);
   EXPECT_EQ(slam::SlamOptions{}.tracking.max_image_width, 0);
   std::ofstream(file) << "semantic_map:\n  voxel_size: 0.02\n  min_object_fraction: 0.3\n  far_min_object_fraction: 0.4\nfusion:\n  every_keyframes: 3\n"
-                         "  evidence_view_weighting: false\n  own_camera_votes: true\n  single_camera_min_object_fraction: 0.1\n"
+                         "  max_views_per_camera: 5\n  evidence_view_weighting: false\n  own_camera_votes: true\n  single_camera_min_object_fraction: 0.1\n"
                          "evaluation:\n  dice_stride: 2\n";
   const PipelineOptions o = read_pipeline_options(file);
   EXPECT_DOUBLE_EQ(o.semantic_map.voxel_grid.voxel_size, 0.02);
@@ -373,6 +373,7 @@ TEST(PipelineOptions, YamlOverridesAndValidation) {
   EXPECT_DOUBLE_EQ(o.semantic_map.objects.gap, recon::SemanticMapOptions{}.objects.gap);
   EXPECT_DOUBLE_EQ(o.reprojection.point_spacing, 0.02);
   EXPECT_EQ(o.fusion_every_keyframes, 3);
+  EXPECT_EQ(o.fusion_max_views_per_camera, 5);
   EXPECT_FALSE(o.fusion.label_evidence.weight_by_view_angle);
   EXPECT_TRUE(o.fusion.own_camera_votes);
   EXPECT_DOUBLE_EQ(o.fusion.single_camera_min_object_fraction, 0.1);
