@@ -82,8 +82,9 @@ Gathered gather(const RigSequence& sequence, const RigExtrinsics& calibration, c
   Gathered g;
   g.base_from_world.assign(cameras.size(), std::nullopt);
   for (std::size_t c = 0; c < cameras.size(); ++c) {
-    const KeyframeStep* step =
-        final_clouds ? (cameras[c].steps.empty() ? nullptr : &cameras[c].steps.back()) : step_at(cameras[c], t);
+    // The camera's cloud as it stood at t is its last step up to t, the newest of its views.
+    const auto [first, end] = evidence_steps(cameras[c], t, final_clouds, max_views_per_camera);
+    const KeyframeStep* step = end == 0 ? nullptr : &cameras[c].steps[end - 1];
     if (!step || !step->cloud || step->cloud->empty()) continue;
     const RigCamera& camera = sequence.config.camera(cameras[c].name);
     const auto base_from_world = base_from_world_at(camera.mount, camera_on_mount(calibration, sequence.config.cameras, camera),
@@ -92,7 +93,6 @@ Gathered gather(const RigSequence& sequence, const RigExtrinsics& calibration, c
     g.clouds.push_back({cameras[c].name, *step->cloud, *base_from_world, step->normals ? *step->normals : recon::Normals{}});
     g.base_from_world[c] = base_from_world;
     const CameraIntrinsics& intrinsics = camera.intrinsics;
-    const auto [first, end] = evidence_steps(cameras[c], t, final_clouds, max_views_per_camera);
     for (std::size_t i = first; i < end; ++i) {
       const KeyframeStep& s = cameras[c].steps[i];
       g.views.push_back({g.clouds.size() - 1, s.update.world_from_cam_refined, intrinsics.camera, intrinsics.depth_scale,
