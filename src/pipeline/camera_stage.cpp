@@ -139,7 +139,8 @@ class KeyframeIntegrator {
     const auto seg_start = std::chrono::steady_clock::now();
     if (kf.labels.empty() && !kf.segmented) kf.labels = segmenter_.segment(frame, cv::Size(camera.width, camera.height));
     if (kf.labels.empty()) return;  // not segmented (warned): no table mask to integrate
-    s.table_mask = refine_mask(kf.labels, options_.segmenter.refinement) == kOrTable;
+    const cv::Mat table_mask = refine_mask(kf.labels, options_.segmenter.refinement) == kOrTable;
+    s.table_mask = RunLengthMask::pack(table_mask);
     s.segment_ms = ms_since(seg_start);
     const double person_fraction =
         static_cast<double>(cv::countNonZero(kf.labels == kHuman)) / static_cast<double>(kf.labels.total());
@@ -147,7 +148,7 @@ class KeyframeIntegrator {
     if (s.crowded) {
       s.update.world_from_cam_refined = kf.world_from_cam;
     } else {
-      s.update = map_.integrate(s.depth, s.table_mask, kf.world_from_cam);
+      s.update = map_.integrate(s.depth, table_mask, kf.world_from_cam);
     }
     if (s.update.frame_points > 0 || !cloud_) {
       cloud_ = std::make_shared<const recon::Points>(map_.points());
@@ -155,7 +156,7 @@ class KeyframeIntegrator {
     }
     s.cloud = cloud_;
     s.normals = normals_;
-    result_.network_labels[kf.index] = kf.labels;
+    result_.network_labels[kf.index] = RunLengthMask::pack(kf.labels);
     result_.steps.push_back(std::move(s));
     recon_ms_ += ms_since(start);
   }
@@ -262,7 +263,7 @@ CameraResult run_camera(const RigCameraStream& stream, const PipelineOptions& op
   // made below, starts at the lowered one.
   if (!slam_options.sequential && !live) lower_this_thread_priority(options.background_priority);
   const auto stride = static_cast<std::uint64_t>(options.semantic_label_stride);
-  std::map<std::size_t, cv::Mat> lost_labels;  // this thread's; the worker writes network_labels
+  std::map<std::size_t, RunLengthMask> lost_labels;  // this thread's; the worker writes network_labels
   auto feed = [&](ReadFrame item) {
     result.read_ms.push_back(item.read_ms);
     cv::Mat keyframe_labels;  // the network's labels when SLAM asked for them (a new keyframe)
@@ -286,7 +287,7 @@ CameraResult run_camera(const RigCameraStream& stream, const PipelineOptions& op
       // segmentation is the mask the pipeline hands on (evaluation.cpp).
       cv::Mat labels = item.input.labels;
       if (labels.empty() && !segmented) labels = shared_segmenter.segment(stream.frames[item.input.index], size);
-      if (!labels.empty()) lost_labels[static_cast<std::size_t>(item.input.index)] = labels;
+      if (!labels.empty()) lost_labels[static_cast<std::size_t>(item.input.index)] = RunLengthMask::pack(labels);
     }
     const bool new_keyframe = record.tracked && record.new_keyframe;
     if (observer) {

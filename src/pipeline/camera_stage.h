@@ -16,6 +16,7 @@
 #include <opencv2/core.hpp>
 
 #include "io/rig.h"
+#include "io/run_length_mask.h"
 #include "pipeline/pipeline_options.h"
 #include "recon/semantic_map.h"
 #include "segmentation/segmenter.h"
@@ -34,7 +35,10 @@ struct KeyframeStep {
   recon::KeyframeUpdate update;
   double segment_ms = 0.0;  // network + refinement
   bool crowded = false;     // people covered too much of the view: the map left it out
-  cv::Mat depth, table_mask;  // the keyframe's view, for the fusion's label evidence
+  // The keyframe's view, for the fusion's label evidence; the mask run-length packed, as
+  // every step is kept for the run (a long run gathers thousands).
+  cv::Mat depth;
+  RunLengthMask table_mask;
 };
 
 struct CameraResult {
@@ -43,7 +47,8 @@ struct CameraResult {
   Trajectory keyframes;
   slam::SlamStats slam_stats;
   std::vector<KeyframeStep> steps;  // every keyframe tracking made (SLAM may cull some later)
-  std::map<std::size_t, cv::Mat> network_labels;  // frame index -> raw segmenter output, at keyframes and lost frames
+  // Frame index -> raw segmenter output, at keyframes and lost frames (packed: kept for the evaluation).
+  std::map<std::size_t, RunLengthMask> network_labels;
   std::vector<double> read_ms;  // per frame, image decoding
   std::vector<double> latency_ms;  // live runs, per frame: from its arrival to its tracking result
   double slam_s = 0.0, recon_s = 0.0;

@@ -76,7 +76,7 @@ std::vector<FrameMasks> reproject_camera(const RigCameraStream& stream, const Ca
       // fused cloud where the rest of the rig places the camera.
       if (const auto it = camera.network_labels.find(i); it != camera.network_labels.end()) {
         cv::Mat table = empty.clone();
-        table.setTo(kOrTable, refine_mask(it->second, options.segmenter.refinement) == kOrTable);
+        table.setTo(kOrTable, refine_mask(it->second.unpack(), options.segmenter.refinement) == kOrTable);
         slam = table;
         fused = table;
       }
@@ -108,7 +108,7 @@ CameraDice evaluate_camera_masks(const RigCameraStream& stream, const CameraResu
     const RgbdFrame& frame = stream.frames[m.frame_index];
     cv::Mat labels;
     if (const auto it = camera.network_labels.find(m.frame_index); it != camera.network_labels.end()) {
-      labels = it->second;
+      labels = it->second.unpack();
     } else {
       const auto start = std::chrono::steady_clock::now();
       try {

@@ -96,7 +96,7 @@ Gathered gather(const RigSequence& sequence, const RigExtrinsics& calibration, c
     for (std::size_t i = first; i < end; ++i) {
       const KeyframeStep& s = cameras[c].steps[i];
       g.views.push_back({g.clouds.size() - 1, s.update.world_from_cam_refined, intrinsics.camera, intrinsics.depth_scale,
-                         s.depth, s.table_mask});
+                         s.depth, s.table_mask.unpack()});
     }
   }
   return g;

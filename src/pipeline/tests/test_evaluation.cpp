@@ -20,7 +20,7 @@ TEST(Evaluation, LostFramesHandOnTheRefinedNetworkMask) {
   cv::Mat labels = cv::Mat::zeros(480, 640, CV_8UC1);
   cv::rectangle(labels, cv::Rect(100, 200, 300, 150), cv::Scalar(kOrTable), cv::FILLED);
   labels.at<std::uint8_t>(50, 50) = static_cast<std::uint8_t>(kOrTable);  // a speck the opening removes
-  camera.network_labels[0] = labels;
+  camera.network_labels[0] = RunLengthMask::pack(labels);
   PipelineOptions options;
   options.evaluation.dice_stride = 5;
 
