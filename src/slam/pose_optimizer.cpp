@@ -38,7 +38,7 @@ PoseOptimizerResult optimize_pose(const Intrinsics& k, const Pose& initial, cons
     return result;
   }
   const double delta_mono = std::sqrt(options.chi2_mono), delta_stereo = std::sqrt(options.chi2_stereo);
-  Pose pose = initial;
+  Pose pose = make_pose(orthonormalize(initial.linear()), initial.translation());  // see the header
   for (int round = 0; round < options.rounds; ++round) {
     const bool robust = round < 2;  // as ORB-SLAM: the kernel is dropped in the last rounds
     double last_cost = std::numeric_limits<double>::max();

@@ -42,6 +42,11 @@ struct PoseOptimizerResult {
 Eigen::Vector3d project_stereo(const Intrinsics& k, const Eigen::Vector3d& point_cam);
 Eigen::Matrix<double, 3, 6> project_stereo_jacobian(const Intrinsics& k, const Eigen::Vector3d& point_cam);
 
+// Starts from the initial pose made rigid (its rotation orthonormalized): tracking starts each
+// frame from velocity * last pose, and Pose::inverse() transposes, so a rotation off
+// orthonormal by e gives the next start 3e off, which exp updates keep. From rounding, a
+// docked camera's poses grew 2% off in 100 s, and its pose then ran 10 cm away with 300
+// inliers (dynamic 2901, two-minute run).
 PoseOptimizerResult optimize_pose(const Intrinsics& k, const Pose& initial_cam_from_world,
                                   const std::vector<PoseObservation>& observations,
                                   const PoseOptimizerOptions& options = {});

@@ -60,6 +60,31 @@ TEST(PoseOptimizer, RecoversAKnownPoseDespiteOutliers) {
   EXPECT_LT(r.inliers, 260);  // the outliers were found
 }
 
+double orthonormality_error(const Pose& pose) {
+  return (pose.linear().transpose() * pose.linear() - Eigen::Matrix3d::Identity()).norm();
+}
+
+// Tracking's loop for a camera that stands still: each frame starts from the constant-
+// velocity prediction (velocity = last * previous^-1, with Pose::inverse() transposing).
+// A rotation slightly off orthonormal would triple each frame; the optimizer starts
+// from a rigid pose, so it never grows.
+TEST(PoseOptimizer, TrackingsPredictionLoopKeepsPosesRigid) {
+  Vector6d xi;
+  xi << 0.1, -0.05, 0.2, 0.05, -0.1, 0.03;
+  const Pose truth = se3_exp(xi);
+  const auto obs = synthetic_observations(truth, 200, 0.0, 3);
+  Pose previous = truth, last = truth;
+  last.linear() *= 1.0 + 1e-6;  // as rounding leaves it, exaggerated
+  for (int frame = 0; frame < 40; ++frame) {
+    const Pose velocity = last * previous.inverse();
+    const PoseOptimizerResult r = optimize_pose(kK, velocity * last, obs);
+    previous = last;
+    last = r.cam_from_world;
+    ASSERT_LT(orthonormality_error(last), 1e-12) << "frame " << frame;
+  }
+  EXPECT_LT((last.translation() - truth.translation()).norm(), 0.002);
+}
+
 TEST(PoseOptimizer, TooFewObservationsLeaveThePose) {
   const Pose initial = Pose::Identity();
   const PoseOptimizerResult r = optimize_pose(kK, initial, {});
