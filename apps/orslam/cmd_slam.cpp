@@ -118,7 +118,7 @@ int run_slam(const SlamArgs& args) {
   j["dynamic_mode"] = options.tracking.dynamic_mode;
   j["mapping"] = {{"culled_landmarks", s.mapping.culled_landmarks}, {"triangulated", s.mapping.triangulated},
                   {"fused", s.mapping.fused}, {"culled_keyframes", s.mapping.culled_keyframes},
-                  {"held_keyframes", s.mapping.held_keyframes}};
+                  {"held_keyframes", s.mapping.held_keyframes}, {"refused_keyframes", s.mapping.refused_keyframes}};
   nlohmann::json per_frame = nlohmann::json::array();
   for (const auto& r : records) {
     per_frame.push_back({{"index", r.index}, {"timestamp", r.timestamp}, {"tracked", r.tracked}, {"inliers", r.inliers},

@@ -107,6 +107,7 @@ json camera_outputs(const RigCameraStream& stream, const CameraResult& cam, cons
   j["loops_closed"] = cam.slam_stats.loops_closed;
   j["relocalizations"] = cam.slam_stats.relocalizations;
   j["ba_held_keyframes"] = cam.slam_stats.mapping.held_keyframes;  // local BA moves refused
+  j["ba_refused_keyframes"] = cam.slam_stats.mapping.refused_keyframes;  // keyframes left out of the map
   j["table_points"] = cam.table.size();
   j["keyframes_crowded"] = std::count_if(cam.steps.begin(), cam.steps.end(), [](const KeyframeStep& s) { return s.crowded; });
   if (!stream.ground_truth.empty() && cam.trajectory.size() >= 3) {

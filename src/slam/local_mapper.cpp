@@ -100,26 +100,38 @@ BaResult solve_ba(BaJob& job) {
   return bundle_adjust(job.problem, job.options);
 }
 
-int solve_local_ba(BaJob& job, const MappingOptions& options, BaResult& result) {
+LocalBaOutcome solve_local_ba(BaJob& job, const MappingOptions& options, BaResult& result) {
   const std::vector<Pose> poses = job.problem.cam_from_world;
   const std::vector<Eigen::Vector3d> points = job.problem.points;
   const double max_shift_rad = options.max_ba_shift_deg * M_PI / 180.0;
-  for (int held = 0;; ++held) {
+  const auto excess_of = [&](const CameraPoseChange& change) {
+    return std::max(change.centre_distance / options.max_ba_shift_m, change.angle / max_shift_rad);
+  };
+  LocalBaOutcome outcome;
+  for (;; ++outcome.held) {
     result = solve_ba(job);
+    if (outcome.held == 0 && !poses.empty()) {
+      outcome.keyframe_change = camera_pose_change(job.problem.cam_from_world[0], poses[0]);
+      if (!job.problem.pose_fixed[0] && excess_of(outcome.keyframe_change) > 1.0) {
+        outcome.keyframe_refused = true;
+        job.problem.cam_from_world = poses;
+        job.problem.points = points;
+        return outcome;
+      }
+    }
     // The keyframe moved furthest beyond the bound (as a multiple of it) is held, one
     // per solve: a keyframe far off pulls its neighbours along in the same solve.
     std::optional<std::size_t> worst;
     double worst_excess = 1.0;
     for (std::size_t p = 0; p < poses.size(); ++p) {
       if (job.problem.pose_fixed[p]) continue;
-      const CameraPoseChange change = camera_pose_change(job.problem.cam_from_world[p], poses[p]);
-      const double excess = std::max(change.centre_distance / options.max_ba_shift_m, change.angle / max_shift_rad);
+      const double excess = excess_of(camera_pose_change(job.problem.cam_from_world[p], poses[p]));
       if (excess > worst_excess) {
         worst_excess = excess;
         worst = p;
       }
     }
-    if (!worst || held == 2) return held;
+    if (!worst || outcome.held == 2) return outcome;
     job.problem.pose_fixed[*worst] = 1;
     job.problem.cam_from_world = poses;
     job.problem.points = points;

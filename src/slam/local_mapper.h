@@ -21,15 +21,27 @@ struct BaJob {
   std::vector<std::pair<LandmarkId, KeyframeId>> observation_ids;  // per observation
 };
 
-// Local BA over a keyframe and its covisible keyframes (others that see their landmarks are fixed).
+// Local BA over a keyframe and its covisible keyframes (others that see their landmarks
+// are fixed); the keyframe is the job's first pose.
 BaJob prepare_local_ba(const Map& map, KeyframeId keyframe, const FrameGeometry& g, const MappingOptions& options);
 // Global BA over the whole map (the first keyframe fixed).
 BaJob prepare_global_ba(const Map& map, const FrameGeometry& g, int iterations);
 BaResult solve_ba(BaJob& job);
-// Local BA with a bound on how far it may move a keyframe: the keyframe it moves
-// furthest beyond options.max_ba_shift_m / max_ba_shift_deg is held at its pose and the
-// BA solved again from the start (at most two keyframes held). Returns how many were held.
-int solve_local_ba(BaJob& job, const MappingOptions& options, BaResult& result);
+struct LocalBaOutcome {
+  int held = 0;  // keyframes held at their poses
+  // The BA would move the keyframe being mapped (the job's first pose) beyond the bound:
+  // nothing was solved for good; the keyframe is to be left out of the map.
+  bool keyframe_refused = false;
+  CameraPoseChange keyframe_change;  // of the first solve, for the keyframe being mapped
+};
+
+// Local BA with a bound on how far it may move a keyframe (options.max_ba_shift_m /
+// max_ba_shift_deg). When the first solve moves the keyframe being mapped beyond it, its
+// tracked pose disagrees with the map: a wrong pose (tracking ran away while a person
+// filled the view) that, held, would drag its neighbours by centimetres; the keyframe
+// is refused. Otherwise the keyframe moved furthest beyond the bound is held at its pose
+// and the BA solved again from the start (at most two keyframes held).
+LocalBaOutcome solve_local_ba(BaJob& job, const MappingOptions& options, BaResult& result);
 // Writes poses and points back (skipping what disappeared meanwhile) and erases outlier observations.
 void apply_ba(Map& map, const BaJob& job, const BaResult& result, const FrameGeometry& g);
 
@@ -39,6 +51,7 @@ struct MappingStats {
   int fused = 0;
   int culled_keyframes = 0;
   int held_keyframes = 0;  // local BA moves refused (solve_local_ba)
+  int refused_keyframes = 0;  // keyframes left out: their pose disagreed with the map (solve_local_ba)
 };
 
 class LocalMapper {
@@ -51,6 +64,7 @@ class LocalMapper {
   void cull_keyframes(Map& map, KeyframeId keyframe);
 
   void count_held_keyframes(int held) { stats_.held_keyframes += held; }
+  void count_refused_keyframe() { ++stats_.refused_keyframes; }
   const MappingStats& stats() const { return stats_; }
 
  private:

@@ -213,10 +213,25 @@ void System::map_keyframe(KeyframeId id) {
     job = prepare_local_ba(map_, id, geometry_, options_.mapping);
   }
   BaResult result;
-  const int held = solve_local_ba(job, options_.mapping, result);
+  const LocalBaOutcome ba = solve_local_ba(job, options_.mapping, result);
   {
     std::lock_guard lock(map_mutex_);
-    mapper_.count_held_keyframes(held);
+    if (ba.keyframe_refused) {
+      // Its landmarks go with it, unless other keyframes see them too.
+      const Keyframe* kf = map_.find_keyframe(id);
+      const std::uint64_t frame_index = kf ? kf->frame_index : 0;
+      const double timestamp = kf ? kf->timestamp : 0.0;
+      if (kf) map_.erase_keyframe(id);
+      if (kf && !map_.has_keyframe(id)) {
+        mapper_.count_refused_keyframe();
+        spdlog::info("{}keyframe of frame {} ({:.6f}) left out of the map: local BA would move it {:.0f} mm, {:.1f} deg "
+                     "from its tracked pose",
+                     log_prefix_, frame_index, timestamp, 1000.0 * ba.keyframe_change.centre_distance,
+                     ba.keyframe_change.angle * 180.0 / M_PI);
+      }
+      return;
+    }
+    mapper_.count_held_keyframes(ba.held);
     apply_ba(map_, job, result, geometry_);
     if (map_.has_keyframe(id)) mapper_.cull_keyframes(map_, id);
   }

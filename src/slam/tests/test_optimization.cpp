@@ -100,7 +100,7 @@ TEST(LocalBundleAdjustment, PullsAWeaklyTiedKeyframeWithoutTheBound) {
   std::vector<Pose> truth;
   BaJob job = weakly_tied_job(0.10, truth);
   BaResult result;
-  EXPECT_EQ(solve_local_ba(job, with_max_shift(1.0), result), 0);
+  EXPECT_EQ(solve_local_ba(job, with_max_shift(1.0), result).held, 0);
   EXPECT_GT(centre_error(job.problem.cam_from_world[4], truth[4]), 0.05);
 }
 
@@ -108,7 +108,7 @@ TEST(LocalBundleAdjustment, HoldsAKeyframeItWouldMoveTooFar) {
   std::vector<Pose> truth;
   BaJob job = weakly_tied_job(0.10, truth);
   BaResult result;
-  EXPECT_EQ(solve_local_ba(job, with_max_shift(0.03), result), 1);
+  EXPECT_EQ(solve_local_ba(job, with_max_shift(0.03), result).held, 1);
   EXPECT_TRUE(job.problem.pose_fixed[4]);
   EXPECT_LT(centre_error(job.problem.cam_from_world[4], truth[4]), 1e-9);
   for (std::size_t i = 1; i < 4; ++i) EXPECT_LT(centre_error(job.problem.cam_from_world[i], truth[i]), 1e-4);
@@ -118,7 +118,54 @@ TEST(LocalBundleAdjustment, MovesKeyframesWithinTheBound) {
   std::vector<Pose> truth;
   BaJob job = weakly_tied_job(0.0, truth);
   BaResult result;
-  EXPECT_EQ(solve_local_ba(job, with_max_shift(0.03), result), 0);
+  EXPECT_EQ(solve_local_ba(job, with_max_shift(0.03), result).held, 0);
+  for (std::size_t i = 0; i < 5; ++i) EXPECT_LT(centre_error(job.problem.cam_from_world[i], truth[i]), 1e-4);
+}
+
+// The keyframe being mapped (pose 0, as prepare_local_ba orders it) was tracked
+// `tracking_error` metres off along x; it and poses 1-4 (1 fixed, at their true poses)
+// see the same 200 points with exact pixels.
+BaJob keyframe_off_its_pose_job(double tracking_error, std::vector<Pose>& truth) {
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  BaJob job;
+  job.problem.intrinsics = kK;
+  for (int i = 0; i < 5; ++i) {
+    truth.push_back(pose_on_arc(i).inverse());
+    const double error = i == 0 ? tracking_error : 0.0;
+    job.problem.cam_from_world.push_back(make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(error, 0, 0)) * truth.back());
+    job.problem.pose_fixed.push_back(i == 1 ? 1 : 0);
+  }
+  for (int k = 0; k < 200; ++k) {
+    job.problem.points.emplace_back(u(rng) * 1.5, u(rng), 2.5 + u(rng));
+    for (int i = 0; i < 5; ++i) {
+      const Eigen::Vector3d pred = project_stereo(kK, truth[static_cast<std::size_t>(i)] * job.problem.points.back());
+      job.problem.observations.push_back({i, k, pred.head<2>(), pred.z(), 1.0});
+    }
+  }
+  job.options = {.iterations_first = 20, .iterations_second = 10};
+  return job;
+}
+
+TEST(LocalBundleAdjustment, RefusesTheKeyframeBeingMappedWhenItWouldMoveItTooFar) {
+  std::vector<Pose> truth;
+  BaJob job = keyframe_off_its_pose_job(0.10, truth);
+  const std::vector<Pose> before = job.problem.cam_from_world;
+  BaResult result;
+  const LocalBaOutcome outcome = solve_local_ba(job, with_max_shift(0.03), result);
+  EXPECT_TRUE(outcome.keyframe_refused);
+  EXPECT_EQ(outcome.held, 0);
+  EXPECT_NEAR(outcome.keyframe_change.centre_distance, 0.10, 0.005);  // the BA would have put it back
+  for (std::size_t i = 0; i < 5; ++i) EXPECT_LT(centre_error(job.problem.cam_from_world[i], before[i]), 1e-12);
+}
+
+TEST(LocalBundleAdjustment, CorrectsTheKeyframeBeingMappedWithinTheBound) {
+  std::vector<Pose> truth;
+  BaJob job = keyframe_off_its_pose_job(0.01, truth);
+  BaResult result;
+  const LocalBaOutcome outcome = solve_local_ba(job, with_max_shift(0.03), result);
+  EXPECT_FALSE(outcome.keyframe_refused);
+  EXPECT_EQ(outcome.held, 0);
   for (std::size_t i = 0; i < 5; ++i) EXPECT_LT(centre_error(job.problem.cam_from_world[i], truth[i]), 1e-4);
 }
 
