@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <array>
 #include <random>
 
 #include "slam/bundle_adjustment.h"
@@ -60,6 +61,26 @@ TEST(BundleAdjustment, RecoversPerturbedPosesAndPoints) {
   for (char c : r.inlier) EXPECT_TRUE(c);
 }
 
+// Poses 0-4 on an arc (truth), each starting x_error[i] metres off along x; pose `fixed` is fixed.
+BaJob arc_job(const std::array<double, 5>& x_error, int fixed, std::vector<Pose>& truth) {
+  BaJob job;
+  job.problem.intrinsics = kK;
+  job.options = {.iterations_first = 20, .iterations_second = 10};
+  for (int i = 0; i < 5; ++i) {
+    truth.push_back(pose_on_arc(i).inverse());
+    const Eigen::Vector3d offset(x_error[static_cast<std::size_t>(i)], 0, 0);
+    job.problem.cam_from_world.push_back(make_pose(Eigen::Matrix3d::Identity(), offset) * truth.back());
+    job.problem.pose_fixed.push_back(i == fixed ? 1 : 0);
+  }
+  return job;
+}
+
+// An exact stereo observation of point `point` from a camera at cam_from_world.
+void observe(BaJob& job, int pose, int point, const Pose& cam_from_world) {
+  const Eigen::Vector3d pred = project_stereo(kK, cam_from_world * job.problem.points[static_cast<std::size_t>(point)]);
+  job.problem.observations.push_back({pose, point, pred.head<2>(), pred.z(), 1.0});
+}
+
 // Poses 0-3 on an arc see 200 points (exact pixels); pose 0 is fixed, 1-3 start 2 mm
 // off. Pose 4, at its true pose, sees 30 points of its own and 10 of the 200 with
 // pixels of a pose `pull` metres away along x (landmarks on a person who moved): only
@@ -67,30 +88,17 @@ TEST(BundleAdjustment, RecoversPerturbedPosesAndPoints) {
 BaJob weakly_tied_job(double pull, std::vector<Pose>& truth) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  BaJob job;
-  job.problem.intrinsics = kK;
-  for (int i = 0; i < 5; ++i) {
-    truth.push_back(pose_on_arc(i).inverse());
-    const double start_error = i == 0 || i == 4 ? 0.0 : 0.002;
-    job.problem.cam_from_world.push_back(make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(start_error, 0, 0)) *
-                                         truth.back());
-    job.problem.pose_fixed.push_back(i == 0 ? 1 : 0);
-  }
+  BaJob job = arc_job({0.0, 0.002, 0.002, 0.002, 0.0}, 0, truth);
   const Pose pulled = make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(pull, 0, 0)) * truth[4];
-  const auto observe = [&](int pose, int point, const Pose& cam_from_world) {
-    const Eigen::Vector3d pred = project_stereo(kK, cam_from_world * job.problem.points[static_cast<std::size_t>(point)]);
-    job.problem.observations.push_back({pose, point, pred.head<2>(), pred.z(), 1.0});
-  };
   for (int k = 0; k < 230; ++k) {
     job.problem.points.emplace_back(u(rng) * 1.5, u(rng), 2.5 + u(rng));
     if (k < 200) {
-      for (int i = 0; i < 4; ++i) observe(i, k, truth[static_cast<std::size_t>(i)]);
+      for (int i = 0; i < 4; ++i) observe(job, i, k, truth[static_cast<std::size_t>(i)]);
     } else {
-      observe(4, k, truth[4]);
+      observe(job, 4, k, truth[4]);
     }
-    if (k < 10) observe(4, k, pulled);
+    if (k < 10) observe(job, 4, k, pulled);
   }
-  job.options = {.iterations_first = 20, .iterations_second = 10};
   return job;
 }
 
@@ -128,22 +136,11 @@ TEST(LocalBundleAdjustment, MovesKeyframesWithinTheBound) {
 BaJob keyframe_off_its_pose_job(double tracking_error, std::vector<Pose>& truth) {
   std::mt19937 rng(13);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  BaJob job;
-  job.problem.intrinsics = kK;
-  for (int i = 0; i < 5; ++i) {
-    truth.push_back(pose_on_arc(i).inverse());
-    const double error = i == 0 ? tracking_error : 0.0;
-    job.problem.cam_from_world.push_back(make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(error, 0, 0)) * truth.back());
-    job.problem.pose_fixed.push_back(i == 1 ? 1 : 0);
-  }
+  BaJob job = arc_job({tracking_error, 0.0, 0.0, 0.0, 0.0}, 1, truth);
   for (int k = 0; k < 200; ++k) {
     job.problem.points.emplace_back(u(rng) * 1.5, u(rng), 2.5 + u(rng));
-    for (int i = 0; i < 5; ++i) {
-      const Eigen::Vector3d pred = project_stereo(kK, truth[static_cast<std::size_t>(i)] * job.problem.points.back());
-      job.problem.observations.push_back({i, k, pred.head<2>(), pred.z(), 1.0});
-    }
+    for (int i = 0; i < 5; ++i) observe(job, i, k, truth[static_cast<std::size_t>(i)]);
   }
-  job.options = {.iterations_first = 20, .iterations_second = 10};
   return job;
 }
 
