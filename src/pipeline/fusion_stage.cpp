@@ -26,16 +26,6 @@ struct Event {
   std::size_t camera, step;
 };
 
-// The camera's last keyframe up to time t (its cloud as it stood then), or null.
-const KeyframeStep* step_at(const CameraResult& camera, double t) {
-  const KeyframeStep* step = nullptr;
-  for (const KeyframeStep& s : camera.steps) {
-    if (s.timestamp > t + 1e-9) break;
-    step = &s;
-  }
-  return step;
-}
-
 // T_kin(t) for a camera on the OP link (identity on the base: rig_frames.h ignores it);
 // nullopt when t lies outside the kinematics.
 std::optional<Pose> op_from_base_for(Mount mount, const Trajectory& kinematics, double t) {
@@ -68,6 +58,12 @@ std::pair<std::size_t, std::size_t> evidence_steps(const CameraResult& camera, d
 }
 
 namespace {
+
+// The camera's last keyframe up to time t (its cloud as it stood then), or null.
+const KeyframeStep* step_at(const CameraResult& camera, double t) {
+  const std::size_t end = evidence_steps(camera, t, false, 1).second;
+  return end == 0 ? nullptr : &camera.steps[end - 1];
+}
 
 // Every camera's cloud as it stood at time t (final: its last cloud) in the base frame
 // at t, and the keyframes up to t of the cameras taking part for the label evidence.

@@ -218,11 +218,11 @@ void System::map_keyframe(KeyframeId id) {
     std::lock_guard lock(map_mutex_);
     if (ba.keyframe_refused) {
       // Its landmarks go with it, unless other keyframes see them too.
-      const Keyframe* kf = map_.find_keyframe(id);
-      const std::uint64_t frame_index = kf ? kf->frame_index : 0;
-      const double timestamp = kf ? kf->timestamp : 0.0;
-      if (kf) map_.erase_keyframe(id);
-      if (kf && !map_.has_keyframe(id)) {
+      if (const Keyframe* kf = map_.find_keyframe(id)) {
+        const std::uint64_t frame_index = kf->frame_index;
+        const double timestamp = kf->timestamp;
+        map_.erase_keyframe(id);  // which keeps a fixed or parentless keyframe
+        if (map_.has_keyframe(id)) return;
         mapper_.count_refused_keyframe();
         spdlog::info("{}keyframe of frame {} ({:.6f}) left out of the map: local BA would move it {:.0f} mm, {:.1f} deg "
                      "from its tracked pose",
