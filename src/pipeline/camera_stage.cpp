@@ -156,8 +156,17 @@ class KeyframeIntegrator {
     }
     s.cloud = cloud_;
     s.normals = normals_;
+    s.cloud_points = cloud_->size();
     result_.network_labels[kf.index] = RunLengthMask::pack(kf.labels);
     result_.steps.push_back(std::move(s));
+    // A live run fuses each keyframe as it comes (live_fusion.h, which keeps what it
+    // still needs) and at the end only the last max_views_per_camera steps' views with
+    // the last cloud: older steps keep only their figures (their data, about 1.2 MB a
+    // step at 640 x 480, was 80% of a live run's growth: 105 MB a minute).
+    const auto views = static_cast<std::size_t>(options_.fusion_max_views_per_camera);
+    if (options_.live && views > 0 && result_.steps.size() > views) {
+      release_fusion_data(result_.steps[result_.steps.size() - views - 1]);
+    }
     recon_ms_ += ms_since(start);
   }
 
@@ -233,6 +242,13 @@ class KeyframeWorker {
 };
 
 }  // namespace
+
+void release_fusion_data(KeyframeStep& step) {
+  step.cloud.reset();
+  step.normals.reset();
+  step.depth.release();
+  step.table_mask = RunLengthMask();
+}
 
 CameraResult run_camera(const RigCameraStream& stream, const PipelineOptions& options, Segmenter& segmenter,
                         const std::function<void()>& step, const LiveClock* live, CameraObserver* observer) {

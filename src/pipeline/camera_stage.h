@@ -31,6 +31,7 @@ struct KeyframeStep {
   Pose world_from_cam = Pose::Identity();
   std::shared_ptr<const recon::Points> cloud;  // P_c after this keyframe, camera's SLAM world
   std::shared_ptr<const recon::Normals> normals;  // one per point of cloud
+  std::size_t cloud_points = 0;  // cloud's size, also after release_fusion_data
   // world_from_cam: as tracked when the keyframe was made (the map corrects it by ICP).
   recon::KeyframeUpdate update;
   double segment_ms = 0.0;  // network + refinement
@@ -40,6 +41,10 @@ struct KeyframeStep {
   cv::Mat depth;
   RunLengthMask table_mask;
 };
+
+// Lets go of what only a fusion takes of the step (cloud, normals, depth, table mask):
+// a live run's steps that no fusion will take again (live_fusion.h).
+void release_fusion_data(KeyframeStep& step);
 
 struct CameraResult {
   std::string name;

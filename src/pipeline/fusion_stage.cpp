@@ -138,7 +138,7 @@ FusionStep keyframe_step(const std::vector<CameraResult>& cameras, std::size_t c
   step.camera = cameras[camera].name;
   for (const CameraResult& c : cameras) {
     const KeyframeStep* at = step_at(c, t);
-    step.camera_points.push_back(at && at->cloud ? at->cloud->size() : 0);
+    step.camera_points.push_back(at ? at->cloud_points : 0);
   }
   return step;
 }

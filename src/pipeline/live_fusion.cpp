@@ -72,6 +72,23 @@ bool LiveFusion::ready(const Pending& keyframe) const {
   });
 }
 
+void LiveFusion::forget_before(double t) {
+  const int views = options_.fusion_max_views_per_camera;
+  for (CameraResult& camera : cameras_) {
+    // A fusion at t' >= t takes each camera's last `views` steps up to t' (evidence_steps)...
+    if (views > 0) {
+      const auto first = static_cast<std::ptrdiff_t>(evidence_steps(camera, t, false, views).first);
+      camera.steps.erase(camera.steps.begin(), camera.steps.begin() + first);
+    }
+    // ...and its pose interpolated between the tracked ones around t' (interpolate_pose):
+    // the last one before t is the earliest it can need.
+    Trajectory& poses = camera.trajectory;
+    const auto after = std::lower_bound(poses.begin(), poses.end(), t,
+                                        [](const StampedPose& p, double value) { return p.timestamp < value; });
+    if (after != poses.begin()) poses.erase(poses.begin(), after - 1);
+  }
+}
+
 void LiveFusion::run() {
   lower_this_thread_priority(options_.background_priority);
   // One core: the fusion's parallel loops stay on this thread, below tracking's priority.
@@ -87,6 +104,10 @@ void LiveFusion::run() {
     while (latest + 1 < queue_.size() && ready(queue_[latest + 1])) ++latest;
     const Pending keyframe = queue_[latest];
     queue_.erase(queue_.begin(), queue_.begin() + static_cast<std::ptrdiff_t>(latest) + 1);
+    // Every later fusion is at this keyframe's time or after it: the queue is in time
+    // order, and no camera can still add a keyframe before it (ready). Over hours of a
+    // live run, what the fusions no longer take would otherwise pile up.
+    forget_before(keyframe.timestamp);
     const std::vector<CameraResult> cameras = cameras_;  // the state at the keyframe's time (and a little more)
     lock.unlock();
     FusionStep step;

@@ -59,6 +59,8 @@ class LiveFusion {
   };
   // Whether every camera has tracked past the keyframe and integrated its keyframes up to it.
   bool ready(const Pending& keyframe) const;
+  // Drops the steps and poses that no fusion at time t or later takes (under mutex_).
+  void forget_before(double t);
   void run();
   void stop();
 
@@ -67,7 +69,8 @@ class LiveFusion {
   const PipelineOptions& options_;
   const LiveClock& clock_;
   std::vector<std::unique_ptr<Feed>> feeds_;
-  std::vector<CameraResult> cameras_;  // per camera: its name, poses as tracked, integrated keyframes
+  // Per camera: its name, poses as tracked, integrated keyframes (those a fusion may still take).
+  std::vector<CameraResult> cameras_;
   std::vector<Progress> progress_;
   mutable std::mutex mutex_;
   std::condition_variable changed_;

@@ -59,6 +59,7 @@ class LiveFusionTest : public ::testing::Test {
     s.cloud = std::make_shared<const recon::Points>(recon::transform_points(world_from_room[c], seen_by(c)));
     const Eigen::Vector3f up = world_from_room[c].rotation().cast<float>() * Eigen::Vector3f::UnitZ();
     s.normals = std::make_shared<const recon::Normals>(s.cloud->size(), up);
+    s.cloud_points = s.cloud->size();
     return s;
   }
   // Camera c's frames from `from` to `to` (10 Hz), tracked.
@@ -148,6 +149,35 @@ TEST_F(LiveFusionTest, OfKeyframesReadyTogetherOnlyTheLatestIsFused) {
   const std::vector<FusionStep> fused = live->finish();
   ASSERT_EQ(fused.size(), 1u);
   EXPECT_DOUBLE_EQ(fused[0].timestamp, 1.5);
+}
+
+// Over hours a live run would pile up every step's cloud: once a keyframe is fused, the
+// steps that no later fusion takes (older than each camera's last max_views up to it) go.
+TEST_F(LiveFusionTest, LetsGoOfTheStepsNoLaterFusionTakes) {
+  live.reset();
+  options.fusion_max_views_per_camera = 2;
+  live = std::make_unique<LiveFusion>(sequence, calibration, options, clock);
+  std::vector<std::shared_ptr<const recon::Points>> clouds;  // BASE's, one per keyframe
+  track(1, 0.0, 2.0);
+  for (int k = 1; k <= 4; ++k) {
+    const double t = 0.4 * k;
+    base().frame_done(t, world_from_cam(0), true);
+    const KeyframeStep s = step(0, t);
+    clouds.push_back(s.cloud);
+    base().keyframe_done(t, &s);
+    wait_until_taken();
+  }
+  const std::vector<FusionStep> fused = live->finish();
+  ASSERT_EQ(fused.size(), 4u);
+  for (const FusionStep& f : fused) {
+    ASSERT_TRUE(f.table);
+    EXPECT_NEAR(f.table->size.x(), 0.6, 0.02);  // each fusion had BASE's cloud
+  }
+  // The fusion at 1.6 s took the keyframes at 1.2 and 1.6 s: the two before are let go.
+  EXPECT_EQ(clouds[0].use_count(), 1);
+  EXPECT_EQ(clouds[1].use_count(), 1);
+  EXPECT_GT(clouds[2].use_count(), 1);
+  EXPECT_GT(clouds[3].use_count(), 1);
 }
 
 // A fusion that fails stops the thread; finish() reports it rather than a partial result.

@@ -18,10 +18,12 @@
 #include "io/ply.h"
 #include "io/rig.h"
 #include "io/yaml_util.h"
+#include "pipeline/camera_stage.h"
 #include "pipeline/pipeline.h"
 #include "pipeline/pipeline_options.h"
 #include "pipeline/run_log.h"
 #include "pipeline/run_summary.h"
+#include "segmentation/label_segmenters.h"
 #include "sim/simulate.h"
 
 namespace orslam::pipeline {
@@ -206,6 +208,31 @@ TEST(Pipeline, LiveRunTakesFramesAtTheirTimestamps) {
   const std::string summary = format_run_summary(m);
   EXPECT_NE(summary.find("frames tracked"), std::string::npos) << summary;
   EXPECT_NE(summary.find("table pose"), std::string::npos) << summary;
+}
+
+// A live run fuses each keyframe as it comes (live_fusion.h): a camera keeps what its
+// final fusion takes (the cloud, normals and view of its last max_views_per_camera
+// steps) and of the older steps only their figures, so that hours of frames fit.
+TEST(Pipeline, ALiveCameraKeepsTheViewsOfItsLastStepsOnly) {
+  const RigSequence rig = open_rig_sequence(sequence());
+  PipelineOptions options;
+  options.live = true;
+  options.fusion_max_views_per_camera = 2;
+  options.background_priority = ThreadPriority{};
+  GroundTruthSegmenter segmenter;
+  const LiveClock clock{std::chrono::steady_clock::now() - std::chrono::hours(1), rig.streams[1].frames.front().timestamp};
+  const CameraResult op = run_camera(rig.streams[1], options, segmenter, [] {}, &clock);
+  ASSERT_GE(op.steps.size(), 3u);
+  for (std::size_t i = 0; i < op.steps.size(); ++i) {
+    const KeyframeStep& s = op.steps[i];
+    const bool kept = i + 2 >= op.steps.size();
+    EXPECT_EQ(s.cloud != nullptr, kept) << i;
+    EXPECT_EQ(s.normals != nullptr, kept) << i;
+    EXPECT_EQ(!s.depth.empty(), kept) << i;
+    EXPECT_EQ(!s.table_mask.empty(), kept) << i;
+    if (kept) EXPECT_EQ(s.cloud_points, s.cloud->size()) << i;
+  }
+  EXPECT_GT(op.steps.front().cloud_points, 0u);
 }
 
 // A rig whose cameras never initialize (too few features with depth) still ends with
