@@ -13,7 +13,7 @@ namespace {
 
 struct RunArgs {
   std::string rig, out, config, calibration, segmenter, model, labels_dir, dynamic;
-  bool sequential = false, live = false, quiet = false, json = false;
+  bool sequential = false, live = false, fuse_during_run = false, quiet = false, json = false;
 };
 
 pipeline::PipelineOptions options_from(const RunArgs& args) {
@@ -25,6 +25,7 @@ pipeline::PipelineOptions options_from(const RunArgs& args) {
   if (!args.dynamic.empty()) options.slam.tracking.dynamic_mode = args.dynamic;
   if (args.sequential) options.sequential = true;
   if (args.live) options.live = true;
+  if (args.fuse_during_run) options.fuse_during_run = true;
   // An explicitly given model must exist; only the default model falls back to the labels.
   if (!args.model.empty()) options.segmenter_fallback = false;
   options.validate();
@@ -47,10 +48,14 @@ const CommandRegistration kRun{
       sub.add_option("--model", args->model, "ONNX model (default: the shipped models/segmenter.onnx)");
       sub.add_option("--labels-dir", args->labels_dir, "label folder of the labels segmenter");
       sub.add_option("--dynamic", args->dynamic, "dynamic landmark rejection: none|semantic|crf|crf+semantic");
-      sub.add_flag("--sequential", args->sequential, "cameras and stages in order on one thread (deterministic)")
-          ->excludes(sub.add_flag("--live", args->live,
-                                  "hand each frame to tracking at its timestamp, as a live camera would, and fuse "
-                                  "the keyframes as they come (timing and latencies as on the robot)"));
+      CLI::Option* sequential =
+          sub.add_flag("--sequential", args->sequential, "cameras and stages in order on one thread (deterministic)");
+      sequential->excludes(sub.add_flag("--live", args->live,
+                                        "hand each frame to tracking at its timestamp, as a live camera would, and fuse "
+                                        "the keyframes as they come (timing and latencies as on the robot)"));
+      sequential->excludes(sub.add_flag("--fuse-during-run", args->fuse_during_run,
+                                        "fuse the keyframes as they come, as --live does, instead of after the cameras: "
+                                        "memory for what the fusions still take only (hours of recording)"));
       sub.add_flag("--json", args->json, "print metrics.json instead of the summary");
       sub.add_flag("--quiet", args->quiet, "no progress output");
       return [args]() {

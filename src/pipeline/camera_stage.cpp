@@ -159,12 +159,12 @@ class KeyframeIntegrator {
     s.cloud_points = cloud_->size();
     result_.network_labels[kf.index] = RunLengthMask::pack(kf.labels);
     result_.steps.push_back(std::move(s));
-    // A live run fuses each keyframe as it comes (live_fusion.h, which keeps what it
-    // still needs) and at the end only the last max_views_per_camera steps' views with
+    // A run that fuses each keyframe as it comes (live_fusion.h, which keeps what it
+    // still needs) fuses at the end only the last max_views_per_camera steps' views with
     // the last cloud: older steps keep only their figures (their data, about 1.2 MB a
     // step at 640 x 480, was 80% of a live run's growth: 105 MB a minute).
     const auto views = static_cast<std::size_t>(options_.fusion_max_views_per_camera);
-    if (options_.live && views > 0 && result_.steps.size() > views) {
+    if (options_.fuses_during_run() && views > 0 && result_.steps.size() > views) {
       release_fusion_data(result_.steps[result_.steps.size() - views - 1]);
     }
     recon_ms_ += ms_since(start);

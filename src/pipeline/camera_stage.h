@@ -43,7 +43,7 @@ struct KeyframeStep {
 };
 
 // Lets go of what only a fusion takes of the step (cloud, normals, depth, table mask):
-// a live run's steps that no fusion will take again (live_fusion.h).
+// the steps that no fusion will take again in a run that fuses as it goes (live_fusion.h).
 void release_fusion_data(KeyframeStep& step);
 
 struct CameraResult {

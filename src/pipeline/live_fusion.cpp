@@ -52,7 +52,7 @@ class LiveFusion::Feed : public CameraObserver {
 };
 
 LiveFusion::LiveFusion(const RigSequence& sequence, const RigExtrinsics& calibration, const PipelineOptions& options,
-                       const LiveClock& clock)
+                       const LiveClock* clock)
     : sequence_(sequence), calibration_(calibration), options_(options), clock_(clock) {
   for (std::size_t c = 0; c < sequence.streams.size(); ++c) {
     feeds_.push_back(std::make_unique<Feed>(*this, c));
@@ -118,9 +118,11 @@ void LiveFusion::run() {
       error_ = std::current_exception();  // for finish()
       return;
     }
-    step.latency_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -
-                                                                clock_.arrival(keyframe.timestamp))
-                          .count();
+    if (clock_) {
+      step.latency_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -
+                                                                  clock_->arrival(keyframe.timestamp))
+                            .count();
+    }
     lock.lock();
     fused_.push_back(std::move(step));
   }

@@ -1,7 +1,8 @@
 #pragma once
-// The fusion of a live run (`orslam run --live`): each keyframe's fusion (Algorithm 2)
-// and table geometry while the cameras run, on a thread of its own, instead of after
-// they end: the table's pose in the robot-base frame that a moving robot navigates by.
+// The fusion of a live run (`orslam run --live`; `--fuse-during-run`: the same without
+// the live pacing): each keyframe's fusion (Algorithm 2) and table geometry while the
+// cameras run, on a thread of its own, instead of after they end: the table's pose in
+// the robot-base frame that a moving robot navigates by.
 // A keyframe at time t is fused once every camera has tracked past t and integrated
 // its keyframes up to t, with the poses tracking gave the cameras then (a batch run's
 // fusions take the final trajectories, after local BA and loop closing). The thread
@@ -26,9 +27,11 @@ namespace orslam::pipeline {
 
 class LiveFusion {
  public:
-  // sequence, calibration, options and clock must outlive the object.
+  // sequence, calibration, options and clock must outlive the object. clock: a live
+  // run's, for each fusion's latency from its keyframe's arrival (null: no latencies,
+  // PipelineOptions::fuse_during_run).
   LiveFusion(const RigSequence& sequence, const RigExtrinsics& calibration, const PipelineOptions& options,
-             const LiveClock& clock);
+             const LiveClock* clock);
   ~LiveFusion();  // as finish(), without the results
   LiveFusion(const LiveFusion&) = delete;
   LiveFusion& operator=(const LiveFusion&) = delete;
@@ -67,7 +70,7 @@ class LiveFusion {
   const RigSequence& sequence_;
   const RigExtrinsics& calibration_;
   const PipelineOptions& options_;
-  const LiveClock& clock_;
+  const LiveClock* clock_;
   std::vector<std::unique_ptr<Feed>> feeds_;
   // Per camera: its name, poses as tracked, integrated keyframes (those a fusion may still take).
   std::vector<CameraResult> cameras_;

@@ -96,8 +96,9 @@ json run_logged(const RunRequest& request, PipelineOptions options, RunLog& log,
   }
   save_yaml_file(request.out / "config.yaml", pipeline_options_to_yaml(options));
   const std::string mode = options.sequential ? "sequential" : options.live ? "live" : "threaded";
-  log.info(fmt::format("{}: {} cameras, segmenter {}, {} mode", request.rig.string(), sequence.streams.size(),
-                       segmenters.front()->name(), mode));
+  log.info(fmt::format("{}: {} cameras, segmenter {}, {} mode{}", request.rig.string(), sequence.streams.size(),
+                       segmenters.front()->name(), mode,
+                       options.fuse_during_run && !options.live ? ", fusing the keyframes as they come" : ""));
 
   // Per camera: SLAM, segmentation at keyframes, semantic map; one thread each.
   // The cameras' threads already fill the cores; OpenCV's own worker threads (network,
@@ -116,9 +117,9 @@ json run_logged(const RunRequest& request, PipelineOptions options, RunLog& log,
       live->first_timestamp = std::min(live->first_timestamp, s.frames.front().timestamp);
     }
   }
-  // Live, the fusion follows the keyframes as the cameras make them.
+  // Live (or fuse_during_run), the fusion follows the keyframes as the cameras make them.
   std::optional<LiveFusion> live_fusion;
-  if (live) live_fusion.emplace(sequence, calibration, options, *live);
+  if (options.fuses_during_run()) live_fusion.emplace(sequence, calibration, options, live ? &*live : nullptr);
   std::size_t total_frames = 0;
   for (const RigCameraStream& s : sequence.streams) total_frames += s.frames.size();
   std::vector<CameraResult> cameras(sequence.streams.size());

@@ -71,6 +71,7 @@ void visit_top_level(PipelineOptions& o, Visitor&& v) {
   v("keyframe_max_person_fraction", o.keyframe_max_person_fraction);
   v("sequential", o.sequential);
   v("live", o.live);
+  v("fuse_during_run", o.fuse_during_run);
   v("keyframe_worker_heap_mb", o.keyframe_worker_heap_mb);
 }
 
@@ -96,6 +97,9 @@ void PipelineOptions::validate() const {
     throw ConfigError(fmt::format("keyframe_max_person_fraction = {} must lie in [0, 1]", keyframe_max_person_fraction));
   }
   if (live && sequential) throw ConfigError("live and sequential exclude each other (live runs the cameras threaded)");
+  if (fuse_during_run && sequential) {
+    throw ConfigError("fuse_during_run and sequential exclude each other (the fusion follows the cameras' threads)");
+  }
   background_priority.validate("background_priority");
   if (keyframe_worker_heap_mb < 0 || keyframe_worker_heap_mb > 4096) {
     throw ConfigError(fmt::format("keyframe_worker_heap_mb = {} must lie in [0, 4096]", keyframe_worker_heap_mb));

@@ -85,6 +85,14 @@ struct PipelineOptions {
   // first frame of the rig), as a live camera would: stage times and frame latencies as
   // on the robot, not while the cameras' threads race through recorded frames.
   bool live = false;
+  // Threaded: fuse the keyframes as they come, as live runs do (without their pacing),
+  // instead of replaying the fusions after the cameras. The run then keeps only what
+  // the fusions still take, where the replay keeps every keyframe's cloud and view
+  // (1.2-1.7 MB each at 640x480: gigabytes over an hour of recording); the per-keyframe
+  // tables take the poses tracking gave then, and keyframes that come while the fusion
+  // is busy go unfused (the final fusion takes every camera's final cloud either way).
+  bool fuse_during_run = false;
+  bool fuses_during_run() const { return live || fuse_during_run; }
   // Threaded runs: the priority ("idle", the SCHED_IDLE policy, or a nice value 0..19)
   // of the threads that nothing waits on, so that each camera's keyframe worker
   // (segmentation, semantic map update, with the TBB workers its parallel steps wake)

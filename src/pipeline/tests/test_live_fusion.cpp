@@ -33,7 +33,7 @@ class LiveFusionTest : public ::testing::Test {
     for (double x = 0.005; x < 1.0; x += 0.01) {
       for (double y = 0.005; y < 0.5; y += 0.01) table_room.emplace_back(x, y, 0.905f);
     }
-    live = std::make_unique<LiveFusion>(sequence, calibration, options, clock);
+    live = std::make_unique<LiveFusion>(sequence, calibration, options, &clock);
   }
   CameraObserver& base() { return live->camera(0); }
   CameraObserver& op() { return live->camera(1); }
@@ -156,7 +156,7 @@ TEST_F(LiveFusionTest, OfKeyframesReadyTogetherOnlyTheLatestIsFused) {
 TEST_F(LiveFusionTest, LetsGoOfTheStepsNoLaterFusionTakes) {
   live.reset();
   options.fusion_max_views_per_camera = 2;
-  live = std::make_unique<LiveFusion>(sequence, calibration, options, clock);
+  live = std::make_unique<LiveFusion>(sequence, calibration, options, &clock);
   std::vector<std::shared_ptr<const recon::Points>> clouds;  // BASE's, one per keyframe
   track(1, 0.0, 2.0);
   for (int k = 1; k <= 4; ++k) {

@@ -210,18 +210,20 @@ TEST(Pipeline, LiveRunTakesFramesAtTheirTimestamps) {
   EXPECT_NE(summary.find("table pose"), std::string::npos) << summary;
 }
 
-// A live run fuses each keyframe as it comes (live_fusion.h): a camera keeps what its
-// final fusion takes (the cloud, normals and view of its last max_views_per_camera
-// steps) and of the older steps only their figures, so that hours of frames fit.
-TEST(Pipeline, ALiveCameraKeepsTheViewsOfItsLastStepsOnly) {
+// A run that fuses each keyframe as it comes (live, or fuse_during_run; live_fusion.h):
+// a camera keeps what its final fusion takes (the cloud, normals and view of its last
+// max_views_per_camera steps) and of the older steps only their figures, so that hours
+// of frames fit.
+void expect_views_of_last_steps_only(bool live) {
+  SCOPED_TRACE(live ? "live" : "fuse_during_run");
   const RigSequence rig = open_rig_sequence(sequence());
   PipelineOptions options;
-  options.live = true;
+  (live ? options.live : options.fuse_during_run) = true;
   options.fusion_max_views_per_camera = 2;
   options.background_priority = ThreadPriority{};
   GroundTruthSegmenter segmenter;
   const LiveClock clock{std::chrono::steady_clock::now() - std::chrono::hours(1), rig.streams[1].frames.front().timestamp};
-  const CameraResult op = run_camera(rig.streams[1], options, segmenter, [] {}, &clock);
+  const CameraResult op = run_camera(rig.streams[1], options, segmenter, [] {}, live ? &clock : nullptr);
   ASSERT_GE(op.steps.size(), 3u);
   for (std::size_t i = 0; i < op.steps.size(); ++i) {
     const KeyframeStep& s = op.steps[i];
@@ -233,6 +235,31 @@ TEST(Pipeline, ALiveCameraKeepsTheViewsOfItsLastStepsOnly) {
     if (kept) EXPECT_EQ(s.cloud_points, s.cloud->size()) << i;
   }
   EXPECT_GT(op.steps.front().cloud_points, 0u);
+}
+
+TEST(Pipeline, ACameraFusedAsItGoesKeepsTheViewsOfItsLastStepsOnly) {
+  expect_views_of_last_steps_only(true);
+  expect_views_of_last_steps_only(false);
+}
+
+// fuse_during_run: a threaded run fuses the keyframes as they come, without latencies
+// (nothing arrives), and ends with the final fusion as any run does.
+TEST(Pipeline, FusingDuringTheRunGivesTheTablesOfTheKeyframesItFused) {
+  RunRequest request = sequential_request("run_fused_as_it_goes");
+  request.options.sequential = false;
+  request.options.fuse_during_run = true;
+  request.options.background_priority = ThreadPriority{};  // the fusion thread: not starved beside other tests
+  const nlohmann::json m = run_pipeline(request);
+  EXPECT_EQ(m["mode"], "threaded");
+  EXPECT_TRUE(read_pipeline_options(request.out / "config.yaml").fuse_during_run);
+  const auto& tables = m["table"]["per_keyframe"];  // the keyframes fused
+  EXPECT_GE(tables.size(), 2u);
+  for (const auto& t : tables) EXPECT_FALSE(t.contains("latency_ms"));
+  for (const char* cam : {"base", "op"}) {
+    SCOPED_TRACE(cam);
+    EXPECT_GT(m["cameras"][cam]["dice"]["fused"]["mean"].get<double>(), 0.9);
+  }
+  EXPECT_GT(m["accuracy"]["fused_within_tolerance"].get<double>(), 0.9);
 }
 
 // A rig whose cameras never initialize (too few features with depth) still ends with
@@ -422,6 +449,10 @@ TEST(PipelineOptions, YamlOverridesAndValidation) {
   EXPECT_THROW(read_pipeline_options(file), ConfigError);
   std::ofstream(file) << "live: true\nsequential: true\n";
   EXPECT_THROW(read_pipeline_options(file), ConfigError);
+  std::ofstream(file) << "fuse_during_run: true\nsequential: true\n";
+  EXPECT_THROW(read_pipeline_options(file), ConfigError);
+  std::ofstream(file) << "fuse_during_run: true\n";
+  EXPECT_TRUE(read_pipeline_options(file).fuses_during_run());
   std::ofstream(file) << "live: true\n";
   EXPECT_EQ(read_pipeline_options(file).background_priority, ThreadPriority{.idle = true});  // the default
   std::ofstream(file) << "background_priority: 5\nmapping:\n  thread_priority: idle\n";
