@@ -56,6 +56,12 @@ void write_trajectory(const std::filesystem::path& path, const Trajectory& traje
   if (!out) throw InputError(path, "write failed");
 }
 
+std::size_t first_pose_from(const Trajectory& trajectory, double t) {
+  const auto after = std::lower_bound(trajectory.begin(), trajectory.end(), t,
+                                      [](const StampedPose& sp, double value) { return sp.timestamp < value; });
+  return static_cast<std::size_t>(after - trajectory.begin());
+}
+
 bool interpolate_pose(const Trajectory& trajectory, double t, Pose& pose, double max_extrapolation) {
   if (trajectory.empty()) return false;
   if (t <= trajectory.front().timestamp) {
@@ -68,8 +74,7 @@ bool interpolate_pose(const Trajectory& trajectory, double t, Pose& pose, double
     pose = trajectory.back().pose;
     return true;
   }
-  const auto after = std::lower_bound(trajectory.begin(), trajectory.end(), t,
-                                      [](const StampedPose& sp, double value) { return sp.timestamp < value; });
+  const auto after = trajectory.begin() + static_cast<std::ptrdiff_t>(first_pose_from(trajectory, t));
   const auto before = after - 1;
   const double s = (t - before->timestamp) / (after->timestamp - before->timestamp);
   pose = interpolate(before->pose, after->pose, s);

@@ -25,6 +25,9 @@ Trajectory read_trajectory(const std::filesystem::path& path);
 void write_trajectory(const std::filesystem::path& path, const Trajectory& trajectory,
                       const std::string& header_comment = "");
 
+// The index of the first pose at time t or later (size() when none). Requires sorted input.
+std::size_t first_pose_from(const Trajectory& trajectory, double t);
+
 // Pose at time t by geodesic interpolation between neighbours; false when t lies
 // outside [front, back] by more than max_extrapolation seconds. Requires sorted input.
 bool interpolate_pose(const Trajectory& trajectory, double t, Pose& pose, double max_extrapolation = 0.0);

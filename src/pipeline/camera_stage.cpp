@@ -18,6 +18,7 @@
 #include "core/thread_priority.h"
 #include "dynamic/dynamic_labelling.h"
 #include "io/images.h"
+#include "pipeline/fusion_stage.h"
 #include "segmentation/mask_refinement.h"
 #include "segmentation/segmenter_config.h"
 
@@ -163,9 +164,10 @@ class KeyframeIntegrator {
     // still needs) fuses at the end only the last max_views_per_camera steps' views with
     // the last cloud: older steps keep only their figures (their data, about 1.2 MB a
     // step at 640 x 480, was 80% of a live run's growth: 105 MB a minute).
-    const auto views = static_cast<std::size_t>(options_.fusion_max_views_per_camera);
-    if (options_.fuses_during_run() && views > 0 && result_.steps.size() > views) {
-      release_fusion_data(result_.steps[result_.steps.size() - views - 1]);
+    if (options_.fuses_during_run()) {
+      const std::size_t first_needed =  // of the final fusion's views (its time does not matter)
+          evidence_steps(result_, 0.0, true, options_.fusion_max_views_per_camera).first;
+      if (first_needed > 0) release_fusion_data(result_.steps[first_needed - 1]);
     }
     recon_ms_ += ms_since(start);
   }

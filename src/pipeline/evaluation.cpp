@@ -25,8 +25,7 @@ double ms_since(std::chrono::steady_clock::time_point start) {
 
 // world_from_cam of the tracked frame with exactly this timestamp.
 const Pose* pose_at(const Trajectory& trajectory, double t) {
-  auto it = std::lower_bound(trajectory.begin(), trajectory.end(), t - 1e-6,
-                             [](const StampedPose& p, double v) { return p.timestamp < v; });
+  const auto it = trajectory.begin() + static_cast<std::ptrdiff_t>(first_pose_from(trajectory, t - 1e-6));
   if (it == trajectory.end() || std::abs(it->timestamp - t) > 1e-4) return nullptr;
   return &it->pose;
 }

@@ -83,9 +83,9 @@ void LiveFusion::forget_before(double t) {
     // ...and its pose interpolated between the tracked ones around t' (interpolate_pose):
     // the last one before t is the earliest it can need.
     Trajectory& poses = camera.trajectory;
-    const auto after = std::lower_bound(poses.begin(), poses.end(), t,
-                                        [](const StampedPose& p, double value) { return p.timestamp < value; });
-    if (after != poses.begin()) poses.erase(poses.begin(), after - 1);
+    if (const std::size_t after = first_pose_from(poses, t); after > 0) {
+      poses.erase(poses.begin(), poses.begin() + static_cast<std::ptrdiff_t>(after - 1));
+    }
   }
 }
 
