@@ -55,7 +55,8 @@ const CommandRegistration kRun{
                                         "the keyframes as they come (timing and latencies as on the robot)"));
       sequential->excludes(sub.add_flag("--fuse-during-run", args->fuse_during_run,
                                         "fuse the keyframes as they come, as --live does, instead of after the cameras: "
-                                        "memory for what the fusions still take only (hours of recording)"));
+                                        "memory for what the fusions still take only (hours of recording; the default for "
+                                        "recordings beyond fuse_during_run_beyond_s, 300 s)"));
       sub.add_flag("--json", args->json, "print metrics.json instead of the summary");
       sub.add_flag("--quiet", args->quiet, "no progress output");
       return [args]() {

@@ -73,6 +73,25 @@ SegmenterConfig choose_segmenter(const PipelineOptions& options, const RigSequen
   return config;
 }
 
+// A threaded run of a long recording fuses during the run (PipelineOptions::
+// fuse_during_run_beyond_s): the replay would keep every keyframe's cloud and view.
+void fuse_long_recording_during_run(PipelineOptions& options, const RigSequence& sequence, RunLog& log) {
+  double longest_s = 0.0;
+  for (const RigCameraStream& s : sequence.streams) {
+    longest_s = std::max(longest_s, s.frames.back().timestamp - s.frames.front().timestamp);
+  }
+  if (options.sequential && options.fuse_during_run_beyond_s > 0.0 && longest_s > options.fuse_during_run_beyond_s) {
+    log.warn(fmt::format("the recording spans {:.0f} s; sequential, the run keeps every keyframe's cloud and view for "
+                         "the fusions after the cameras (about 100 MB a minute of two 640x480 cameras)",
+                         longest_s));
+  }
+  if (options.fuses_during_run() || !options.fuses_during_run(longest_s)) return;
+  options.fuse_during_run = true;
+  log.info(fmt::format("the recording spans {:.0f} s, more than fuse_during_run_beyond_s = {:g} s: fusing the "
+                       "keyframes as they come, keeping only what the fusions still take",
+                       longest_s, options.fuse_during_run_beyond_s));
+}
+
 // The run after its log is open (run_pipeline records in the log why a run stopped).
 json run_logged(const RunRequest& request, PipelineOptions options, RunLog& log, Clock::time_point total_start) {
   const RigSequence sequence = open_rig_sequence(request.rig);
@@ -94,6 +113,7 @@ json run_logged(const RunRequest& request, PipelineOptions options, RunLog& log,
     segmenters.push_back(make_segmenter(config));
     check_segmenter_inputs(*segmenters.back(), s);
   }
+  fuse_long_recording_during_run(options, sequence, log);
   save_yaml_file(request.out / "config.yaml", pipeline_options_to_yaml(options));
   const std::string mode = options.sequential ? "sequential" : options.live ? "live" : "threaded";
   log.info(fmt::format("{}: {} cameras, segmenter {}, {} mode{}", request.rig.string(), sequence.streams.size(),

@@ -72,6 +72,7 @@ void visit_top_level(PipelineOptions& o, Visitor&& v) {
   v("sequential", o.sequential);
   v("live", o.live);
   v("fuse_during_run", o.fuse_during_run);
+  v("fuse_during_run_beyond_s", o.fuse_during_run_beyond_s);
   v("keyframe_worker_heap_mb", o.keyframe_worker_heap_mb);
 }
 
@@ -99,6 +100,9 @@ void PipelineOptions::validate() const {
   if (live && sequential) throw ConfigError("live and sequential exclude each other (live runs the cameras threaded)");
   if (fuse_during_run && sequential) {
     throw ConfigError("fuse_during_run and sequential exclude each other (the fusion follows the cameras' threads)");
+  }
+  if (!(fuse_during_run_beyond_s >= 0.0)) {
+    throw ConfigError(fmt::format("fuse_during_run_beyond_s = {} must be >= 0 (0: never on its own)", fuse_during_run_beyond_s));
   }
   background_priority.validate("background_priority");
   if (keyframe_worker_heap_mb < 0 || keyframe_worker_heap_mb > 4096) {

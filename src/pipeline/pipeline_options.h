@@ -92,7 +92,15 @@ struct PipelineOptions {
   // tables take the poses tracking gave then, and keyframes that come while the fusion
   // is busy go unfused (the final fusion takes every camera's final cloud either way).
   bool fuse_during_run = false;
+  // A threaded run of a recording longer than this (seconds, the longest camera's first
+  // to last frame) fuses during the run as if fuse_during_run were set, so that hours of
+  // recording fit in memory by default; 0: only when fuse_during_run says so.
+  double fuse_during_run_beyond_s = 300.0;
   bool fuses_during_run() const { return live || fuse_during_run; }
+  // ... of a recording spanning recording_s seconds.
+  bool fuses_during_run(double recording_s) const {
+    return fuses_during_run() || (!sequential && fuse_during_run_beyond_s > 0.0 && recording_s > fuse_during_run_beyond_s);
+  }
   // Threaded runs: the priority ("idle", the SCHED_IDLE policy, or a nice value 0..19)
   // of the threads that nothing waits on, so that each camera's keyframe worker
   // (segmentation, semantic map update, with the TBB workers its parallel steps wake)

@@ -128,12 +128,16 @@ TEST(Pipeline, EndToEndOnSimulatedDynamicSequence) {
 }
 
 // `--sequential` promises the same outputs for the same input, also with the fusions
-// after every keyframe running in parallel, all reading the same keyframe images.
+// after every keyframe running in parallel, all reading the same keyframe images. A
+// recording beyond fuse_during_run_beyond_s stays so (with a warning of its memory).
 TEST(Pipeline, SequentialRunsAreReproducible) {
   std::vector<nlohmann::json> metrics;
   for (const char* name : {"run_a", "run_b"}) {
-    metrics.push_back(run_pipeline(sequential_request(name)));
+    RunRequest request = sequential_request(name);
+    if (name == std::string("run_b")) request.options.fuse_during_run_beyond_s = 1.0;
+    metrics.push_back(run_pipeline(request));
   }
+  EXPECT_NE(read_text_file(scratch() / "run_b" / "run.log").find("sequential, the run keeps every keyframe"), std::string::npos);
   const auto cloud = [](const char* run, const std::filesystem::path& file) { return read_ply(scratch() / run / file).points; };
   for (const char* cam : {"base", "op"}) {
     SCOPED_TRACE(cam);
@@ -243,15 +247,17 @@ TEST(Pipeline, ACameraFusedAsItGoesKeepsTheViewsOfItsLastStepsOnly) {
 }
 
 // fuse_during_run: a threaded run fuses the keyframes as they come, without latencies
-// (nothing arrives), and ends with the final fusion as any run does.
+// (nothing arrives), and ends with the final fusion as any run does. A recording longer
+// than fuse_during_run_beyond_s (here the test sequence's 2 s) is fused so on its own.
 TEST(Pipeline, FusingDuringTheRunGivesTheTablesOfTheKeyframesItFused) {
   RunRequest request = sequential_request("run_fused_as_it_goes");
   request.options.sequential = false;
-  request.options.fuse_during_run = true;
+  request.options.fuse_during_run_beyond_s = 1.0;
   request.options.background_priority = ThreadPriority{};  // the fusion thread: not starved beside other tests
   const nlohmann::json m = run_pipeline(request);
   EXPECT_EQ(m["mode"], "threaded");
   EXPECT_TRUE(read_pipeline_options(request.out / "config.yaml").fuse_during_run);
+  EXPECT_NE(read_text_file(request.out / "run.log").find("more than fuse_during_run_beyond_s"), std::string::npos);
   const auto& tables = m["table"]["per_keyframe"];  // the keyframes fused
   EXPECT_GE(tables.size(), 2u);
   for (const auto& t : tables) EXPECT_FALSE(t.contains("latency_ms"));
@@ -453,6 +459,16 @@ TEST(PipelineOptions, YamlOverridesAndValidation) {
   EXPECT_THROW(read_pipeline_options(file), ConfigError);
   std::ofstream(file) << "fuse_during_run: true\n";
   EXPECT_TRUE(read_pipeline_options(file).fuses_during_run());
+  // Threaded runs of recordings beyond fuse_during_run_beyond_s fuse during the run.
+  std::ofstream(file) << "fuse_during_run_beyond_s: 60\n";
+  EXPECT_FALSE(read_pipeline_options(file).fuses_during_run(59.0));
+  EXPECT_TRUE(read_pipeline_options(file).fuses_during_run(61.0));
+  std::ofstream(file) << "fuse_during_run_beyond_s: 60\nsequential: true\n";
+  EXPECT_FALSE(read_pipeline_options(file).fuses_during_run(61.0));
+  std::ofstream(file) << "fuse_during_run_beyond_s: 0\n";
+  EXPECT_FALSE(read_pipeline_options(file).fuses_during_run(1e6));
+  std::ofstream(file) << "fuse_during_run_beyond_s: -1\n";
+  EXPECT_THROW(read_pipeline_options(file), ConfigError);
   std::ofstream(file) << "live: true\n";
   EXPECT_EQ(read_pipeline_options(file).background_priority, ThreadPriority{.idle = true});  // the default
   std::ofstream(file) << "background_priority: 5\nmapping:\n  thread_priority: idle\n";
