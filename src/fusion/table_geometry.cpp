@@ -456,6 +456,17 @@ TablePoseError table_pose_error(const TableGeometry& estimate, const TableGeomet
   const Eigen::Vector3d x = estimate.base_from_table.rotation().col(0);
   e.yaw = std::atan2(std::abs(x.dot(true_axes.col(1))), std::abs(x.dot(true_axes.col(0))));
   e.size = estimate.size - truth.size;
+  // The true box's extent along a direction in its top plane (its support function).
+  const auto true_extent = [&](const Eigen::Vector3d& direction) {
+    return truth.box_centre_base.dot(direction) + 0.5 * (truth.size.x() * std::abs(direction.dot(true_axes.col(0))) +
+                                                         truth.size.y() * std::abs(direction.dot(true_axes.col(1))));
+  };
+  const Eigen::Matrix3d axes = estimate.base_from_table.rotation();
+  for (int side = 0; side < 4; ++side) {
+    const Eigen::Vector3d direction = (side % 2 == 0 ? 1.0 : -1.0) * axes.col(side / 2);
+    const double half = 0.5 * estimate.size[side / 2];
+    e.sides[side] = estimate.box_centre_base.dot(direction) + half - true_extent(direction);
+  }
   return e;
 }
 

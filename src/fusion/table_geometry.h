@@ -10,6 +10,7 @@
 // except sparse blobs at the ends and patches hanging on it by a sparse strip: see
 // extent_min_fraction), and the table's pose base_from_table (origin on the top plane
 // above the box centre, z up along the plane normal, x along the long side).
+#include <array>
 #include <cstdint>
 #include <optional>
 
@@ -51,6 +52,9 @@ struct TableGeometry {
   Pose base_from_table = Pose::Identity();
   Eigen::Vector3d size = Eigen::Vector3d::Zero();  // box length (x), width (y), height (z) in metres
   Eigen::Vector3d box_centre_base = Eigen::Vector3d::Zero();
+  // Whether views saw where each side ends (+x, -x, +y, -y of base_from_table;
+  // table_sides.h); nullopt until looked at.
+  std::optional<std::array<bool, 4>> sides_seen;
 };
 
 // Throws DegenerateInputError when no plane with min_plane_points inliers exists (with
@@ -68,6 +72,9 @@ struct TablePoseError {
   double tilt = 0.0;    // radians between the normals
   double yaw = 0.0;     // radians between the long sides about the normal, in [0, pi/2] (a box has no front)
   Eigen::Vector3d size = Eigen::Vector3d::Zero();  // estimate minus truth, metres
+  // Per side of the estimate (+x, -x, +y, -y of its base_from_table): how far it lies
+  // beyond the true box's side facing the same way (negative: the box ends short there).
+  std::array<double, 4> sides{};
 };
 TablePoseError table_pose_error(const TableGeometry& estimate, const TableGeometry& truth);
 

@@ -105,6 +105,18 @@ struct Fusion {
   double fusion_ms = 0.0, table_ms = 0.0;
 };
 
+// The fusion's keyframe views with their cameras placed in the fused frame.
+std::vector<fusion::DepthView> depth_views(const Fusion& f) {
+  std::vector<fusion::DepthView> views;
+  for (const fusion::EvidenceView& v : f.gathered.views) {
+    if (v.cloud >= f.result.cameras.size()) continue;
+    const Pose global_from_cam =
+        f.result.cameras[v.cloud].correction * f.gathered.clouds[v.cloud].base_from_points * v.points_from_cam;
+    views.push_back({v.camera, global_from_cam.inverse(), v.depth, v.depth_scale});
+  }
+  return views;
+}
+
 // One fusion (Algorithm 2) of the clouds as they stood at time t, and the table in it.
 Fusion fuse(const RigSequence& sequence, const RigExtrinsics& calibration, const std::vector<CameraResult>& cameras,
             const PipelineOptions& options, double t, bool final_clouds) {
@@ -119,6 +131,7 @@ Fusion fuse(const RigSequence& sequence, const RigExtrinsics& calibration, const
   } catch (const DegenerateInputError&) {
     f.table = std::nullopt;
   }
+  if (f.table) f.table->sides_seen = fusion::seen_table_sides(*f.table, depth_views(f), options.table_sides);
   f.table_ms = ms_since(start);
   return f;
 }

@@ -109,6 +109,7 @@ void PipelineOptions::validate() const {
     throw ConfigError(fmt::format("keyframe_worker_heap_mb = {} must lie in [0, 4096]", keyframe_worker_heap_mb));
   }
   table.validate();
+  table_sides.validate();
   reprojection.validate();
   evaluation.validate();
 }

@@ -26,6 +26,7 @@
 
 #include "fusion/fusion.h"
 #include "fusion/table_geometry.h"
+#include "fusion/table_sides.h"
 #include "recon/reprojection.h"
 #include "recon/semantic_map.h"
 #include "segmentation/segmenter_config.h"
@@ -78,6 +79,7 @@ struct PipelineOptions {
   // fused DICE elsewhere (keyframes with a person beside the table).
   double keyframe_max_person_fraction = 0.5;
   fusion::TableGeometryOptions table;
+  fusion::TableSideOptions table_sides;  // which sides of each fused table the views saw end
   recon::ReprojectionOptions reprojection;
   EvaluationOptions evaluation;
   bool sequential = false;  // cameras one after another, SLAM sequential: deterministic

@@ -1,6 +1,7 @@
 #include "pipeline/run_outputs.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -33,16 +34,24 @@ json pose_json(const Pose& pose) {
 
 json vector_json(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
 
+constexpr std::array<const char*, 4> kSideNames{"+x", "-x", "+y", "-y"};  // TableGeometry::sides_seen's order
+
 json table_json(const fusion::TableGeometry& t) {
-  return {{"plane", {{"normal", vector_json(t.normal)}, {"offset", t.offset}, {"inliers", t.plane_inliers},
-                     {"rmse", t.plane_rmse}}},
-          {"box", {{"centre", vector_json(t.box_centre_base)}, {"size", vector_json(t.size)}}},
-          {"pose", pose_json(t.base_from_table)}};
+  json j = {{"plane", {{"normal", vector_json(t.normal)}, {"offset", t.offset}, {"inliers", t.plane_inliers},
+                       {"rmse", t.plane_rmse}}},
+            {"box", {{"centre", vector_json(t.box_centre_base)}, {"size", vector_json(t.size)}}},
+            {"pose", pose_json(t.base_from_table)}};
+  if (t.sides_seen) {
+    for (std::size_t side = 0; side < 4; ++side) j["sides_seen"][kSideNames[side]] = (*t.sides_seen)[side];
+  }
+  return j;
 }
 
 json table_error_json(const fusion::TablePoseError& e) {
-  return {{"centre", e.centre}, {"top", e.top}, {"tilt_deg", e.tilt * 180.0 / M_PI}, {"yaw_deg", e.yaw * 180.0 / M_PI},
-          {"size", vector_json(e.size)}};
+  json j = {{"centre", e.centre}, {"top", e.top}, {"tilt_deg", e.tilt * 180.0 / M_PI}, {"yaw_deg", e.yaw * 180.0 / M_PI},
+            {"size", vector_json(e.size)}};
+  for (std::size_t side = 0; side < 4; ++side) j["sides"][kSideNames[side]] = e.sides[side];
+  return j;
 }
 
 // The true table surface in the room frame (ground-truth labels, depth and poses), and

@@ -35,6 +35,12 @@ std::string format_run_summary(const nlohmann::json& m) {
     const auto& size = m["table"]["box"]["size"];
     s += fmt::format("  table box: {:.2f} x {:.2f} x {:.2f} m\n", size[0].get<double>(), size[1].get<double>(),
                      size[2].get<double>());
+    if (m["table"].contains("sides_seen")) {
+      std::string seen, unseen;
+      for (const auto& [side, flag] : m["table"]["sides_seen"].items()) (flag.get<bool>() ? seen : unseen) += " " + side;
+      s += fmt::format("  table sides seen to end:{}{}\n", seen.empty() ? " none" : seen,
+                       unseen.empty() ? "" : fmt::format("; not{} (hidden or out of view in every keyframe used)", unseen));
+    }
     if (m["table"].contains("error")) {
       const auto& e = m["table"]["error"];
       s += fmt::format("  table pose against the true table: centre {:.1f} mm, top {:.1f} mm, tilt {:.2f} deg, yaw {:.2f} deg\n",

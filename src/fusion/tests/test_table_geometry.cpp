@@ -279,6 +279,25 @@ TEST(TableGeometry, PoseErrorAgainstTheTruth) {
   EXPECT_NEAR(tilted.yaw, 0.0, 1e-3);
 }
 
+// Per side: a box whose +x end stops 0.3 m short and whose +y side lies 2 cm out.
+TEST(TableGeometry, PoseErrorPerSide) {
+  const Eigen::Vector3d size(2.0, 0.6, 0.7);
+  const double yaw = 0.3;
+  const TableGeometry truth = table_at({1.5, -0.4, 0.95}, yaw, 0.0, size);
+  const Eigen::Vector3d x(std::cos(yaw), std::sin(yaw), 0.0), y(-std::sin(yaw), std::cos(yaw), 0.0);
+  const TableGeometry estimate =
+      table_at(Eigen::Vector3d(1.5, -0.4, 0.95) - 0.15 * x + 0.01 * y, yaw, 0.0, size + Eigen::Vector3d(-0.3, 0.02, 0.0));
+  const std::array<double, 4> sides = table_pose_error(estimate, truth).sides;
+  EXPECT_NEAR(sides[0], -0.3, 1e-9);  // +x
+  EXPECT_NEAR(sides[1], 0.0, 1e-9);   // -x
+  EXPECT_NEAR(sides[2], 0.02, 1e-9);  // +y
+  EXPECT_NEAR(sides[3], 0.0, 1e-9);   // -y
+  // The same box with its axes the other way round: the short end is now its -x.
+  const TableGeometry turned = table_at(estimate.base_from_table.translation(), yaw + M_PI, 0.0, estimate.size);
+  EXPECT_NEAR(table_pose_error(turned, truth).sides[1], -0.3, 1e-9);
+  EXPECT_NEAR(table_pose_error(turned, truth).sides[3], 0.02, 1e-9);
+}
+
 // Moving the points moves the table they give.
 TEST(TableGeometry, TransformedIsTheTableOfTheMovedPoints) {
   const unsigned faces = testing::kTop | testing::kMinusX | testing::kPlusX | testing::kMinusY | testing::kPlusY;

@@ -109,6 +109,19 @@ TEST(Pipeline, EndToEndOnSimulatedDynamicSequence) {
   EXPECT_LT(error["top"].get<double>(), 0.01);
   EXPECT_LT(error["yaw_deg"].get<double>(), 1.0);
   for (const auto& t : m["table"]["per_keyframe"]) EXPECT_TRUE(t.contains("error"));
+  // A side its views saw end lies near the true one (within the 8 cm looked past it);
+  // the first keyframes' boxes, 0.2-0.4 m short on some side, do not have it seen.
+  int seen_sides = 0;
+  for (const auto& t : m["table"]["per_keyframe"]) {
+    ASSERT_TRUE(t.contains("sides_seen"));
+    for (const auto& [side, seen] : t["sides_seen"].items()) {
+      if (!seen.get<bool>()) continue;
+      ++seen_sides;
+      EXPECT_GT(t["error"]["sides"][side].get<double>(), -0.08) << side << " at " << t["timestamp"];
+    }
+  }
+  EXPECT_GT(seen_sides, 0);
+  EXPECT_NE(format_run_summary(m).find("table sides seen to end:"), std::string::npos);
   EXPECT_NE(format_run_summary(m).find("table pose against the true table"), std::string::npos);
   EXPECT_GT(m["timing"]["pipeline_s"].get<double>(), 0.0);
   EXPECT_GE(m["timing"]["total_s"].get<double>(), m["timing"]["pipeline_s"].get<double>());
@@ -236,7 +249,9 @@ void expect_views_of_last_steps_only(bool live) {
     EXPECT_EQ(s.normals != nullptr, kept) << i;
     EXPECT_EQ(!s.depth.empty(), kept) << i;
     EXPECT_EQ(!s.table_mask.empty(), kept) << i;
-    if (kept) EXPECT_EQ(s.cloud_points, s.cloud->size()) << i;
+    if (kept) {
+      EXPECT_EQ(s.cloud_points, s.cloud->size()) << i;
+    }
   }
   EXPECT_GT(op.steps.front().cloud_points, 0u);
 }
