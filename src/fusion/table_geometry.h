@@ -55,6 +55,7 @@ struct TableGeometry {
   // Whether views saw where each side ends (+x, -x, +y, -y of base_from_table;
   // table_sides.h); nullopt until looked at.
   std::optional<std::array<bool, 4>> sides_seen;
+  std::array<bool, 4> sides_extended{};  // moved out to the table's known size (table_sides.h)
 };
 
 // Throws DegenerateInputError when no plane with min_plane_points inliers exists (with

@@ -13,6 +13,9 @@ void TableSideOptions::validate() const {
   if (!(beyond > 0.0) || !(spacing > 0.0) || !(corner_margin >= 0.0) || !(depth_margin > 0.0)) {
     throw ConfigError("table side_beyond, side_spacing and side_depth_margin must be positive, side_corner_margin >= 0");
   }
+  if (!(known_length >= 0.0) || !(known_width >= 0.0)) {
+    throw ConfigError("table known_length and known_width must be >= 0 (0: not known)");
+  }
   if (!(min_seen_fraction > 0.0 && min_seen_fraction <= 1.0)) {
     throw ConfigError(fmt::format("table side_min_seen_fraction = {} must lie in (0, 1]", min_seen_fraction));
   }
@@ -64,6 +67,22 @@ std::array<bool, 4> seen_table_sides(const TableGeometry& table, std::span<const
     seen[side] = seen_points >= options.min_seen_fraction * n;
   }
   return seen;
+}
+
+void extend_to_known_size(TableGeometry& table, const TableSideOptions& options) {
+  if (!table.sides_seen) return;
+  const std::array<double, 2> known{options.known_length, options.known_width};
+  for (int axis = 0; axis < 2; ++axis) {
+    const bool plus_seen = (*table.sides_seen)[2 * axis], minus_seen = (*table.sides_seen)[2 * axis + 1];
+    const double missing = known[axis] - table.size[axis];
+    if (known[axis] <= 0.0 || missing <= 0.0 || plus_seen == minus_seen) continue;
+    // The centre moves half the missing length towards the unseen side.
+    const Eigen::Vector3d shift = (plus_seen ? -0.5 : 0.5) * missing * table.base_from_table.rotation().col(axis);
+    table.base_from_table.translation() += shift;
+    table.box_centre_base += shift;
+    table.size[axis] = known[axis];
+    table.sides_extended[2 * axis + (plus_seen ? 1 : 0)] = true;
+  }
 }
 
 }  // namespace orslam::fusion

@@ -25,6 +25,9 @@ struct TableSideOptions {
   double corner_margin = 0.10;     // metres at each end of a side left out (rounded corners, drape folds)
   double depth_margin = 0.05;      // metres: a reading at least this much farther sees past the point
   double min_seen_fraction = 0.5;  // of a side's points, each seen past in some view
+  // The table's box as a run that saw all of it measured (metres; 0: not known), for
+  // extend_to_known_size.
+  double known_length = 0.0, known_width = 0.0;
   void validate() const;
 };
 
@@ -39,5 +42,12 @@ struct DepthView {
 // Sides in the order of TableGeometry::sides_seen: +x, -x, +y, -y of base_from_table.
 std::array<bool, 4> seen_table_sides(const TableGeometry& table, std::span<const DepthView> views,
                                      const TableSideOptions& options = {});
+
+// With the table's size known: a box shorter than it along an axis, whose side that way
+// the cameras saw end and whose opposite side they did not, grows on the unseen side to
+// the known size, the seen side held (the first seconds' tables, 0.2-1.3 m short where
+// the patient or the view's edge hides the table). Needs table.sides_seen; sets
+// table.sides_extended.
+void extend_to_known_size(TableGeometry& table, const TableSideOptions& options);
 
 }  // namespace orslam::fusion

@@ -131,7 +131,10 @@ Fusion fuse(const RigSequence& sequence, const RigExtrinsics& calibration, const
   } catch (const DegenerateInputError&) {
     f.table = std::nullopt;
   }
-  if (f.table) f.table->sides_seen = fusion::seen_table_sides(*f.table, depth_views(f), options.table_sides);
+  if (f.table) {
+    f.table->sides_seen = fusion::seen_table_sides(*f.table, depth_views(f), options.table_sides);
+    fusion::extend_to_known_size(*f.table, options.table_sides);
+  }
   f.table_ms = ms_since(start);
   return f;
 }

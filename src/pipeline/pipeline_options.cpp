@@ -58,6 +58,12 @@ void visit_reprojection(recon::ReprojectionOptions& r, Visitor&& v) {
 }
 
 template <typename Visitor>
+void visit_table(fusion::TableSideOptions& t, Visitor&& v) {
+  v("known_length", t.known_length);
+  v("known_width", t.known_width);
+}
+
+template <typename Visitor>
 void visit_evaluation(EvaluationOptions& e, Visitor&& v) {
   v("dice_stride", e.dice_stride);
   v("truth_tolerance", e.truth_tolerance);
@@ -121,17 +127,18 @@ PipelineOptions read_pipeline_options(const std::filesystem::path& file) {
   YamlSection segmenter = root.section("segmenter");
   o.segmenter = segmenter_config_from_yaml(segmenter);  // absent: the defaults
   YamlSection m = root.section("semantic_map"), f = root.section("fusion"), r = root.section("reprojection"),
-              e = root.section("evaluation");
+              e = root.section("evaluation"), t = root.section("table");
   visit_semantic_map(o.semantic_map, yaml_reader(m));
   visit_fusion(o, yaml_reader(f));
   visit_reprojection(o.reprojection, yaml_reader(r));
   visit_evaluation(o.evaluation, yaml_reader(e));
+  visit_table(o.table_sides, yaml_reader(t));
   visit_top_level(o, yaml_reader(root));
   if (root.has("background_nice")) {
     throw root.error_at("background_nice", "background_nice is now background_priority: idle or a nice value 0..19");
   }
   read_thread_priority(root, "background_priority", o.background_priority);
-  for (const YamlSection* section : {&root, &m, &f, &r, &e}) section->reject_unknown_keys();
+  for (const YamlSection* section : {&root, &m, &f, &r, &e, &t}) section->reject_unknown_keys();
   o.reprojection.point_spacing = o.semantic_map.voxel_grid.voxel_size;
   try {
     o.validate();
@@ -145,14 +152,16 @@ YAML::Node pipeline_options_to_yaml(const PipelineOptions& options) {
   PipelineOptions o = options;  // the field tables take mutable fields
   YAML::Node root = slam::slam_options_to_yaml(o.slam);
   root["segmenter"] = segmenter_config_to_yaml(o.segmenter);
-  YAML::Node m, f, r, e;
+  YAML::Node m, f, r, e, t;
   visit_semantic_map(o.semantic_map, yaml_writer(m));
   visit_fusion(o, yaml_writer(f));
   visit_reprojection(o.reprojection, yaml_writer(r));
   visit_evaluation(o.evaluation, yaml_writer(e));
+  visit_table(o.table_sides, yaml_writer(t));
   root["semantic_map"] = m;
   root["fusion"] = f;
   root["reprojection"] = r;
+  root["table"] = t;
   root["evaluation"] = e;
   visit_top_level(o, yaml_writer(root));
   root["background_priority"] = o.background_priority.to_string();

@@ -13,11 +13,13 @@
 //            min_object_fraction, far_object_gap, far_min_object_fraction, single_camera_object_gap,
 //            single_camera_min_object_fraction, label_evidence, evidence_view_weighting, own_camera_votes}
 //   reprojection: {closing_radius, occlusion_tolerance, occlusion_tolerance_quadratic, reject_seen_through, splat_depth_gap}
+//   table: {known_length, known_width}   (table_sides.h: 0, not known)
 //   evaluation: {dice_stride, truth_tolerance}
 //   semantic_label_stride: 0 (keyframes only; n: also every n-th frame)
 //   keyframe_max_person_fraction: 0.5 (1: every keyframe enters its camera's map)
 //   sequential: false
 //   live: false
+//   fuse_during_run: false, fuse_during_run_beyond_s: 300
 //   background_priority: idle
 //   keyframe_worker_heap_mb: 16
 #include <filesystem>
@@ -79,7 +81,9 @@ struct PipelineOptions {
   // fused DICE elsewhere (keyframes with a person beside the table).
   double keyframe_max_person_fraction = 0.5;
   fusion::TableGeometryOptions table;
-  fusion::TableSideOptions table_sides;  // which sides of each fused table the views saw end
+  // Which sides of each fused table the views saw end, and the table's size when known
+  // (config: table.known_length, table.known_width).
+  fusion::TableSideOptions table_sides;
   recon::ReprojectionOptions reprojection;
   EvaluationOptions evaluation;
   bool sequential = false;  // cameras one after another, SLAM sequential: deterministic

@@ -44,6 +44,9 @@ json table_json(const fusion::TableGeometry& t) {
   if (t.sides_seen) {
     for (std::size_t side = 0; side < 4; ++side) j["sides_seen"][kSideNames[side]] = (*t.sides_seen)[side];
   }
+  for (std::size_t side = 0; side < 4; ++side) {
+    if (t.sides_extended[side]) j["sides_extended_to_known_size"].push_back(kSideNames[side]);
+  }
   return j;
 }
 

@@ -110,12 +110,42 @@ TEST(TableSides, ASideHiddenByPeopleIsSeenFromAnotherView) {
   EXPECT_EQ(seen_table_sides(fitted_table(), views), (std::array<bool, 4>{true, true, true, true}));
 }
 
+// With the table's size known, the end not seen moves out to it; a seen one holds.
+TEST(TableSides, AnUnseenEndGrowsToTheKnownSize) {
+  const DepthView view = render(kEyeBesideTheTable, {}, false);
+  TableGeometry table = fitted_table(0.3);
+  table.sides_seen = seen_table_sides(table, std::span(&view, 1));
+  TableSideOptions options;
+  extend_to_known_size(table, options);  // size not known: nothing moves
+  EXPECT_NEAR(table.size.x(), kLength - 0.3, 1e-12);
+  options.known_length = kLength;
+  options.known_width = kWidth + 0.1;  // both sides across seen: held
+  extend_to_known_size(table, options);
+  EXPECT_NEAR(table.size.x(), kLength, 1e-12);
+  EXPECT_NEAR(table.size.y(), kWidth, 1e-12);
+  EXPECT_LT(table.base_from_table.translation().head<2>().norm(), 1e-12);  // the true centre
+  EXPECT_NEAR(table.box_centre_base.x(), 0.0, 1e-12);
+  EXPECT_EQ(table.sides_extended, (std::array<bool, 4>{true, false, false, false}));
+  // A box as long as the table, or one no side of which was looked at, stays as it is.
+  TableGeometry whole = fitted_table();
+  whole.sides_seen = std::array<bool, 4>{false, true, true, true};
+  options.known_length = kLength - 0.01;
+  extend_to_known_size(whole, options);
+  EXPECT_NEAR(whole.size.x(), kLength, 1e-12);
+  TableGeometry unlooked = fitted_table(0.3);
+  extend_to_known_size(unlooked, options);
+  EXPECT_EQ(unlooked.sides_extended, (std::array<bool, 4>{}));
+}
+
 TEST(TableSides, BadOptionsAreConfigErrors) {
   TableSideOptions options;
   options.min_seen_fraction = 0.0;
   EXPECT_THROW(options.validate(), ConfigError);
   options = {};
   options.beyond = -0.1;
+  EXPECT_THROW(options.validate(), ConfigError);
+  options = {};
+  options.known_width = -0.6;
   EXPECT_THROW(options.validate(), ConfigError);
 }
 

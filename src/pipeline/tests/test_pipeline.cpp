@@ -484,6 +484,10 @@ TEST(PipelineOptions, YamlOverridesAndValidation) {
   EXPECT_FALSE(read_pipeline_options(file).fuses_during_run(1e6));
   std::ofstream(file) << "fuse_during_run_beyond_s: -1\n";
   EXPECT_THROW(read_pipeline_options(file), ConfigError);
+  std::ofstream(file) << "table:\n  known_length: 2.1\n  known_width: 0.6\n";
+  EXPECT_DOUBLE_EQ(read_pipeline_options(file).table_sides.known_length, 2.1);
+  std::ofstream(file) << "table:\n  known_width: -0.6\n";
+  EXPECT_THROW(read_pipeline_options(file), ConfigError);
   std::ofstream(file) << "live: true\n";
   EXPECT_EQ(read_pipeline_options(file).background_priority, ThreadPriority{.idle = true});  // the default
   std::ofstream(file) << "background_priority: 5\nmapping:\n  thread_priority: idle\n";
@@ -528,14 +532,17 @@ TEST(PipelineOptions, WrittenConfigReadsBackAndUnknownKeysAreErrors) {
   options.fusion_every_keyframes = 3;
   options.slam.tracking.max_speed = 0.4;
   options.segmenter.refinement.disc_radius_px = 4;
+  options.table_sides.known_width = 0.6;
   save_yaml_file(file, pipeline_options_to_yaml(options));
   const PipelineOptions again = read_pipeline_options(file);
   EXPECT_EQ(YAML::Dump(pipeline_options_to_yaml(again)), YAML::Dump(pipeline_options_to_yaml(options)));
   EXPECT_EQ(again.fusion_every_keyframes, 3);
+  EXPECT_DOUBLE_EQ(again.table_sides.known_width, 0.6);
   const auto bad = scratch() / "misspelt.yaml";
   for (const auto& [text, key] : std::vector<std::pair<std::string, std::string>>{
            {"semantic_map:\n  outlier_kk: 50\n", "'semantic_map.outlier_kk'"},
            {"fusion:\n  every_keyframe: 2\n", "'fusion.every_keyframe'"},
+           {"table:\n  known_lenght: 2.1\n", "'table.known_lenght'"},
            {"tracking:\n  max_sped: 1\n", "'tracking.max_sped'"},
            {"segmenter:\n  refinement:\n    disc_radius: 3\n", "'segmenter.refinement.disc_radius'"},
            {"icp:\n  max_iterations: 5\n", "'icp'"}}) {
