@@ -37,7 +37,9 @@ std::string format_run_summary(const nlohmann::json& m) {
                      size[2].get<double>());
     if (m["table"].contains("sides_seen")) {
       std::string seen, unseen;
-      for (const auto& [side, flag] : m["table"]["sides_seen"].items()) (flag.get<bool>() ? seen : unseen) += " " + side;
+      for (const char* side : {"+x", "-x", "+y", "-y"}) {
+        (m["table"]["sides_seen"].value(side, false) ? seen : unseen) += std::string(" ") + side;
+      }
       s += fmt::format("  table sides seen to end:{}{}\n", seen.empty() ? " none" : seen,
                        unseen.empty() ? "" : fmt::format("; not{} (hidden or out of view in every keyframe used)", unseen));
     }
