@@ -18,6 +18,11 @@ Progress::Progress(std::string label, std::size_t total, bool quiet, std::FILE* 
 Progress::~Progress() { finish(); }
 
 std::string Progress::status() const {
+  std::lock_guard lock(mutex_);
+  return status_locked();
+}
+
+std::string Progress::status_locked() const {
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const double rate = elapsed > 0.0 ? static_cast<double>(done_) / elapsed : 0.0;
   std::string text = fmt::format("{}: {}/{}", label_, done_, total_);
@@ -29,6 +34,7 @@ std::string Progress::status() const {
 }
 
 void Progress::step(std::size_t n) {
+  std::lock_guard lock(mutex_);
   done_ += n;
   if (quiet_) return;
   const auto now = std::chrono::steady_clock::now();
@@ -44,13 +50,14 @@ void Progress::step(std::size_t n) {
 }
 
 void Progress::finish() {
+  std::lock_guard lock(mutex_);
   if (finished_) return;
   finished_ = true;
   if (!quiet_) print(true);
 }
 
 void Progress::print(bool final_line) {
-  const std::string text = status();
+  const std::string text = status_locked();
   if (tty_) {
     fmt::print(out_, "\r\033[K{}{}", text, final_line ? "\n" : "");
   } else {

@@ -1,9 +1,11 @@
 #pragma once
 // Progress of long work: "label: done/total (rate/s, ETA)". On a terminal one
-// line is rewritten in place; otherwise a plain line is printed every ~10%.
+// line is rewritten in place; otherwise a plain line is printed every ~10%. Threads
+// may share one: step() and finish() take a lock.
 #include <chrono>
 #include <cstddef>
 #include <cstdio>
+#include <mutex>
 #include <string>
 
 namespace orslam {
@@ -22,7 +24,8 @@ class Progress {
   std::string status() const;
 
  private:
-  void print(bool final_line);
+  void print(bool final_line);  // with mutex_ held
+  std::string status_locked() const;
 
   std::string label_;
   std::size_t total_;
@@ -34,6 +37,7 @@ class Progress {
   std::size_t next_plain_report_ = 0;
   std::chrono::steady_clock::time_point start_;
   std::chrono::steady_clock::time_point last_print_;
+  mutable std::mutex mutex_;
 };
 
 }  // namespace orslam

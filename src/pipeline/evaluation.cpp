@@ -34,7 +34,7 @@ const Pose* pose_at(const Trajectory& trajectory, double t) {
 
 std::vector<FrameMasks> reproject_camera(const RigCameraStream& stream, const CameraResult& camera,
                                          const recon::Points* fused_world, const PipelineOptions& options,
-                                         const RigPose& rig_pose) {
+                                         const RigPose& rig_pose, const std::function<void()>& step) {
   const CameraIntrinsics& intrinsics = stream.camera.intrinsics;
   const int width = intrinsics.camera.width, height = intrinsics.camera.height;
   recon::ReprojectionOptions ro = options.reprojection;
@@ -88,13 +88,14 @@ std::vector<FrameMasks> reproject_camera(const RigCameraStream& stream, const Ca
     m.fused = fused.data == slam.data ? m.slam : RunLengthMask::pack(fused);
     if (world_from_cam) m.reproject_ms = ms_since(start);
     out.push_back(std::move(m));
+    if (step) step();
   }
   return out;
 }
 
 CameraDice evaluate_camera_masks(const RigCameraStream& stream, const CameraResult& camera,
                                  const std::vector<FrameMasks>& masks, Segmenter& segmenter,
-                                 const std::filesystem::path& camera_out_dir) {
+                                 const std::filesystem::path& camera_out_dir, const std::function<void()>& step) {
   const CameraIntrinsics& intrinsics = stream.camera.intrinsics;
   const int width = intrinsics.camera.width, height = intrinsics.camera.height;
   const cv::Size size(width, height);
@@ -104,6 +105,7 @@ CameraDice evaluate_camera_masks(const RigCameraStream& stream, const CameraResu
   bool any_labels = false;
   std::size_t unsegmented = 0;  // evaluated frames the segmenter could not segment
   for (const FrameMasks& m : masks) {
+    if (step) step();
     const RgbdFrame& frame = stream.frames[m.frame_index];
     cv::Mat labels;
     if (const auto it = camera.network_labels.find(m.frame_index); it != camera.network_labels.end()) {
@@ -142,7 +144,17 @@ CameraDice evaluate_camera_masks(const RigCameraStream& stream, const CameraResu
   return result;
 }
 
-std::optional<recon::Points> true_table_surface(const RigSequence& sequence, const EvaluationOptions& options) {
+std::size_t true_surface_frames(const RigSequence& sequence, const EvaluationOptions& options) {
+  const auto stride = static_cast<std::size_t>(options.truth_frame_stride);
+  std::size_t n = 0;
+  for (const RigCameraStream& stream : sequence.streams) {
+    if (!stream.ground_truth.empty()) n += (stream.frames.size() + stride - 1) / stride;
+  }
+  return n;
+}
+
+std::optional<recon::Points> true_table_surface(const RigSequence& sequence, const EvaluationOptions& options,
+                                                const std::function<void()>& step) {
   recon::VoxelAccumulator truth(recon::VoxelGridOptions{.voxel_size = options.truth_voxel_size});
   const cv::Mat kernel = cv::getStructuringElement(
       cv::MORPH_ELLIPSE, cv::Size(2 * options.truth_erode_px + 1, 2 * options.truth_erode_px + 1));
@@ -153,6 +165,7 @@ std::optional<recon::Points> true_table_surface(const RigSequence& sequence, con
     const int width = intrinsics.camera.width, height = intrinsics.camera.height;
     const recon::DepthBackProjector projector(intrinsics.camera, intrinsics.depth_scale);
     for (std::size_t i = 0; i < stream.frames.size(); i += static_cast<std::size_t>(options.truth_frame_stride)) {
+      if (step) step();
       const RgbdFrame& frame = stream.frames[i];
       if (frame.labels.empty() || frame.depth.empty()) continue;
       Pose world_from_cam;

@@ -36,25 +36,29 @@ using RigPose = std::function<std::optional<Pose>(double timestamp)>;
 // camera's SLAM world; null when the fusion could not place the camera (no calibration
 // or kinematics for it), whose fused masks are then its SLAM masks. A frame SLAM lost
 // gets its fused mask from rig_pose when that has one (world_from_camera_by_rig), its
-// SLAM mask from the network.
+// SLAM mask from the network. step: called after each frame (progress).
 std::vector<FrameMasks> reproject_camera(const RigCameraStream& stream, const CameraResult& camera,
                                          const recon::Points* fused_world, const PipelineOptions& options,
-                                         const RigPose& rig_pose = {});
+                                         const RigPose& rig_pose = {}, const std::function<void()>& step = {});
 
 struct CameraDice {
   std::optional<DiceSummary> network, slam, fused;  // nullopt without ground-truth labels
   std::vector<double> network_eval_ms;               // network runs for scoring only
 };
 
-// Writes DIR/masks/{network,slam,fused}/<timestamp>.png and scores them (table class).
+// Writes DIR/masks/{network,slam,fused}/<timestamp>.png and scores them (table class);
+// step after each frame.
 CameraDice evaluate_camera_masks(const RigCameraStream& stream, const CameraResult& camera,
                                  const std::vector<FrameMasks>& masks, Segmenter& segmenter,
-                                 const std::filesystem::path& camera_out_dir);
+                                 const std::filesystem::path& camera_out_dir, const std::function<void()>& step = {});
 
 // The true table surface in the ground-truth world (room) frame: ground-truth table
 // labels (eroded) with the measured depth and the ground-truth camera poses, voxelized.
-// nullopt when no camera has labels and ground-truth poses.
-std::optional<recon::Points> true_table_surface(const RigSequence& sequence, const EvaluationOptions& options);
+// nullopt when no camera has labels and ground-truth poses. step: after each of the
+// true_surface_frames it reads.
+std::optional<recon::Points> true_table_surface(const RigSequence& sequence, const EvaluationOptions& options,
+                                                const std::function<void()>& step = {});
+std::size_t true_surface_frames(const RigSequence& sequence, const EvaluationOptions& options);
 
 // room_from_base(t) from base_groundtruth.txt (world_from_marker) and the rig's marker_from_base.
 std::optional<Pose> room_from_base_at(const RigSequence& sequence, double t);

@@ -4,7 +4,6 @@
 #include <chrono>
 #include <exception>
 #include <fstream>
-#include <mutex>
 #include <optional>
 #include <thread>
 
@@ -145,11 +144,7 @@ json run_logged(const RunRequest& request, PipelineOptions options, RunLog& log,
   std::vector<CameraResult> cameras(sequence.streams.size());
   {
     Progress progress("run", total_frames, request.quiet);
-    std::mutex progress_mutex;
-    const auto step = [&] {
-      std::lock_guard lock(progress_mutex);
-      progress.step();
-    };
+    const auto step = [&] { progress.step(); };
     std::vector<std::exception_ptr> errors(cameras.size());
     auto work = [&](std::size_t c) {
       try {
@@ -210,11 +205,17 @@ json run_logged(const RunRequest& request, PipelineOptions options, RunLog& log,
   const auto reprojection_start = Clock::now();
   std::vector<std::vector<FrameMasks>> masks(cameras.size());
   {
+    const auto stride = static_cast<std::size_t>(options.evaluation.dice_stride);
+    std::size_t evaluated_frames = 0;
+    for (const RigCameraStream& s : sequence.streams) evaluated_frames += (s.frames.size() + stride - 1) / stride;
+    Progress progress("reproject", evaluated_frames, request.quiet);
+    const auto step = [&] { progress.step(); };
     auto work = [&](std::size_t c) {
       std::optional<recon::Points> fused_world;
       if (fused.global_from_world[c]) fused_world = recon::transform_points(fused.global_from_world[c]->inverse(), fused.fusion.points);
       const RigPose rig_pose = [&, c](double t) { return world_from_camera_by_rig(sequence, calibration, cameras, fused, c, t); };
-      masks[c] = reproject_camera(sequence.streams[c], cameras[c], fused_world ? &*fused_world : nullptr, options, rig_pose);
+      masks[c] = reproject_camera(sequence.streams[c], cameras[c], fused_world ? &*fused_world : nullptr, options, rig_pose,
+                                  step);
     };
     if (options.sequential) {
       for (std::size_t c = 0; c < cameras.size(); ++c) work(c);

@@ -17,6 +17,7 @@ class RunLog {
   RunLog(const std::filesystem::path& file, bool quiet);
   void info(const std::string& line);
   void warn(const std::string& line);
+  bool quiet() const { return quiet_; }
   // To the file only (lines the libraries already printed through spdlog).
   void record(const std::string& level, const std::string& line) { write(level, line, false); }
 

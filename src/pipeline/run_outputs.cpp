@@ -4,6 +4,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <string>
 
@@ -12,6 +13,7 @@
 
 #include "core/error.h"
 #include "core/percentile.h"
+#include "core/progress.h"
 #include "eval/ate.h"
 #include "eval/eval_json.h"
 #include "eval/rpe.h"
@@ -65,10 +67,11 @@ struct TrueSurface {
 };
 
 // Read only where the base's ground truth places the base at the final fusion.
-std::optional<TrueSurface> true_surface(const RunResults& r, const EvaluationOptions& options) {
+std::optional<TrueSurface> true_surface(const RunResults& r, const EvaluationOptions& options,
+                                        const std::function<void()>& step) {
   const std::optional<Pose> room_from_final_base = room_from_base_at(r.sequence, r.fused.timestamp);
   if (!room_from_final_base) return std::nullopt;
-  std::optional<recon::Points> points = true_table_surface(r.sequence, options);
+  std::optional<recon::Points> points = true_table_surface(r.sequence, options, step);
   if (!points) return std::nullopt;
   return TrueSurface{*room_from_final_base, std::move(*points)};
 }
@@ -106,7 +109,7 @@ class TrueTable {
 // on evaluated frames that were no keyframes.
 json camera_outputs(const RigCameraStream& stream, const CameraResult& cam, const std::vector<FrameMasks>& masks,
                     Segmenter& segmenter, const std::filesystem::path& dir, RunLog& log,
-                    std::vector<double>& network_eval_ms) {
+                    std::vector<double>& network_eval_ms, const std::function<void()>& step) {
   std::filesystem::create_directories(dir);
   write_trajectory(dir / "trajectory.txt", cam.trajectory, "orslam run: world_from_cam of every tracked frame");
   write_trajectory(dir / "keyframes.txt", cam.keyframes, "orslam run: world_from_cam of the keyframes");
@@ -138,7 +141,7 @@ json camera_outputs(const RigCameraStream& stream, const CameraResult& cam, cons
     log.info(fmt::format("{}: {} evaluated frames its SLAM lost show the fused cloud from where the rig places the camera",
                          cam.name, fused_by_rig));
   }
-  const CameraDice dice = evaluate_camera_masks(stream, cam, masks, segmenter, dir);
+  const CameraDice dice = evaluate_camera_masks(stream, cam, masks, segmenter, dir, step);
   if (dice.network) {
     j["dice"] = {{"network", dice_to_json(*dice.network)}, {"slam", dice_to_json(*dice.slam)},
                  {"fused", dice_to_json(*dice.fused)}};
@@ -280,19 +283,26 @@ json write_run_outputs(const std::filesystem::path& out, const RunResults& resul
   std::vector<json> camera_metrics(n);
   std::vector<std::vector<double>> camera_eval_ms(n);
   std::optional<TrueSurface> truth;
+  std::size_t frames = room_from_base_at(results.sequence, results.fused.timestamp)
+                           ? true_surface_frames(results.sequence, options.evaluation)
+                           : 0;
+  for (const std::vector<FrameMasks>& m : results.masks) frames += m.size();
+  Progress progress("evaluate", frames, log.quiet());
+  const auto step = [&] { progress.step(); };
   const auto job = [&](std::size_t j) {
     if (j == n) {
-      truth = true_surface(results, options.evaluation);
+      truth = true_surface(results, options.evaluation, step);
       return;
     }
     camera_metrics[j] = camera_outputs(results.sequence.streams[j], results.cameras[j], results.masks[j], *segmenters[j],
-                                       out / results.cameras[j].name, log, camera_eval_ms[j]);
+                                       out / results.cameras[j].name, log, camera_eval_ms[j], step);
   };
   if (options.sequential) {
     for (std::size_t j = 0; j <= n; ++j) job(j);
   } else {
     tbb::parallel_for(std::size_t{0}, n + 1, job);
   }
+  progress.finish();
   std::vector<double> network_eval_ms;
   for (std::size_t c = 0; c < n; ++c) {
     metrics["cameras"][results.cameras[c].name] = std::move(camera_metrics[c]);

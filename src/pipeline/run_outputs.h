@@ -37,8 +37,8 @@ struct StageSeconds {
 
 // Writes the files into out and returns metrics.json's "cameras", "completeness",
 // "table", "fusion", "accuracy" and "timing" (with the evaluation's own time in
-// timing.evaluation_s). segmenters: one per camera, for the network on evaluated
-// frames that were no keyframes.
+// timing.evaluation_s), with a progress line (unless the log is quiet). segmenters: one
+// per camera, for the network on evaluated frames that were no keyframes.
 nlohmann::json write_run_outputs(const std::filesystem::path& out, const RunResults& results,
                                  const std::vector<std::unique_ptr<Segmenter>>& segmenters,
                                  const PipelineOptions& options, const StageSeconds& seconds, RunLog& log);

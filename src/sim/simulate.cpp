@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
-#include <mutex>
 
 #include <fmt/format.h>
 #include <opencv2/imgproc.hpp>
@@ -219,7 +218,6 @@ SimSummary simulate(const SimOptions& options, const std::filesystem::path& out_
   // function of (seed, camera, frame) only, so the output does not depend on threads.
   tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
   tbb::enumerable_thread_specific<Renderer> renderers([&] { return Renderer(camera); });
-  std::mutex progress_mutex;
   for (std::size_t ci = 0; ci < cams.size(); ++ci) {
     const CameraRig& cam = cams[ci];
     const auto cam_dir = rig_camera_dir(out_dir, cam.name);
@@ -257,7 +255,6 @@ SimSummary simulate(const SimOptions& options, const std::filesystem::path& out_
         ir[k] = {timestamp, cam_dir / "ir" / name};
         labels[k] = {timestamp, cam_dir / "labels" / name};
         ground_truth[k].pose = world_from_cam;
-        const std::lock_guard<std::mutex> lock(progress_mutex);
         progress.step();
       });
     });
@@ -306,7 +303,6 @@ SimSummary simulate(const SimOptions& options, const std::filesystem::path& out_
           write_png(calib_dir / cams[ci].name / fmt::format("{:03d}.png", k), image);
           if (cams[ci].mount == Mount::base) base_seen[k] = 1;
         }
-        const std::lock_guard<std::mutex> lock(progress_mutex);
         progress.step();
       });
     });
