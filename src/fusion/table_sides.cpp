@@ -11,13 +11,13 @@ namespace orslam::fusion {
 
 void TableSideOptions::validate() const {
   if (!(beyond > 0.0) || !(spacing > 0.0) || !(corner_margin >= 0.0) || !(depth_margin > 0.0)) {
-    throw ConfigError("table side options: beyond, spacing and depth_margin must be positive, corner_margin >= 0");
+    throw ConfigError("table side_beyond, side_spacing and side_depth_margin must be positive, side_corner_margin >= 0");
   }
   if (!(known_length >= 0.0) || !(known_width >= 0.0)) {
     throw ConfigError("table known_length and known_width must be >= 0 (0: not known)");
   }
   if (!(min_seen_fraction > 0.0 && min_seen_fraction <= 1.0)) {
-    throw ConfigError(fmt::format("table side option min_seen_fraction = {} must lie in (0, 1]", min_seen_fraction));
+    throw ConfigError(fmt::format("table side_min_seen_fraction = {} must lie in (0, 1]", min_seen_fraction));
   }
 }
 

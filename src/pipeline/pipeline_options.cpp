@@ -61,6 +61,11 @@ template <typename Visitor>
 void visit_table(fusion::TableSideOptions& t, Visitor&& v) {
   v("known_length", t.known_length);
   v("known_width", t.known_width);
+  v("side_beyond", t.beyond);
+  v("side_spacing", t.spacing);
+  v("side_corner_margin", t.corner_margin);
+  v("side_depth_margin", t.depth_margin);
+  v("side_min_seen_fraction", t.min_seen_fraction);
 }
 
 template <typename Visitor>

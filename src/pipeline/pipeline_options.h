@@ -13,7 +13,8 @@
 //            min_object_fraction, far_object_gap, far_min_object_fraction, single_camera_object_gap,
 //            single_camera_min_object_fraction, label_evidence, evidence_view_weighting, own_camera_votes}
 //   reprojection: {closing_radius, occlusion_tolerance, occlusion_tolerance_quadratic, reject_seen_through, splat_depth_gap}
-//   table: {known_length, known_width}   (table_sides.h: 0, not known)
+//   table: {known_length, known_width, side_beyond, side_spacing, side_corner_margin, side_depth_margin,
+//           side_min_seen_fraction}   (table_sides.h; known sizes 0: not known)
 //   evaluation: {dice_stride, truth_tolerance}
 //   semantic_label_stride: 0 (keyframes only; n: also every n-th frame)
 //   keyframe_max_person_fraction: 0.5 (1: every keyframe enters its camera's map)
