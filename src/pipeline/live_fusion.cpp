@@ -52,8 +52,8 @@ class LiveFusion::Feed : public CameraObserver {
 };
 
 LiveFusion::LiveFusion(const RigSequence& sequence, const RigExtrinsics& calibration, const PipelineOptions& options,
-                       const LiveClock* clock)
-    : sequence_(sequence), calibration_(calibration), options_(options), clock_(clock) {
+                       const LiveClock* clock, std::function<void(const FusionStep&)> fused)
+    : sequence_(sequence), calibration_(calibration), options_(options), clock_(clock), on_fused_(std::move(fused)) {
   for (std::size_t c = 0; c < sequence.streams.size(); ++c) {
     feeds_.push_back(std::make_unique<Feed>(*this, c));
     cameras_.emplace_back().name = sequence.streams[c].camera.name;
@@ -122,6 +122,15 @@ void LiveFusion::run() {
       step.latency_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -
                                                                   clock_->arrival(keyframe.timestamp))
                             .count();
+    }
+    if (on_fused_) {
+      try {
+        on_fused_(step);
+      } catch (...) {
+        lock.lock();
+        error_ = std::current_exception();
+        return;
+      }
     }
     lock.lock();
     fused_.push_back(std::move(step));

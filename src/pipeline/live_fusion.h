@@ -12,6 +12,7 @@
 #include <condition_variable>
 #include <deque>
 #include <exception>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <mutex>
@@ -29,9 +30,10 @@ class LiveFusion {
  public:
   // sequence, calibration, options and clock must outlive the object. clock: a live
   // run's, for each fusion's latency from its keyframe's arrival (null: no latencies,
-  // PipelineOptions::fuse_during_run).
+  // PipelineOptions::fuse_during_run). fused: called on the fusion's thread with each
+  // keyframe it fused, as soon as it is (the run streams the tables to a file).
   LiveFusion(const RigSequence& sequence, const RigExtrinsics& calibration, const PipelineOptions& options,
-             const LiveClock* clock);
+             const LiveClock* clock, std::function<void(const FusionStep&)> fused = {});
   ~LiveFusion();  // as finish(), without the results
   LiveFusion(const LiveFusion&) = delete;
   LiveFusion& operator=(const LiveFusion&) = delete;
@@ -71,6 +73,7 @@ class LiveFusion {
   const RigExtrinsics& calibration_;
   const PipelineOptions& options_;
   const LiveClock* clock_;
+  std::function<void(const FusionStep&)> on_fused_;
   std::vector<std::unique_ptr<Feed>> feeds_;
   // Per camera: its name, poses as tracked, integrated keyframes (those a fusion may still take).
   std::vector<CameraResult> cameras_;

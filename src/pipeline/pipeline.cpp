@@ -137,8 +137,22 @@ json run_logged(const RunRequest& request, PipelineOptions options, RunLog& log,
     }
   }
   // Live (or fuse_during_run), the fusion follows the keyframes as the cameras make them.
+  // Each table it fuses goes to OUT/tables.jsonl at once, one JSON object a line, for
+  // whatever follows the run (a robot's planner tailing the file).
+  std::ofstream tables_stream;  // before the fusion: it outlives the fusion's thread
   std::optional<LiveFusion> live_fusion;
-  if (options.fuses_during_run()) live_fusion.emplace(sequence, calibration, options, live ? &*live : nullptr);
+  if (options.fuses_during_run()) {
+    tables_stream.open(request.out / "tables.jsonl");
+    if (!tables_stream) throw InputError(request.out / "tables.jsonl", "cannot be written");
+    live_fusion.emplace(sequence, calibration, options, live ? &*live : nullptr, [&](const FusionStep& step) {
+      if (!step.table) return;
+      json line = table_json(*step.table);
+      line["timestamp"] = step.timestamp;
+      line["keyframe_of"] = step.camera;
+      if (step.latency_ms) line["latency_ms"] = *step.latency_ms;
+      tables_stream << line.dump() << std::endl;  // flushed: readers see whole lines
+    });
+  }
   std::size_t total_frames = 0;
   for (const RigCameraStream& s : sequence.streams) total_frames += s.frames.size();
   std::vector<CameraResult> cameras(sequence.streams.size());

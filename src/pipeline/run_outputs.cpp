@@ -38,20 +38,6 @@ json vector_json(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v
 
 constexpr std::array<const char*, 4> kSideNames{"+x", "-x", "+y", "-y"};  // TableGeometry::sides_seen's order
 
-json table_json(const fusion::TableGeometry& t) {
-  json j = {{"plane", {{"normal", vector_json(t.normal)}, {"offset", t.offset}, {"inliers", t.plane_inliers},
-                       {"rmse", t.plane_rmse}}},
-            {"box", {{"centre", vector_json(t.box_centre_base)}, {"size", vector_json(t.size)}}},
-            {"pose", pose_json(t.base_from_table)}};
-  if (t.sides_seen) {
-    for (std::size_t side = 0; side < 4; ++side) j["sides_seen"][kSideNames[side]] = (*t.sides_seen)[side];
-  }
-  for (std::size_t side = 0; side < 4; ++side) {
-    if (t.sides_extended[side]) j["sides_extended_to_known_size"].push_back(kSideNames[side]);
-  }
-  return j;
-}
-
 json table_error_json(const fusion::TablePoseError& e) {
   json j = {{"centre", e.centre}, {"top", e.top}, {"tilt_deg", e.tilt * 180.0 / M_PI}, {"yaw_deg", e.yaw * 180.0 / M_PI},
             {"size", vector_json(e.size)}};
@@ -271,6 +257,20 @@ json timing_json(const RunResults& r, const std::vector<double>& network_eval_ms
 }
 
 }  // namespace
+
+json table_json(const fusion::TableGeometry& t) {
+  json j = {{"plane", {{"normal", vector_json(t.normal)}, {"offset", t.offset}, {"inliers", t.plane_inliers},
+                       {"rmse", t.plane_rmse}}},
+            {"box", {{"centre", vector_json(t.box_centre_base)}, {"size", vector_json(t.size)}}},
+            {"pose", pose_json(t.base_from_table)}};
+  if (t.sides_seen) {
+    for (std::size_t side = 0; side < 4; ++side) j["sides_seen"][kSideNames[side]] = (*t.sides_seen)[side];
+  }
+  for (std::size_t side = 0; side < 4; ++side) {
+    if (t.sides_extended[side]) j["sides_extended_to_known_size"].push_back(kSideNames[side]);
+  }
+  return j;
+}
 
 json write_run_outputs(const std::filesystem::path& out, const RunResults& results,
                        const std::vector<std::unique_ptr<Segmenter>>& segmenters, const PipelineOptions& options,

@@ -29,6 +29,9 @@ struct RunResults {
   const std::vector<std::vector<FrameMasks>>& masks;  // the evaluated frames
 };
 
+// A table's plane, box, pose and sides seen, as metrics.json's "table" holds them.
+nlohmann::json table_json(const fusion::TableGeometry& table);
+
 // Wall time of the pipeline's stages.
 struct StageSeconds {
   double cameras = 0.0, fusion = 0.0, reprojection = 0.0;

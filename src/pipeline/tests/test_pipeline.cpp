@@ -222,6 +222,17 @@ TEST(Pipeline, LiveRunTakesFramesAtTheirTimestamps) {
     EXPECT_GT(tables[i]["latency_ms"].get<double>(), 0.0) << i;
   }
   EXPECT_GE(t["table_latency_p95_ms"].get<double>(), t["table_latency_ms"].get<double>());
+  // The same tables went to tables.jsonl as they were fused, one a line, in that order.
+  std::ifstream streamed(request.out / "tables.jsonl");
+  std::vector<nlohmann::json> lines;
+  for (std::string line; std::getline(streamed, line);) lines.push_back(nlohmann::json::parse(line));
+  ASSERT_EQ(lines.size(), tables.size());
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    EXPECT_EQ(lines[i]["timestamp"], tables[i]["timestamp"]) << i;
+    EXPECT_EQ(lines[i]["pose"], tables[i]["pose"]) << i;
+    EXPECT_EQ(lines[i]["latency_ms"], tables[i]["latency_ms"]) << i;
+    EXPECT_TRUE(lines[i].contains("sides_seen")) << i;
+  }
   const std::string summary = format_run_summary(m);
   EXPECT_NE(summary.find("frames tracked"), std::string::npos) << summary;
   EXPECT_NE(summary.find("table pose"), std::string::npos) << summary;
