@@ -113,24 +113,16 @@ void LiveFusion::run() {
     FusionStep step;
     try {
       one_core.execute([&] { step = fuse_keyframe(sequence_, calibration_, cameras, options_, keyframe.camera, keyframe.timestamp); });
+      if (clock_) {
+        step.latency_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -
+                                                                    clock_->arrival(keyframe.timestamp))
+                              .count();
+      }
+      if (on_fused_) on_fused_(step);
     } catch (...) {
       lock.lock();
       error_ = std::current_exception();  // for finish()
       return;
-    }
-    if (clock_) {
-      step.latency_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -
-                                                                  clock_->arrival(keyframe.timestamp))
-                            .count();
-    }
-    if (on_fused_) {
-      try {
-        on_fused_(step);
-      } catch (...) {
-        lock.lock();
-        error_ = std::current_exception();
-        return;
-      }
     }
     lock.lock();
     fused_.push_back(std::move(step));

@@ -79,7 +79,7 @@ void fuse_long_recording_during_run(PipelineOptions& options, const RigSequence&
   for (const RigCameraStream& s : sequence.streams) {
     longest_s = std::max(longest_s, s.frames.back().timestamp - s.frames.front().timestamp);
   }
-  if (options.sequential && options.fuse_during_run_beyond_s > 0.0 && longest_s > options.fuse_during_run_beyond_s) {
+  if (options.sequential && options.long_recording(longest_s)) {
     log.warn(fmt::format("the recording spans {:.0f} s; sequential, the run keeps every keyframe's cloud and view for "
                          "the fusions after the cameras (about 100 MB a minute of two 640x480 cameras)",
                          longest_s));

@@ -83,7 +83,7 @@ struct PipelineOptions {
   double keyframe_max_person_fraction = 0.5;
   fusion::TableGeometryOptions table;
   // Which sides of each fused table the views saw end, and the table's size when known
-  // (config: table.known_length, table.known_width).
+  // (config section table:).
   fusion::TableSideOptions table_sides;
   recon::ReprojectionOptions reprojection;
   EvaluationOptions evaluation;
@@ -104,9 +104,12 @@ struct PipelineOptions {
   // recording fit in memory by default; 0: only when fuse_during_run says so.
   double fuse_during_run_beyond_s = 300.0;
   bool fuses_during_run() const { return live || fuse_during_run; }
+  bool long_recording(double recording_s) const {
+    return fuse_during_run_beyond_s > 0.0 && recording_s > fuse_during_run_beyond_s;
+  }
   // ... of a recording spanning recording_s seconds.
   bool fuses_during_run(double recording_s) const {
-    return fuses_during_run() || (!sequential && fuse_during_run_beyond_s > 0.0 && recording_s > fuse_during_run_beyond_s);
+    return fuses_during_run() || (!sequential && long_recording(recording_s));
   }
   // Threaded runs: the priority ("idle", the SCHED_IDLE policy, or a nice value 0..19)
   // of the threads that nothing waits on, so that each camera's keyframe worker
