@@ -116,7 +116,8 @@ CameraDice evaluate_camera_masks(const RigCameraStream& stream, const CameraResu
         labels = segmenter.segment(load_segmenter_input(frame, segmenter.needs(), size));
         result.network_eval_ms.push_back(ms_since(start));
       } catch (const InputError& e) {
-        spdlog::warn("frame {:.6f}: not segmented for the evaluation ({})", frame.timestamp, e.what());
+        spdlog::warn("{}: frame {} ({:.6f}): not segmented for the evaluation ({})", stream.camera.name, m.frame_index,
+                     frame.timestamp, e.what());
       }
     }
     const std::string name = timestamp_file_name(frame.timestamp);
@@ -125,7 +126,15 @@ CameraDice evaluate_camera_masks(const RigCameraStream& stream, const CameraResu
     write_png(camera_out_dir / "masks" / "slam" / name, slam_mask);
     write_png(camera_out_dir / "masks" / "fused" / name, fused_mask);
     if (frame.labels.empty()) continue;
-    const cv::Mat truth = read_label_image(frame.labels, width, height);
+    cv::Mat truth;
+    try {
+      truth = read_label_image(frame.labels, width, height);
+    } catch (const InputError& e) {
+      // An unreadable ground-truth file costs its frame's DICE, not the run's outputs.
+      spdlog::warn("{}: frame {} ({:.6f}): left out of the DICE ({})", stream.camera.name, m.frame_index, frame.timestamp,
+                   e.what());
+      continue;
+    }
     any_labels = true;
     if (labels.empty()) {
       ++unsegmented;
@@ -170,9 +179,17 @@ std::optional<recon::Points> true_table_surface(const RigSequence& sequence, con
       if (frame.labels.empty() || frame.depth.empty()) continue;
       Pose world_from_cam;
       if (!interpolate_pose(stream.ground_truth, frame.timestamp, world_from_cam, 0.0)) continue;
-      cv::Mat table = read_label_image(frame.labels, width, height) == kOrTable;
+      cv::Mat table, depth;
+      try {
+        table = read_label_image(frame.labels, width, height) == kOrTable;
+        depth = read_depth_image(frame.depth, width, height);
+      } catch (const InputError& e) {
+        spdlog::warn("{}: frame {} ({:.6f}): left out of the true table surface ({})", stream.camera.name, i,
+                     frame.timestamp, e.what());
+        continue;
+      }
       if (options.truth_erode_px > 0) cv::erode(table, table, kernel);
-      const recon::Points points = projector.back_project(read_depth_image(frame.depth, width, height), table);
+      const recon::Points points = projector.back_project(depth, table);
       truth.add(recon::transform_points(world_from_cam, points));
       any = true;
     }

@@ -91,15 +91,24 @@ class TrueTable {
   std::optional<fusion::TableGeometry> table_;
 };
 
-// One camera's files and metrics.json entry; network_eval_ms gets the network's runs
-// on evaluated frames that were no keyframes.
+// What the pipeline computed, written before the evaluation, which reads the ground
+// truth and may fail on it: each camera's trajectories and cloud, the fused cloud.
+void write_pipeline_files(const std::filesystem::path& out, const RunResults& results) {
+  for (const CameraResult& cam : results.cameras) {
+    const std::filesystem::path dir = out / cam.name;
+    std::filesystem::create_directories(dir);
+    write_trajectory(dir / "trajectory.txt", cam.trajectory, "orslam run: world_from_cam of every tracked frame");
+    write_trajectory(dir / "keyframes.txt", cam.keyframes, "orslam run: world_from_cam of the keyframes");
+    write_ply(dir / "table.ply", PointCloudData{cam.table, {}, {}});
+  }
+  write_ply(out / "global_table.ply", PointCloudData{results.fused.fusion.points, {}, {}});
+}
+
+// One camera's metrics.json entry and mask files; network_eval_ms gets the network's
+// runs on evaluated frames that were no keyframes.
 json camera_outputs(const RigCameraStream& stream, const CameraResult& cam, const std::vector<FrameMasks>& masks,
                     Segmenter& segmenter, const std::filesystem::path& dir, RunLog& log,
                     std::vector<double>& network_eval_ms, const std::function<void()>& step) {
-  std::filesystem::create_directories(dir);
-  write_trajectory(dir / "trajectory.txt", cam.trajectory, "orslam run: world_from_cam of every tracked frame");
-  write_trajectory(dir / "keyframes.txt", cam.keyframes, "orslam run: world_from_cam of the keyframes");
-  write_ply(dir / "table.ply", PointCloudData{cam.table, {}, {}});
   json j;
   j["frames"] = cam.slam_stats.frames;
   j["tracked"] = cam.slam_stats.tracked;
@@ -276,6 +285,7 @@ json write_run_outputs(const std::filesystem::path& out, const RunResults& resul
                        const std::vector<std::unique_ptr<Segmenter>>& segmenters, const PipelineOptions& options,
                        const StageSeconds& seconds, RunLog& log) {
   const auto start = std::chrono::steady_clock::now();
+  write_pipeline_files(out, results);
   json metrics;
   // Each camera's outputs (the network on evaluated frames, the masks' files, DICE) and
   // the true surface share nothing but the log: in parallel unless the run is sequential.
@@ -308,7 +318,6 @@ json write_run_outputs(const std::filesystem::path& out, const RunResults& resul
     metrics["cameras"][results.cameras[c].name] = std::move(camera_metrics[c]);
     network_eval_ms.insert(network_eval_ms.end(), camera_eval_ms[c].begin(), camera_eval_ms[c].end());
   }
-  write_ply(out / "global_table.ply", PointCloudData{results.fused.fusion.points, {}, {}});
   const TrueSurface* truth_surface = truth ? &*truth : nullptr;
   add_keyframe_curves(results, TrueTable(results, truth_surface, options), metrics);
   metrics["fusion"] = fusion_json(results.fused);

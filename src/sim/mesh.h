@@ -19,7 +19,6 @@ struct Mesh {
   std::vector<std::uint16_t> materials;  // per triangle
   std::vector<std::uint8_t> labels;      // per triangle, io/rig.h LabelId
 
-  std::size_t triangle_count() const { return triangles.size(); }
   void append(const Mesh& other);
 };
 

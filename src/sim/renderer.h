@@ -76,7 +76,6 @@ class Renderer {
               const Pose& world_from_cam, RenderBuffers& out);
 
   const PinholeCamera& camera() const { return camera_; }
-  std::size_t last_triangle_count() const { return records_.size(); }
 
  private:
   struct TriRecord {

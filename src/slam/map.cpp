@@ -231,9 +231,4 @@ int Map::observation_count(const Landmark& lm) const {
   return n;
 }
 
-bool Map::in_scale_range(const Landmark& lm, const Eigen::Vector3d& center, double& distance) const {
-  distance = (lm.position - center).norm();
-  return distance >= 0.8 * lm.min_distance && distance <= 1.2 * lm.max_distance;
-}
-
 }  // namespace orslam::slam

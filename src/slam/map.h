@@ -81,7 +81,6 @@ class Map {
   const std::unordered_map<LandmarkId, Landmark>& landmarks() const { return landmarks_; }
   std::size_t keyframe_count() const { return keyframes_.size(); }
   std::size_t landmark_count() const { return landmarks_.size(); }
-  KeyframeId last_keyframe_id() const { return next_keyframe_id_ - 1; }
 
   // Observations keep both sides consistent.
   void add_observation(LandmarkId landmark, KeyframeId keyframe, int feature);
@@ -111,9 +110,6 @@ class Map {
 
   // Landmarks of a keyframe with at least min_observations observations.
   int tracked_landmarks(KeyframeId keyframe, int min_observations) const;
-
-  // Landmark's scale-invariance check and predicted level for a camera at `center`.
-  bool in_scale_range(const Landmark& lm, const Eigen::Vector3d& center, double& distance) const;
 
  private:
   std::map<KeyframeId, Keyframe> keyframes_;

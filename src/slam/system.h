@@ -94,7 +94,6 @@ class System {
   Trajectory keyframe_trajectory() const;
   PointCloudData landmark_cloud() const;
   SlamStats stats() const;
-  bool has_vocabulary() const { return places_ != nullptr; }
 
  private:
   void map_keyframe(KeyframeId id);  // local mapping of one keyframe (takes the lock per step)

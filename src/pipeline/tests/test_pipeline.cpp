@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <spdlog/spdlog.h>
 
@@ -438,6 +439,48 @@ TEST(Pipeline, FramesTheSegmenterCannotSegmentAreWarnedOfAndSkipped) {
   }
   const std::string text = read_text_file(request.out / "run.log");
   EXPECT_NE(text.find("not segmented"), std::string::npos);
+}
+
+// Corrupt files of evaluated frames (truncated PNGs): the pipeline skips BASE's frame
+// without depth, and the evaluation, which reads depth and ground-truth labels of its
+// own, leaves those frames out with a warning naming the file, rather than end the run
+// without metrics.json and the fused cloud.
+TEST(Pipeline, CorruptFramesAreLeftOutOfTheEvaluation) {
+  const std::filesystem::path rig = scratch() / "corrupt_seq";
+  std::filesystem::remove_all(rig);
+  std::filesystem::create_directories(rig);
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(sequence())) {  // a copy of links
+    const std::filesystem::path copy = rig / std::filesystem::relative(entry.path(), sequence());
+    if (entry.is_directory()) {
+      std::filesystem::create_directories(copy);
+    } else {
+      std::filesystem::create_symlink(std::filesystem::absolute(entry.path()), copy);
+    }
+  }
+  const RigSequence original = open_rig_sequence(sequence());
+  const auto truncate = [&](const std::filesystem::path& file) {
+    const std::filesystem::path copy = rig / std::filesystem::relative(file, sequence());
+    const std::string bytes = read_text_file(file).substr(0, 200);
+    std::filesystem::remove(copy);
+    std::ofstream(copy, std::ios::binary) << bytes;
+    return copy.string();
+  };
+  const std::string base_depth = truncate(original.streams[0].frames[10].depth);  // a true-surface frame
+  const std::string op_labels = truncate(original.streams[1].frames[10].labels);  // a DICE frame
+  RunRequest request = sequential_request("run_corrupt");
+  request.rig = rig;
+  const nlohmann::json m = run_pipeline(request);
+  EXPECT_TRUE(m.contains("accuracy"));
+  EXPECT_GT(m["fusion"]["points"].get<int>(), 1000);
+  EXPECT_EQ(read_ply(request.out / "global_table.ply").points.size(), m["fusion"]["points"].get<std::size_t>());
+  for (const char* cam : {"base", "op"}) EXPECT_GE(m["cameras"][cam]["dice"]["fused"]["frames"].get<int>(), 10) << cam;
+  const std::string text = read_text_file(request.out / "run.log");
+  const auto frame_10 = [&](std::size_t c) {
+    return fmt::format("{}: frame 10 ({:.6f}): ", original.streams[c].camera.name, original.streams[c].frames[10].timestamp);
+  };
+  EXPECT_NE(text.find(frame_10(0) + "left out of the true table surface (" + base_depth + ": corrupt PNG"), std::string::npos)
+      << text;
+  EXPECT_NE(text.find(frame_10(1) + "left out of the DICE (" + op_labels + ": corrupt PNG"), std::string::npos);
 }
 
 TEST(PipelineOptions, YamlOverridesAndValidation) {
