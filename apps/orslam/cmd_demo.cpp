@@ -163,11 +163,12 @@ const CommandRegistration kDemo{
         request.out = out / "run";
         request.calibration = out / "calibration.yaml";
         request.quiet = args->quiet;
+        request.stop_early = stop_run_early_on_ctrl_c();
         const nlohmann::json metrics = pipeline::run_pipeline(request);
         fmt::print("demo: {} -> {}\n{}", request.rig.string(), request.out.string(),
                    pipeline::format_run_summary(metrics));
         print_tables(metrics);
-        return 0;
+        return metrics["stopped_early"].get<bool>() ? kStoppedEarlyStatus : 0;
       };
     }};
 

@@ -253,7 +253,8 @@ void release_fusion_data(KeyframeStep& step) {
 }
 
 CameraResult run_camera(const RigCameraStream& stream, const PipelineOptions& options, Segmenter& segmenter,
-                        const std::function<void()>& step, const LiveClock* live, CameraObserver* observer) {
+                        const std::function<void()>& step, const LiveClock* live, CameraObserver* observer,
+                        const std::function<bool()>& stop_early) {
   CameraResult result;
   result.name = stream.camera.name;
   const CameraIntrinsics& intrinsics = stream.camera.intrinsics;
@@ -324,8 +325,11 @@ CameraResult run_camera(const RigCameraStream& stream, const PipelineOptions& op
     }
     step();
   };
+  const auto stopping = [&] { return stop_early && stop_early(); };
+  std::size_t& read = result.frames_read;
   if (slam_options.sequential) {
-    for (std::size_t i = 0; i < stream.frames.size(); ++i) {
+    for (; read < stream.frames.size() && !stopping(); ++read) {
+      const std::size_t i = read;
       const auto start = std::chrono::steady_clock::now();
       slam::FrameInput in = load_slam_frame(stream.frames[i], i, width, height, labels_from_files);
       const double read_ms = ms_since(start);
@@ -341,7 +345,7 @@ CameraResult run_camera(const RigCameraStream& stream, const PipelineOptions& op
       frame.arrival = live ? live->arrival(stream.frames[i].timestamp) : std::chrono::steady_clock::now();
       return frame;
     });
-    for (std::size_t i = 0; i < stream.frames.size(); ++i) feed(reader.next());
+    for (; read < stream.frames.size() && !stopping(); ++read) feed(reader.next());
   }
   system.finish();
   if (worker) worker->finish();

@@ -51,6 +51,7 @@ struct CameraResult {
   Trajectory trajectory;  // world_from_cam, every tracked frame
   Trajectory keyframes;
   slam::SlamStats slam_stats;
+  std::size_t frames_read = 0;  // the stream's first frames_read frames: all unless stopped early
   std::vector<KeyframeStep> steps;  // every keyframe tracking made (SLAM may cull some later)
   // Frame index -> raw segmenter output, at keyframes and lost frames (packed: kept for the evaluation).
   std::map<std::size_t, RunLengthMask> network_labels;
@@ -96,8 +97,10 @@ class CameraObserver {
 // step(): called once per frame tracked (for progress; may be called from this thread only).
 // live: frames go to tracking no earlier than their arrival (nullptr: as fast as they decode).
 // observer: told of every frame and keyframe as the camera goes (nullptr: none).
+// stop_early: asked before each frame (empty: never); true ends the camera's frames there
+// (CameraResult::frames_read) and it finishes as after its last frame.
 CameraResult run_camera(const RigCameraStream& stream, const PipelineOptions& options, Segmenter& segmenter,
                         const std::function<void()>& step, const LiveClock* live = nullptr,
-                        CameraObserver* observer = nullptr);
+                        CameraObserver* observer = nullptr, const std::function<bool()>& stop_early = {});
 
 }  // namespace orslam::pipeline

@@ -93,7 +93,7 @@ void fuse_long_recording_during_run(PipelineOptions& options, const RigSequence&
 
 // The run after its log is open (run_pipeline records in the log why a run stopped).
 json run_logged(const RunRequest& request, PipelineOptions options, RunLog& log, Clock::time_point total_start) {
-  const RigSequence sequence = open_rig_sequence(request.rig);
+  RigSequence sequence = open_rig_sequence(request.rig);  // cut to the frames read when stopped early
   if (sequence.streams.empty()) throw InputError(request.rig / "rig.yaml", "the rig has no cameras");
   for (const RigCameraStream& s : sequence.streams) {
     if (s.frames.empty()) throw InputError(rig_camera_dir(request.rig, s.camera.name), "the camera has no frames");
@@ -163,7 +163,7 @@ json run_logged(const RunRequest& request, PipelineOptions options, RunLog& log,
     auto work = [&](std::size_t c) {
       try {
         cameras[c] = run_camera(sequence.streams[c], options, *segmenters[c], step, live ? &*live : nullptr,
-                                live_fusion ? &live_fusion->camera(c) : nullptr);
+                                live_fusion ? &live_fusion->camera(c) : nullptr, request.stop_early);
       } catch (...) {
         errors[c] = std::current_exception();
       }
@@ -215,6 +215,21 @@ json run_logged(const RunRequest& request, PipelineOptions options, RunLog& log,
                          cameras[c].name, fused.timestamp, unplaced_reason(sequence, calibration, c, fused.timestamp)));
   }
 
+  // Stopped early: what follows takes each camera's frames up to where it stopped (the
+  // fusions above are done, so none of them reads the frames any more).
+  bool stopped_early = false;
+  for (std::size_t c = 0; c < cameras.size(); ++c) {
+    std::vector<RgbdFrame>& frames = sequence.streams[c].frames;
+    if (cameras[c].frames_read == frames.size()) continue;
+    stopped_early = true;
+    log.warn(fmt::format("{}: stopped early after {} of {} frames{}: the masks and the evaluation take those", cameras[c].name,
+                         cameras[c].frames_read, frames.size(),
+                         cameras[c].frames_read > 0
+                             ? fmt::format(" (the last at t = {:.3f})", frames[cameras[c].frames_read - 1].timestamp)
+                             : ""));
+    frames.resize(cameras[c].frames_read);
+  }
+
   // Reprojection of each camera's cloud and of the fused cloud into the evaluated frames.
   const auto reprojection_start = Clock::now();
   std::vector<std::vector<FrameMasks>> masks(cameras.size());
@@ -249,6 +264,7 @@ json run_logged(const RunRequest& request, PipelineOptions options, RunLog& log,
   metrics["sequence"] = request.rig.string();
   metrics["segmenter"] = segmenters.front()->name();
   metrics["mode"] = mode;
+  metrics["stopped_early"] = stopped_early;
   metrics["dynamic_mode"] = options.slam.tracking.dynamic_mode;
   metrics["calibration"] = calibration_report;
   metrics["timing"]["total_s"] = seconds_since(total_start);

@@ -8,6 +8,7 @@
 // table.ply, masks/{network,slam,fused}/}, DIR/global_table.ply, DIR/metrics.json,
 // DIR/run.log and DIR/config.yaml (the effective configuration).
 #include <filesystem>
+#include <functional>
 
 #include <nlohmann/json.hpp>
 
@@ -23,6 +24,11 @@ struct RunRequest {
   // (empty: the rig.yaml's own, else its ground truth).
   std::filesystem::path calibration;
   bool quiet = false;  // no progress or information lines on the terminal
+  // Asked before each frame of each camera, from the cameras' threads (empty: never). Once
+  // true, every camera stops reading frames and the run finishes with the frames each
+  // has read: fusion, reprojection, outputs and evaluation over those (a warning each,
+  // metrics.json "stopped_early"). The CLI ties it to Ctrl-C (core/stop_request.h).
+  std::function<bool()> stop_early;
 };
 
 // Returns metrics.json's content. Throws orslam::Error on unusable input or options.

@@ -72,6 +72,7 @@ std::string format_run_summary(const nlohmann::json& m) {
     s += fmt::format("  (other programs took {:.1f} CPU s during the pipeline: the times above are not orslam's alone)\n",
                      t["other_programs_cpu_s"].get<double>());
   }
+  if (m.value("stopped_early", false)) s += "  stopped early: the figures cover the frames read until then (run.log)\n";
   return s;
 }
 

@@ -13,6 +13,7 @@
 
 #include "core/error.h"
 #include "core/testing/process_scratch.h"
+#include "core/testing/run_orslam.h"
 #include "core/text_parse.h"
 #include "eval/dice.h"
 #include "io/images.h"
@@ -90,6 +91,7 @@ TEST(Pipeline, EndToEndOnSimulatedDynamicSequence) {
     EXPECT_TRUE(std::filesystem::exists(request.out / cam / "masks" / "fused"));
   }
   EXPECT_GT(m["accuracy"]["fused_within_tolerance"].get<double>(), 0.9);
+  EXPECT_FALSE(m["stopped_early"].get<bool>());
   EXPECT_EQ(read_ply(request.out / "global_table.ply").points.size(), m["fusion"]["points"].get<std::size_t>());
   // The fused cloud is the union: it holds more than either camera's cloud (Fig. 6 ends
   // near 1: the last keyframe's fusion holds the final clouds, placed at its own time).
@@ -439,6 +441,61 @@ TEST(Pipeline, FramesTheSegmenterCannotSegmentAreWarnedOfAndSkipped) {
   }
   const std::string text = read_text_file(request.out / "run.log");
   EXPECT_NE(text.find("not segmented"), std::string::npos);
+}
+
+// Stopped early (Ctrl-C in the CLI): asked before each frame, the run stops OP (run
+// second, sequential) after 30 of its 60 frames, and finishes with the frames read:
+// OP's trajectory and masks end there, the fusion and the evaluation still run.
+TEST(Pipeline, StoppedEarlyRunFinishesWithTheFramesRead) {
+  RunRequest request = sequential_request("run_stopped");
+  int asked = 0;
+  request.stop_early = [&] { return ++asked > 90; };  // BASE's 60 frames, then OP's first 30
+  const nlohmann::json m = run_pipeline(request);
+  EXPECT_TRUE(m["stopped_early"].get<bool>());
+  EXPECT_NE(format_run_summary(m).find("stopped early: the figures cover the frames read"), std::string::npos);
+  EXPECT_EQ(m["cameras"]["base"]["frames"].get<int>(), 60);
+  EXPECT_EQ(m["cameras"]["op"]["frames"].get<int>(), 30);
+  EXPECT_EQ(m["cameras"]["op"]["dice"]["network"]["frames"].get<int>(), 6);  // frames 0, 5, .., 25
+  const RigSequence rig = open_rig_sequence(sequence());
+  EXPECT_LT(read_trajectory(request.out / "op" / "trajectory.txt").back().timestamp, rig.streams[1].frames[30].timestamp);
+  EXPECT_TRUE(m.contains("accuracy"));
+  EXPECT_GT(read_ply(request.out / "global_table.ply").points.size(), 1000u);
+  const std::string text = read_text_file(request.out / "run.log");
+  EXPECT_NE(text.find(fmt::format("op: stopped early after 30 of 60 frames (the last at t = {:.3f})",
+                                  rig.streams[1].frames[29].timestamp)),
+            std::string::npos)
+      << text;
+  EXPECT_EQ(text.find("base: stopped early"), std::string::npos);
+
+  // Stopped before the first frame: no trajectory, no cloud, still every output.
+  RunRequest at_once = sequential_request("run_stopped_at_once");
+  at_once.stop_early = [] { return true; };
+  const nlohmann::json none = run_pipeline(at_once);
+  EXPECT_EQ(none["cameras"]["op"]["frames"].get<int>(), 0);
+  EXPECT_EQ(none["fusion"]["points"].get<int>(), 0);
+  EXPECT_TRUE(std::filesystem::exists(at_once.out / "global_table.ply"));
+}
+
+// The CLI ties stop_early to Ctrl-C's SIGINT and to SIGTERM (a shell's background job
+// ignores SIGINT, so the test sends SIGTERM): a live run told to stop half a second in
+// finishes with every output and exits with 130, as a shell reports a Ctrl-C.
+TEST(Pipeline, CommandLineRunStopsEarlyOnASignal) {
+  if (!std::filesystem::exists(ORSLAM_BINARY)) GTEST_SKIP() << "orslam binary not built";
+  const std::filesystem::path out = scratch() / "run_signalled";
+  std::filesystem::remove_all(out);
+  const std::string script = fmt::format(
+      "{} run --rig {} --out {} --live --segmenter ground-truth --quiet & pid=$!; "
+      "while ! grep -q 'live mode' {}/run.log 2>/dev/null; do sleep 0.05; done; sleep 0.5; kill -TERM $pid; "
+      "wait $pid; echo status=$?",
+      ORSLAM_BINARY, sequence().string(), out.string(), out.string());
+  const test::CommandResult r = test::run_shell(script);
+  EXPECT_NE(r.output.find("status=130"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("orslam: stopping early"), std::string::npos) << r.output;
+  ASSERT_TRUE(std::filesystem::exists(out / "metrics.json")) << r.output;
+  const nlohmann::json m = nlohmann::json::parse(read_text_file(out / "metrics.json"));
+  EXPECT_TRUE(m["stopped_early"].get<bool>());
+  EXPECT_LT(m["cameras"]["op"]["frames"].get<int>(), 60);
+  EXPECT_TRUE(std::filesystem::exists(out / "global_table.ply"));
 }
 
 // Corrupt files of evaluated frames (truncated PNGs): the pipeline skips BASE's frame
