@@ -163,7 +163,7 @@ const CommandRegistration kDemo{
         request.out = out / "run";
         request.calibration = out / "calibration.yaml";
         request.quiet = args->quiet;
-        request.stop_early = stop_run_early_on_ctrl_c();
+        request.stop_early = stop_early_on_ctrl_c();
         const nlohmann::json metrics = pipeline::run_pipeline(request);
         fmt::print("demo: {} -> {}\n{}", request.rig.string(), request.out.string(),
                    pipeline::format_run_summary(metrics));

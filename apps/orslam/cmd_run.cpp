@@ -62,7 +62,7 @@ const CommandRegistration kRun{
       return [args]() {
         if (args->quiet || args->json) quiet_library_log_on_stderr();  // run.log still gets the libraries' warnings
         const pipeline::RunRequest request{args->rig, args->out, options_from(*args), args->calibration,
-                                           args->quiet || args->json, stop_run_early_on_ctrl_c()};
+                                           args->quiet || args->json, stop_early_on_ctrl_c()};
         const nlohmann::json metrics = pipeline::run_pipeline(request);
         if (args->json) {
           fmt::print("{}\n", metrics.dump(2));

@@ -67,24 +67,31 @@ int run_slam(const SlamArgs& args) {
   slam::System system(options, intrinsics);
   // Label images (where the sequence has them) feed the semantic dynamic rejection only.
   const bool with_labels = dynamic::uses_semantic(dynamic::parse_dynamic_mode(options.tracking.dynamic_mode));
+  const std::function<bool()> stop_early = cli::stop_early_on_ctrl_c();
+  std::size_t read = 0;  // frames, all unless stopped early
   {
     Progress progress("slam", frames.size(), args.quiet || args.json);
     if (options.sequential) {
-      for (std::size_t i = 0; i < frames.size(); ++i) {
-        system.process(pipeline::load_slam_frame(frames[i], i, width, height, with_labels));
+      for (; read < frames.size() && !stop_early(); ++read) {
+        system.process(pipeline::load_slam_frame(frames[read], read, width, height, with_labels));
         progress.step();
       }
     } else {
       // Frames decode ahead of tracking.
       PrefetchQueue<slam::FrameInput> reader(
           frames.size(), [&](std::size_t i) { return pipeline::load_slam_frame(frames[i], i, width, height, with_labels); });
-      for (std::size_t i = 0; i < frames.size(); ++i) {
+      for (; read < frames.size() && !stop_early(); ++read) {
         system.process(reader.next());
         progress.step();
       }
     }
     system.finish();
     progress.finish();
+  }
+  const bool stopped_early = read < frames.size();
+  if (stopped_early) {
+    fmt::print(stderr, "slam: warning: stopped early after {} of {} frames: the outputs cover those\n", read, frames.size());
+    frames.resize(read);
   }
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
@@ -100,7 +107,7 @@ int run_slam(const SlamArgs& args) {
     }
   }
   const slam::SlamStats s = system.stats();
-  const double duration = frames.back().timestamp - frames.front().timestamp;
+  const double duration = frames.empty() ? 0.0 : frames.back().timestamp - frames.front().timestamp;
   nlohmann::json j;
   j["frames"] = s.frames;
   j["tracked"] = s.tracked;
@@ -115,6 +122,7 @@ int run_slam(const SlamArgs& args) {
   j["sequence_duration_s"] = duration;
   j["real_time_factor"] = wall_s > 0 ? duration / wall_s : 0.0;
   j["mode"] = options.sequential ? "sequential" : "threaded";
+  j["stopped_early"] = stopped_early;
   j["dynamic_mode"] = options.tracking.dynamic_mode;
   j["mapping"] = {{"culled_landmarks", s.mapping.culled_landmarks}, {"triangulated", s.mapping.triangulated},
                   {"fused", s.mapping.fused}, {"culled_keyframes", s.mapping.culled_keyframes},
@@ -136,7 +144,7 @@ int run_slam(const SlamArgs& args) {
     fmt::print("tracking per frame: median {:.1f} ms, p95 {:.1f} ms, max {:.1f} ms; wall {:.1f} s ({:.2f}x real time)\n",
                s.tracking_ms_median, s.tracking_ms_p95, s.tracking_ms_max, wall_s, duration / wall_s);
   }
-  return 0;
+  return stopped_early ? cli::kStoppedEarlyStatus : 0;
 }
 
 const cli::CommandRegistration kSlam{

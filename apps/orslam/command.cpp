@@ -20,7 +20,7 @@ void quiet_library_log_on_stderr() {
   for (const auto& sink : spdlog::default_logger()->sinks()) sink->set_level(spdlog::level::err);
 }
 
-std::function<bool()> stop_run_early_on_ctrl_c() {
+std::function<bool()> stop_early_on_ctrl_c() {
   stop_early_on_interrupt(
       "\norslam: stopping early: the run finishes with the frames read so far (Ctrl-C again ends it at once)\n");
   return stop_requested;

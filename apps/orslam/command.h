@@ -33,10 +33,10 @@ struct CommandRegistration {
 // stderr, while other sinks (a run's run.log, pipeline/run_log.h) still get them.
 void quiet_library_log_on_stderr();
 
-// For `orslam run` and the demo's run, from the call on: the first Ctrl-C makes the run
-// finish early with the frames read so far, the second ends it at once. Returns what
-// RunRequest::stop_early takes.
-std::function<bool()> stop_run_early_on_ctrl_c();
+// For `orslam run`, the demo's run and `orslam slam`, from the call on: the first Ctrl-C
+// makes the run finish early with the frames read so far, the second ends it at once.
+// Returns whether the first came (what RunRequest::stop_early takes).
+std::function<bool()> stop_early_on_ctrl_c();
 // The exit status of a run stopped early, its outputs written: the shells' status for
 // Ctrl-C (128 + SIGINT), so that a script does not take the run for a whole one.
 constexpr int kStoppedEarlyStatus = 130;
