@@ -338,7 +338,8 @@ TableGeometry estimate_table_geometry(const recon::Points& cloud, const TableGeo
     } else if (!candidates.empty()) {
       // Drapes and sides only (a first keyframe's cloud, say): their broadest slice, the
       // top before, lay up to 38 cm off. No table rather than a wrong one.
-      throw DegenerateInputError("table geometry: no horizontal surface among the levels");
+      throw DegenerateInputError(
+          "table geometry: no horizontal surface among the cloud's height levels (its sides only: no top in view?)");
     } else {  // no level holds min_plane_points: the most populated one, refused below
       for (const auto& [key, members] : levels) {
         if (around(key) > best_count) best_count = around(key), mode = key;

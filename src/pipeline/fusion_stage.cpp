@@ -102,6 +102,7 @@ struct Fusion {
   Gathered gathered;
   fusion::FusionResult result;
   std::optional<fusion::TableGeometry> table;
+  std::string no_table;  // why there is no table (estimate_table_geometry's error)
   double fusion_ms = 0.0, table_ms = 0.0;
 };
 
@@ -128,8 +129,9 @@ Fusion fuse(const RigSequence& sequence, const RigExtrinsics& calibration, const
   start = std::chrono::steady_clock::now();
   try {
     f.table = fusion::estimate_table_geometry(f.result.points, options.table);
-  } catch (const DegenerateInputError&) {
+  } catch (const DegenerateInputError& e) {
     f.table = std::nullopt;
+    f.no_table = e.what();
   }
   if (f.table) {
     f.table->sides_seen = fusion::seen_table_sides(*f.table, depth_views(f), options.table_sides);
@@ -221,10 +223,14 @@ FusedMap run_fusion(const RigSequence& sequence, const RigExtrinsics& calibratio
     if (step.fused) fused_points = step.fused_points;
     step.fused_points = fused_points;
   }
-  if (!std::isfinite(t_final)) return map;
+  if (!std::isfinite(t_final)) {
+    map.no_table = "no camera tracked a keyframe";
+    return map;
+  }
   map.timestamp = t_final;
   map.fusion = std::move(final_fusion.result);
   map.table = final_fusion.table;
+  map.no_table = final_fusion.no_table;
   const Gathered& g = final_fusion.gathered;
   for (std::size_t c = 0; c < n; ++c) {
     if (!g.base_from_world[c]) continue;

@@ -32,6 +32,7 @@ struct FusedMap {
   double timestamp = 0.0;  // the robot-base frame of the fused cloud is the base at this time
   fusion::FusionResult fusion;
   std::optional<fusion::TableGeometry> table;
+  std::string no_table;  // without a table: why (a fused cloud without a horizontal top, say)
   // Per camera (rig order): global_from_world_c, mapping its SLAM world into the fused
   // frame at `timestamp`; nullopt when the camera took no part.
   std::vector<std::optional<Pose>> global_from_world;

@@ -209,6 +209,9 @@ json run_logged(const RunRequest& request, PipelineOptions options, RunLog& log,
   const double fusion_s = seconds_since(fusion_start);
   log.info(fmt::format("fusion: {} points in the base frame at t = {:.3f} ({} outliers removed)",
                        fused.fusion.points.size(), fused.timestamp, fused.fusion.outliers_removed));
+  if (!fused.table && !fused.fusion.points.empty()) {
+    log.warn(fmt::format("no table pose at t = {:.3f}: {}", fused.timestamp, fused.no_table));
+  }
   for (std::size_t c = 0; c < cameras.size(); ++c) {
     if (fused.global_from_world[c] || cameras[c].table.empty()) continue;
     log.warn(fmt::format("{}: no place in the robot-base frame at t = {:.3f} ({}): its fused masks are its SLAM masks",

@@ -177,6 +177,8 @@ void add_keyframe_curves(const RunResults& r, const TrueTable& true_table, json&
       metrics["table"]["error"] = table_error_json(fusion::table_pose_error(*r.fused.table, *truth));
     }
     metrics["table"]["per_keyframe"] = table_steps;
+  } else if (!r.fused.no_table.empty()) {
+    metrics["no_table"] = r.fused.no_table;
   }
 }
 

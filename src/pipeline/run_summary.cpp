@@ -31,6 +31,7 @@ std::string format_run_summary(const nlohmann::json& m) {
                      m["accuracy"]["tolerance"].get<double>() * 1000.0,
                      m["accuracy"]["fused_within_tolerance"].get<double>() * 100.0);
   }
+  if (m.contains("no_table")) s += fmt::format("  table pose: none ({})\n", m["no_table"].get<std::string>());
   if (m.contains("table")) {
     const auto& size = m["table"]["box"]["size"];
     s += fmt::format("  table box: {:.2f} x {:.2f} x {:.2f} m\n", size[0].get<double>(), size[1].get<double>(),

@@ -310,6 +310,9 @@ TEST(Pipeline, CamerasThatNeverTrackEndTheRunWithoutATable) {
     EXPECT_GT(m["cameras"][cam]["dice"]["network"]["frames"].get<int>(), 0);
   }
   EXPECT_EQ(m["fusion"]["points"].get<int>(), 0);
+  EXPECT_FALSE(m.contains("table"));
+  EXPECT_EQ(m.value("no_table", ""), "no camera tracked a keyframe");
+  EXPECT_NE(format_run_summary(m).find("table pose: none (no camera tracked a keyframe)"), std::string::npos);
   EXPECT_TRUE(read_ply(request.out / "global_table.ply").points.empty());
   const std::string text = read_text_file(request.out / "run.log");
   EXPECT_NE(text.find("base: no table points were reconstructed"), std::string::npos);
