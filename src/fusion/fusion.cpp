@@ -99,30 +99,38 @@ FusionResult fuse_clouds(const std::vector<CameraCloud>& clouds, const FusionOpt
     result.cameras.push_back(alignment);
   }
   for (std::vector<std::uint8_t>& mine : in_cloud) mine.resize(merged.size(), 0);
-  // Outlier removal; the same k = 100 neighbourhoods give the normals for the label evidence.
+  const bool one_camera =
+      std::count_if(clouds.begin(), clouds.end(), [](const CameraCloud& c) { return !c.points.empty(); }) == 1;
+  // Outlier removal (not again on one camera's cloud: single_camera_outlier_removal); the same
+  // k = 100 neighbourhoods give the normals for the label evidence.
   const recon::Points centroids = merged.centroids();
   std::vector<float> mean_distances(centroids.size(), 0.0f);
   recon::Normals normals(centroids.size(), Eigen::Vector3f::UnitZ());
   const bool want_normals = options.label_evidence.enabled && !views.empty();
+  const bool remove_outliers = !one_camera || options.single_camera_outlier_removal;
   const auto normal_k = static_cast<std::size_t>(options.normal_k);
-  recon::for_each_knn_summary(
-      centroids, static_cast<std::size_t>(options.outlier_removal.k), want_normals ? normal_k : 0,
-      [&](std::uint32_t i, const recon::KnnSummary& neighbourhood) {
-        mean_distances[i] = recon::mean_neighbour_distance(neighbourhood);
-        if (want_normals && neighbourhood.nearest.size() >= 2) {
-          normals[i] = recon::neighbourhood_normal(centroids, i, neighbourhood.nearest);
-        }
-      });
-  const recon::OutlierRemovalResult outliers =
-      recon::classify_outliers(std::move(mean_distances), options.outlier_removal.std_ratio);
-  result.points = recon::select(centroids, outliers.inlier);
+  if (remove_outliers || want_normals) {
+    recon::for_each_knn_summary(
+        centroids, static_cast<std::size_t>(options.outlier_removal.k), want_normals ? normal_k : 0,
+        [&](std::uint32_t i, const recon::KnnSummary& neighbourhood) {
+          mean_distances[i] = recon::mean_neighbour_distance(neighbourhood);
+          if (want_normals && neighbourhood.nearest.size() >= 2) {
+            normals[i] = recon::neighbourhood_normal(centroids, i, neighbourhood.nearest);
+          }
+        });
+  }
+  std::vector<std::uint8_t> inlier(centroids.size(), 1);
+  if (remove_outliers) {
+    inlier = recon::classify_outliers(std::move(mean_distances), options.outlier_removal.std_ratio).inlier;
+  }
+  result.points = recon::select(centroids, inlier);
   result.outliers_removed = centroids.size() - result.points.size();
   if (want_normals) {
-    normals = recon::select(normals, outliers.inlier);
+    normals = recon::select(normals, inlier);
     // Per camera, the fused voxels its views vote on: those its own cloud lacks.
     std::vector<std::vector<std::uint8_t>> voted_by(clouds.size());
     for (std::size_t c = 0; c < clouds.size() && !options.own_camera_votes; ++c) {
-      voted_by[c] = recon::select(in_cloud[c], outliers.inlier);
+      voted_by[c] = recon::select(in_cloud[c], inlier);
       for (std::uint8_t& flag : voted_by[c]) flag = flag ? 0 : 1;
     }
     std::vector<recon::LabelVotes> votes(result.points.size());
@@ -140,8 +148,6 @@ FusionResult fuse_clouds(const std::vector<CameraCloud>& clouds, const FusionOpt
     result.points = recon::select(result.points, recon::uncontradicted(votes));
     result.contradicted_removed = before - result.points.size();
   }
-  const bool one_camera =
-      std::count_if(clouds.begin(), clouds.end(), [](const CameraCloud& c) { return !c.points.empty(); }) == 1;
   const recon::ObjectRule object_rule = one_camera ? options.single_camera_objects() : options.objects;
   if (!object_rule.keeps_everything() && !result.points.empty()) {
     const std::size_t before = result.points.size();

@@ -76,6 +76,11 @@ struct FusionOptions {
   double single_camera_object_gap = 0.1;
   double single_camera_min_object_fraction = 0.05;
   recon::ObjectRule single_camera_objects() const;
+  // One camera's cloud passed Algorithm 1's outlier removal in its own map; a second pass
+  // over it, voxelized again in the base frame (a quarter fewer points, sparser at the
+  // edges), cut the top's edges: single-camera runs' fused DICE fell 0.004-0.005 below
+  // their SLAM DICE (BASE-only and OP-only rigs, dynamic 3301). false: no second pass.
+  bool single_camera_outlier_removal = false;
   void validate() const;
 };
 

@@ -42,6 +42,7 @@ void visit_fusion(PipelineOptions& o, Visitor&& v) {
   visit_cloud_steps(o.fusion, v);
   v("single_camera_object_gap", o.fusion.single_camera_object_gap);
   v("single_camera_min_object_fraction", o.fusion.single_camera_min_object_fraction);
+  v("single_camera_outlier_removal", o.fusion.single_camera_outlier_removal);
   v("evidence_view_weighting", o.fusion.label_evidence.weight_by_view_angle);
   v("own_camera_votes", o.fusion.own_camera_votes);
   v("every_keyframes", o.fusion_every_keyframes);

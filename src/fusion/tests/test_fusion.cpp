@@ -240,5 +240,28 @@ TEST(Fusion, SmallObjectsApartFromTheTableLeave) {
   EXPECT_GT(count_where(all.points, on_floor), 100);
 }
 
+// One camera's cloud passed its own map's outlier removal already: the fusion does not
+// take its rim off again (single_camera_outlier_removal), as it does for several clouds.
+TEST(Fusion, OneCamerasCloudIsNotFilteredForOutliersAgain) {
+  recon::Points top, other;
+  for (int i = 0; i <= 40; ++i) {
+    for (int j = 0; j <= 40; ++j) {
+      // Voxel centres: every point in a voxel of its own.
+      top.emplace_back(0.005f + 0.01f * static_cast<float>(i), 0.005f + 0.01f * static_cast<float>(j), 0.005f);
+      other.emplace_back(0.605f + 0.01f * static_cast<float>(i), 0.005f + 0.01f * static_cast<float>(j), 0.005f);
+    }
+  }
+  FusionOptions options;
+  options.use_icp = false;
+  const FusionResult one = fuse_clouds({{"a", top, Pose::Identity(), {}}}, options);
+  EXPECT_EQ(one.outliers_removed, 0u);
+  EXPECT_EQ(one.points.size(), top.size());
+  options.single_camera_outlier_removal = true;
+  const FusionResult filtered = fuse_clouds({{"a", top, Pose::Identity(), {}}}, options);
+  EXPECT_GT(filtered.outliers_removed, 0u);  // the rim: its k = 100 nearest lie further
+  options.single_camera_outlier_removal = false;
+  EXPECT_GT(fuse_clouds({{"a", top, Pose::Identity(), {}}, {"b", other, Pose::Identity(), {}}}, options).outliers_removed, 0u);
+}
+
 }  // namespace
 }  // namespace orslam::fusion
