@@ -4,6 +4,7 @@
 #include <chrono>
 #include <exception>
 #include <fstream>
+#include <limits>
 #include <optional>
 #include <thread>
 
@@ -271,6 +272,15 @@ json run_logged(const RunRequest& request, PipelineOptions options, RunLog& log,
   metrics["dynamic_mode"] = options.slam.tracking.dynamic_mode;
   metrics["calibration"] = calibration_report;
   metrics["timing"]["total_s"] = seconds_since(total_start);
+  // The span of the frames the cameras read, all cameras together: pipeline_s below it is
+  // faster than real time.
+  double first = std::numeric_limits<double>::infinity(), last = -first;
+  for (const RigCameraStream& s : sequence.streams) {
+    if (s.frames.empty()) continue;
+    first = std::min(first, s.frames.front().timestamp);
+    last = std::max(last, s.frames.back().timestamp);
+  }
+  metrics["timing"]["recording_s"] = last >= first ? last - first : 0.0;
   // CPU seconds during the pipeline: this run's, and other programs' (a busy machine
   // makes pipeline_s and the stage medians no measure of orslam alone).
   metrics["timing"]["pipeline_cpu_s"] = cpu_at_end.process_s - cpu_at_start.process_s;

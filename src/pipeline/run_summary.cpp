@@ -62,9 +62,14 @@ std::string format_run_summary(const nlohmann::json& m) {
     s += fmt::format("  live: table pose {:.0f} ms after its keyframe arrived (median; 95% within {:.0f} ms)\n",
                      t["table_latency_ms"].get<double>(), t["table_latency_p95_ms"].get<double>());
   }
-  s += fmt::format("  time: pipeline {:.2f} s, total {:.2f} s (wall medians{}: tracking {:.1f} ms/frame, "
+  const double pipeline_s = t["pipeline_s"].get<double>(), recording_s = t.value("recording_s", 0.0);
+  const std::string pace =
+      recording_s > 0.0 && pipeline_s > 0.0
+          ? fmt::format(" for {:.1f} s of recording ({:.2f}x real time)", recording_s, recording_s / pipeline_s)
+          : "";
+  s += fmt::format("  time: pipeline {:.2f} s{}, total {:.2f} s (wall medians{}: tracking {:.1f} ms/frame, "
                    "reconstruction {:.1f} ms/keyframe)\n",
-                   t["pipeline_s"].get<double>(), t["total_s"].get<double>(),
+                   pipeline_s, pace, t["total_s"].get<double>(),
                    threaded ? " on threads sharing the cores" : "", t["tracking_ms"].get<double>(),
                    t["recon_ms"].get<double>());
   // Figures taken beside other work are no measure of orslam alone: say so.

@@ -92,6 +92,8 @@ TEST(Pipeline, EndToEndOnSimulatedDynamicSequence) {
   }
   EXPECT_GT(m["accuracy"]["fused_within_tolerance"].get<double>(), 0.9);
   EXPECT_FALSE(m["stopped_early"].get<bool>());
+  EXPECT_NEAR(m["timing"]["recording_s"].get<double>(), 59.0 / 30.0, 0.02);  // 60 frames at 30 Hz
+  EXPECT_NE(format_run_summary(m).find(" s of recording ("), std::string::npos);
   EXPECT_EQ(read_ply(request.out / "global_table.ply").points.size(), m["fusion"]["points"].get<std::size_t>());
   // The fused cloud is the union: it holds more than either camera's cloud (Fig. 6 ends
   // near 1: the last keyframe's fusion holds the final clouds, placed at its own time).
