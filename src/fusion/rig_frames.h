@@ -8,6 +8,9 @@
 //   base_from_world_c(t) = base_from_cam_c(t) * cam_c_from_world_c(t),
 // both at the same t, since the robot base moves through the room.
 // (The paper's Algorithm 2 swaps the camera names in its lines 7-8.)
+#include <utility>
+#include <vector>
+
 #include "io/rig.h"
 
 namespace orslam::fusion {
@@ -16,8 +19,15 @@ namespace orslam::fusion {
 Pose base_from_camera(Mount mount, const Pose& cam_from_mount, const Pose& op_from_base);
 
 // T_kin(t) from kinematics.txt by interpolation; throws DegenerateInputError when t lies
-// outside the recorded span by more than max_extrapolation seconds.
-Pose op_from_base_at(const Trajectory& kinematics, double t, double max_extrapolation = 0.05);
+// outside the recorded span by more than max_extrapolation seconds, or between two
+// samples more than max_gap seconds apart (a hole in the log, over which the arm may
+// have moved any way: interpolated, the OP camera's cloud would land off the table).
+constexpr double kMaxKinematicsGap = 0.5;  // seconds
+Pose op_from_base_at(const Trajectory& kinematics, double t, double max_extrapolation = 0.05,
+                     double max_gap = kMaxKinematicsGap);
+
+// The holes of a kinematics log: (from, to) of each pair of samples more than max_gap apart.
+std::vector<std::pair<double, double>> kinematics_gaps(const Trajectory& kinematics, double max_gap = kMaxKinematicsGap);
 
 // base_from_world_c(t) for a camera with SLAM pose world_from_cam(t).
 Pose base_from_world(Mount mount, const Pose& cam_from_mount, const Pose& op_from_base, const Pose& world_from_cam);

@@ -92,6 +92,21 @@ void fuse_long_recording_during_run(PipelineOptions& options, const RigSequence&
                        longest_s, options.fuse_during_run_beyond_s));
 }
 
+// Holes in kinematics.txt: the OP cameras have no place in the base frame within them.
+void warn_of_kinematics_gaps(const RigSequence& sequence, RunLog& log) {
+  const bool op_cameras = std::any_of(sequence.streams.begin(), sequence.streams.end(),
+                                      [](const RigCameraStream& s) { return s.camera.mount == Mount::op; });
+  if (!op_cameras) return;
+  const auto gaps = fusion::kinematics_gaps(sequence.kinematics);
+  constexpr std::size_t kListed = 3;
+  for (std::size_t g = 0; g < std::min(gaps.size(), kListed); ++g) {
+    log.warn(fmt::format("kinematics.txt skips {:.3f} s, from t = {:.3f} to {:.3f}: the OP cameras take no part in the "
+                         "fusions between",
+                         gaps[g].second - gaps[g].first, gaps[g].first, gaps[g].second));
+  }
+  if (gaps.size() > kListed) log.warn(fmt::format("kinematics.txt has {} more such gaps", gaps.size() - kListed));
+}
+
 // The run after its log is open (run_pipeline records in the log why a run stopped).
 json run_logged(const RunRequest& request, PipelineOptions options, RunLog& log, Clock::time_point total_start) {
   RigSequence sequence = open_rig_sequence(request.rig);  // cut to the frames read when stopped early
@@ -113,6 +128,7 @@ json run_logged(const RunRequest& request, PipelineOptions options, RunLog& log,
     segmenters.push_back(make_segmenter(config));
     check_segmenter_inputs(*segmenters.back(), s);
   }
+  warn_of_kinematics_gaps(sequence, log);
   fuse_long_recording_during_run(options, sequence, log);
   save_yaml_file(request.out / "config.yaml", pipeline_options_to_yaml(options));
   const std::string mode = options.sequential ? "sequential" : options.live ? "live" : "threaded";

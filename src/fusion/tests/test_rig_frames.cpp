@@ -28,10 +28,30 @@ TEST(RigFrames, MatchesTheDesignComposition) {
 }
 
 TEST(RigFrames, KinematicsInterpolation) {
-  const Trajectory kinematics{{1.0, some_pose(0.0, 0.0, 0.0)}, {2.0, some_pose(0.0, 0.0, 0.2)}};
-  const Pose mid = op_from_base_at(kinematics, 1.5);
+  const Trajectory kinematics{{1.0, some_pose(0.0, 0.0, 0.0)}, {1.2, some_pose(0.0, 0.0, 0.2)}};
+  const Pose mid = op_from_base_at(kinematics, 1.1);
   EXPECT_NEAR(rotation_angle(mid.rotation()), 0.1, 1e-9);
-  EXPECT_THROW(op_from_base_at(kinematics, 2.5), DegenerateInputError);
+  EXPECT_THROW(op_from_base_at(kinematics, 1.3), DegenerateInputError);  // beyond the samples
+}
+
+// A hole in the kinematics log: no pose between samples more than max_gap apart (the arm
+// may have moved any way), but still at the samples themselves.
+TEST(RigFrames, KinematicsWithAHoleGiveNoPoseInside) {
+  const Trajectory kinematics{{1.0, some_pose(0.0, 0.0, 0.0)}, {1.1, some_pose(0.0, 0.0, 0.1)},
+                              {3.1, some_pose(0.0, 0.0, 0.3)}, {3.2, some_pose(0.0, 0.0, 0.4)}};
+  EXPECT_NO_THROW(op_from_base_at(kinematics, 1.05));
+  EXPECT_NO_THROW(op_from_base_at(kinematics, 3.1));
+  try {
+    op_from_base_at(kinematics, 2.0);
+    ADD_FAILURE() << "interpolated across a 2 s hole";
+  } catch (const DegenerateInputError& e) {
+    EXPECT_NE(std::string(e.what()).find("the samples skip 2.000 s, from 1.100000 to 3.100000"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(op_from_base_at(kinematics, 2.0, 0.05, 2.5));  // a wider max_gap
+  const auto gaps = kinematics_gaps(kinematics);
+  ASSERT_EQ(gaps.size(), 1u);
+  EXPECT_DOUBLE_EQ(gaps[0].first, 1.1);
+  EXPECT_DOUBLE_EQ(gaps[0].second, 3.1);
 }
 
 }  // namespace

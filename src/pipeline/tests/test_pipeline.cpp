@@ -349,6 +349,30 @@ TEST(Pipeline, CamerasWithoutAPlaceInTheBaseFrameHandOnTheirSlamMasks) {
   EXPECT_NE(text.find("(kinematics.txt: no kinematics at t = "), std::string::npos) << text;
 }
 
+// A hole in kinematics.txt (the robot's log dropped 0.7 s): the run says so and goes on;
+// the OP camera takes no part in the fusions within it, and its masks still get the
+// final fused cloud.
+TEST(Pipeline, AHoleInTheKinematicsIsWarnedOf) {
+  const std::filesystem::path rig = scratch() / "kinematics_hole_seq";
+  std::filesystem::create_directories(rig);
+  std::filesystem::copy_file(sequence() / "rig.yaml", rig / "rig.yaml", std::filesystem::copy_options::overwrite_existing);
+  if (!std::filesystem::exists(rig / "cameras")) std::filesystem::create_directory_symlink(sequence() / "cameras", rig / "cameras");
+  if (!std::filesystem::exists(rig / "base_groundtruth.txt")) {
+    std::filesystem::create_symlink(sequence() / "base_groundtruth.txt", rig / "base_groundtruth.txt");
+  }
+  Trajectory kinematics = read_trajectory(sequence() / "kinematics.txt");
+  const double from = kinematics.front().timestamp + 0.5, to = from + 0.7;
+  std::erase_if(kinematics, [&](const StampedPose& s) { return s.timestamp > from && s.timestamp < to; });
+  write_trajectory(rig / "kinematics.txt", kinematics);
+  RunRequest request = sequential_request("run_kinematics_hole");
+  request.rig = rig;
+  const nlohmann::json m = run_pipeline(request);
+  EXPECT_GT(m["cameras"]["op"]["dice"]["fused"]["mean"].get<double>(), 0.85);
+  const std::string text = read_text_file(request.out / "run.log");
+  EXPECT_NE(text.find("warning: kinematics.txt skips 0.7"), std::string::npos) << text;
+  EXPECT_NE(text.find("the OP cameras take no part in the fusions between"), std::string::npos);
+}
+
 // A second BASE camera, placed with its own pose: it is fused where it sits (its cloud
 // lands on the true table after the fusion's small correction) and its masks improve.
 TEST(Pipeline, ASecondCameraOnAMountIsFusedWithItsOwnPose) {
