@@ -59,6 +59,9 @@ int run_slam(const SlamArgs& args) {
     frames = stream.frames;
   }
   if (frames.empty()) throw InputError(args.tum.empty() ? args.rig : args.tum, "the sequence has no frames");
+  if (const auto warning = implausible_depth_scale(frames, intrinsics.depth_scale)) {
+    fmt::print(stderr, "slam: warning: {}\n", *warning);
+  }
   const std::filesystem::path out = args.out;
   std::filesystem::create_directories(out);
   save_yaml_file(out / "slam_config.yaml", slam::slam_options_to_yaml(options));

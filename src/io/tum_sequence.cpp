@@ -1,6 +1,7 @@
 #include "io/tum_sequence.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <optional>
 
 #include <fmt/format.h>
@@ -56,6 +57,34 @@ void check_first_frames(const std::vector<RgbdFrame>& frames, const PinholeCamer
     }
   }
   if (first_error) throw *first_error;
+}
+
+std::optional<std::string> implausible_depth_scale(const std::vector<RgbdFrame>& frames, double depth_scale) {
+  constexpr std::size_t kFramesTried = 5;
+  constexpr double kNearest = 0.3, kFarthest = 8.0;  // metres
+  for (std::size_t i = 0; i < std::min(kFramesTried, frames.size()); ++i) {
+    cv::Mat depth;
+    try {
+      depth = read_depth_image(frames[i].depth);
+    } catch (const InputError&) {
+      continue;  // check_first_frames reports unreadable files
+    }
+    std::vector<std::uint16_t> readings;
+    for (int r = 0; r < depth.rows; r += 4) {
+      const auto* row = depth.ptr<std::uint16_t>(r);
+      for (int c = 0; c < depth.cols; c += 4) {
+        if (row[c] > 0) readings.push_back(row[c]);
+      }
+    }
+    if (readings.empty()) continue;
+    std::nth_element(readings.begin(), readings.begin() + static_cast<std::ptrdiff_t>(readings.size() / 2), readings.end());
+    const double median = readings[readings.size() / 2] / depth_scale;
+    if (median >= kNearest && median <= kFarthest) return std::nullopt;
+    return fmt::format("{}: the median depth reads {:.2f} m with depth_scale {:g} (1000 for millimetres, 5000 for TUM's "
+                       "fifths of a millimetre): is depth_scale right?",
+                       frames[i].depth.string(), median, depth_scale);
+  }
+  return std::nullopt;
 }
 
 }  // namespace orslam

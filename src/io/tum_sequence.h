@@ -1,6 +1,7 @@
 #pragma once
 // TUM RGB-D sequences (rgb.txt, depth.txt, optional groundtruth.txt), read as is.
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,5 +42,11 @@ TumSequence open_tum_sequence(const std::filesystem::path& dir, const CameraIntr
 // is so fails in one line before the work, not with a warning for each frame, while one
 // broken frame stays a warning. size_source says where the size came from, for the message.
 void check_first_frames(const std::vector<RgbdFrame>& frames, const PinholeCamera& camera, const std::string& size_source);
+
+// A warning when the first readable depth image of `frames`, in metres by depth_scale,
+// has its median reading outside 0.3-8 m (an RGB-D sensor's range): a depth_scale that
+// does not fit the files (1000 for millimetres, 5000 for TUM's fifths of a millimetre)
+// scales every map and trajectory by its error, without any other sign. nullopt otherwise.
+std::optional<std::string> implausible_depth_scale(const std::vector<RgbdFrame>& frames, double depth_scale);
 
 }  // namespace orslam

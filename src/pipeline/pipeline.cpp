@@ -18,6 +18,7 @@
 #include "core/thread_priority.h"
 #include "fusion/rig_frames.h"
 #include "io/rig.h"
+#include "io/tum_sequence.h"
 #include "io/yaml_util.h"
 #include "pipeline/calibration_choice.h"
 #include "pipeline/camera_stage.h"
@@ -114,6 +115,9 @@ json run_logged(const RunRequest& request, PipelineOptions options, RunLog& log,
   for (const RigCameraStream& s : sequence.streams) {
     if (s.frames.empty()) throw InputError(rig_camera_dir(request.rig, s.camera.name), "the camera has no frames");
     check_first_frame(s);
+    if (const auto warning = implausible_depth_scale(s.frames, s.camera.intrinsics.depth_scale)) {
+      log.warn(fmt::format("camera '{}': {}", s.camera.name, *warning));
+    }
   }
   json calibration_report = json::object();
   const RigExtrinsics calibration = choose_calibration(sequence.config, request.calibration, log, calibration_report);

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
+#include "io/images.h"
 #include "io/intrinsics.h"
 #include "io/tum_sequence.h"
 #include "test_util.h"
@@ -29,6 +30,24 @@ TEST(TumSequence, AssociatesLikeAssociatePy) {
   ASSERT_EQ(frames.size(), 3u);
   EXPECT_EQ(frames[1].depth, "d2");
   EXPECT_EQ(frames[2].depth, "d3");
+}
+
+// Depth files read at the scale rig.yaml gives: a median outside an RGB-D sensor's range
+// means a depth_scale that does not fit them (warned of; here 2 m in millimetres).
+TEST(TumSequence, ADepthScaleThatDoesNotFitTheFilesIsWarnedOf) {
+  const auto dir = test::scratch_dir("depth_scale");
+  cv::Mat depth(48, 64, CV_16UC1, cv::Scalar(2000));
+  depth(cv::Rect(0, 0, 64, 10)).setTo(0);  // no reading: not counted
+  write_png(dir / "d.png", depth);
+  RgbdFrame frame;
+  frame.depth = dir / "d.png";
+  const std::vector<RgbdFrame> frames{frame};
+  EXPECT_FALSE(implausible_depth_scale(frames, 1000.0));
+  const std::optional<std::string> warning = implausible_depth_scale(frames, 100.0);
+  ASSERT_TRUE(warning);
+  EXPECT_NE(warning->find("d.png: the median depth reads 20.00 m with depth_scale 100"), std::string::npos) << *warning;
+  EXPECT_TRUE(implausible_depth_scale(frames, 10000.0));  // 0.2 m
+  EXPECT_FALSE(implausible_depth_scale(frames, 5000.0));   // 0.4 m: a close view, no warning
 }
 
 TEST(Intrinsics, PresetsAndYamlRoundTrip) {
