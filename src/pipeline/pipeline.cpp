@@ -93,6 +93,29 @@ void fuse_long_recording_during_run(PipelineOptions& options, const RigSequence&
                        longest_s, options.fuse_during_run_beyond_s));
 }
 
+// The final fusion's ICP between the cameras' clouds: with a good calibration it moves a
+// cloud a few millimetres (1-9 mm and at most 0.4 degrees over 24 runs, eight minutes long too);
+// a move beyond these bounds, or one the fusion refused, says X, Y or the kinematics are off.
+void warn_of_calibration_errors(const fusion::FusionResult& fusion, RunLog& log) {
+  constexpr double kLargeTranslation = 0.03, kLargeRotationDeg = 2.0;
+  for (const fusion::CameraAlignment& a : fusion.cameras) {
+    if (a.icp.iterations == 0) continue;  // the reference cloud, or too few points
+    const Pose& move = a.icp.target_from_source;
+    const double mm = move.translation().norm() * 1000.0, deg = rotation_angle(move.rotation()) * 180.0 / M_PI;
+    if (a.icp_applied && mm <= kLargeTranslation * 1000.0 && deg <= kLargeRotationDeg) continue;
+    const std::string what =
+        a.icp_applied
+            ? fmt::format("lay {:.0f} mm and {:.1f} deg off the other cameras' in the base frame, which the ICP corrected",
+                          mm, deg)
+            : fmt::format("found no fit to the other cameras' in the base frame (the ICP's {:.0f} mm and {:.1f} deg, "
+                          "with {} points near them, lie beyond fusion.icp_*), and is fused as calibrated",
+                          mm, deg, a.icp.num_inliers);
+    log.warn(fmt::format("fusion: {}'s cloud {} (a few mm with a good calibration): check the calibration (X, Y) and the "
+                         "kinematics",
+                         a.name, what));
+  }
+}
+
 // Holes in kinematics.txt: the OP cameras have no place in the base frame within them.
 void warn_of_kinematics_gaps(const RigSequence& sequence, RunLog& log) {
   const bool op_cameras = std::any_of(sequence.streams.begin(), sequence.streams.end(),
@@ -233,6 +256,7 @@ json run_logged(const RunRequest& request, PipelineOptions options, RunLog& log,
   if (!fused.table && !fused.fusion.points.empty()) {
     log.warn(fmt::format("no table pose at t = {:.3f}: {}", fused.timestamp, fused.no_table));
   }
+  warn_of_calibration_errors(fused.fusion, log);
   for (std::size_t c = 0; c < cameras.size(); ++c) {
     if (fused.global_from_world[c] || cameras[c].table.empty()) continue;
     log.warn(fmt::format("{}: no place in the robot-base frame at t = {:.3f} ({}): its fused masks are its SLAM masks",

@@ -138,6 +138,7 @@ TEST(Pipeline, EndToEndOnSimulatedDynamicSequence) {
   busy["timing"]["other_programs_cpu_s"] = 2.0 * m["timing"]["pipeline_s"].get<double>();
   EXPECT_NE(format_run_summary(busy).find("other programs took"), std::string::npos);
   EXPECT_TRUE(std::filesystem::exists(request.out / "metrics.json"));
+  EXPECT_EQ(read_text_file(request.out / "run.log").find("check the calibration"), std::string::npos);
   EXPECT_TRUE(std::filesystem::exists(request.out / "run.log"));
   // The effective configuration reads back.
   const PipelineOptions again = read_pipeline_options(request.out / "config.yaml");
@@ -371,6 +372,28 @@ TEST(Pipeline, AHoleInTheKinematicsIsWarnedOf) {
   const std::string text = read_text_file(request.out / "run.log");
   EXPECT_NE(text.find("warning: kinematics.txt skips 0.7"), std::string::npos) << text;
   EXPECT_NE(text.find("the OP cameras take no part in the fusions between"), std::string::npos);
+}
+
+// X 6 cm off (a poor hand-eye calibration): the fusion's ICP brings OP's cloud onto
+// BASE's, and the run says how far it lay off, with what to check.
+TEST(Pipeline, AFusionThatCorrectsMuchWarnsOfTheCalibration) {
+  const std::filesystem::path rig = scratch() / "poor_x_seq";
+  std::filesystem::create_directories(rig);
+  RigConfig config = read_rig_yaml(sequence() / "rig.yaml");
+  Pose& X = *config.ground_truth->X_cam_op_from_op;
+  X = make_pose(X.rotation(), X.translation() + Eigen::Vector3d(0.06, 0.0, 0.0));
+  write_rig_yaml(rig / "rig.yaml", config);
+  for (const char* link : {"cameras", "kinematics.txt", "base_groundtruth.txt"}) {
+    if (!std::filesystem::exists(rig / link)) std::filesystem::create_symlink(sequence() / link, rig / link);
+  }
+  RunRequest request = sequential_request("run_poor_x");
+  request.rig = rig;
+  const nlohmann::json m = run_pipeline(request);
+  EXPECT_TRUE(m["fusion"]["cameras"]["op"]["icp_applied"].get<bool>());
+  const std::string text = read_text_file(request.out / "run.log");
+  EXPECT_NE(text.find("warning: fusion: op's cloud lay "), std::string::npos) << text;
+  EXPECT_NE(text.find("which the ICP corrected (a few mm with a good calibration): check the calibration (X, Y)"),
+            std::string::npos);
 }
 
 // A second BASE camera, placed with its own pose: it is fused where it sits (its cloud
