@@ -16,9 +16,7 @@
 #include "core/progress.h"
 #include "core/starvation_watch.h"
 #include "core/thread_priority.h"
-#include "fusion/rig_frames.h"
 #include "io/rig.h"
-#include "io/tum_sequence.h"
 #include "io/yaml_util.h"
 #include "pipeline/calibration_choice.h"
 #include "pipeline/camera_stage.h"
@@ -27,6 +25,7 @@
 #include "pipeline/live_fusion.h"
 #include "pipeline/run_log.h"
 #include "pipeline/run_outputs.h"
+#include "pipeline/run_warnings.h"
 #include "recon/point_cloud.h"
 
 namespace orslam::pipeline {
@@ -37,23 +36,6 @@ using Clock = std::chrono::steady_clock;
 using nlohmann::json;
 
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
-
-// Why the fusion could not put camera c in the robot-base frame at time t.
-std::string unplaced_reason(const RigSequence& sequence, const RigExtrinsics& calibration, std::size_t c, double t) {
-  const RigCamera& camera = sequence.streams[c].camera;
-  std::string why;
-  if (!camera_on_mount(calibration, sequence.config.cameras, camera, &why)) return why;
-  if (camera.mount == Mount::op) {
-    if (sequence.kinematics.empty()) return "the rig has no kinematics.txt";
-    try {
-      fusion::op_from_base_at(sequence.kinematics, t);
-    } catch (const DegenerateInputError& e) {
-      // Often a clock apart from the cameras' (kinematics stamped on another machine).
-      return fmt::format("kinematics.txt: {}", e.what());
-    }
-  }
-  return "no tracked pose near that time";
-}
 
 // The default ONNX model, or ground-truth labels with a warning when it is absent.
 SegmenterConfig choose_segmenter(const PipelineOptions& options, const RigSequence& sequence, RunLog& log) {
@@ -93,44 +75,6 @@ void fuse_long_recording_during_run(PipelineOptions& options, const RigSequence&
                        longest_s, options.fuse_during_run_beyond_s));
 }
 
-// The final fusion's ICP between the cameras' clouds: with a good calibration it moves a
-// cloud a few millimetres (1-9 mm and at most 0.4 degrees over 24 runs, eight minutes long too);
-// a move beyond these bounds, or one the fusion refused, says X, Y or the kinematics are off.
-void warn_of_calibration_errors(const fusion::FusionResult& fusion, RunLog& log) {
-  constexpr double kLargeTranslation = 0.03, kLargeRotationDeg = 2.0;
-  for (const fusion::CameraAlignment& a : fusion.cameras) {
-    if (a.icp.iterations == 0) continue;  // the reference cloud, or too few points
-    const Pose& move = a.icp.target_from_source;
-    const double mm = move.translation().norm() * 1000.0, deg = rotation_angle(move.rotation()) * 180.0 / M_PI;
-    if (a.icp_applied && mm <= kLargeTranslation * 1000.0 && deg <= kLargeRotationDeg) continue;
-    const std::string what =
-        a.icp_applied
-            ? fmt::format("lay {:.0f} mm and {:.1f} deg off the other cameras' in the base frame, which the ICP corrected",
-                          mm, deg)
-            : fmt::format("found no fit to the other cameras' in the base frame (the ICP's {:.0f} mm and {:.1f} deg, "
-                          "with {} points near them, lie beyond fusion.icp_*), and is fused as calibrated",
-                          mm, deg, a.icp.num_inliers);
-    log.warn(fmt::format("fusion: {}'s cloud {} (a few mm with a good calibration): check the calibration (X, Y) and the "
-                         "kinematics",
-                         a.name, what));
-  }
-}
-
-// Holes in kinematics.txt: the OP cameras have no place in the base frame within them.
-void warn_of_kinematics_gaps(const RigSequence& sequence, RunLog& log) {
-  const bool op_cameras = std::any_of(sequence.streams.begin(), sequence.streams.end(),
-                                      [](const RigCameraStream& s) { return s.camera.mount == Mount::op; });
-  if (!op_cameras) return;
-  const auto gaps = fusion::kinematics_gaps(sequence.kinematics);
-  constexpr std::size_t kListed = 3;
-  for (std::size_t g = 0; g < std::min(gaps.size(), kListed); ++g) {
-    log.warn(fmt::format("kinematics.txt skips {:.3f} s, from t = {:.3f} to {:.3f}: the OP cameras take no part in the "
-                         "fusions between",
-                         gaps[g].second - gaps[g].first, gaps[g].first, gaps[g].second));
-  }
-  if (gaps.size() > kListed) log.warn(fmt::format("kinematics.txt has {} more such gaps", gaps.size() - kListed));
-}
-
 // The run after its log is open (run_pipeline records in the log why a run stopped).
 json run_logged(const RunRequest& request, PipelineOptions options, RunLog& log, Clock::time_point total_start) {
   RigSequence sequence = open_rig_sequence(request.rig);  // cut to the frames read when stopped early
@@ -138,10 +82,8 @@ json run_logged(const RunRequest& request, PipelineOptions options, RunLog& log,
   for (const RigCameraStream& s : sequence.streams) {
     if (s.frames.empty()) throw InputError(rig_camera_dir(request.rig, s.camera.name), "the camera has no frames");
     check_first_frame(s);
-    if (const auto warning = implausible_depth_scale(s.frames, s.camera.intrinsics.depth_scale)) {
-      log.warn(fmt::format("camera '{}': {}", s.camera.name, *warning));
-    }
   }
+  warn_of_depth_scales(sequence, log);
   json calibration_report = json::object();
   const RigExtrinsics calibration = choose_calibration(sequence.config, request.calibration, log, calibration_report);
   options.segmenter = choose_segmenter(options, sequence, log);
