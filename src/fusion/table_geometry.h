@@ -44,6 +44,10 @@ struct TableGeometryOptions {
   void validate() const;
 };
 
+// The box's sides in the order of TableGeometry::sides_seen and TablePoseError::sides,
+// as metrics.json names them.
+constexpr std::array<const char*, 4> kTableSideNames{"+x", "-x", "+y", "-y"};
+
 struct TableGeometry {
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // top plane: normal . p + offset = 0, normal up
   double offset = 0.0;
@@ -54,7 +58,7 @@ struct TableGeometry {
   Eigen::Vector3d box_centre_base = Eigen::Vector3d::Zero();
   // Whether views saw where each side ends (+x, -x, +y, -y of base_from_table;
   // table_sides.h); nullopt until looked at.
-  std::optional<std::array<bool, 4>> sides_seen;
+  std::optional<std::array<bool, 4>> sides_seen;  // names: kTableSideNames
   std::array<bool, 4> sides_extended{};  // moved out to the table's known size (table_sides.h)
 };
 

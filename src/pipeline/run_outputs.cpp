@@ -1,7 +1,6 @@
 #include "pipeline/run_outputs.h"
 
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cmath>
 #include <functional>
@@ -36,12 +35,10 @@ json pose_json(const Pose& pose) {
 
 json vector_json(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
 
-constexpr std::array<const char*, 4> kSideNames{"+x", "-x", "+y", "-y"};  // TableGeometry::sides_seen's order
-
 json table_error_json(const fusion::TablePoseError& e) {
   json j = {{"centre", e.centre}, {"top", e.top}, {"tilt_deg", e.tilt * 180.0 / M_PI}, {"yaw_deg", e.yaw * 180.0 / M_PI},
             {"size", vector_json(e.size)}};
-  for (std::size_t side = 0; side < 4; ++side) j["sides"][kSideNames[side]] = e.sides[side];
+  for (std::size_t side = 0; side < 4; ++side) j["sides"][fusion::kTableSideNames[side]] = e.sides[side];
   return j;
 }
 
@@ -275,10 +272,10 @@ json table_json(const fusion::TableGeometry& t) {
             {"box", {{"centre", vector_json(t.box_centre_base)}, {"size", vector_json(t.size)}}},
             {"pose", pose_json(t.base_from_table)}};
   if (t.sides_seen) {
-    for (std::size_t side = 0; side < 4; ++side) j["sides_seen"][kSideNames[side]] = (*t.sides_seen)[side];
+    for (std::size_t side = 0; side < 4; ++side) j["sides_seen"][fusion::kTableSideNames[side]] = (*t.sides_seen)[side];
   }
   for (std::size_t side = 0; side < 4; ++side) {
-    if (t.sides_extended[side]) j["sides_extended_to_known_size"].push_back(kSideNames[side]);
+    if (t.sides_extended[side]) j["sides_extended_to_known_size"].push_back(fusion::kTableSideNames[side]);
   }
   return j;
 }

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "fusion/table_geometry.h"
+
 namespace orslam::pipeline {
 
 std::string format_run_summary(const nlohmann::json& m) {
@@ -38,7 +40,7 @@ std::string format_run_summary(const nlohmann::json& m) {
                      size[2].get<double>());
     if (m["table"].contains("sides_seen")) {
       std::string seen, unseen;
-      for (const char* side : {"+x", "-x", "+y", "-y"}) {
+      for (const char* side : fusion::kTableSideNames) {
         (m["table"]["sides_seen"].value(side, false) ? seen : unseen) += std::string(" ") + side;
       }
       s += fmt::format("  table sides seen to end:{}{}\n", seen.empty() ? " none" : seen,
