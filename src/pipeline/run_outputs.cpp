@@ -49,10 +49,10 @@ struct TrueSurface {
   recon::Points points_room;
 };
 
-// Read only where the base's ground truth places the base at the final fusion.
-std::optional<TrueSurface> true_surface(const RunResults& r, const EvaluationOptions& options,
-                                        const std::function<void()>& step) {
-  const std::optional<Pose> room_from_final_base = room_from_base_at(r.sequence, r.fused.timestamp);
+// Read only where the base's ground truth places the base at the final fusion
+// (room_from_final_base).
+std::optional<TrueSurface> true_surface(const RunResults& r, const std::optional<Pose>& room_from_final_base,
+                                        const EvaluationOptions& options, const std::function<void()>& step) {
   if (!room_from_final_base) return std::nullopt;
   std::optional<recon::Points> points = true_table_surface(r.sequence, options, step);
   if (!points) return std::nullopt;
@@ -292,15 +292,14 @@ json write_run_outputs(const std::filesystem::path& out, const RunResults& resul
   std::vector<json> camera_metrics(n);
   std::vector<std::vector<double>> camera_eval_ms(n);
   std::optional<TrueSurface> truth;
-  std::size_t frames = room_from_base_at(results.sequence, results.fused.timestamp)
-                           ? true_surface_frames(results.sequence, options.evaluation)
-                           : 0;
+  const std::optional<Pose> room_from_final_base = room_from_base_at(results.sequence, results.fused.timestamp);
+  std::size_t frames = room_from_final_base ? true_surface_frames(results.sequence, options.evaluation) : 0;
   for (const std::vector<FrameMasks>& m : results.masks) frames += m.size();
   Progress progress("evaluate", frames, log.quiet());
   const auto step = [&] { progress.step(); };
   const auto job = [&](std::size_t j) {
     if (j == n) {
-      truth = true_surface(results, options.evaluation, step);
+      truth = true_surface(results, room_from_final_base, options.evaluation, step);
       return;
     }
     camera_metrics[j] = camera_outputs(results.sequence.streams[j], results.cameras[j], results.masks[j], *segmenters[j],
