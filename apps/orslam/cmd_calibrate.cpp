@@ -145,9 +145,7 @@ int run_rig(const RigArgs& a) {
   RigCalibrationOptions options;
   // Board: --board/--square, else rig.yaml's ground_truth, else 9x6 of 25 mm.
   const auto& gt = config.ground_truth;
-  options.detection.board = rig_board(config);
-  if (a.square > 0.0) options.detection.board.square = a.square;
-  if (!a.board.empty()) options.detection.board = parse_board_size(a.board, options.detection.board.square);
+  options.detection.board = rig_board(config, a.board, a.square);
   options.detection.max_rms_px = a.max_rms_px;
   options.hand_eye.method = method_from_cli(a.method);
   options.hand_eye.compare_all = a.method == "all";

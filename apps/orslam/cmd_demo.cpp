@@ -8,9 +8,7 @@
 
 #include <fmt/format.h>
 
-#include "calib/rig_calibration.h"
 #include "command.h"
-#include "io/rig.h"
 #include "pipeline/pipeline.h"
 #include "pipeline/run_summary.h"
 #include "sim/simulate.h"
@@ -59,21 +57,6 @@ void ensure_sequence(const std::string& preset, int frames, const DemoArgs& args
     fmt::print(stderr, "demo: simulated {} frames x {} cameras{} in {:.1f} s\n", s.frames, s.cameras, captures, s.seconds);
   }
   std::ofstream(marker) << stamp;
-}
-
-// X, Y (and further cameras' poses) from the captures of `capture_dir` (the rig's own board), written as the
-// calibration: of a copy of its rig.yaml at `out`, the file orslam run --calibration reads.
-void calibrate_demo_rig(const std::filesystem::path& capture_dir, const std::filesystem::path& out, bool quiet) {
-  RigConfig config = read_rig_yaml(capture_dir / "rig.yaml");
-  calib::RigCalibrationOptions options;
-  options.detection.board = calib::rig_board(config);
-  const calib::RigCalibrationResult r = calib::calibrate_rig(capture_dir, config, options);
-  config.calibration = calib::rig_extrinsics(r);
-  write_rig_yaml(out, config);
-  if (!quiet) {
-    fmt::print(stderr, "demo: calibrated X (hand-eye, {} of {} captures) and Y ({} captures seen by both cameras) -> {}\n",
-               r.hand_eye.used.size(), r.captures.size(), r.y_capture_ids.size(), out.string());
-  }
 }
 
 // Mean over cameras of a metric (nullopt when no camera has it).
@@ -143,7 +126,7 @@ const CommandRegistration kDemo{
     [](CLI::App& sub) {
       auto args = std::make_shared<DemoArgs>();
       sub.add_option("--out", args->out,
-                     "output folder (sequence/, calibration_capture/, calibration.yaml and run/ inside; default "
+                     "output folder (sequence/, calibration_capture/ and run/ inside, run/calibration.yaml the calibration; default "
                      "out/demo)");
       sub.add_option("--frames", args->frames, "frames per camera (default 300: 10 s at 30 Hz)")
           ->check(CLI::PositiveNumber);
@@ -157,11 +140,12 @@ const CommandRegistration kDemo{
         ensure_sequence(args->preset, args->frames, *args, out / "sequence");
         // Only the checkerboard captures of this simulation are used, not its frames.
         ensure_sequence("calibration", 10, *args, out / "calibration_capture");
-        calibrate_demo_rig(out / "calibration_capture", out / "calibration.yaml", args->quiet);
         pipeline::RunRequest request;
         request.rig = out / "sequence";
         request.out = out / "run";
-        request.calibration = out / "calibration.yaml";
+        // The run calibrates X and Y from the captures first (run/calibration.yaml).
+        request.calibrate.emplace();
+        request.calibrate->dir = out / "calibration_capture";
         request.quiet = args->quiet;
         request.stop_early = stop_early_on_ctrl_c();
         const nlohmann::json metrics = pipeline::run_pipeline(request);

@@ -12,7 +12,8 @@ namespace orslam::cli {
 namespace {
 
 struct RunArgs {
-  std::string rig, out, config, calibration, segmenter, model, labels_dir, dynamic;
+  std::string rig, out, config, calibration, calibrate, board, segmenter, model, labels_dir, dynamic;
+  double square = 0.0;
   bool sequential = false, live = false, fuse_during_run = false, quiet = false, json = false;
 };
 
@@ -41,6 +42,17 @@ const CommandRegistration kRun{
       sub.add_option("--calibration", args->calibration,
                      "X, Y and per-camera poses from this file's calibration: (a rig.yaml from orslam calibrate "
                      "--out) instead of the rig.yaml's");
+      CLI::Option* calibrate = sub.add_option(
+          "--calibrate", args->calibrate,
+          "calibrate X, Y and per-camera poses from this folder's checkerboard captures first (rig.yaml, "
+          "calibration/captures.txt: the rig folder itself when it holds them; as orslam calibrate does) and run "
+          "with that calibration, written to OUT/calibration.yaml");
+      calibrate->excludes("--calibration");
+      sub.add_option("--board", args->board, "with --calibrate: inner corners COLSxROWS (default: rig.yaml ground_truth, else 9x6)")
+          ->needs(calibrate);
+      sub.add_option("--square", args->square, "with --calibrate: square size in metres (default: rig.yaml ground_truth, else 0.025)")
+          ->needs(calibrate)
+          ->check(CLI::PositiveNumber);
       sub.add_option("--segmenter", args->segmenter,
                      "onnx (default; ground-truth labels with a warning when the default model is absent), labels "
                      "or ground-truth")
@@ -61,8 +73,14 @@ const CommandRegistration kRun{
       sub.add_flag("--quiet", args->quiet, "no progress output");
       return [args]() {
         if (args->quiet || args->json) quiet_library_log_on_stderr();  // run.log still gets the libraries' warnings
-        const pipeline::RunRequest request{args->rig, args->out, options_from(*args), args->calibration,
-                                           args->quiet || args->json, stop_early_on_ctrl_c()};
+        pipeline::RunRequest request;
+        request.rig = args->rig;
+        request.out = args->out;
+        request.options = options_from(*args);
+        request.calibration = args->calibration;
+        if (!args->calibrate.empty()) request.calibrate = pipeline::CalibrationCaptures{args->calibrate, args->board, args->square};
+        request.quiet = args->quiet || args->json;
+        request.stop_early = stop_early_on_ctrl_c();
         const nlohmann::json metrics = pipeline::run_pipeline(request);
         if (args->json) {
           fmt::print("{}\n", metrics.dump(2));

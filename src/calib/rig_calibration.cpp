@@ -67,12 +67,14 @@ RigExtrinsics rig_extrinsics(const RigCalibrationResult& result) {
   return e;
 }
 
-BoardSpec rig_board(const RigConfig& config) {
+BoardSpec rig_board(const RigConfig& config, const std::string& cols_x_rows, double square) {
   BoardSpec board;
   if (const auto& gt = config.ground_truth) {
     if (gt->board_cols && gt->board_rows) board.cols = *gt->board_cols, board.rows = *gt->board_rows;
     if (gt->square_size) board.square = *gt->square_size;
   }
+  if (square > 0.0) board.square = square;
+  if (!cols_x_rows.empty()) board = parse_board_size(cols_x_rows, board.square);
   return board;
 }
 

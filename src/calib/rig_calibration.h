@@ -52,8 +52,9 @@ struct RigCalibrationResult {
 RigExtrinsics rig_extrinsics(const RigCalibrationResult& result);
 
 // The board that rig.yaml's ground truth names (simulated captures), else 9x6 inner
-// corners of 25 mm squares.
-BoardSpec rig_board(const RigConfig& config);
+// corners of 25 mm squares; square (metres, > 0) and cols_x_rows ("9x6", non-empty)
+// override it where given.
+BoardSpec rig_board(const RigConfig& config, const std::string& cols_x_rows = "", double square = 0.0);
 
 // The OP camera is the first with mount op; the BASE camera the first with mount base (if any);
 // they give X, Z and Y. Every further camera gets its own cam_from_mount (others).

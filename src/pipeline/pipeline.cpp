@@ -84,8 +84,16 @@ json run_logged(const RunRequest& request, PipelineOptions options, RunLog& log,
     check_first_frame(s);
   }
   warn_of_depth_scales(sequence, log);
+  std::filesystem::path calibration_file = request.calibration;
+  json calibrated_from;
+  double calibration_s = 0.0;
+  if (request.calibrate) {
+    const auto calibration_start = Clock::now();
+    calibration_file = calibrate_from_captures(*request.calibrate, request.out, log, calibrated_from);
+    calibration_s = seconds_since(calibration_start);
+  }
   json calibration_report = json::object();
-  const RigExtrinsics calibration = choose_calibration(sequence.config, request.calibration, log, calibration_report);
+  const RigExtrinsics calibration = choose_calibration(sequence.config, calibration_file, log, calibration_report);
   options.segmenter = choose_segmenter(options, sequence, log);
   std::vector<std::unique_ptr<Segmenter>> segmenters;
   for (const RigCameraStream& s : sequence.streams) {
@@ -257,6 +265,10 @@ json run_logged(const RunRequest& request, PipelineOptions options, RunLog& log,
   metrics["stopped_early"] = stopped_early;
   metrics["dynamic_mode"] = options.slam.tracking.dynamic_mode;
   metrics["calibration"] = calibration_report;
+  if (request.calibrate) {
+    metrics["calibrated_from"] = calibrated_from;
+    metrics["timing"]["calibration_s"] = calibration_s;
+  }
   metrics["timing"]["total_s"] = seconds_since(total_start);
   // The span of the frames the cameras read, all cameras together: pipeline_s below it is
   // faster than real time.
@@ -285,6 +297,9 @@ json run_logged(const RunRequest& request, PipelineOptions options, RunLog& log,
 json run_pipeline(const RunRequest& request) {
   const auto total_start = Clock::now();
   request.options.validate();
+  if (request.calibrate && !request.calibration.empty()) {
+    throw ConfigError("a run takes either a calibration file or captures to calibrate from, not both");
+  }
   std::filesystem::create_directories(request.out);
   RunLog log(request.out / "run.log", request.quiet);
   const LibraryLogCapture library_log(log);

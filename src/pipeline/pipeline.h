@@ -9,9 +9,11 @@
 // DIR/run.log and DIR/config.yaml (the effective configuration).
 #include <filesystem>
 #include <functional>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
+#include "pipeline/calibration_from_captures.h"
 #include "pipeline/pipeline_options.h"
 
 namespace orslam::pipeline {
@@ -23,6 +25,9 @@ struct RunRequest {
   // A file with `calibration:` X and Y (orslam calibrate --out) that replace the rig.yaml's
   // (empty: the rig.yaml's own, else its ground truth).
   std::filesystem::path calibration;
+  // Calibrate from these checkerboard captures first (calibration_from_captures.h) and
+  // take that calibration; excludes `calibration`.
+  std::optional<CalibrationCaptures> calibrate;
   bool quiet = false;  // no progress or information lines on the terminal
   // Asked before each frame of each camera, from the cameras' threads (empty: never). Once
   // true, every camera stops reading frames and the run finishes with the frames each
