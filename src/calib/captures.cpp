@@ -32,6 +32,7 @@ std::vector<DetectedCapture> detect_captures(const std::vector<std::string>& ids
     const cv::Mat gray = present ? cv::imread(images[i].string(), cv::IMREAD_GRAYSCALE) : cv::Mat();
     if (!present) {
       d.rejected = fmt::format("no image {}", images[i].string());
+      d.no_image = true;
     } else if (gray.empty()) {
       d.rejected = fmt::format("cannot read image {}", images[i].string());
     } else if (gray.cols != camera.width || gray.rows != camera.height) {

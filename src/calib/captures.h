@@ -17,6 +17,7 @@ struct DetectedCapture {
   std::string id;
   std::optional<BoardPose> board;  // cam_from_board by PnP; empty when rejected
   std::string rejected;            // why it was left out ("" when used)
+  bool no_image = false;           // left out for want of an image: the camera did not see the board there
 };
 
 struct DetectionOptions {

@@ -8,9 +8,21 @@
 namespace orslam::pipeline {
 namespace {
 
+// A capture without the camera's image is one where it did not see the board (the
+// format stores no image then): counted in one line. Every other capture left out is a
+// warning: an image that could not be used.
 void warn_of_left_out(const std::vector<calib::DetectedCapture>& detections, const std::string& camera, RunLog& log) {
+  std::size_t without_image = 0;
   for (const calib::DetectedCapture& d : detections) {
-    if (!d.rejected.empty()) log.warn(fmt::format("calibration: {} capture {} left out: {}", camera, d.id, d.rejected));
+    if (d.no_image) {
+      ++without_image;
+    } else if (!d.rejected.empty()) {
+      log.warn(fmt::format("calibration: {} capture {} left out: {}", camera, d.id, d.rejected));
+    }
+  }
+  if (without_image > 0) {
+    log.info(fmt::format("calibration: '{}' has no image of {} of the {} captures (it did not see the board there)", camera,
+                         without_image, detections.size()));
   }
 }
 
