@@ -123,6 +123,21 @@ std::optional<Pose> camera_on_mount(const RigExtrinsics& extrinsics, const std::
   return shared;
 }
 
+void check_same_cameras(const std::vector<RigCamera>& rig, const std::vector<RigCamera>& theirs,
+                        const std::filesystem::path& path) {
+  const auto list = [](const std::vector<RigCamera>& cameras) {
+    std::string text;
+    for (const RigCamera& c : cameras) text += fmt::format("{}{} on {}", text.empty() ? "" : ", ", c.name, c.mount == Mount::op ? "op" : "base");
+    return text;
+  };
+  const bool same = std::equal(rig.begin(), rig.end(), theirs.begin(), theirs.end(), [](const RigCamera& a, const RigCamera& b) {
+    return a.name == b.name && a.mount == b.mount;
+  });
+  if (!same) {
+    throw InputError(path, fmt::format("its cameras ({}) are not the rig's ({}): a calibration of another rig", list(theirs), list(rig)));
+  }
+}
+
 RigExtrinsics read_rig_calibration(const std::filesystem::path& path) {
   RigExtrinsics c;
   YamlSection calibration(load_yaml_file(path)["calibration"], path, "calibration.");

@@ -89,6 +89,11 @@ RigConfig read_rig_yaml(const std::filesystem::path& path);
 // file when it holds neither X nor Y.
 RigExtrinsics read_rig_calibration(const std::filesystem::path& path);
 void write_rig_yaml(const std::filesystem::path& path, const RigConfig& config);
+// InputError naming `path` unless `theirs` (the cameras a calibration was made for) are
+// the rig's: the same names on the same mounts in the same order, since X and Y place the
+// first camera on each mount.
+void check_same_cameras(const std::vector<RigCamera>& rig, const std::vector<RigCamera>& theirs,
+                        const std::filesystem::path& path);
 
 struct RigCameraStream {
   RigCamera camera;

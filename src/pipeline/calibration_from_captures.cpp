@@ -28,9 +28,10 @@ void warn_of_left_out(const std::vector<calib::DetectedCapture>& detections, con
 
 }  // namespace
 
-std::filesystem::path calibrate_from_captures(const CalibrationCaptures& captures, const std::filesystem::path& out_dir,
-                                              RunLog& log, nlohmann::json& report) {
+std::filesystem::path calibrate_from_captures(const CalibrationCaptures& captures, const std::vector<RigCamera>& rig_cameras,
+                                              const std::filesystem::path& out_dir, RunLog& log, nlohmann::json& report) {
   RigConfig config = read_rig_yaml(captures.dir / "rig.yaml");
+  check_same_cameras(rig_cameras, config.cameras, captures.dir / "rig.yaml");
   calib::RigCalibrationOptions options;
   options.detection.board = calib::rig_board(config, captures.board, captures.square);
   log.info(fmt::format("calibrating the cameras to the robot from the captures in {} ({}x{} board, {:.4f} m squares)",

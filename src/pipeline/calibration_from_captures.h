@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "io/rig.h"
 #include "pipeline/run_log.h"
 
 namespace orslam::pipeline {
@@ -24,8 +25,9 @@ struct CalibrationCaptures {
 // Writes out_dir/calibration.yaml (a copy of the captures' rig.yaml with `calibration:`)
 // and returns its path. The log gets each capture left out and what X and Y came from;
 // report: the captures' folder and counts, the hand-eye's mean residuals.
-// Throws as calib::calibrate_rig does (unusable captures name their folder).
-std::filesystem::path calibrate_from_captures(const CalibrationCaptures& captures, const std::filesystem::path& out_dir,
-                                              RunLog& log, nlohmann::json& report);
+// InputError when the captures' rig.yaml lists other cameras than rig_cameras (the run's);
+// otherwise throws as calib::calibrate_rig does (unusable captures name their folder).
+std::filesystem::path calibrate_from_captures(const CalibrationCaptures& captures, const std::vector<RigCamera>& rig_cameras,
+                                              const std::filesystem::path& out_dir, RunLog& log, nlohmann::json& report);
 
 }  // namespace orslam::pipeline

@@ -89,7 +89,7 @@ json run_logged(const RunRequest& request, PipelineOptions options, RunLog& log,
   double calibration_s = 0.0;
   if (request.calibrate) {
     const auto calibration_start = Clock::now();
-    calibration_file = calibrate_from_captures(*request.calibrate, request.out, log, calibrated_from);
+    calibration_file = calibrate_from_captures(*request.calibrate, sequence.config.cameras, request.out, log, calibrated_from);
     calibration_s = seconds_since(calibration_start);
   }
   json calibration_report = json::object();

@@ -78,6 +78,29 @@ TEST(CalibrationChoice, ACalibrationFileReplacesTheRigYamls) {
   }
 }
 
+// A calibration of another rig (its cameras named or mounted otherwise, or in another
+// order: X and Y place the first camera on each mount) is an error naming the file.
+TEST(CalibrationChoice, ACalibrationOfOtherCamerasIsAnError) {
+  RunLog log(scratch() / "other_rig.log", true);
+  nlohmann::json report;
+  RigConfig renamed = rig();
+  renamed.cameras[1].name = "arm";
+  RigConfig reordered = rig();
+  std::swap(reordered.cameras[0], reordered.cameras[1]);
+  for (const auto& [name, other] : {std::pair{"renamed", renamed}, std::pair{"reordered", reordered}}) {
+    SCOPED_TRACE(name);
+    const std::filesystem::path file = scratch() / (std::string(name) + ".yaml");
+    write_rig_yaml(file, other);
+    try {
+      choose_calibration(rig(), file, log, report);
+      FAIL() << "a calibration of other cameras was taken";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(file.string() + ": its cameras ("), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("are not the rig's (base on base, op on op)"), std::string::npos) << e.what();
+    }
+  }
+}
+
 // A third camera on the base: its own pose from the ground truth (warned of) or from the
 // file; without one, neither BASE camera has a place.
 TEST(CalibrationChoice, ACameraSharingAMountTakesItsOwnPose) {

@@ -87,6 +87,22 @@ TEST(CalibrationFromCaptures, CapturesThatAreNotThereNameTheFile) {
   }
   request.calibration = sequence / "rig.yaml";
   EXPECT_THROW(run_pipeline(request), ConfigError) << "a calibration file and captures both";
+  // Captures of a rig whose OP camera has another name: not this rig's.
+  const std::filesystem::path other = scratch() / "other_rig";
+  std::filesystem::create_directories(other);
+  RigConfig config = read_rig_yaml(sequence / "rig.yaml");
+  config.cameras[1].name = "arm";
+  write_rig_yaml(other / "rig.yaml", config);
+  request.calibration.clear();
+  request.calibrate->dir = other;
+  try {
+    run_pipeline(request);
+    FAIL() << "captures of other cameras were calibrated from";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find((other / "rig.yaml").string() + ": its cameras (base on base, arm on op)"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace
