@@ -126,8 +126,8 @@ const CommandRegistration kDemo{
     [](CLI::App& sub) {
       auto args = std::make_shared<DemoArgs>();
       sub.add_option("--out", args->out,
-                     "output folder (sequence/, calibration_capture/ and run/ inside, run/calibration.yaml the calibration; default "
-                     "out/demo)");
+                     "output folder (sequence/, calibration_capture/ and run/ inside, run/calibration.yaml the "
+                     "calibration; default out/demo)");
       sub.add_option("--frames", args->frames, "frames per camera (default 300: 10 s at 30 Hz)")
           ->check(CLI::PositiveNumber);
       sub.add_option("--seed", args->seed, "simulation seed (default 7)");

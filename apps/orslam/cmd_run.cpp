@@ -48,9 +48,11 @@ const CommandRegistration kRun{
           "calibration/captures.txt: the rig folder itself when it holds them; as orslam calibrate does) and run "
           "with that calibration, written to OUT/calibration.yaml");
       calibrate->excludes("--calibration");
-      sub.add_option("--board", args->board, "with --calibrate: inner corners COLSxROWS (default: rig.yaml ground_truth, else 9x6)")
+      sub.add_option("--board", args->board,
+                     "with --calibrate: inner corners COLSxROWS (default: rig.yaml ground_truth, else 9x6)")
           ->needs(calibrate);
-      sub.add_option("--square", args->square, "with --calibrate: square size in metres (default: rig.yaml ground_truth, else 0.025)")
+      sub.add_option("--square", args->square,
+                     "with --calibrate: square size in metres (default: rig.yaml ground_truth, else 0.025)")
           ->needs(calibrate)
           ->check(CLI::PositiveNumber);
       sub.add_option("--segmenter", args->segmenter,
@@ -78,7 +80,9 @@ const CommandRegistration kRun{
         request.out = args->out;
         request.options = options_from(*args);
         request.calibration = args->calibration;
-        if (!args->calibrate.empty()) request.calibrate = pipeline::CalibrationCaptures{args->calibrate, args->board, args->square};
+        if (!args->calibrate.empty()) {
+          request.calibrate = pipeline::CalibrationCaptures{args->calibrate, args->board, args->square};
+        }
         request.quiet = args->quiet || args->json;
         request.stop_early = stop_early_on_ctrl_c();
         const nlohmann::json metrics = pipeline::run_pipeline(request);

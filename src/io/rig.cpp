@@ -127,14 +127,17 @@ void check_same_cameras(const std::vector<RigCamera>& rig, const std::vector<Rig
                         const std::filesystem::path& path) {
   const auto list = [](const std::vector<RigCamera>& cameras) {
     std::string text;
-    for (const RigCamera& c : cameras) text += fmt::format("{}{} on {}", text.empty() ? "" : ", ", c.name, c.mount == Mount::op ? "op" : "base");
+    for (const RigCamera& c : cameras) {
+      text += fmt::format("{}{} on {}", text.empty() ? "" : ", ", c.name, c.mount == Mount::op ? "op" : "base");
+    }
     return text;
   };
   const bool same = std::equal(rig.begin(), rig.end(), theirs.begin(), theirs.end(), [](const RigCamera& a, const RigCamera& b) {
     return a.name == b.name && a.mount == b.mount;
   });
   if (!same) {
-    throw InputError(path, fmt::format("its cameras ({}) are not the rig's ({}): a calibration of another rig", list(theirs), list(rig)));
+    throw InputError(path, fmt::format("its cameras ({}) are not the rig's ({}): a calibration of another rig", list(theirs),
+                                       list(rig)));
   }
 }
 
