@@ -78,7 +78,8 @@ RigExtrinsics choose_calibration(const RigConfig& config, const std::filesystem:
   for (const RigCamera& camera : config.cameras) {
     std::string why;
     if (camera_on_mount(c, config.cameras, camera, &why)) continue;
-    log.warn(fmt::format("camera '{}' takes no part in the fusion: {} (orslam calibrate, then --calibration FILE)",
+    log.warn(fmt::format("camera '{}' takes no part in the fusion: {} (--calibrate CAPTURES_DIR, or a --calibration FILE "
+                         "from orslam calibrate)",
                          camera.name, why));
   }
   return c;
