@@ -7,6 +7,7 @@
 #include "command.h"
 #include "eval/ate.h"
 #include "eval/ate_plot.h"
+#include "eval/completeness.h"
 #include "eval/dice.h"
 #include "eval/dice_overlay.h"
 #include "eval/eval_json.h"
@@ -24,6 +25,7 @@ struct EvalArgs {
   std::string unit = "s";
   std::vector<std::string> pred_dirs;
   std::string gt_dir, overlay_dir, image_dir;
+  std::string metrics;
   int class_id = 1;
 };
 
@@ -106,6 +108,36 @@ int run_dice(const EvalArgs& a) {
   return 0;
 }
 
+// The paper's Fig. 6 from an orslam run's metrics.json: a row per keyframe, and a plot.
+int run_completeness(const EvalArgs& a) {
+  const CompletenessCurve curve = read_completeness(a.metrics);
+  if (a.json) {
+    nlohmann::json rows = nlohmann::json::array();
+    for (const CompletenessStep& s : curve.steps) {
+      nlohmann::json row = {{"timestamp", s.timestamp}, {"keyframe_of", s.keyframe_of}, {"fused", s.fused}};
+      for (std::size_t c = 0; c < curve.cameras.size(); ++c) row["cameras"][curve.cameras[c]] = s.cameras[c];
+      rows.push_back(row);
+    }
+    fmt::print("{}\n", nlohmann::json{{"completeness", {{"final_fused_points", curve.final_fused_points}, {"per_keyframe", rows}}}}.dump(2));
+  } else {
+    fmt::print("completeness: points after each keyframe, % of the final fused cloud ({} points)\n", curve.final_fused_points);
+    fmt::print("{:>9} {:>12}", "t [s]", "keyframe of");
+    for (const std::string& name : curve.cameras) fmt::print(" {:>9}", name);
+    fmt::print(" {:>9}\n", "fused");
+    for (const CompletenessStep& s : curve.steps) {
+      fmt::print("{:9.3f} {:>12}", s.timestamp - curve.steps.front().timestamp, s.keyframe_of);
+      for (double c : s.cameras) fmt::print(" {:8.1f}%", 100.0 * c);
+      fmt::print(" {:8.1f}%\n", 100.0 * s.fused);
+    }
+  }
+  std::fflush(stdout);
+  if (!a.plot.empty()) {
+    write_completeness_plot(a.plot, curve, std::filesystem::path(a.metrics).parent_path().filename().string());
+    if (!a.json) fmt::print("plot: {}\n", a.plot);
+  }
+  return 0;
+}
+
 void add_trajectory_options(CLI::App& sub, EvalArgs& a) {
   sub.add_option("--gt", a.gt, "ground-truth trajectory (TUM format)")->required()->check(CLI::ExistingFile);
   sub.add_option("--est", a.est, "estimated trajectory (TUM format)")->required()->check(CLI::ExistingFile);
@@ -113,7 +145,7 @@ void add_trajectory_options(CLI::App& sub, EvalArgs& a) {
 }
 
 const CommandRegistration kEval{
-    "eval", "Evaluate trajectories (ATE, RPE) and segmentations (DICE)", [](CLI::App& app) -> CommandAction {
+    "eval", "Evaluate trajectories (ATE, RPE), segmentations (DICE) and a run's reconstruction completeness", [](CLI::App& app) -> CommandAction {
       auto args = std::make_shared<EvalArgs>();
       app.require_subcommand(1);
       CLI::App* ate = app.add_subcommand("ate", "absolute trajectory error after rigid (or Sim(3)) alignment");
@@ -142,10 +174,16 @@ const CommandRegistration kEval{
                        "write DIR/<frame>.png: each prediction against the ground truth (green: both, red: only predicted, "
                        "blue: missed), side by side");
       dice->add_option("--image", args->image_dir, "with --overlay: the frames' images beneath (e.g. cameras/<name>/ir)");
-      return [args, ate, rpe, dice] {
+      CLI::App* completeness = app.add_subcommand(
+          "completeness", "reconstruction completeness after each keyframe (the paper's Fig. 6) of an orslam run");
+      completeness->add_option("--metrics", args->metrics, "the run's metrics.json")->required();
+      completeness->add_option("--plot", args->plot, "write a plot (.svg or .png)");
+      completeness->add_flag("--json", args->json, "print JSON");
+      return [args, ate, rpe, dice, completeness] {
         if (ate->parsed()) return run_ate(*args);
         if (rpe->parsed()) return run_rpe(*args);
         if (dice->parsed()) return run_dice(*args);
+        if (completeness->parsed()) return run_completeness(*args);
         return 1;
       };
     }};

@@ -1,37 +1,16 @@
 #include "eval/ate_plot.h"
 
-#include <cstdio>
-#include <cstdlib>
 #include <fstream>
 
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "eval/gnuplot.h"
 
 namespace orslam {
-namespace {
-
-std::string gnuplot_terminal(const std::filesystem::path& output) {
-  const std::string ext = output.extension().string();
-  if (ext == ".svg") return "svg size 1200,520 dynamic font 'Sans,11'";
-  if (ext == ".png") return "pngcairo size 1200,520 font 'Sans,10'";
-  throw InputError(output, "plot file must end in .svg or .png");
-}
-
-// Quotes a path for a gnuplot string literal.
-std::string quoted(const std::filesystem::path& p) {
-  std::string s = "'";
-  for (char c : p.string()) {
-    if (c == '\'') s += "''";
-    else s += c;
-  }
-  return s + "'";
-}
-
-}  // namespace
 
 void write_ate_plot(const std::filesystem::path& output, const AteResult& ate, const std::string& title) {
-  const std::string terminal = gnuplot_terminal(output);
+  const std::string terminal = gnuplot_terminal(output, 1200, 520);
   if (output.has_parent_path()) std::filesystem::create_directories(output.parent_path());
   const std::filesystem::path data = output.string() + ".dat";
   {
@@ -54,16 +33,15 @@ void write_ate_plot(const std::filesystem::path& output, const AteResult& ate, c
       "set size noratio\nset title 'translational error'\nset xlabel 'time [s]'\nset ylabel 'error [mm]'\n"
       "set key top left\n"
       "plot {} using 1:6 with lines lw 1.5 lc rgb '#1f77b4' title 'ATE'\nunset multiplot\n",
-      terminal, quoted(output), title, ate.error.rmse * 1000.0, ate.error.count, quoted(data), quoted(data));
-  std::FILE* pipe = popen("gnuplot 2>&1", "w");
-  if (pipe == nullptr) throw Error("cannot start gnuplot (install the Debian package gnuplot-nox)");
-  std::fputs(script.c_str(), pipe);
-  const int status = pclose(pipe);
-  std::filesystem::remove(data);
-  if (status != 0) {
-    throw Error(fmt::format("gnuplot failed (exit status {}) writing {}; is gnuplot-nox installed?", status,
-                            output.string()));
+      terminal, gnuplot_quoted(output), title, ate.error.rmse * 1000.0, ate.error.count, gnuplot_quoted(data),
+      gnuplot_quoted(data));
+  try {
+    run_gnuplot(script, output);
+  } catch (const Error&) {
+    std::filesystem::remove(data);
+    throw;
   }
+  std::filesystem::remove(data);
 }
 
 }  // namespace orslam

@@ -77,6 +77,22 @@ TEST_F(EvalCli, PlotWritesAnSvg) {
   EXPECT_NE(svg.find("ground truth"), std::string::npos);
 }
 
+// A run's metrics.json: a row per keyframe with each cloud's share; a file that is no
+// run's metrics is a one-line error.
+TEST_F(EvalCli, CompletenessPrintsARowPerKeyframe) {
+  test::write_file(dir_ / "metrics.json", R"({"completeness": {"final_fused_points": 200, "per_keyframe": [
+    {"timestamp": 10.0, "keyframe_of": "base", "cameras": {"base": 0.5, "op": 0.0}, "fused": 0.5},
+    {"timestamp": 10.25, "keyframe_of": "op", "cameras": {"base": 0.5, "op": 0.75}, "fused": 1.0}]}})");
+  const CommandResult r = run(fmt::format("eval completeness --metrics {}", (dir_ / "metrics.json").string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("(200 points)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("    0.250           op     50.0%     75.0%    100.0%"), std::string::npos) << r.output;
+  const CommandResult bad = run(fmt::format("eval completeness --metrics {}", (dir_ / "gt.txt").string()));
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_EQ(std::count(bad.output.begin(), bad.output.end(), '\n'), 1) << bad.output;
+  EXPECT_NE(bad.output.find("gt.txt: is not JSON"), std::string::npos) << bad.output;
+}
+
 // Several --pred folders: one summary each, and with --overlay one picture per frame.
 TEST_F(EvalCli, DiceComparesSeveralPredictionsAndDrawsThem) {
   cv::Mat truth(8, 8, CV_8UC1, cv::Scalar(0)), half = truth.clone();
