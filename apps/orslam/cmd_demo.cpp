@@ -1,7 +1,8 @@
 // orslam demo: simulates a dynamic two-camera 640x480 OR sequence and checkerboard
 // captures of the same rig, calibrates X and Y from the captures, runs the whole
-// pipeline with that calibration and prints the paper's Tables I (trajectory) and II
-// (table DICE) beside our numbers. Idempotent: complete simulations are reused.
+// pipeline with that calibration, prints the paper's Tables I (trajectory) and II
+// (table DICE) beside our numbers and draws its Fig. 6 (completeness). Idempotent:
+// complete simulations are reused.
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -9,6 +10,8 @@
 #include <fmt/format.h>
 
 #include "command.h"
+#include "core/error.h"
+#include "eval/completeness.h"
 #include "pipeline/pipeline.h"
 #include "pipeline/run_summary.h"
 #include "sim/simulate.h"
@@ -152,6 +155,14 @@ const CommandRegistration kDemo{
         fmt::print("demo: {} -> {}\n{}", request.rig.string(), request.out.string(),
                    pipeline::format_run_summary(metrics));
         print_tables(metrics);
+        // The paper's Fig. 6 beside the tables; without gnuplot the run's files are all still there.
+        const std::filesystem::path plot = request.out / "completeness.svg";
+        try {
+          write_completeness_plot(plot, read_completeness(request.out / "metrics.json"), "demo");
+          fmt::print("Reconstruction completeness after each keyframe (the paper's Fig. 6): {}\n", plot.string());
+        } catch (const Error& e) {
+          fmt::print(stderr, "demo: no completeness plot: {}\n", e.what());
+        }
         return metrics["stopped_early"].get<bool>() ? kStoppedEarlyStatus : 0;
       };
     }};

@@ -27,7 +27,17 @@ std::string format_run_summary(const nlohmann::json& m) {
                        dice ? num(c["dice"]["fused"]["mean"], 1.0, "{:.3f}") : "-");
     }
   }
-  if (m.contains("fusion")) s += fmt::format("  fused table cloud: {} points\n", m["fusion"]["points"].get<std::size_t>());
+  if (m.contains("fusion")) {
+    // Each camera's final cloud against the fused one (the end of the paper's Fig. 6 curves).
+    std::string own;
+    if (m.contains("completeness") && !m["completeness"]["per_keyframe"].empty()) {
+      for (const auto& [name, share] : m["completeness"]["per_keyframe"].back()["cameras"].items()) {
+        own += fmt::format("{}{} {:.0f}%", own.empty() ? "" : ", ", name, 100.0 * share.get<double>());
+      }
+    }
+    s += fmt::format("  fused table cloud: {} points{}\n", m["fusion"]["points"].get<std::size_t>(),
+                     own.empty() ? "" : fmt::format(" (the cameras' own clouds: {} as many)", own));
+  }
   if (m.contains("accuracy")) {
     s += fmt::format("  fused points within {:.0f} mm of the true table: {:.1f} %\n",
                      m["accuracy"]["tolerance"].get<double>() * 1000.0,
