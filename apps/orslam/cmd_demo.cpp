@@ -1,8 +1,8 @@
 // orslam demo: simulates a dynamic two-camera 640x480 OR sequence and checkerboard
 // captures of the same rig, calibrates X and Y from the captures, runs the whole
 // pipeline with that calibration, prints the paper's Tables I (trajectory) and II
-// (table DICE) beside our numbers and draws its Fig. 6 (completeness). Idempotent:
-// complete simulations are reused.
+// (table DICE) beside our numbers and writes the run's report (report/run_report.h:
+// its Fig. 6, trajectories, masks). Idempotent: complete simulations are reused.
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -11,18 +11,14 @@
 
 #include "command.h"
 #include "core/error.h"
-#include "eval/completeness.h"
 #include "pipeline/pipeline.h"
 #include "pipeline/run_summary.h"
+#include "report/paper_results.h"
+#include "report/run_report.h"
 #include "sim/simulate.h"
 
 namespace orslam::cli {
 namespace {
-
-// The paper's figures (Gao, Rabindran, Mohareri): Table I (ATE, RPE) and Table II (table DICE).
-constexpr double kPaperAteMm = 11.4, kPaperAteStdMm = 1.9;
-constexpr double kPaperRpeDegS = 1.53, kPaperRpeStdDegS = 0.48;
-constexpr double kPaperDiceNetwork = 0.814, kPaperDiceSlam = 0.858, kPaperDiceFused = 0.902;
 
 struct DemoArgs {
   std::string out = "out/demo";
@@ -91,19 +87,20 @@ std::string cell(const std::optional<double>& v, double scale, const char* forma
 void print_tables(const nlohmann::json& metrics) {
   fmt::print("\nTable I: camera trajectory (mean over cameras)\n");
   fmt::print("  {:<22} {:>18} {:>18}\n", "", "paper", "orslam");
-  fmt::print("  {:<22} {:>18} {:>18}\n", "ATE (mm)", fmt::format("{:.1f} ± {:.1f}", kPaperAteMm, kPaperAteStdMm),
+  fmt::print("  {:<22} {:>18} {:>18}\n", "ATE (mm)",
+             fmt::format("{:.1f} ± {:.1f}", report::kPaperAteMm, report::kPaperAteStdMm),
              cell(camera_mean(metrics, {"ate", "rmse"}), 1000.0, "{:.1f}") + " ± " +
                  cell(camera_mean(metrics, {"ate", "std"}), 1000.0, "{:.1f}"));
   fmt::print("  {:<22} {:>18} {:>18}\n", "RPE (deg/s)",
-             fmt::format("{:.2f} ± {:.2f}", kPaperRpeDegS, kPaperRpeStdDegS),
+             fmt::format("{:.2f} ± {:.2f}", report::kPaperRpeDegS, report::kPaperRpeStdDegS),
              cell(camera_mean(metrics, {"rpe", "rot_rmse_deg"}), 1.0, "{:.2f}") + " (rmse)");
   fmt::print("\nTable II: OR table DICE (mean over cameras and evaluated frames)\n");
   fmt::print("  {:<22} {:>18} {:>18}\n", "", "paper", "orslam");
-  fmt::print("  {:<22} {:>18.3f} {:>18}\n", "single frame (network)", kPaperDiceNetwork,
+  fmt::print("  {:<22} {:>18.3f} {:>18}\n", "single frame (network)", report::kPaperDiceNetwork,
              cell(camera_mean(metrics, {"dice", "network", "mean"}), 1.0, "{:.3f}"));
-  fmt::print("  {:<22} {:>18.3f} {:>18}\n", "one camera's SLAM", kPaperDiceSlam,
+  fmt::print("  {:<22} {:>18.3f} {:>18}\n", "one camera's SLAM", report::kPaperDiceSlam,
              cell(camera_mean(metrics, {"dice", "slam", "mean"}), 1.0, "{:.3f}"));
-  fmt::print("  {:<22} {:>18.3f} {:>18}\n", "fused cameras", kPaperDiceFused,
+  fmt::print("  {:<22} {:>18.3f} {:>18}\n", "fused cameras", report::kPaperDiceFused,
              cell(camera_mean(metrics, {"dice", "fused", "mean"}), 1.0, "{:.3f}"));
   fmt::print("  segmenter: {}\n", metrics["segmenter"].get<std::string>());
   fmt::print("\nCalibration the fusion used (error against the simulation's truth)\n");
@@ -155,13 +152,14 @@ const CommandRegistration kDemo{
         fmt::print("demo: {} -> {}\n{}", request.rig.string(), request.out.string(),
                    pipeline::format_run_summary(metrics));
         print_tables(metrics);
-        // The paper's Fig. 6 beside the tables; without gnuplot the run's files are all still there.
-        const std::filesystem::path plot = request.out / "completeness.svg";
+        // The page with the paper's Fig. 6, trajectories and masks; what it cannot draw
+        // (no gnuplot) it says, and the run's files are all there still.
         try {
-          write_completeness_plot(plot, read_completeness(request.out / "metrics.json"), "demo");
-          fmt::print("Reconstruction completeness after each keyframe (the paper's Fig. 6): {}\n", plot.string());
+          const report::ReportResult r = report::write_run_report(request.out);
+          for (const std::string& note : r.left_out) fmt::print(stderr, "demo: report: left out {}\n", note);
+          fmt::print("Report (these tables, the paper's Fig. 6, trajectories, masks): {}\n", r.html.string());
         } catch (const Error& e) {
-          fmt::print(stderr, "demo: no completeness plot: {}\n", e.what());
+          fmt::print(stderr, "demo: no report: {}\n", e.what());
         }
         return metrics["stopped_early"].get<bool>() ? kStoppedEarlyStatus : 0;
       };

@@ -85,6 +85,23 @@ cv::Mat side_by_side(const std::vector<OverlayPanel>& panels) {
   return out;
 }
 
+cv::Mat frame_overlay(const std::vector<std::filesystem::path>& predicted_dirs, const std::filesystem::path& gt_file,
+                      const std::filesystem::path& image_dir, int class_id) {
+  const auto frame = gt_file.filename();
+  const cv::Mat truth = read_label_image(gt_file);
+  const cv::Mat image = !image_dir.empty() && std::filesystem::exists(image_dir / frame) ? read_image(image_dir / frame) : cv::Mat();
+  std::vector<OverlayPanel> panels;
+  for (const auto& dir : predicted_dirs) {
+    const cv::Mat predicted = read_label_image(dir / frame, truth.cols, truth.rows);
+    const std::optional<double> dice = dice_coefficient(predicted, truth, class_id);
+    const auto normal = dir.lexically_normal();
+    const std::string name = (normal.has_filename() ? normal.filename() : normal.parent_path().filename()).string();
+    panels.push_back({dice_overlay(image, predicted, truth, class_id),
+                      dice ? fmt::format("{}  DICE {:.3f}", name, *dice) : fmt::format("{}  (class in neither)", name)});
+  }
+  return side_by_side(panels);
+}
+
 std::size_t write_dice_overlays(const std::vector<std::filesystem::path>& predicted_dirs, const std::filesystem::path& gt_dir,
                                 const std::filesystem::path& image_dir, int class_id, const std::filesystem::path& out_dir) {
   for (const auto& dir : predicted_dirs) {
@@ -98,18 +115,7 @@ std::size_t write_dice_overlays(const std::vector<std::filesystem::path>& predic
     if (!std::all_of(predicted_dirs.begin(), predicted_dirs.end(), [&](const auto& dir) { return std::filesystem::exists(dir / frame); })) {
       continue;
     }
-    const cv::Mat truth = read_label_image(gt_file);
-    const cv::Mat image = !image_dir.empty() && std::filesystem::exists(image_dir / frame) ? read_image(image_dir / frame) : cv::Mat();
-    std::vector<OverlayPanel> panels;
-    for (const auto& dir : predicted_dirs) {
-      const cv::Mat predicted = read_label_image(dir / frame, truth.cols, truth.rows);
-      const std::optional<double> dice = dice_coefficient(predicted, truth, class_id);
-      const auto normal = dir.lexically_normal();
-      const std::string name = (normal.has_filename() ? normal.filename() : normal.parent_path().filename()).string();
-      panels.push_back({dice_overlay(image, predicted, truth, class_id),
-                        dice ? fmt::format("{}  DICE {:.3f}", name, *dice) : fmt::format("{}  (class in neither)", name)});
-    }
-    write_png(out_dir / frame, side_by_side(panels));
+    write_png(out_dir / frame, frame_overlay(predicted_dirs, gt_file, image_dir, class_id));
     ++written;
   }
   return written;

@@ -27,10 +27,14 @@ struct OverlayPanel {
 // The panels left to right, each under its caption (all panels of one size).
 cv::Mat side_by_side(const std::vector<OverlayPanel>& panels);
 
+// One ground-truth frame's predictions (the same file name in each folder) side by side,
+// captioned with the folder's name and the frame's DICE, over image_dir's image of the
+// same name where there is one (empty image_dir: grey).
+cv::Mat frame_overlay(const std::vector<std::filesystem::path>& predicted_dirs, const std::filesystem::path& gt_file,
+                      const std::filesystem::path& image_dir, int class_id);
+
 // For every ground-truth frame (*.png of gt_dir) that each predicted folder has:
-// out_dir/<frame>.png with the predictions side by side, captioned with the folder's
-// name and the frame's DICE, over image_dir's image of the same name where there is one
-// (empty image_dir: grey). Returns how many frames were written; InputError naming a
+// out_dir/<frame>.png, its frame_overlay. Returns how many frames were written; InputError naming a
 // folder that does not exist.
 std::size_t write_dice_overlays(const std::vector<std::filesystem::path>& predicted_dirs, const std::filesystem::path& gt_dir,
                                 const std::filesystem::path& image_dir, int class_id, const std::filesystem::path& out_dir);

@@ -1,5 +1,5 @@
 // `orslam demo`, the README's main command, on a short sequence: simulation, calibration
-// from the captures, the run, the paper's tables and its Fig. 6.
+// from the captures, the run, the paper's tables and the run's report.
 #include <filesystem>
 #include <string>
 
@@ -17,11 +17,12 @@ TEST(DemoCli, AShortDemoCalibratesRunsAndPrintsThePapersTables) {
   const test::CommandResult r = test::run_orslam("demo --frames 30 --quiet --out " + out.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   for (const char* line : {"Table I: camera trajectory", "Table II: OR table DICE", "fused cameras",
-                           "X_cam_op_from_op", "(the paper's Fig. 6): "}) {
+                           "X_cam_op_from_op", "Report (these tables, the paper's Fig. 6"}) {
     EXPECT_NE(r.output.find(line), std::string::npos) << line << "\n" << r.output;
   }
   EXPECT_NE(r.output.find((out / "run" / "calibration.yaml").string()), std::string::npos) << "calibrated from the captures";
-  for (const char* file : {"run/calibration.yaml", "run/metrics.json", "run/global_table.ply", "run/completeness.svg"}) {
+  for (const char* file : {"run/calibration.yaml", "run/metrics.json", "run/global_table.ply", "run/report.html",
+                           "run/report/completeness.svg", "run/report/op_worst.jpg"}) {
     EXPECT_TRUE(std::filesystem::exists(out / file)) << file;
   }
   // A second demo reuses the simulations.

@@ -1,0 +1,289 @@
+#include "report/run_report.h"
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "core/error.h"
+#include "eval/ate.h"
+#include "eval/completeness.h"
+#include "eval/dice.h"
+#include "io/rig.h"
+#include "io/trajectory.h"
+#include "report/html.h"
+#include "report/paper_results.h"
+#include "report/report_figures.h"
+
+namespace orslam::report {
+namespace {
+
+using nlohmann::json;
+
+constexpr const char* kStyle =
+    "body{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}"
+    "table{border-collapse:collapse;margin:0.5em 0 1.5em}th,td{border:1px solid #ccc;padding:0.25em 0.6em;"
+    "text-align:right}th{background:#f3f3f3}td:first-child,th:first-child{text-align:left}"
+    "img{max-width:100%;margin:0.3em 0}h2{margin-top:1.6em;border-bottom:1px solid #ddd}"
+    ".warn{color:#a40}.note{color:#666}";
+
+// The number at the path of keys, or null.
+const json* number_at(const json& j, const std::vector<std::string>& path) {
+  const json* at = &j;
+  for (const std::string& key : path) {
+    if (!at->is_object() || !at->contains(key)) return nullptr;
+    at = &(*at)[key];
+  }
+  return at->is_number() ? at : nullptr;
+}
+
+std::string number(const json& j, const std::vector<std::string>& path, double scale, const char* format) {
+  const json* at = number_at(j, path);
+  return at ? fmt::format(fmt::runtime(format), at->get<double>() * scale) : "-";
+}
+
+// Mean over the cameras that have it.
+std::optional<double> camera_mean(const json& m, const std::vector<std::string>& path) {
+  double sum = 0.0;
+  int n = 0;
+  for (const auto& [name, c] : m["cameras"].items()) {
+    if (const json* at = number_at(c, path)) sum += at->get<double>(), ++n;
+  }
+  return n > 0 ? std::optional(sum / n) : std::nullopt;
+}
+
+std::string mean_cell(const json& m, const std::vector<std::string>& path, double scale, const char* format) {
+  const auto v = camera_mean(m, path);
+  return v ? fmt::format(fmt::runtime(format), *v * scale) : "-";
+}
+
+std::string facts_section(const json& m, const std::filesystem::path& run_dir) {
+  std::string html = "<ul>\n";
+  const auto item = [&](const std::string& label, const std::string& value) {
+    html += "<li>" + escape_html(label) + ": " + escape_html(value) + "</li>\n";
+  };
+  item("sequence", m.value("sequence", "?"));
+  item("output", run_dir.string());
+  item("cameras", std::to_string(m["cameras"].size()));
+  item("mode", m.value("mode", "?"));
+  item("segmenter", m.value("segmenter", "?"));
+  item("dynamic landmarks", m.value("dynamic_mode", "?"));
+  if (m.contains("calibrated_from")) {
+    const json& c = m["calibrated_from"];
+    item("calibrated from", fmt::format("{} (X from {} of {} captures, Y from {})", c.value("captures_dir", "?"),
+                                        c.value("hand_eye_captures", 0), c.value("captures", 0), c.value("y_captures", 0)));
+  }
+  const json calibration = m.value("calibration", json::object());
+  for (const auto& [pose, c] : calibration.items()) {
+    if (pose == "cameras" || !c.contains("source")) continue;
+    const std::string error = c.contains("error_mm") ? fmt::format(" ({:.2f} mm, {:.3f}° from the truth)", c["error_mm"].get<double>(),
+                                                                  c["error_deg"].get<double>())
+                                                     : "";
+    item(pose, "from " + c["source"].get<std::string>() + error);
+  }
+  if (m.value("stopped_early", false)) item("stopped early", "yes: the figures cover the frames read");
+  return html + "</ul>\n";
+}
+
+std::string paper_section(const json& m) {
+  HtmlTable t{{"", "paper", "this run (mean over cameras)"}, {}};
+  t.rows.push_back({"ATE (mm)", fmt::format("{:.1f} ± {:.1f}", kPaperAteMm, kPaperAteStdMm),
+                    mean_cell(m, {"ate", "rmse"}, 1000.0, "{:.1f}") + " ± " + mean_cell(m, {"ate", "std"}, 1000.0, "{:.1f}")});
+  t.rows.push_back({"RPE (deg/s)", fmt::format("{:.2f} ± {:.2f}", kPaperRpeDegS, kPaperRpeStdDegS),
+                    mean_cell(m, {"rpe", "rot_rmse_deg"}, 1.0, "{:.2f}") + " (rmse)"});
+  t.rows.push_back({"table DICE, single frame (network)", fmt::format("{:.3f}", kPaperDiceNetwork),
+                    mean_cell(m, {"dice", "network", "mean"}, 1.0, "{:.3f}")});
+  t.rows.push_back({"table DICE, one camera's SLAM", fmt::format("{:.3f}", kPaperDiceSlam),
+                    mean_cell(m, {"dice", "slam", "mean"}, 1.0, "{:.3f}")});
+  t.rows.push_back({"table DICE, fused cameras", fmt::format("{:.3f}", kPaperDiceFused),
+                    mean_cell(m, {"dice", "fused", "mean"}, 1.0, "{:.3f}")});
+  return t.render();
+}
+
+std::string cameras_section(const json& m) {
+  HtmlTable t{{"camera", "tracked", "keyframes", "relocalized", "ATE (mm)", "RPE (deg/s)", "DICE network", "DICE SLAM",
+               "DICE fused", "cloud points", "within 10 mm"},
+              {}};
+  for (const auto& [name, c] : m["cameras"].items()) {
+    t.rows.push_back({name, fmt::format("{}/{}", c.value("tracked", 0), c.value("frames", 0)), number(c, {"keyframes"}, 1, "{:.0f}"),
+                      number(c, {"relocalizations"}, 1, "{:.0f}"), number(c, {"ate", "rmse"}, 1000.0, "{:.1f}"),
+                      number(c, {"rpe", "rot_rmse_deg"}, 1.0, "{:.2f}"), number(c, {"dice", "network", "mean"}, 1.0, "{:.3f}"),
+                      number(c, {"dice", "slam", "mean"}, 1.0, "{:.3f}"), number(c, {"dice", "fused", "mean"}, 1.0, "{:.3f}"),
+                      number(c, {"table_points"}, 1, "{:.0f}"), number(m, {"accuracy", "cameras", name}, 100.0, "{:.1f}%")});
+  }
+  return t.render();
+}
+
+std::string table_section(const json& m) {
+  if (!m.contains("table")) {
+    return fmt::format("<p class=\"warn\">No table pose: {}</p>\n", escape_html(m.value("no_table", "no fused cloud")));
+  }
+  const json& table = m["table"];
+  HtmlTable t{{"", "value"}, {}};
+  t.rows.push_back({"fused cloud", number(m, {"fusion", "points"}, 1.0, "{:.0f} points")});
+  t.rows.push_back({"fused points within 10 mm of the true table", number(m, {"accuracy", "fused_within_tolerance"}, 100.0, "{:.1f}%")});
+  const json& size = table["box"]["size"];
+  t.rows.push_back({"box (robot-base frame)", fmt::format("{:.2f} × {:.2f} × {:.2f} m", size[0].get<double>(),
+                                                          size[1].get<double>(), size[2].get<double>())});
+  const json& pose = table["pose"];
+  t.rows.push_back({"pose: base_from_table translation (m)", fmt::format("{:.3f} {:.3f} {:.3f}", pose[0].get<double>(),
+                                                                        pose[1].get<double>(), pose[2].get<double>())});
+  std::string seen;
+  const json sides = table.value("sides_seen", json::object());
+  for (const auto& [side, yes] : sides.items()) {
+    seen += fmt::format("{}{}{}", seen.empty() ? "" : ", ", side, yes.get<bool>() ? "" : " (not seen to its end)");
+  }
+  if (!seen.empty()) t.rows.push_back({"sides", seen});
+  if (table.contains("error")) {
+    const json& e = table["error"];
+    t.rows.push_back({"against the true table", fmt::format("centre {:.1f} mm, top {:.1f} mm, tilt {:.2f}°, yaw {:.2f}°",
+                                                            e["centre"].get<double>() * 1000.0, e["top"].get<double>() * 1000.0,
+                                                            e["tilt_deg"].get<double>(), e["yaw_deg"].get<double>())});
+  }
+  return t.render();
+}
+
+std::string timing_section(const json& m) {
+  const json& t = m["timing"];
+  HtmlTable table{{"", "value"}, {}};
+  const double pipeline_s = t.value("pipeline_s", 0.0), recording_s = t.value("recording_s", 0.0);
+  table.rows.push_back({"pipeline (wall)", fmt::format("{:.2f} s for {:.1f} s of recording{}", pipeline_s, recording_s,
+                                                       pipeline_s > 0.0 ? fmt::format(" ({:.2f}× real time)", recording_s / pipeline_s) : "")});
+  table.rows.push_back({"total with the evaluation", number(t, {"total_s"}, 1.0, "{:.2f} s")});
+  table.rows.push_back({"tracking, median per frame", number(t, {"tracking_ms"}, 1.0, "{:.1f} ms")});
+  table.rows.push_back({"reconstruction, median per keyframe", number(t, {"recon_ms"}, 1.0, "{:.1f} ms")});
+  table.rows.push_back({"fusion, median per keyframe", number(t, {"fusion_ms"}, 1.0, "{:.1f} ms")});
+  if (t.contains("latency_ms")) table.rows.push_back({"live: frame to its pose, median", number(t, {"latency_ms"}, 1.0, "{:.1f} ms")});
+  if (t.contains("table_latency_ms")) {
+    table.rows.push_back({"live: keyframe to the table's pose, median", number(t, {"table_latency_ms"}, 1.0, "{:.0f} ms")});
+  }
+  return table.render();
+}
+
+std::string warnings_section(const std::filesystem::path& log_file) {
+  std::ifstream in(log_file);
+  std::string line, items;
+  std::size_t count = 0;
+  while (std::getline(in, line)) {
+    if (line.find("warning") == std::string::npos) continue;
+    items += "<li>" + escape_html(line) + "</li>\n";
+    ++count;
+  }
+  if (count == 0) return "<p>None.</p>\n";
+  return "<ul class=\"warn\">\n" + items + "</ul>\n";
+}
+
+// Runs one figure's maker; a failure leaves a note in the page and in left_out.
+template <class Make>
+std::string figure(const std::string& what, std::vector<std::string>& left_out, const Make& make) {
+  try {
+    const std::string file = make();
+    return fmt::format("<p>{}</p>\n<img src=\"report/{}\" alt=\"{}\">\n", escape_html(what), escape_html(file), escape_html(what));
+  } catch (const Error& e) {
+    left_out.push_back(fmt::format("{}: {}", what, e.what()));
+    return fmt::format("<p class=\"note\">{}: not drawn ({})</p>\n", escape_html(what), escape_html(e.what()));
+  }
+}
+
+// The evaluated frame whose fused DICE is the median, and the one where it is lowest.
+std::pair<std::string, std::string> typical_and_worst(const DiceSummary& fused) {
+  std::vector<FrameDice> scored;
+  for (const FrameDice& f : fused.per_frame) {
+    if (f.dice) scored.push_back(f);
+  }
+  if (scored.empty()) return {};
+  std::sort(scored.begin(), scored.end(), [](const FrameDice& a, const FrameDice& b) { return *a.dice < *b.dice; });
+  return {scored[scored.size() / 2].frame, scored.front().frame};
+}
+
+std::string camera_figures(const std::string& name, const std::filesystem::path& run_dir, const std::filesystem::path& rig,
+                           int class_id, const std::filesystem::path& dir, std::vector<std::string>& left_out) {
+  std::string html = fmt::format("<h3>{}</h3>\n", escape_html(name));
+  const std::filesystem::path camera_dir = rig_camera_dir(rig, name);
+  html += figure(name + ": trajectory against the ground truth", left_out, [&] {
+    const std::filesystem::path gt = camera_dir / "groundtruth.txt";
+    if (!std::filesystem::exists(gt)) throw InputError(gt, "no ground truth");
+    return ate_figure(name, compute_ate(read_trajectory(gt), read_trajectory(run_dir / name / "trajectory.txt")), dir);
+  });
+  const std::filesystem::path labels = camera_dir / "labels";
+  std::vector<std::filesystem::path> mask_dirs;
+  std::vector<MaskDice> masks;
+  try {
+    if (!std::filesystem::is_directory(labels)) throw InputError(labels, "no ground-truth labels");
+    for (const char* kind : {"network", "slam", "fused"}) {
+      mask_dirs.push_back(run_dir / name / "masks" / kind);
+      masks.push_back({kind, evaluate_dice_folders(mask_dirs.back(), labels, class_id)});
+    }
+  } catch (const Error& e) {
+    left_out.push_back(fmt::format("{}: DICE figures: {}", name, e.what()));
+    return html + fmt::format("<p class=\"note\">{}: no DICE figures ({})</p>\n", escape_html(name), escape_html(e.what()));
+  }
+  html += figure(name + ": table DICE of the evaluated frames", left_out, [&] { return dice_figure(name, masks, dir); });
+  const auto [typical, worst] = typical_and_worst(masks.back().dice);
+  if (typical.empty()) return html;
+  const std::string legend = "network, SLAM and fused masks against the truth: green both, red only the mask, blue missed";
+  html += figure(fmt::format("{}: a typical frame ({}, the median fused DICE); {}", name, typical, legend), left_out,
+                 [&] { return overlay_figure(name, "typical", typical, mask_dirs, labels, camera_dir / "ir", class_id, dir); });
+  html += figure(fmt::format("{}: the frame where the fused mask errs most ({})", name, worst), left_out,
+                 [&] { return overlay_figure(name, "worst", worst, mask_dirs, labels, camera_dir / "ir", class_id, dir); });
+  return html;
+}
+
+json read_metrics(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw InputError(file, "cannot be read (not an orslam run's folder?)");
+  json m = json::parse(in, nullptr, false);
+  if (m.is_discarded() || !m.is_object() || !m.contains("cameras") || !m.contains("timing")) {
+    throw InputError(file, "is not an orslam run's metrics.json");
+  }
+  return m;
+}
+
+}  // namespace
+
+ReportResult write_run_report(const std::filesystem::path& run_dir, const std::filesystem::path& rig_dir) {
+  const json m = read_metrics(run_dir / "metrics.json");
+  const std::filesystem::path rig = rig_dir.empty() ? std::filesystem::path(m.value("sequence", "")) : rig_dir;
+  const std::filesystem::path dir = run_dir / "report";
+  std::filesystem::create_directories(dir);
+  ReportResult result;
+  result.html = run_dir / "report.html";
+  int class_id = 1;
+  if (std::filesystem::exists(rig / "rig.yaml")) {
+    try {
+      class_id = read_rig_yaml(rig / "rig.yaml").class_id("or_table");
+    } catch (const Error&) {
+      // A rig without the class names keeps the default class 1 (or_table).
+    }
+  }
+
+  std::string body = fmt::format("<h1>orslam run: {}</h1>\n", escape_html(m.value("sequence", run_dir.string())));
+  body += facts_section(m, run_dir);
+  const bool evaluated = camera_mean(m, {"ate", "rmse"}) || camera_mean(m, {"dice", "fused", "mean"});
+  if (evaluated) body += "<h2>Against the paper (Tables I and II)</h2>\n" + paper_section(m);
+  body += "<h2>Cameras</h2>\n" + cameras_section(m);
+  body += "<h2>The table in the robot-base frame</h2>\n" + table_section(m);
+  body += "<h2>Time</h2>\n" + timing_section(m);
+  body += "<h2>Reconstruction completeness (the paper's Fig. 6)</h2>\n";
+  body += figure("each camera's cloud and the fused cloud after each keyframe, as a share of the final fused cloud",
+                 result.left_out, [&] { return completeness_figure(read_completeness(run_dir / "metrics.json"), dir); });
+  if (!std::filesystem::is_directory(rig)) {
+    result.left_out.push_back(fmt::format("per-camera figures: the sequence folder '{}' is not there (orslam report --rig DIR)",
+                                          rig.string()));
+    body += fmt::format("<p class=\"note\">{}</p>\n", escape_html(result.left_out.back()));
+  } else {
+    body += "<h2>Per camera</h2>\n";
+    for (const auto& [name, unused] : m["cameras"].items()) body += camera_figures(name, run_dir, rig, class_id, dir, result.left_out);
+  }
+  body += "<h2>Warnings in run.log</h2>\n" + warnings_section(run_dir / "run.log");
+
+  std::ofstream out(result.html);
+  if (!out) throw InputError(result.html, "cannot be written");
+  out << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>orslam run report</title>\n<style>"
+      << kStyle << "</style>\n</head>\n<body>\n" << body << "</body>\n</html>\n";
+  return result;
+}
+
+}  // namespace orslam::report

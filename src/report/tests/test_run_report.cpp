@@ -1,0 +1,82 @@
+// The run report on a short simulated run: every section and figure, and a folder that
+// holds no run.
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "core/testing/process_scratch.h"
+#include "pipeline/pipeline.h"
+#include "report/html.h"
+#include "report/run_report.h"
+#include "sim/simulate.h"
+
+namespace orslam::report {
+namespace {
+
+const std::filesystem::path& scratch() { return test::process_scratch("run_report"); }
+
+std::string read(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+TEST(RunReport, ShowsTheRunsFiguresBesideThePapersAndItsPlots) {
+  const std::filesystem::path rig = scratch() / "sequence";
+  sim::SimOptions o;
+  o.preset = "dynamic";
+  o.frames = 20;
+  o.seed = 31;
+  o.width = 640;
+  o.height = 480;
+  o.quiet = true;
+  o.texture_dir = std::filesystem::path(ORSLAM_SHARED_DATA) / "textures";
+  sim::simulate(o, rig);
+  pipeline::RunRequest request;
+  request.rig = rig;
+  request.out = scratch() / "run";
+  request.options.sequential = true;
+  request.options.segmenter.kind = SegmenterKind::ground_truth;
+  request.options.evaluation.dice_stride = 5;
+  request.quiet = true;
+  pipeline::run_pipeline(request);
+
+  const ReportResult r = write_run_report(request.out);
+  EXPECT_TRUE(r.left_out.empty()) << r.left_out.front();
+  const std::string html = read(r.html);
+  for (const char* text : {"<h2>Against the paper (Tables I and II)</h2>", "11.4 ± 1.9", "0.902", "<h2>Cameras</h2>",
+                           "<td>base</td>", "<td>op</td>", "against the true table", "real time", "report/completeness.svg",
+                           "report/base_ate.svg", "report/op_dice.svg", "report/base_typical.jpg", "report/op_worst.jpg"}) {
+    EXPECT_NE(html.find(text), std::string::npos) << text;
+  }
+  for (const char* file : {"completeness.svg", "base_ate.svg", "op_ate.svg", "base_dice.svg", "op_typical.jpg", "base_worst.jpg"}) {
+    EXPECT_GT(std::filesystem::file_size(request.out / "report" / file), 1000u) << file;
+  }
+  // Without the sequence the per-camera figures are left out, with why; the rest stays.
+  const ReportResult without = write_run_report(request.out, scratch() / "moved_away");
+  ASSERT_EQ(without.left_out.size(), 1u);
+  EXPECT_NE(without.left_out.front().find("moved_away' is not there"), std::string::npos) << without.left_out.front();
+  EXPECT_NE(read(without.html).find("<td>base</td>"), std::string::npos);
+}
+
+TEST(RunReport, AFolderWithoutARunNamesItsMetrics) {
+  const std::filesystem::path empty = scratch() / "empty";
+  std::filesystem::create_directories(empty);
+  try {
+    write_run_report(empty);
+    FAIL() << "a report of no run";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find((empty / "metrics.json").string()), std::string::npos) << e.what();
+  }
+}
+
+TEST(Html, EscapesTextAndRendersTables) {
+  EXPECT_EQ(escape_html("a<b & \"c\">"), "a&lt;b &amp; &quot;c&quot;&gt;");
+  const HtmlTable t{{"x", "y<"}, {{"1", "2&"}}};
+  EXPECT_EQ(t.render(), "<table>\n<tr><th>x</th><th>y&lt;</th></tr>\n<tr><td>1</td><td>2&amp;</td></tr>\n</table>\n");
+}
+
+}  // namespace
+}  // namespace orslam::report
