@@ -61,7 +61,8 @@ std::string overlay_figure(const std::string& camera, const std::string& tag, co
   const cv::Mat full = frame_overlay(mask_dirs, gt_dir / frame, image_dir, class_id);
   cv::Mat half;
   cv::resize(full, half, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
-  if (!cv::imwrite((dir / name).string(), half, {cv::IMWRITE_JPEG_QUALITY, 85})) throw InputError(dir / name, "cannot be written");
+  if (!cv::imwrite((dir / name).string(), half, {cv::IMWRITE_JPEG_QUALITY, 85}))
+    throw InputError(dir / name, "cannot be written");
   return name;
 }
 

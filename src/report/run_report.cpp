@@ -78,8 +78,8 @@ std::string facts_section(const json& m, const std::filesystem::path& run_dir) {
   const json calibration = m.value("calibration", json::object());
   for (const auto& [pose, c] : calibration.items()) {
     if (pose == "cameras" || !c.contains("source")) continue;
-    const std::string error = c.contains("error_mm") ? fmt::format(" ({:.2f} mm, {:.3f}° from the truth)", c["error_mm"].get<double>(),
-                                                                  c["error_deg"].get<double>())
+    const std::string error = c.contains("error_mm") ? fmt::format(" ({:.2f} mm, {:.3f}° from the truth)",
+                                                                   c["error_mm"].get<double>(), c["error_deg"].get<double>())
                                                      : "";
     item(pose, "from " + c["source"].get<std::string>() + error);
   }
@@ -89,8 +89,9 @@ std::string facts_section(const json& m, const std::filesystem::path& run_dir) {
 
 std::string paper_section(const json& m) {
   HtmlTable t{{"", "paper", "this run (mean over cameras)"}, {}};
-  t.rows.push_back({"ATE (mm)", fmt::format("{:.1f} ± {:.1f}", kPaperAteMm, kPaperAteStdMm),
-                    mean_cell(m, {"ate", "rmse"}, 1000.0, "{:.1f}") + " ± " + mean_cell(m, {"ate", "std"}, 1000.0, "{:.1f}")});
+  t.rows.push_back(
+      {"ATE (mm)", fmt::format("{:.1f} ± {:.1f}", kPaperAteMm, kPaperAteStdMm),
+       mean_cell(m, {"ate", "rmse"}, 1000.0, "{:.1f}") + " ± " + mean_cell(m, {"ate", "std"}, 1000.0, "{:.1f}")});
   t.rows.push_back({"RPE (deg/s)", fmt::format("{:.2f} ± {:.2f}", kPaperRpeDegS, kPaperRpeStdDegS),
                     mean_cell(m, {"rpe", "rot_rmse_deg"}, 1.0, "{:.2f}") + " (rmse)"});
   t.rows.push_back({"table DICE, single frame (network)", fmt::format("{:.3f}", kPaperDiceNetwork),
@@ -107,11 +108,12 @@ std::string cameras_section(const json& m) {
                "DICE fused", "cloud points", "within 10 mm"},
               {}};
   for (const auto& [name, c] : m["cameras"].items()) {
-    t.rows.push_back({name, fmt::format("{}/{}", c.value("tracked", 0), c.value("frames", 0)), number(c, {"keyframes"}, 1, "{:.0f}"),
-                      number(c, {"relocalizations"}, 1, "{:.0f}"), number(c, {"ate", "rmse"}, 1000.0, "{:.1f}"),
-                      number(c, {"rpe", "rot_rmse_deg"}, 1.0, "{:.2f}"), number(c, {"dice", "network", "mean"}, 1.0, "{:.3f}"),
-                      number(c, {"dice", "slam", "mean"}, 1.0, "{:.3f}"), number(c, {"dice", "fused", "mean"}, 1.0, "{:.3f}"),
-                      number(c, {"table_points"}, 1, "{:.0f}"), number(m, {"accuracy", "cameras", name}, 100.0, "{:.1f}%")});
+    t.rows.push_back(
+        {name, fmt::format("{}/{}", c.value("tracked", 0), c.value("frames", 0)), number(c, {"keyframes"}, 1, "{:.0f}"),
+         number(c, {"relocalizations"}, 1, "{:.0f}"), number(c, {"ate", "rmse"}, 1000.0, "{:.1f}"),
+         number(c, {"rpe", "rot_rmse_deg"}, 1.0, "{:.2f}"), number(c, {"dice", "network", "mean"}, 1.0, "{:.3f}"),
+         number(c, {"dice", "slam", "mean"}, 1.0, "{:.3f}"), number(c, {"dice", "fused", "mean"}, 1.0, "{:.3f}"),
+         number(c, {"table_points"}, 1, "{:.0f}"), number(m, {"accuracy", "cameras", name}, 100.0, "{:.1f}%")});
   }
   return t.render();
 }
@@ -123,13 +125,14 @@ std::string table_section(const json& m) {
   const json& table = m["table"];
   HtmlTable t{{"", "value"}, {}};
   t.rows.push_back({"fused cloud", number(m, {"fusion", "points"}, 1.0, "{:.0f} points")});
-  t.rows.push_back({"fused points within 10 mm of the true table", number(m, {"accuracy", "fused_within_tolerance"}, 100.0, "{:.1f}%")});
+  t.rows.push_back(
+      {"fused points within 10 mm of the true table", number(m, {"accuracy", "fused_within_tolerance"}, 100.0, "{:.1f}%")});
   const json& size = table["box"]["size"];
   t.rows.push_back({"box (robot-base frame)", fmt::format("{:.2f} × {:.2f} × {:.2f} m", size[0].get<double>(),
                                                           size[1].get<double>(), size[2].get<double>())});
   const json& pose = table["pose"];
   t.rows.push_back({"pose: base_from_table translation (m)", fmt::format("{:.3f} {:.3f} {:.3f}", pose[0].get<double>(),
-                                                                        pose[1].get<double>(), pose[2].get<double>())});
+                                                                         pose[1].get<double>(), pose[2].get<double>())});
   std::string seen;
   const json sides = table.value("sides_seen", json::object());
   for (const auto& [side, yes] : sides.items()) {
@@ -138,9 +141,10 @@ std::string table_section(const json& m) {
   if (!seen.empty()) t.rows.push_back({"sides", seen});
   if (table.contains("error")) {
     const json& e = table["error"];
-    t.rows.push_back({"against the true table", fmt::format("centre {:.1f} mm, top {:.1f} mm, tilt {:.2f}°, yaw {:.2f}°",
-                                                            e["centre"].get<double>() * 1000.0, e["top"].get<double>() * 1000.0,
-                                                            e["tilt_deg"].get<double>(), e["yaw_deg"].get<double>())});
+    t.rows.push_back(
+        {"against the true table",
+         fmt::format("centre {:.1f} mm, top {:.1f} mm, tilt {:.2f}°, yaw {:.2f}°", e["centre"].get<double>() * 1000.0,
+                     e["top"].get<double>() * 1000.0, e["tilt_deg"].get<double>(), e["yaw_deg"].get<double>())});
   }
   return t.render();
 }
@@ -149,13 +153,15 @@ std::string timing_section(const json& m) {
   const json& t = m["timing"];
   HtmlTable table{{"", "value"}, {}};
   const double pipeline_s = t.value("pipeline_s", 0.0), recording_s = t.value("recording_s", 0.0);
-  table.rows.push_back({"pipeline (wall)", fmt::format("{:.2f} s for {:.1f} s of recording{}", pipeline_s, recording_s,
-                                                       pipeline_s > 0.0 ? fmt::format(" ({:.2f}× real time)", recording_s / pipeline_s) : "")});
+  table.rows.push_back({"pipeline (wall)",
+                        fmt::format("{:.2f} s for {:.1f} s of recording{}", pipeline_s, recording_s,
+                                    pipeline_s > 0.0 ? fmt::format(" ({:.2f}× real time)", recording_s / pipeline_s) : "")});
   table.rows.push_back({"total with the evaluation", number(t, {"total_s"}, 1.0, "{:.2f} s")});
   table.rows.push_back({"tracking, median per frame", number(t, {"tracking_ms"}, 1.0, "{:.1f} ms")});
   table.rows.push_back({"reconstruction, median per keyframe", number(t, {"recon_ms"}, 1.0, "{:.1f} ms")});
   table.rows.push_back({"fusion, median per keyframe", number(t, {"fusion_ms"}, 1.0, "{:.1f} ms")});
-  if (t.contains("latency_ms")) table.rows.push_back({"live: frame to its pose, median", number(t, {"latency_ms"}, 1.0, "{:.1f} ms")});
+  if (t.contains("latency_ms"))
+    table.rows.push_back({"live: frame to its pose, median", number(t, {"latency_ms"}, 1.0, "{:.1f} ms")});
   if (t.contains("table_latency_ms")) {
     table.rows.push_back({"live: keyframe to the table's pose, median", number(t, {"table_latency_ms"}, 1.0, "{:.0f} ms")});
   }
@@ -175,13 +181,15 @@ std::string warnings_section(const std::filesystem::path& log_file) {
   return "<ul class=\"warn\">\n" + items + "</ul>\n";
 }
 
-// Runs one figure's maker; a failure leaves a note in the page and in left_out.
+// Runs one figure's maker; any failure (gnuplot missing, a file unreadable, OpenCV's
+// errors) leaves a note in the page and in left_out, not a page without the rest.
 template <class Make>
 std::string figure(const std::string& what, std::vector<std::string>& left_out, const Make& make) {
   try {
     const std::string file = make();
-    return fmt::format("<p>{}</p>\n<img src=\"report/{}\" alt=\"{}\">\n", escape_html(what), escape_html(file), escape_html(what));
-  } catch (const Error& e) {
+    return fmt::format("<p>{}</p>\n<img src=\"report/{}\" alt=\"{}\">\n", escape_html(what), escape_html(file),
+                       escape_html(what));
+  } catch (const std::exception& e) {
     left_out.push_back(fmt::format("{}: {}", what, e.what()));
     return fmt::format("<p class=\"note\">{}: not drawn ({})</p>\n", escape_html(what), escape_html(e.what()));
   }
@@ -216,7 +224,7 @@ std::string camera_figures(const std::string& name, const std::filesystem::path&
       mask_dirs.push_back(run_dir / name / "masks" / kind);
       masks.push_back({kind, evaluate_dice_folders(mask_dirs.back(), labels, class_id)});
     }
-  } catch (const Error& e) {
+  } catch (const std::exception& e) {
     left_out.push_back(fmt::format("{}: DICE figures: {}", name, e.what()));
     return html + fmt::format("<p class=\"note\">{}: no DICE figures ({})</p>\n", escape_html(name), escape_html(e.what()));
   }
@@ -224,8 +232,9 @@ std::string camera_figures(const std::string& name, const std::filesystem::path&
   const auto [typical, worst] = typical_and_worst(masks.back().dice);
   if (typical.empty()) return html;
   const std::string legend = "network, SLAM and fused masks against the truth: green both, red only the mask, blue missed";
-  html += figure(fmt::format("{}: a typical frame ({}, the median fused DICE); {}", name, typical, legend), left_out,
-                 [&] { return overlay_figure(name, "typical", typical, mask_dirs, labels, camera_dir / "ir", class_id, dir); });
+  html += figure(fmt::format("{}: a typical frame ({}, the median fused DICE); {}", name, typical, legend), left_out, [&] {
+    return overlay_figure(name, "typical", typical, mask_dirs, labels, camera_dir / "ir", class_id, dir);
+  });
   html += figure(fmt::format("{}: the frame where the fused mask errs most ({})", name, worst), left_out,
                  [&] { return overlay_figure(name, "worst", worst, mask_dirs, labels, camera_dir / "ir", class_id, dir); });
   return html;
@@ -270,19 +279,21 @@ ReportResult write_run_report(const std::filesystem::path& run_dir, const std::f
   body += figure("each camera's cloud and the fused cloud after each keyframe, as a share of the final fused cloud",
                  result.left_out, [&] { return completeness_figure(read_completeness(run_dir / "metrics.json"), dir); });
   if (!std::filesystem::is_directory(rig)) {
-    result.left_out.push_back(fmt::format("per-camera figures: the sequence folder '{}' is not there (orslam report --rig DIR)",
-                                          rig.string()));
+    result.left_out.push_back(
+        fmt::format("per-camera figures: the sequence folder '{}' is not there (orslam report --rig DIR)", rig.string()));
     body += fmt::format("<p class=\"note\">{}</p>\n", escape_html(result.left_out.back()));
   } else {
     body += "<h2>Per camera</h2>\n";
-    for (const auto& [name, unused] : m["cameras"].items()) body += camera_figures(name, run_dir, rig, class_id, dir, result.left_out);
+    for (const auto& [name, unused] : m["cameras"].items())
+      body += camera_figures(name, run_dir, rig, class_id, dir, result.left_out);
   }
   body += "<h2>Warnings in run.log</h2>\n" + warnings_section(run_dir / "run.log");
 
   std::ofstream out(result.html);
   if (!out) throw InputError(result.html, "cannot be written");
   out << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>orslam run report</title>\n<style>"
-      << kStyle << "</style>\n</head>\n<body>\n" << body << "</body>\n</html>\n";
+      << kStyle << "</style>\n</head>\n<body>\n"
+      << body << "</body>\n</html>\n";
   return result;
 }
 

@@ -59,7 +59,8 @@ TEST(Completeness, PlotWritesAnSvgWithACurvePerCloud) {
   const std::string svg((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(svg.find("<svg"), std::string::npos);
   for (const char* title : {"fused", "base", "op", "1000 points"}) EXPECT_NE(svg.find(title), std::string::npos) << title;
-  EXPECT_THROW(write_completeness_plot(test::scratch_dir("completeness") / "fig6.jpg", read_completeness(write("m.json", kMetrics)), "run"),
+  EXPECT_THROW(write_completeness_plot(test::scratch_dir("completeness") / "fig6.jpg",
+                                       read_completeness(write("m.json", kMetrics)), "run"),
                InputError);
 }
 

@@ -51,7 +51,8 @@ TEST(RunReport, ShowsTheRunsFiguresBesideThePapersAndItsPlots) {
                            "report/base_ate.svg", "report/op_dice.svg", "report/base_typical.jpg", "report/op_worst.jpg"}) {
     EXPECT_NE(html.find(text), std::string::npos) << text;
   }
-  for (const char* file : {"completeness.svg", "base_ate.svg", "op_ate.svg", "base_dice.svg", "op_typical.jpg", "base_worst.jpg"}) {
+  for (const char* file :
+       {"completeness.svg", "base_ate.svg", "op_ate.svg", "base_dice.svg", "op_typical.jpg", "base_worst.jpg"}) {
     EXPECT_GT(std::filesystem::file_size(request.out / "report" / file), 1000u) << file;
   }
   // Without the sequence the per-camera figures are left out, with why; the rest stays.
