@@ -7,6 +7,10 @@
 #include <string>
 #include <vector>
 
+#include <optional>
+
+#include <Eigen/Core>
+
 #include "eval/ate.h"
 #include "eval/completeness.h"
 #include "eval/dice.h"
@@ -29,5 +33,17 @@ std::string dice_figure(const std::string& camera, const std::vector<MaskDice>& 
 std::string overlay_figure(const std::string& camera, const std::string& tag, const std::string& frame,
                            const std::vector<std::filesystem::path>& mask_dirs, const std::filesystem::path& gt_dir,
                            const std::filesystem::path& image_dir, int class_id, const std::filesystem::path& dir);
+
+// The table's box in the robot-base frame (metrics.json `table`).
+struct TableBox {
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();           // along the table's x, y, z
+  Eigen::Matrix3d base_from_table = Eigen::Matrix3d::Identity();  // the box's axes
+};
+
+// The fused cloud (robot-base frame) from above and from the side, coloured by height,
+// with the table's box and the robot base's origin, as cloud.png.
+std::string cloud_figure(const std::vector<Eigen::Vector3f>& points_base, const std::optional<TableBox>& box,
+                         const std::filesystem::path& dir);
 
 }  // namespace orslam::report

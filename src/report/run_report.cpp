@@ -5,12 +5,14 @@
 #include <sstream>
 
 #include <fmt/format.h>
+#include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
 #include "eval/ate.h"
 #include "eval/completeness.h"
 #include "eval/dice.h"
+#include "io/ply.h"
 #include "io/rig.h"
 #include "io/trajectory.h"
 #include "report/html.h"
@@ -195,6 +197,24 @@ std::string figure(const std::string& what, std::vector<std::string>& left_out, 
   }
 }
 
+// The fused cloud and the table's box from metrics.json's `table` (pose: tx ty tz qx qy qz qw).
+std::string cloud_section(const json& m, const std::filesystem::path& run_dir, const std::filesystem::path& dir,
+                          std::vector<std::string>& left_out) {
+  return figure("the fused table cloud in the robot-base frame, coloured by height, with the table's box (red)", left_out, [&] {
+    std::optional<TableBox> box;
+    if (m.contains("table")) {
+      const json& t = m["table"];
+      const json& q = t["pose"];
+      box = TableBox{{t["box"]["centre"][0].get<double>(), t["box"]["centre"][1].get<double>(), t["box"]["centre"][2].get<double>()},
+                     {t["box"]["size"][0].get<double>(), t["box"]["size"][1].get<double>(), t["box"]["size"][2].get<double>()},
+                     Eigen::Quaterniond(q[6].get<double>(), q[3].get<double>(), q[4].get<double>(), q[5].get<double>())
+                         .normalized()
+                         .toRotationMatrix()};
+    }
+    return cloud_figure(read_ply(run_dir / "global_table.ply").points, box, dir);
+  });
+}
+
 // The evaluated frame whose fused DICE is the median, and the one where it is lowest.
 std::pair<std::string, std::string> typical_and_worst(const DiceSummary& fused) {
   std::vector<FrameDice> scored;
@@ -273,7 +293,7 @@ ReportResult write_run_report(const std::filesystem::path& run_dir, const std::f
   const bool evaluated = camera_mean(m, {"ate", "rmse"}) || camera_mean(m, {"dice", "fused", "mean"});
   if (evaluated) body += "<h2>Against the paper (Tables I and II)</h2>\n" + paper_section(m);
   body += "<h2>Cameras</h2>\n" + cameras_section(m);
-  body += "<h2>The table in the robot-base frame</h2>\n" + table_section(m);
+  body += "<h2>The table in the robot-base frame</h2>\n" + table_section(m) + cloud_section(m, run_dir, dir, result.left_out);
   body += "<h2>Time</h2>\n" + timing_section(m);
   body += "<h2>Reconstruction completeness (the paper's Fig. 6)</h2>\n";
   body += figure("each camera's cloud and the fused cloud after each keyframe, as a share of the final fused cloud",
