@@ -6,6 +6,7 @@
 #include "command.h"
 #include "pipeline/pipeline.h"
 #include "pipeline/run_summary.h"
+#include "report/run_report.h"
 #include "segmentation/segmenter_config.h"
 
 namespace orslam::cli {
@@ -14,7 +15,7 @@ namespace {
 struct RunArgs {
   std::string rig, out, config, calibration, calibrate, board, segmenter, model, labels_dir, dynamic;
   double square = 0.0;
-  bool sequential = false, live = false, fuse_during_run = false, quiet = false, json = false;
+  bool sequential = false, live = false, fuse_during_run = false, quiet = false, json = false, report = false;
 };
 
 pipeline::PipelineOptions options_from(const RunArgs& args) {
@@ -72,6 +73,7 @@ const CommandRegistration kRun{
                                         "memory for what the fusions still take only (hours of recording; the default for "
                                         "recordings beyond fuse_during_run_beyond_s, 300 s)"));
       sub.add_flag("--json", args->json, "print metrics.json instead of the summary");
+      sub.add_flag("--report", args->report, "write OUT/report.html after the run (as orslam report --run OUT does)");
       sub.add_flag("--quiet", args->quiet, "no progress output");
       return [args]() {
         if (args->quiet || args->json) quiet_library_log_on_stderr();  // run.log still gets the libraries' warnings
@@ -90,6 +92,11 @@ const CommandRegistration kRun{
           fmt::print("{}\n", metrics.dump(2));
         } else if (!args->quiet) {
           fmt::print("run: {} -> {}\n{}", args->rig, args->out, pipeline::format_run_summary(metrics));
+        }
+        if (args->report) {
+          const report::ReportResult r = report::write_run_report(args->out, args->rig);
+          for (const std::string& note : r.left_out) fmt::print(stderr, "report: left out {}\n", note);
+          if (!args->json) fmt::print("report: {}\n", r.html.string());
         }
         return metrics["stopped_early"].get<bool>() ? kStoppedEarlyStatus : 0;
       };

@@ -4,10 +4,12 @@
 #include <fstream>
 #include <string>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "core/error.h"
 #include "core/testing/process_scratch.h"
+#include "core/testing/run_orslam.h"
 #include "pipeline/pipeline.h"
 #include "report/html.h"
 #include "report/run_report.h"
@@ -23,17 +25,26 @@ std::string read(const std::filesystem::path& file) {
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
+// A short dynamic sequence, simulated once per test process.
+const std::filesystem::path& sequence() {
+  static const std::filesystem::path dir = [] {
+    const std::filesystem::path d = scratch() / "sequence";
+    sim::SimOptions o;
+    o.preset = "dynamic";
+    o.frames = 20;
+    o.seed = 31;
+    o.width = 640;
+    o.height = 480;
+    o.quiet = true;
+    o.texture_dir = std::filesystem::path(ORSLAM_SHARED_DATA) / "textures";
+    sim::simulate(o, d);
+    return d;
+  }();
+  return dir;
+}
+
 TEST(RunReport, ShowsTheRunsFiguresBesideThePapersAndItsPlots) {
-  const std::filesystem::path rig = scratch() / "sequence";
-  sim::SimOptions o;
-  o.preset = "dynamic";
-  o.frames = 20;
-  o.seed = 31;
-  o.width = 640;
-  o.height = 480;
-  o.quiet = true;
-  o.texture_dir = std::filesystem::path(ORSLAM_SHARED_DATA) / "textures";
-  sim::simulate(o, rig);
+  const std::filesystem::path& rig = sequence();
   pipeline::RunRequest request;
   request.rig = rig;
   request.out = scratch() / "run";
@@ -60,6 +71,18 @@ TEST(RunReport, ShowsTheRunsFiguresBesideThePapersAndItsPlots) {
   ASSERT_EQ(without.left_out.size(), 1u);
   EXPECT_NE(without.left_out.front().find("moved_away' is not there"), std::string::npos) << without.left_out.front();
   EXPECT_NE(read(without.html).find("<td>base</td>"), std::string::npos);
+}
+
+// `orslam run --report`: the page comes with the run.
+TEST(RunReport, RunWritesItWhenAsked) {
+  if (!std::filesystem::exists(ORSLAM_BINARY)) GTEST_SKIP() << "orslam binary not built";
+  const std::filesystem::path out = scratch() / "cli_run";
+  const test::CommandResult r = test::run_orslam(fmt::format(
+      "run --rig {} --out {} --sequential --segmenter ground-truth --quiet --report", sequence().string(), out.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("report: " + (out / "report.html").string()), std::string::npos) << r.output;
+  EXPECT_NE(read(out / "report.html").find("<h2>Cameras</h2>"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(out / "report" / "completeness.svg"));
 }
 
 TEST(RunReport, AFolderWithoutARunNamesItsMetrics) {
