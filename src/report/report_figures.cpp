@@ -1,6 +1,7 @@
 #include "report/report_figures.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 
 #include <fmt/format.h>
@@ -51,6 +52,29 @@ std::string dice_figure(const std::string& camera, const std::vector<MaskDice>& 
       "set yrange [*:1]\nset grid\nset key bottom right\n{}\n",
       gnuplot_terminal(output, 900, 420), gnuplot_quoted(output), data,
       gnuplot_quoted(fmt::format("{}: table DICE of the evaluated frames", camera)), plot);
+  run_gnuplot(script, output);
+  return name;
+}
+
+std::string table_pose_figure(const std::vector<TablePoseError>& errors, const std::filesystem::path& dir) {
+  if (errors.empty()) throw DegenerateInputError("no keyframe's table has an error against the truth");
+  const std::string name = "table_pose.svg";
+  std::string data = "$pose << EOD\n";
+  for (const TablePoseError& e : errors) {
+    data += fmt::format("{} {} {} {} {}\n", e.timestamp - errors.front().timestamp, e.centre_mm, std::abs(e.top_mm), e.tilt_deg,
+                        e.yaw_deg);
+  }
+  data += "EOD\n";
+  const std::filesystem::path output = dir / name;
+  const std::string script = fmt::format(
+      "set terminal {}\nset output {}\n{}set title 'the fused table against the true table, at each keyframe'\n"
+      "set xlabel 'time since the first keyframe [s]'\nset ylabel 'error [mm]'\nset y2label 'error [deg]'\n"
+      "set logscale y\nset logscale y2\nset ytics nomirror\nset y2tics\nset grid\nset key top right\n"
+      "plot $pose using 1:($2 > 0 ? $2 : 0.01) with linespoints pt 7 ps 0.5 title 'centre (mm)', "
+      "'' using 1:($3 > 0 ? $3 : 0.01) with linespoints pt 7 ps 0.5 title 'top height (mm)', "
+      "'' using 1:($4 > 0 ? $4 : 0.001) axes x1y2 with linespoints pt 6 ps 0.5 title 'tilt (deg)', "
+      "'' using 1:($5 > 0 ? $5 : 0.001) axes x1y2 with linespoints pt 6 ps 0.5 title 'yaw (deg)'\n",
+      gnuplot_terminal(output, 900, 420), gnuplot_quoted(output), data);
   run_gnuplot(script, output);
   return name;
 }

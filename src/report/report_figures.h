@@ -34,6 +34,15 @@ std::string overlay_figure(const std::string& camera, const std::string& tag, co
                            const std::vector<std::filesystem::path>& mask_dirs, const std::filesystem::path& gt_dir,
                            const std::filesystem::path& image_dir, int class_id, const std::filesystem::path& dir);
 
+// The fused table's pose against the true table's at one keyframe (metrics.json
+// table.per_keyframe[].error).
+struct TablePoseError {
+  double timestamp = 0.0;
+  double centre_mm = 0.0, top_mm = 0.0, tilt_deg = 0.0, yaw_deg = 0.0;
+};
+// Each keyframe's errors over time (mm on the left axis, degrees on the right), as table_pose.svg.
+std::string table_pose_figure(const std::vector<TablePoseError>& errors, const std::filesystem::path& dir);
+
 // The table's box in the robot-base frame (metrics.json `table`).
 struct TableBox {
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();

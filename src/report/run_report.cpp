@@ -215,6 +215,22 @@ std::string cloud_section(const json& m, const std::filesystem::path& run_dir, c
   });
 }
 
+// Each keyframe's table pose error, where the run knew the true table.
+std::string table_pose_section(const json& m, const std::filesystem::path& dir, std::vector<std::string>& left_out) {
+  if (!m.contains("table") || !m["table"].contains("error")) return "";
+  return figure("the table's pose at each keyframe against the true table's (logarithmic axes)", left_out, [&] {
+    std::vector<TablePoseError> errors;
+    const json steps = m["table"].value("per_keyframe", json::array());
+    for (const json& step : steps) {
+      if (!step.contains("error")) continue;
+      const json& e = step["error"];
+      errors.push_back({step.at("timestamp").get<double>(), e.at("centre").get<double>() * 1000.0,
+                        e.at("top").get<double>() * 1000.0, e.at("tilt_deg").get<double>(), e.at("yaw_deg").get<double>()});
+    }
+    return table_pose_figure(errors, dir);
+  });
+}
+
 // The evaluated frame whose fused DICE is the median, and the one where it is lowest.
 std::pair<std::string, std::string> typical_and_worst(const DiceSummary& fused) {
   std::vector<FrameDice> scored;
@@ -293,7 +309,8 @@ ReportResult write_run_report(const std::filesystem::path& run_dir, const std::f
   const bool evaluated = camera_mean(m, {"ate", "rmse"}) || camera_mean(m, {"dice", "fused", "mean"});
   if (evaluated) body += "<h2>Against the paper (Tables I and II)</h2>\n" + paper_section(m);
   body += "<h2>Cameras</h2>\n" + cameras_section(m);
-  body += "<h2>The table in the robot-base frame</h2>\n" + table_section(m) + cloud_section(m, run_dir, dir, result.left_out);
+  body += "<h2>The table in the robot-base frame</h2>\n" + table_section(m) + cloud_section(m, run_dir, dir, result.left_out) +
+          table_pose_section(m, dir, result.left_out);
   body += "<h2>Time</h2>\n" + timing_section(m);
   body += "<h2>Reconstruction completeness (the paper's Fig. 6)</h2>\n";
   body += figure("each camera's cloud and the fused cloud after each keyframe, as a share of the final fused cloud",

@@ -59,11 +59,11 @@ TEST(RunReport, ShowsTheRunsFiguresBesideThePapersAndItsPlots) {
   const std::string html = read(r.html);
   for (const char* text : {"<h2>Against the paper (Tables I and II)</h2>", "11.4 ± 1.9", "0.902", "<h2>Cameras</h2>",
                            "<td>base</td>", "<td>op</td>", "against the true table", "real time", "report/completeness.svg",
-                           "report/base_ate.svg", "report/op_dice.svg", "report/base_typical.jpg", "report/op_worst.jpg", "report/cloud.png"}) {
+                           "report/base_ate.svg", "report/op_dice.svg", "report/base_typical.jpg", "report/op_worst.jpg", "report/cloud.png", "report/table_pose.svg"}) {
     EXPECT_NE(html.find(text), std::string::npos) << text;
   }
   for (const char* file :
-       {"completeness.svg", "base_ate.svg", "op_ate.svg", "base_dice.svg", "op_typical.jpg", "base_worst.jpg", "cloud.png"}) {
+       {"completeness.svg", "base_ate.svg", "op_ate.svg", "base_dice.svg", "op_typical.jpg", "base_worst.jpg", "cloud.png", "table_pose.svg"}) {
     EXPECT_GT(std::filesystem::file_size(request.out / "report" / file), 1000u) << file;
   }
   // Without the sequence the per-camera figures are left out, with why; the rest stays.
