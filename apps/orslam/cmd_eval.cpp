@@ -64,11 +64,9 @@ int run_rpe(EvalArgs a) {
 }
 
 nlohmann::json dice_json(const DiceSummary& dice, int class_id) {
-  nlohmann::json frames = nlohmann::json::object();
-  for (const FrameDice& f : dice.per_frame) frames[f.frame] = f.dice ? nlohmann::json(*f.dice) : nlohmann::json();
   nlohmann::json j = dice_to_json(dice);
   j["class"] = class_id;
-  j["per_frame"] = frames;
+  j["per_frame"] = dice_per_frame_json(dice);
   return j;
 }
 

@@ -1,5 +1,7 @@
 #include "eval/eval_json.h"
 
+#include <optional>
+
 namespace orslam {
 
 nlohmann::json ate_to_json(const AteResult& ate, bool with_scale) {
@@ -23,6 +25,27 @@ nlohmann::json dice_to_json(const DiceSummary& dice) {
           {"frames", dice.frames},
           {"frames_both_empty", dice.frames_both_empty},
           {"frames_missing_prediction", dice.frames_missing_prediction}};
+}
+
+nlohmann::json dice_per_frame_json(const DiceSummary& dice) {
+  nlohmann::json frames = nlohmann::json::object();
+  for (const FrameDice& f : dice.per_frame) frames[f.frame] = f.dice ? nlohmann::json(*f.dice) : nlohmann::json();
+  return frames;
+}
+
+DiceSummary dice_from_json(const nlohmann::json& j) {
+  DiceSummary dice;
+  dice.mean = j.at("mean").get<double>();
+  dice.std = j.at("std").get<double>();
+  dice.median = j.at("median").get<double>();
+  dice.frames = j.at("frames").get<std::size_t>();
+  dice.frames_both_empty = j.value("frames_both_empty", std::size_t{0});
+  dice.frames_missing_prediction = j.value("frames_missing_prediction", std::size_t{0});
+  const nlohmann::json per_frame = j.value("per_frame", nlohmann::json::object());
+  for (const auto& [frame, value] : per_frame.items()) {
+    dice.per_frame.push_back({frame, value.is_number() ? std::optional(value.get<double>()) : std::nullopt});
+  }
+  return dice;
 }
 
 }  // namespace orslam

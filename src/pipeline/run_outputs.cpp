@@ -137,6 +137,10 @@ json camera_outputs(const RigCameraStream& stream, const CameraResult& cam, cons
   if (dice.network) {
     j["dice"] = {{"network", dice_to_json(*dice.network)}, {"slam", dice_to_json(*dice.slam)},
                  {"fused", dice_to_json(*dice.fused)}};
+    // Each evaluated frame's too (what orslam report plots, without reading the masks again).
+    j["dice"]["network"]["per_frame"] = dice_per_frame_json(*dice.network);
+    j["dice"]["slam"]["per_frame"] = dice_per_frame_json(*dice.slam);
+    j["dice"]["fused"]["per_frame"] = dice_per_frame_json(*dice.fused);
   }
   network_eval_ms.insert(network_eval_ms.end(), dice.network_eval_ms.begin(), dice.network_eval_ms.end());
   return j;

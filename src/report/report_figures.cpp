@@ -35,11 +35,14 @@ std::string dice_figure(const std::string& camera, const std::vector<MaskDice>& 
   bool first = true;
   for (std::size_t k = 0; k < masks.size(); ++k) {
     data += fmt::format("$dice{} << EOD\n", k);
+    std::vector<std::pair<double, double>> points;  // in time order, whatever order the frames came in
     for (const FrameDice& f : masks[k].dice.per_frame) {
-      if (!f.dice) continue;
-      const double t = std::strtod(f.frame.c_str(), nullptr);
+      if (f.dice) points.emplace_back(std::strtod(f.frame.c_str(), nullptr), *f.dice);
+    }
+    std::sort(points.begin(), points.end());
+    for (const auto& [t, dice] : points) {
       if (first) t0 = t, first = false;
-      data += fmt::format("{} {}\n", t - t0, *f.dice);
+      data += fmt::format("{} {}\n", t - t0, dice);
     }
     data += "EOD\n";
     plot += fmt::format("{}$dice{} using 1:2 with linespoints pt 7 ps 0.5 title {}", k == 0 ? "" : ", ", k,

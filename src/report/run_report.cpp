@@ -12,6 +12,7 @@
 #include "eval/ate.h"
 #include "eval/completeness.h"
 #include "eval/dice.h"
+#include "eval/eval_json.h"
 #include "io/ply.h"
 #include "io/rig.h"
 #include "io/trajectory.h"
@@ -242,8 +243,25 @@ std::pair<std::string, std::string> typical_and_worst(const DiceSummary& fused) 
   return {scored[scored.size() / 2].frame, scored.front().frame};
 }
 
-std::string camera_figures(const std::string& name, const std::filesystem::path& run_dir, const std::filesystem::path& rig,
-                           int class_id, const std::filesystem::path& dir, std::vector<std::string>& left_out) {
+// The camera's DICE per evaluated frame: from metrics.json where the run stored it, else
+// from its masks against the labels.
+std::vector<MaskDice> camera_dice(const json& camera, const std::vector<std::filesystem::path>& mask_dirs,
+                                  const std::filesystem::path& labels, int class_id) {
+  std::vector<MaskDice> masks;
+  const char* kinds[] = {"network", "slam", "fused"};
+  const bool stored = std::all_of(std::begin(kinds), std::end(kinds), [&](const char* kind) {
+    return camera.contains("dice") && camera["dice"].contains(kind) && camera["dice"][kind].contains("per_frame");
+  });
+  for (std::size_t k = 0; k < 3; ++k) {
+    masks.push_back({kinds[k], stored ? dice_from_json(camera["dice"][kinds[k]])
+                                      : evaluate_dice_folders(mask_dirs[k], labels, class_id)});
+  }
+  return masks;
+}
+
+std::string camera_figures(const std::string& name, const json& camera, const std::filesystem::path& run_dir,
+                           const std::filesystem::path& rig, int class_id, const std::filesystem::path& dir,
+                           std::vector<std::string>& left_out) {
   std::string html = fmt::format("<h3>{}</h3>\n", escape_html(name));
   const std::filesystem::path camera_dir = rig_camera_dir(rig, name);
   html += figure(name + ": trajectory against the ground truth", left_out, [&] {
@@ -256,10 +274,8 @@ std::string camera_figures(const std::string& name, const std::filesystem::path&
   std::vector<MaskDice> masks;
   try {
     if (!std::filesystem::is_directory(labels)) throw InputError(labels, "no ground-truth labels");
-    for (const char* kind : {"network", "slam", "fused"}) {
-      mask_dirs.push_back(run_dir / name / "masks" / kind);
-      masks.push_back({kind, evaluate_dice_folders(mask_dirs.back(), labels, class_id)});
-    }
+    for (const char* kind : {"network", "slam", "fused"}) mask_dirs.push_back(run_dir / name / "masks" / kind);
+    masks = camera_dice(camera, mask_dirs, labels, class_id);
   } catch (const std::exception& e) {
     left_out.push_back(fmt::format("{}: DICE figures: {}", name, e.what()));
     return html + fmt::format("<p class=\"note\">{}: no DICE figures ({})</p>\n", escape_html(name), escape_html(e.what()));
@@ -321,8 +337,9 @@ ReportResult write_run_report(const std::filesystem::path& run_dir, const std::f
     body += fmt::format("<p class=\"note\">{}</p>\n", escape_html(result.left_out.back()));
   } else {
     body += "<h2>Per camera</h2>\n";
-    for (const auto& [name, unused] : m["cameras"].items())
-      body += camera_figures(name, run_dir, rig, class_id, dir, result.left_out);
+    for (const auto& [name, camera] : m["cameras"].items()) {
+      body += camera_figures(name, camera, run_dir, rig, class_id, dir, result.left_out);
+    }
   }
   body += "<h2>Warnings in run.log</h2>\n" + warnings_section(run_dir / "run.log");
 

@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "eval/dice.h"
+#include "eval/eval_json.h"
 #include "io/images.h"
 #include "../../io/tests/test_util.h"
 
@@ -40,6 +41,29 @@ TEST(Dice, FoldersMatchedByNameWithEmptyFramesLeftOut) {
   EXPECT_THROW(evaluate_dice_folders(dir / "nope", dir / "gt", 1), InputError);
   write_png(dir / "bad" / "1.000000.png", cv::Mat(4, 4, CV_8UC1, cv::Scalar(0)));
   EXPECT_THROW(evaluate_dice_folders(dir / "bad", dir / "gt", 1), InputError);  // wrong size
+}
+
+}  // namespace
+}  // namespace orslam
+
+namespace orslam {
+namespace {
+
+// metrics.json's DICE object, per frame included, reads back as it was written.
+TEST(Dice, JsonWithItsFramesReadsBack) {
+  const DiceSummary dice = summarize_dice({{"1.0.png", 0.9}, {"2.0.png", std::nullopt}, {"3.0.png", 0.7}});
+  nlohmann::json j = dice_to_json(dice);
+  j["per_frame"] = dice_per_frame_json(dice);
+  EXPECT_EQ(j["per_frame"]["2.0.png"], nullptr);
+  const DiceSummary back = dice_from_json(j);
+  EXPECT_DOUBLE_EQ(back.mean, dice.mean);
+  EXPECT_DOUBLE_EQ(back.median, dice.median);
+  EXPECT_EQ(back.frames, 2u);
+  EXPECT_EQ(back.frames_both_empty, 1u);
+  ASSERT_EQ(back.per_frame.size(), 3u);
+  EXPECT_EQ(back.per_frame[0].frame, "1.0.png");
+  EXPECT_FALSE(back.per_frame[1].dice.has_value());
+  EXPECT_DOUBLE_EQ(*back.per_frame[2].dice, 0.7);
 }
 
 }  // namespace

@@ -52,7 +52,8 @@ TEST(RunReport, ShowsTheRunsFiguresBesideThePapersAndItsPlots) {
   request.options.segmenter.kind = SegmenterKind::ground_truth;
   request.options.evaluation.dice_stride = 5;
   request.quiet = true;
-  pipeline::run_pipeline(request);
+  const nlohmann::json metrics = pipeline::run_pipeline(request);
+  EXPECT_EQ(metrics["cameras"]["op"]["dice"]["fused"]["per_frame"].size(), 4u) << "every fifth of 20 frames";
 
   const ReportResult r = write_run_report(request.out);
   EXPECT_TRUE(r.left_out.empty()) << r.left_out.front();
