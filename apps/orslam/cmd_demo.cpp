@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "pipeline/pipeline.h"
 #include "pipeline/run_summary.h"
+#include "report/metrics_values.h"
 #include "report/paper_results.h"
 #include "report/run_report.h"
 #include "sim/simulate.h"
@@ -58,50 +59,24 @@ void ensure_sequence(const std::string& preset, int frames, const DemoArgs& args
   std::ofstream(marker) << stamp;
 }
 
-// Mean over cameras of a metric (nullopt when no camera has it).
-std::optional<double> camera_mean(const nlohmann::json& metrics, const std::vector<std::string>& path) {
-  double sum = 0.0;
-  int n = 0;
-  for (const auto& [name, c] : metrics["cameras"].items()) {
-    const nlohmann::json* j = &c;
-    for (const std::string& key : path) {
-      if (!j->contains(key)) {
-        j = nullptr;
-        break;
-      }
-      j = &(*j)[key];
-    }
-    if (j && j->is_number()) {
-      sum += j->get<double>();
-      ++n;
-    }
-  }
-  if (n == 0) return std::nullopt;
-  return sum / n;
-}
-
-std::string cell(const std::optional<double>& v, double scale, const char* format) {
-  return v ? fmt::format(fmt::runtime(format), *v * scale) : std::string("-");
-}
-
 void print_tables(const nlohmann::json& metrics) {
   fmt::print("\nTable I: camera trajectory (mean over cameras)\n");
   fmt::print("  {:<22} {:>18} {:>18}\n", "", "paper", "orslam");
   fmt::print("  {:<22} {:>18} {:>18}\n", "ATE (mm)",
              fmt::format("{:.1f} ± {:.1f}", report::kPaperAteMm, report::kPaperAteStdMm),
-             cell(camera_mean(metrics, {"ate", "rmse"}), 1000.0, "{:.1f}") + " ± " +
-                 cell(camera_mean(metrics, {"ate", "std"}), 1000.0, "{:.1f}"));
+             report::format_or_dash(report::camera_mean(metrics, {"ate", "rmse"}), 1000.0, "{:.1f}") + " ± " +
+                 report::format_or_dash(report::camera_mean(metrics, {"ate", "std"}), 1000.0, "{:.1f}"));
   fmt::print("  {:<22} {:>18} {:>18}\n", "RPE (deg/s)",
              fmt::format("{:.2f} ± {:.2f}", report::kPaperRpeDegS, report::kPaperRpeStdDegS),
-             cell(camera_mean(metrics, {"rpe", "rot_rmse_deg"}), 1.0, "{:.2f}") + " (rmse)");
+             report::format_or_dash(report::camera_mean(metrics, {"rpe", "rot_rmse_deg"}), 1.0, "{:.2f}") + " (rmse)");
   fmt::print("\nTable II: OR table DICE (mean over cameras and evaluated frames)\n");
   fmt::print("  {:<22} {:>18} {:>18}\n", "", "paper", "orslam");
   fmt::print("  {:<22} {:>18.3f} {:>18}\n", "single frame (network)", report::kPaperDiceNetwork,
-             cell(camera_mean(metrics, {"dice", "network", "mean"}), 1.0, "{:.3f}"));
+             report::format_or_dash(report::camera_mean(metrics, {"dice", "network", "mean"}), 1.0, "{:.3f}"));
   fmt::print("  {:<22} {:>18.3f} {:>18}\n", "one camera's SLAM", report::kPaperDiceSlam,
-             cell(camera_mean(metrics, {"dice", "slam", "mean"}), 1.0, "{:.3f}"));
+             report::format_or_dash(report::camera_mean(metrics, {"dice", "slam", "mean"}), 1.0, "{:.3f}"));
   fmt::print("  {:<22} {:>18.3f} {:>18}\n", "fused cameras", report::kPaperDiceFused,
-             cell(camera_mean(metrics, {"dice", "fused", "mean"}), 1.0, "{:.3f}"));
+             report::format_or_dash(report::camera_mean(metrics, {"dice", "fused", "mean"}), 1.0, "{:.3f}"));
   fmt::print("  segmenter: {}\n", metrics["segmenter"].get<std::string>());
   fmt::print("\nCalibration the fusion used (error against the simulation's truth)\n");
   const auto print_pose = [](const std::string& name, const nlohmann::json& c) {

@@ -16,6 +16,7 @@
 #include "io/rig.h"
 #include "io/trajectory.h"
 #include "report/html.h"
+#include "report/metrics_values.h"
 #include "report/paper_results.h"
 #include "report/report_figures.h"
 
@@ -31,34 +32,13 @@ constexpr const char* kStyle =
     "img{max-width:100%;margin:0.3em 0}h2{margin-top:1.6em;border-bottom:1px solid #ddd}"
     ".warn{color:#a40}.note{color:#666}";
 
-// The number at the path of keys, or null.
-const json* number_at(const json& j, const std::vector<std::string>& path) {
-  const json* at = &j;
-  for (const std::string& key : path) {
-    if (!at->is_object() || !at->contains(key)) return nullptr;
-    at = &(*at)[key];
-  }
-  return at->is_number() ? at : nullptr;
-}
-
 std::string number(const json& j, const std::vector<std::string>& path, double scale, const char* format) {
   const json* at = number_at(j, path);
-  return at ? fmt::format(fmt::runtime(format), at->get<double>() * scale) : "-";
-}
-
-// Mean over the cameras that have it.
-std::optional<double> camera_mean(const json& m, const std::vector<std::string>& path) {
-  double sum = 0.0;
-  int n = 0;
-  for (const auto& [name, c] : m["cameras"].items()) {
-    if (const json* at = number_at(c, path)) sum += at->get<double>(), ++n;
-  }
-  return n > 0 ? std::optional(sum / n) : std::nullopt;
+  return format_or_dash(at ? std::optional(at->get<double>()) : std::nullopt, scale, format);
 }
 
 std::string mean_cell(const json& m, const std::vector<std::string>& path, double scale, const char* format) {
-  const auto v = camera_mean(m, path);
-  return v ? fmt::format(fmt::runtime(format), *v * scale) : "-";
+  return format_or_dash(camera_mean(m, path), scale, format);
 }
 
 std::string facts_section(const json& m, const std::filesystem::path& run_dir) {

@@ -12,6 +12,7 @@
 #include "core/testing/run_orslam.h"
 #include "pipeline/pipeline.h"
 #include "report/html.h"
+#include "report/metrics_values.h"
 #include "report/run_report.h"
 #include "sim/simulate.h"
 
@@ -95,6 +96,18 @@ TEST(RunReport, AFolderWithoutARunNamesItsMetrics) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find((empty / "metrics.json").string()), std::string::npos) << e.what();
   }
+}
+
+// Means over the cameras that have the number; "-" where none has.
+TEST(MetricsValues, CameraMeansSkipCamerasWithoutTheNumber) {
+  const nlohmann::json m = nlohmann::json::parse(
+      R"({"cameras": {"a": {"ate": {"rmse": 0.002}}, "b": {"ate": {"rmse": 0.004}}, "c": {"ate": null}, "d": {}}})");
+  ASSERT_TRUE(camera_mean(m, {"ate", "rmse"}).has_value());
+  EXPECT_DOUBLE_EQ(*camera_mean(m, {"ate", "rmse"}), 0.003);
+  EXPECT_FALSE(camera_mean(m, {"dice", "fused", "mean"}).has_value());
+  EXPECT_EQ(format_or_dash(camera_mean(m, {"ate", "rmse"}), 1000.0, "{:.1f}"), "3.0");
+  EXPECT_EQ(format_or_dash(std::nullopt, 1.0, "{:.1f}"), "-");
+  EXPECT_EQ(number_at(m, {"cameras", "c", "ate"}), nullptr);
 }
 
 TEST(Html, EscapesTextAndRendersTables) {
