@@ -14,6 +14,65 @@
 #include "eval/gnuplot.h"
 
 namespace orslam::report {
+namespace {
+
+constexpr int kPanelWidth = 600, kPanelHeight = 440, kMargin = 40;
+
+// One panel: the points' coordinates `a` (right) and `b` (up), seen along -toward (the
+// point with the largest coordinate `depth` times toward drawn last, over the ones it
+// hides), each coloured by its height.
+cv::Mat draw_view(const std::vector<Eigen::Vector3f>& points, int a, int b, int depth, float toward,
+                  const std::vector<Eigen::Vector3d>& box, bool mark_origin, const std::string& title) {
+  // Fit the cloud, the box and (from above) the base's origin into the panel, one scale for both axes.
+  Eigen::Vector2d low(1e9, 1e9), high(-1e9, -1e9);
+  const auto extend = [&](double u, double v) { low = low.cwiseMin(Eigen::Vector2d(u, v)), high = high.cwiseMax(Eigen::Vector2d(u, v)); };
+  for (const Eigen::Vector3f& p : points) extend(p[a], p[b]);
+  for (const Eigen::Vector3d& c : box) extend(c[a], c[b]);
+  if (mark_origin) extend(0.0, 0.0);
+  const double scale = std::min((kPanelWidth - 2 * kMargin) / std::max(high.x() - low.x(), 1e-3),
+                                (kPanelHeight - 2 * kMargin) / std::max(high.y() - low.y(), 1e-3));
+  const auto pixel = [&](double u, double v) {
+    return cv::Point(static_cast<int>(kMargin + (u - low.x()) * scale), static_cast<int>(kPanelHeight - kMargin - (v - low.y()) * scale));
+  };
+  cv::Mat panel(kPanelHeight, kPanelWidth, CV_8UC3, cv::Scalar(255, 255, 255));
+  std::vector<std::size_t> order(points.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t i, std::size_t j) { return toward * points[i][depth] < toward * points[j][depth]; });
+  float z_low = 1e9f, z_high = -1e9f;
+  for (const Eigen::Vector3f& p : points) z_low = std::min(z_low, p.z()), z_high = std::max(z_high, p.z());
+  cv::Mat level(1, 256, CV_8UC1), colours;
+  for (int i = 0; i < 256; ++i) level.at<std::uint8_t>(0, i) = static_cast<std::uint8_t>(i);
+  cv::applyColorMap(level, colours, cv::COLORMAP_VIRIDIS);
+  for (std::size_t i : order) {
+    const float t = z_high > z_low ? (points[i].z() - z_low) / (z_high - z_low) : 0.5f;
+    const cv::Vec3b c = colours.at<cv::Vec3b>(0, static_cast<int>(t * 255.0f));
+    const cv::Point p = pixel(points[i][a], points[i][b]);
+    cv::rectangle(panel, p, p + cv::Point(1, 1), cv::Scalar(c[0], c[1], c[2]), cv::FILLED);
+  }
+  // The box's 12 edges: corners differing in one coordinate sign.
+  for (std::size_t i = 0; i < box.size(); ++i) {
+    for (std::size_t j = i + 1; j < box.size(); ++j) {
+      const std::size_t differ = i ^ j;
+      if (differ == 1 || differ == 2 || differ == 4) {
+        cv::line(panel, pixel(box[i][a], box[i][b]), pixel(box[j][a], box[j][b]), cv::Scalar(40, 40, 220), 1, cv::LINE_AA);
+      }
+    }
+  }
+  if (mark_origin) {
+    const cv::Point o = pixel(0.0, 0.0);
+    cv::drawMarker(panel, o, cv::Scalar(0, 0, 0), cv::MARKER_CROSS, 14, 2);
+    cv::putText(panel, "robot base", o + cv::Point(8, -8), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  }
+  const char* axes = "xyz";
+  cv::putText(panel, fmt::format("{} ({} right, {} up, 0.5 m bar)", title, axes[a], axes[b]), cv::Point(10, 20),
+              cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  const cv::Point bar(kMargin, kPanelHeight - 12);
+  cv::line(panel, bar, bar + cv::Point(static_cast<int>(0.5 * scale), 0), cv::Scalar(0, 0, 0), 2);
+  return panel;
+}
+
+}  // namespace
 
 std::string completeness_figure(const CompletenessCurve& curve, const std::filesystem::path& dir) {
   const std::string name = "completeness.svg";
@@ -93,69 +152,6 @@ std::string overlay_figure(const std::string& camera, const std::string& tag, co
     throw InputError(dir / name, "cannot be written");
   return name;
 }
-
-}  // namespace orslam::report
-
-namespace orslam::report {
-namespace {
-
-constexpr int kPanelWidth = 600, kPanelHeight = 440, kMargin = 40;
-
-// One panel: the points' coordinates `a` (right) and `b` (up), seen along -toward (the
-// point with the largest coordinate `depth` times toward drawn last, over the ones it
-// hides), each coloured by its height.
-cv::Mat draw_view(const std::vector<Eigen::Vector3f>& points, int a, int b, int depth, float toward,
-                  const std::vector<Eigen::Vector3d>& box, bool mark_origin, const std::string& title) {
-  // Fit the cloud, the box and (from above) the base's origin into the panel, one scale for both axes.
-  Eigen::Vector2d low(1e9, 1e9), high(-1e9, -1e9);
-  const auto extend = [&](double u, double v) { low = low.cwiseMin(Eigen::Vector2d(u, v)), high = high.cwiseMax(Eigen::Vector2d(u, v)); };
-  for (const Eigen::Vector3f& p : points) extend(p[a], p[b]);
-  for (const Eigen::Vector3d& c : box) extend(c[a], c[b]);
-  if (mark_origin) extend(0.0, 0.0);
-  const double scale = std::min((kPanelWidth - 2 * kMargin) / std::max(high.x() - low.x(), 1e-3),
-                                (kPanelHeight - 2 * kMargin) / std::max(high.y() - low.y(), 1e-3));
-  const auto pixel = [&](double u, double v) {
-    return cv::Point(static_cast<int>(kMargin + (u - low.x()) * scale), static_cast<int>(kPanelHeight - kMargin - (v - low.y()) * scale));
-  };
-  cv::Mat panel(kPanelHeight, kPanelWidth, CV_8UC3, cv::Scalar(255, 255, 255));
-  std::vector<std::size_t> order(points.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::sort(order.begin(), order.end(),
-            [&](std::size_t i, std::size_t j) { return toward * points[i][depth] < toward * points[j][depth]; });
-  float z_low = 1e9f, z_high = -1e9f;
-  for (const Eigen::Vector3f& p : points) z_low = std::min(z_low, p.z()), z_high = std::max(z_high, p.z());
-  cv::Mat level(1, 256, CV_8UC1), colours;
-  for (int i = 0; i < 256; ++i) level.at<std::uint8_t>(0, i) = static_cast<std::uint8_t>(i);
-  cv::applyColorMap(level, colours, cv::COLORMAP_VIRIDIS);
-  for (std::size_t i : order) {
-    const float t = z_high > z_low ? (points[i].z() - z_low) / (z_high - z_low) : 0.5f;
-    const cv::Vec3b c = colours.at<cv::Vec3b>(0, static_cast<int>(t * 255.0f));
-    const cv::Point p = pixel(points[i][a], points[i][b]);
-    cv::rectangle(panel, p, p + cv::Point(1, 1), cv::Scalar(c[0], c[1], c[2]), cv::FILLED);
-  }
-  // The box's 12 edges: corners differing in one coordinate sign.
-  for (std::size_t i = 0; i < box.size(); ++i) {
-    for (std::size_t j = i + 1; j < box.size(); ++j) {
-      const std::size_t differ = i ^ j;
-      if (differ == 1 || differ == 2 || differ == 4) {
-        cv::line(panel, pixel(box[i][a], box[i][b]), pixel(box[j][a], box[j][b]), cv::Scalar(40, 40, 220), 1, cv::LINE_AA);
-      }
-    }
-  }
-  if (mark_origin) {
-    const cv::Point o = pixel(0.0, 0.0);
-    cv::drawMarker(panel, o, cv::Scalar(0, 0, 0), cv::MARKER_CROSS, 14, 2);
-    cv::putText(panel, "robot base", o + cv::Point(8, -8), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  }
-  const char* axes = "xyz";
-  cv::putText(panel, fmt::format("{} ({} right, {} up, 0.5 m bar)", title, axes[a], axes[b]), cv::Point(10, 20),
-              cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  const cv::Point bar(kMargin, kPanelHeight - 12);
-  cv::line(panel, bar, bar + cv::Point(static_cast<int>(0.5 * scale), 0), cv::Scalar(0, 0, 0), 2);
-  return panel;
-}
-
-}  // namespace
 
 std::string cloud_figure(const std::vector<Eigen::Vector3f>& points_base, const std::optional<TableBox>& box,
                          const std::filesystem::path& dir) {
