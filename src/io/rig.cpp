@@ -141,22 +141,12 @@ void check_same_cameras(const std::vector<RigCamera>& rig, const std::vector<Rig
   }
 }
 
-RigExtrinsics read_rig_calibration(const std::filesystem::path& path) {
-  RigExtrinsics c;
-  YamlSection calibration(load_yaml_file(path)["calibration"], path, "calibration.");
-  read_extrinsics(calibration, c);
-  calibration.reject_unknown_keys();
-  if (c.empty()) {
-    throw InputError(path, "no 'calibration:' with X_cam_op_from_op, Y_cam_base_from_base or cameras (orslam calibrate "
-                           "--out writes one)");
-  }
-  return c;
-}
+namespace {
 
 // rig.yaml is written by hand for recorded data: every key is checked, so that a misspelt
 // one (`depth_scal: 5000`) is an error instead of a default silently taken.
-RigConfig read_rig_yaml(const std::filesystem::path& path) {
-  YamlSection root(load_yaml_file(path), path);
+RigConfig rig_config_from_yaml(const YAML::Node& yaml, const std::filesystem::path& path) {
+  YamlSection root(yaml, path);
   RigConfig config;
   const YAML::Node cameras = root.take("cameras");
   if (!cameras || !cameras.IsSequence() || cameras.size() == 0) {
@@ -200,6 +190,29 @@ RigConfig read_rig_yaml(const std::filesystem::path& path) {
   root.reject_unknown_keys();
   check_camera_names(config.calibration, config.cameras, path, "calibration");
   return config;
+}
+
+}  // namespace
+
+RigConfig read_rig_yaml(const std::filesystem::path& path) { return rig_config_from_yaml(load_yaml_file(path), path); }
+
+RigCalibrationFile read_rig_calibration(const std::filesystem::path& path) {
+  const YAML::Node yaml = load_yaml_file(path);
+  RigCalibrationFile file;
+  if (yaml["cameras"]) {  // a copy of a rig.yaml, checked as one
+    RigConfig config = rig_config_from_yaml(yaml, path);
+    file.poses = std::move(config.calibration);
+    file.cameras = std::move(config.cameras);
+  } else {
+    YamlSection calibration(yaml["calibration"], path, "calibration.");
+    read_extrinsics(calibration, file.poses);
+    calibration.reject_unknown_keys();
+  }
+  if (file.poses.empty()) {
+    throw InputError(path, "no 'calibration:' with X_cam_op_from_op, Y_cam_base_from_base or cameras (orslam calibrate "
+                           "--out writes one)");
+  }
+  return file;
 }
 
 void write_rig_yaml(const std::filesystem::path& path, const RigConfig& config) {

@@ -85,9 +85,13 @@ struct RigConfig {
 
 RigConfig read_rig_yaml(const std::filesystem::path& path);
 // The `calibration:` poses of a YAML file (a rig.yaml that `orslam calibrate --out`
-// wrote): calibrate once, run every sequence of the rig with it. InputError naming the
-// file when it holds neither X nor Y.
-RigExtrinsics read_rig_calibration(const std::filesystem::path& path);
+// wrote): calibrate once, run every sequence of the rig with it.
+struct RigCalibrationFile {
+  RigExtrinsics poses;
+  std::vector<RigCamera> cameras;  // the cameras it calibrated, where it lists them (a rig.yaml copy)
+};
+// InputError naming the file when it holds no pose.
+RigCalibrationFile read_rig_calibration(const std::filesystem::path& path);
 void write_rig_yaml(const std::filesystem::path& path, const RigConfig& config);
 // InputError naming `path` unless `theirs` (the cameras a calibration was made for) are
 // the rig's: the same names on the same mounts in the same order, since X and Y place the

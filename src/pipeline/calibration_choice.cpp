@@ -6,7 +6,6 @@
 #include <fmt/format.h>
 
 #include "geometry/se3.h"
-#include "io/yaml_util.h"
 
 namespace orslam::pipeline {
 namespace {
@@ -45,11 +44,13 @@ std::optional<Pose> entry(const std::optional<RigExtrinsics>& e, const std::stri
 
 RigExtrinsics choose_calibration(const RigConfig& config, const std::filesystem::path& file, RunLog& log,
                                  nlohmann::json& report) {
-  const std::optional<RigExtrinsics> from_file = file.empty() ? std::nullopt : std::optional(read_rig_calibration(file));
-  if (from_file) {
-    check_camera_names(*from_file, config.cameras, file, "calibration");
+  std::optional<RigExtrinsics> from_file;
+  if (!file.empty()) {
+    RigCalibrationFile read = read_rig_calibration(file);
+    check_camera_names(read.poses, config.cameras, file, "calibration");
     // A copy of a rig.yaml (orslam calibrate --out) says which cameras it calibrated.
-    if (load_yaml_file(file)["cameras"]) check_same_cameras(config.cameras, read_rig_yaml(file).cameras, file);
+    if (!read.cameras.empty()) check_same_cameras(config.cameras, read.cameras, file);
+    from_file = std::move(read.poses);
   }
   const std::optional<RigExtrinsics> truth =
       config.ground_truth ? std::optional<RigExtrinsics>(*config.ground_truth) : std::nullopt;

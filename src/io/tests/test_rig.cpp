@@ -53,7 +53,7 @@ TEST(Rig, YamlRoundTrip) {
 TEST(Rig, CalibrationFileGivesItsPosesOnly) {
   const auto dir = test::scratch_dir("rig_calibration");
   write_rig_yaml(dir / "calibrated.yaml", two_camera_rig());
-  const RigExtrinsics c = read_rig_calibration(dir / "calibrated.yaml");
+  const RigExtrinsics c = read_rig_calibration(dir / "calibrated.yaml").poses;
   ASSERT_TRUE(c.X_cam_op_from_op);
   EXPECT_LT((c.X_cam_op_from_op->matrix() - two_camera_rig().calibration.X_cam_op_from_op->matrix()).norm(), 1e-14);
   EXPECT_FALSE(c.Y_cam_base_from_base);  // the ground truth's Y is not a calibration
@@ -81,7 +81,7 @@ TEST(Rig, CamerasSharingAMountNeedPosesOfTheirOwn) {
   ASSERT_EQ(back.calibration.cam_from_mount.count("side"), 1u);
   EXPECT_LT((back.calibration.cam_from_mount.at("side").matrix() - side_from_base.matrix()).norm(), 1e-14);
   EXPECT_EQ(back.ground_truth->cam_from_mount.count("side"), 1u);
-  EXPECT_EQ(read_rig_calibration(dir / "rig.yaml").cam_from_mount.count("side"), 1u);
+  EXPECT_EQ(read_rig_calibration(dir / "rig.yaml").poses.cam_from_mount.count("side"), 1u);
 
   const auto placed = [&](const RigExtrinsics& e, const std::string& name, std::string* why = nullptr) {
     return camera_on_mount(e, back.cameras, back.camera(name), why);

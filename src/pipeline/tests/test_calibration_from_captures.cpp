@@ -50,7 +50,7 @@ TEST(CalibrationFromCaptures, RunCalibratesFromTheCapturesFirstAndFusesWithIt) {
 
   const std::filesystem::path file = request.out / "calibration.yaml";
   ASSERT_TRUE(std::filesystem::exists(file));
-  const RigExtrinsics written = read_rig_calibration(file);
+  const RigExtrinsics written = read_rig_calibration(file).poses;
   ASSERT_TRUE(written.X_cam_op_from_op && written.Y_cam_base_from_base);
   const nlohmann::json& from = m["calibrated_from"];
   EXPECT_EQ(from["captures"].get<int>(), 15);
