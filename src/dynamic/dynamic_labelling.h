@@ -65,7 +65,8 @@ struct CrfResult {
 // Throws DegenerateInputError on a cue that is not finite or negative alpha/beta.
 CrfResult label_landmarks(std::span<const LandmarkCues> cues, const CrfOptions& options = {});
 
-// Robust estimation of the fundamental matrix for the epipolar cue.
+// Robust estimation of the fundamental matrix for the epipolar cue (ransac: OpenCV's USAC,
+// MAGSAC++).
 struct EpipolarOptions {
   enum class Method { ransac, lmeds };
   Method method = Method::ransac;

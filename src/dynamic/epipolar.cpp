@@ -68,8 +68,13 @@ std::vector<double> epipolar_distances(std::span<const Eigen::Vector2d> referenc
     ref[i] = cv::Point2f(static_cast<float>(reference[i].x()), static_cast<float>(reference[i].y()));
     cur[i] = cv::Point2f(static_cast<float>(current[i].x()), static_cast<float>(current[i].y()));
   }
-  // x_cur^T F x_ref = 0 (points1 = reference, points2 = current).
-  const int method = options.method == EpipolarOptions::Method::ransac ? cv::FM_RANSAC : cv::FM_LMEDS;
+  // x_cur^T F x_ref = 0 (points1 = reference, points2 = current). RANSAC is OpenCV's USAC with
+  // MAGSAC++ scoring: the classic FM_RANSAC ran all its iterations on every frame of real Kinect
+  // data, where a 1 px threshold keeps half to two thirds of the 90-180 pairs (TUM fr3 teddy:
+  // 3.7 ms a frame, a third of tracking; MAGSAC++ 0.60 ms). Its F keeps as many pairs within
+  // 1 px after the refits below: 59.3% against 56.7% on teddy, 62.3% against 63.5% on fr1 xyz,
+  // 78.1% against 75.5% on a simulated dynamic sequence.
+  const int method = options.method == EpipolarOptions::Method::ransac ? cv::USAC_MAGSAC : cv::FM_LMEDS;
   try {
     std::vector<std::uint8_t> inlier;
     const cv::Mat robust = cv::findFundamentalMat(ref, cur, method, options.ransac_threshold_px, options.confidence,
