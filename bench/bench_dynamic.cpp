@@ -1,8 +1,10 @@
 // Per-frame cost of dynamic landmark rejection (issue 7: at most 3 ms per frame on one core):
 // the epipolar cue on ~1000 matches against the reference frame plus the LC-CRF over ~1000
-// landmarks. Run: build/bench/bench_dynamic (repetitions report mean/median/stddev).
+// landmarks; the epipolar cue on real-Kinect-like noise against OpenCV's classic RANSAC.
+// Run: build/bench/bench_dynamic (repetitions report mean/median/stddev).
 #include <benchmark/benchmark.h>
 
+#include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 
 #include "dynamic/dynamic_labelling.h"
@@ -28,6 +30,31 @@ void BM_EpipolarDistances(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(epipolar_distances(views.reference, views.current));
 }
 
+// As on real Kinect frames: ~90 pairs against the reference frame, about half of them within
+// 1 px of their epipolar line (0.7 px noise). The baseline is OpenCV's classic FM_RANSAC
+// with the same threshold, confidence and iteration limit, which epipolar_distances used before.
+constexpr int kKinectPairs = 90;
+constexpr double kKinectNoisePx = 0.7;
+
+void BM_EpipolarDistancesKinectNoise(benchmark::State& state) {
+  const auto views = synthetic::make_two_views(42, kKinectPairs, kKinectPairs / 10, false, kKinectNoisePx);
+  for (auto _ : state) benchmark::DoNotOptimize(epipolar_distances(views.reference, views.current));
+}
+
+void BM_ClassicRansacFKinectNoise(benchmark::State& state) {
+  const auto views = synthetic::make_two_views(42, kKinectPairs, kKinectPairs / 10, false, kKinectNoisePx);
+  std::vector<cv::Point2f> reference, current;
+  for (std::size_t i = 0; i < views.reference.size(); ++i) {
+    reference.emplace_back(static_cast<float>(views.reference[i].x()), static_cast<float>(views.reference[i].y()));
+    current.emplace_back(static_cast<float>(views.current[i].x()), static_cast<float>(views.current[i].y()));
+  }
+  const EpipolarOptions options;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(cv::findFundamentalMat(reference, current, cv::FM_RANSAC, options.ransac_threshold_px,
+                                                    options.confidence, options.max_iterations));
+  }
+}
+
 void BM_LabelLandmarks(benchmark::State& state) {
   const auto set = landmarks(static_cast<int>(state.range(0)));
   for (auto _ : state) benchmark::DoNotOptimize(label_landmarks(set.cues));
@@ -51,6 +78,8 @@ void BM_Frame(benchmark::State& state) {
 }
 
 BENCHMARK(BM_EpipolarDistances)->Arg(1000)->Unit(benchmark::kMillisecond)->Repetitions(10)->ReportAggregatesOnly();
+BENCHMARK(BM_EpipolarDistancesKinectNoise)->Unit(benchmark::kMillisecond)->Repetitions(10)->ReportAggregatesOnly();
+BENCHMARK(BM_ClassicRansacFKinectNoise)->Unit(benchmark::kMillisecond)->Repetitions(10)->ReportAggregatesOnly();
 BENCHMARK(BM_LabelLandmarks)->Arg(500)->Arg(1000)->Arg(1500)->Unit(benchmark::kMillisecond)->Repetitions(10)->ReportAggregatesOnly();
 BENCHMARK(BM_LabelLandmarksBruteForce)->Arg(1000)->Unit(benchmark::kMillisecond)->Repetitions(3)->ReportAggregatesOnly();
 BENCHMARK(BM_Frame)->Arg(1000)->Arg(1500)->Unit(benchmark::kMillisecond)->Repetitions(10)->ReportAggregatesOnly();
