@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 
 #include "io/rig.h"
@@ -46,10 +48,17 @@ double OrientedBox::distance(const Eigen::Vector3d& p_world) const {
 
 OrScene::OrScene(const SceneOptions& options, std::uint64_t seed) {
   Rng rng(seed ^ 0xC0FFEEull);
-  std::vector<cv::Mat> photos = load_photos(options.texture_dir);
+  // A relative texture_dir is looked for from the working folder, then from the source tree
+  // (../shared/data beside the repository): the same command makes the same scene from any folder.
+  std::vector<std::filesystem::path> places{options.texture_dir};
+  if (options.texture_dir.is_relative()) places.push_back(std::filesystem::path(ORSLAM_SOURCE_DIR) / options.texture_dir);
+  std::vector<cv::Mat> photos;
+  for (std::size_t i = 0; i < places.size() && photos.empty(); ++i) photos = load_photos(places[i]);
   photos_loaded_ = !photos.empty();
   if (!photos_loaded_) {
-    spdlog::warn("simulate: no photographs in '{}'; posters use procedural textures", options.texture_dir.string());
+    std::vector<std::string> looked;
+    for (const auto& place : places) looked.push_back(fmt::format("'{}'", place.string()));
+    spdlog::warn("simulate: no photographs in {}; posters use procedural textures", fmt::join(looked, " or "));
     for (int i = 0; i < 12; ++i) photos.push_back(make_poster(rng));
   }
   auto textured = [&](const cv::Mat& texture, float ir, float tint = 1.0f, bool two_sided = false) {

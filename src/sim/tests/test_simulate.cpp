@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "io/images.h"
 #include "io/rig.h"
+#include "sim/scene.h"
 #include "sim/tests/sim_test_data.h"
 
 namespace orslam::sim {
@@ -242,6 +243,20 @@ TEST(Simulate, LowlightColourIsNoisy) {
   const double normal = relative_noise("static"), dark = relative_noise("lowlight");
   EXPECT_LT(normal, 0.04);
   EXPECT_GT(dark, 3 * normal);
+}
+
+// The default texture_dir, ../shared/data/textures, is relative: from a folder where it is
+// not, the scene takes the photographs beside the source tree all the same.
+TEST(Scene, FindsTheSharedPhotographsFromAnyWorkingFolder) {
+  const std::filesystem::path before = std::filesystem::current_path();
+  std::filesystem::current_path(test::process_scratch("elsewhere"));
+  ASSERT_FALSE(std::filesystem::exists(SceneOptions{}.texture_dir));
+  const bool loaded = OrScene(SceneOptions{}, 7).photos_loaded();
+  std::filesystem::current_path(before);
+  EXPECT_TRUE(loaded);
+  SceneOptions nowhere;
+  nowhere.texture_dir = "no/such/folder";
+  EXPECT_FALSE(OrScene(nowhere, 7).photos_loaded());
 }
 
 TEST(Simulate, SameSeedGivesByteIdenticalFiles) {
