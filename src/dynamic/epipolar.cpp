@@ -71,9 +71,10 @@ std::vector<double> epipolar_distances(std::span<const Eigen::Vector2d> referenc
   // x_cur^T F x_ref = 0 (points1 = reference, points2 = current). RANSAC is OpenCV's USAC with
   // MAGSAC++ scoring: the classic FM_RANSAC ran all its iterations on every frame of real Kinect
   // data, where a 1 px threshold keeps half to two thirds of the 90-180 pairs (TUM fr3 teddy:
-  // 3.7 ms a frame, a third of tracking; MAGSAC++ 0.60 ms). Its F keeps as many pairs within
-  // 1 px after the refits below: 59.3% against 56.7% on teddy, 62.3% against 63.5% on fr1 xyz,
-  // 78.1% against 75.5% on a simulated dynamic sequence.
+  // 3.7 ms a frame, a third of tracking; MAGSAC++ 0.60 ms). After the refits below its F also
+  // leaves fewer static pairs off their lines: on synthetic views of 90 pairs with 0.8 px noise
+  // and 30% moving, 11.2% of the static ones beyond 2 px against 18.6%, the moving ones as many
+  // (84%; test KinectLikeNoiseKeepsFewStaticPairsOffTheirLines).
   const int method = options.method == EpipolarOptions::Method::ransac ? cv::USAC_MAGSAC : cv::FM_LMEDS;
   try {
     std::vector<std::uint8_t> inlier;
