@@ -44,8 +44,8 @@ TEST(EpipolarDistances, MovingPointsLeaveTheirEpipolarLines) {
 }
 
 // As a Kinect frame gives them: 90 pairs, 0.8 px noise, 30% moving. Over 100 such views the
-// static pairs beyond 2 px stay under 14% (OpenCV's classic FM_RANSAC: 18.6%, USAC with
-// MAGSAC++ 11.2%) and the moving ones beyond 2 px over 80% (84.4%, 84.2%).
+// static pairs beyond 2 px stay under 14% (USAC with MAGSAC++: 11.0%; OpenCV's classic
+// FM_RANSAC, used before: 17.5%) and the moving ones beyond 2 px over 80% (83.7%).
 TEST(EpipolarDistances, KinectLikeNoiseKeepsFewStaticPairsOffTheirLines) {
   int static_pairs = 0, static_off = 0, moving_pairs = 0, moving_off = 0;
   for (std::uint32_t seed = 1; seed <= 100; ++seed) {

@@ -250,9 +250,10 @@ TEST(Simulate, LowlightColourIsNoisy) {
 TEST(Scene, FindsTheSharedPhotographsFromAnyWorkingFolder) {
   const std::filesystem::path before = std::filesystem::current_path();
   std::filesystem::current_path(test::process_scratch("elsewhere"));
-  ASSERT_FALSE(std::filesystem::exists(SceneOptions{}.texture_dir));
+  const bool relative_path_there = std::filesystem::exists(SceneOptions{}.texture_dir);
   const bool loaded = OrScene(SceneOptions{}, 7).photos_loaded();
   std::filesystem::current_path(before);
+  ASSERT_FALSE(relative_path_there);
   EXPECT_TRUE(loaded);
   SceneOptions nowhere;
   nowhere.texture_dir = "no/such/folder";
