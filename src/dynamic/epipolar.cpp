@@ -72,7 +72,7 @@ std::vector<double> epipolar_distances(std::span<const Eigen::Vector2d> referenc
   // MAGSAC++ scoring: the classic FM_RANSAC ran all its iterations on every frame of real Kinect
   // data, where a 1 px threshold keeps half to two thirds of the 90-180 pairs (TUM fr3 teddy:
   // 3.7 ms a frame, a third of tracking; MAGSAC++ 0.60 ms). After the refits below its F also
-  // leaves fewer static pairs off their lines: on synthetic views of 90 pairs with 0.8 px noise
+  // leaves fewer static pairs off their lines: on 300 synthetic views of 90 pairs, 0.8 px noise
   // and 30% moving, 11.2% of the static ones beyond 2 px against 18.6%, the moving ones as many
   // (84%; test KinectLikeNoiseKeepsFewStaticPairsOffTheirLines).
   const int method = options.method == EpipolarOptions::Method::ransac ? cv::USAC_MAGSAC : cv::FM_LMEDS;
