@@ -13,7 +13,6 @@
 #include "core/error.h"
 #include "pipeline/pipeline.h"
 #include "pipeline/run_summary.h"
-#include "report/metrics_values.h"
 #include "report/paper_results.h"
 #include "report/run_report.h"
 #include "sim/simulate.h"
@@ -60,23 +59,15 @@ void ensure_sequence(const std::string& preset, int frames, const DemoArgs& args
 }
 
 void print_tables(const nlohmann::json& metrics) {
-  fmt::print("\nTable I: camera trajectory (mean over cameras)\n");
-  fmt::print("  {:<22} {:>18} {:>18}\n", "", "paper", "orslam");
-  fmt::print("  {:<22} {:>18} {:>18}\n", "ATE (mm)",
-             fmt::format("{:.1f} ± {:.1f}", report::kPaperAteMm, report::kPaperAteStdMm),
-             report::format_or_dash(report::camera_mean(metrics, {"ate", "rmse"}), 1000.0, "{:.1f}") + " ± " +
-                 report::format_or_dash(report::camera_mean(metrics, {"ate", "std"}), 1000.0, "{:.1f}"));
-  fmt::print("  {:<22} {:>18} {:>18}\n", "RPE (deg/s)",
-             fmt::format("{:.2f} ± {:.2f}", report::kPaperRpeDegS, report::kPaperRpeStdDegS),
-             report::format_or_dash(report::camera_mean(metrics, {"rpe", "rot_rmse_deg"}), 1.0, "{:.2f}") + " (rmse)");
-  fmt::print("\nTable II: OR table DICE (mean over cameras and evaluated frames)\n");
-  fmt::print("  {:<22} {:>18} {:>18}\n", "", "paper", "orslam");
-  fmt::print("  {:<22} {:>18.3f} {:>18}\n", "single frame (network)", report::kPaperDiceNetwork,
-             report::format_or_dash(report::camera_mean(metrics, {"dice", "network", "mean"}), 1.0, "{:.3f}"));
-  fmt::print("  {:<22} {:>18.3f} {:>18}\n", "one camera's SLAM", report::kPaperDiceSlam,
-             report::format_or_dash(report::camera_mean(metrics, {"dice", "slam", "mean"}), 1.0, "{:.3f}"));
-  fmt::print("  {:<22} {:>18.3f} {:>18}\n", "fused cameras", report::kPaperDiceFused,
-             report::format_or_dash(report::camera_mean(metrics, {"dice", "fused", "mean"}), 1.0, "{:.3f}"));
+  const std::vector<report::PaperRow> rows = report::paper_comparison(metrics);
+  for (const int table : {1, 2}) {
+    fmt::print("\n{}\n", table == 1 ? "Table I: camera trajectory (mean over cameras)"
+                                     : "Table II: OR table DICE (mean over cameras and evaluated frames)");
+    fmt::print("  {:<22} {:>18} {:>18}\n", "", "paper", "orslam");
+    for (const report::PaperRow& row : rows) {
+      if (row.table == table) fmt::print("  {:<22} {:>18} {:>18}\n", row.label, row.paper, row.ours);
+    }
+  }
   fmt::print("  segmenter: {}\n", metrics["segmenter"].get<std::string>());
   fmt::print("\nCalibration the fusion used (error against the simulation's truth)\n");
   const auto print_pose = [](const std::string& name, const nlohmann::json& c) {

@@ -37,10 +37,6 @@ std::string number(const json& j, const std::vector<std::string>& path, double s
   return format_or_dash(at ? std::optional(at->get<double>()) : std::nullopt, scale, format);
 }
 
-std::string mean_cell(const json& m, const std::vector<std::string>& path, double scale, const char* format) {
-  return format_or_dash(camera_mean(m, path), scale, format);
-}
-
 std::string facts_section(const json& m, const std::filesystem::path& run_dir) {
   std::string html = "<ul>\n";
   const auto item = [&](const std::string& label, const std::string& value) {
@@ -71,17 +67,9 @@ std::string facts_section(const json& m, const std::filesystem::path& run_dir) {
 
 std::string paper_section(const json& m) {
   HtmlTable t{{"", "paper", "this run (mean over cameras)"}, {}};
-  t.rows.push_back(
-      {"ATE (mm)", fmt::format("{:.1f} ± {:.1f}", kPaperAteMm, kPaperAteStdMm),
-       mean_cell(m, {"ate", "rmse"}, 1000.0, "{:.1f}") + " ± " + mean_cell(m, {"ate", "std"}, 1000.0, "{:.1f}")});
-  t.rows.push_back({"RPE (deg/s)", fmt::format("{:.2f} ± {:.2f}", kPaperRpeDegS, kPaperRpeStdDegS),
-                    mean_cell(m, {"rpe", "rot_rmse_deg"}, 1.0, "{:.2f}") + " (rmse)"});
-  t.rows.push_back({"table DICE, single frame (network)", fmt::format("{:.3f}", kPaperDiceNetwork),
-                    mean_cell(m, {"dice", "network", "mean"}, 1.0, "{:.3f}")});
-  t.rows.push_back({"table DICE, one camera's SLAM", fmt::format("{:.3f}", kPaperDiceSlam),
-                    mean_cell(m, {"dice", "slam", "mean"}, 1.0, "{:.3f}")});
-  t.rows.push_back({"table DICE, fused cameras", fmt::format("{:.3f}", kPaperDiceFused),
-                    mean_cell(m, {"dice", "fused", "mean"}, 1.0, "{:.3f}")});
+  for (const PaperRow& row : paper_comparison(m)) {
+    t.rows.push_back({row.table == 2 ? "table DICE, " + row.label : row.label, row.paper, row.ours});
+  }
   return t.render();
 }
 

@@ -13,6 +13,7 @@
 #include "pipeline/pipeline.h"
 #include "report/html.h"
 #include "report/metrics_values.h"
+#include "report/paper_results.h"
 #include "report/run_report.h"
 #include "sim/simulate.h"
 
@@ -108,6 +109,24 @@ TEST(MetricsValues, CameraMeansSkipCamerasWithoutTheNumber) {
   EXPECT_EQ(format_or_dash(camera_mean(m, {"ate", "rmse"}), 1000.0, "{:.1f}"), "3.0");
   EXPECT_EQ(format_or_dash(std::nullopt, 1.0, "{:.1f}"), "-");
   EXPECT_EQ(number_at(m, {"cameras", "c", "ate"}), nullptr);
+}
+
+// The paper's Tables I and II beside a run's means, what the demo prints and the report shows.
+TEST(PaperResults, RowsOfBothTablesWithTheRunsMeans) {
+  const nlohmann::json m = nlohmann::json::parse(
+      R"({"cameras": {"a": {"ate": {"rmse": 0.002, "std": 0.001}, "dice": {"fused": {"mean": 0.98}}},
+                      "b": {"ate": {"rmse": 0.004, "std": 0.001}, "dice": {"fused": {"mean": 0.96}}}}})");
+  const std::vector<PaperRow> rows = paper_comparison(m);
+  ASSERT_EQ(rows.size(), 5u);
+  EXPECT_EQ(rows[0].table, 1);
+  EXPECT_EQ(rows[0].label, "ATE (mm)");
+  EXPECT_EQ(rows[0].paper, "11.4 ± 1.9");
+  EXPECT_EQ(rows[0].ours, "3.0 ± 1.0");
+  EXPECT_EQ(rows[1].ours, "- (rmse)");  // no camera has an RPE
+  EXPECT_EQ(rows[4].table, 2);
+  EXPECT_EQ(rows[4].label, "fused cameras");
+  EXPECT_EQ(rows[4].paper, "0.902");
+  EXPECT_EQ(rows[4].ours, "0.970");
 }
 
 TEST(Html, EscapesTextAndRendersTables) {
