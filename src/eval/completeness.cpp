@@ -16,6 +16,10 @@ CompletenessCurve read_completeness(const std::filesystem::path& metrics_json) {
   if (!in) throw InputError(metrics_json, "cannot be read");
   const nlohmann::json metrics = nlohmann::json::parse(in, nullptr, false);
   if (metrics.is_discarded()) throw InputError(metrics_json, "is not JSON");
+  return completeness_from_json(metrics, metrics_json);
+}
+
+CompletenessCurve completeness_from_json(const nlohmann::json& metrics, const std::filesystem::path& metrics_json) {
   if (!metrics.contains("completeness") || !metrics["completeness"].contains("per_keyframe")) {
     throw InputError(metrics_json, "has no completeness.per_keyframe (an orslam run metrics.json has)");
   }

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 namespace orslam {
 
 struct CompletenessStep {
@@ -25,6 +27,8 @@ struct CompletenessCurve {
 // InputError naming the file when it is no run's metrics.json (no `completeness`, or
 // entries without the fields above).
 CompletenessCurve read_completeness(const std::filesystem::path& metrics_json);
+// The same from metrics.json parsed already (metrics_json: the file, for the errors).
+CompletenessCurve completeness_from_json(const nlohmann::json& metrics, const std::filesystem::path& metrics_json);
 
 // Step lines over the time since the first keyframe, one per camera and the fused one.
 // SVG or PNG by the extension; Error when gnuplot is missing or fails.

@@ -297,7 +297,7 @@ ReportResult write_run_report(const std::filesystem::path& run_dir, const std::f
   body += "<h2>Time</h2>\n" + timing_section(m);
   body += "<h2>Reconstruction completeness (the paper's Fig. 6)</h2>\n";
   body += figure("each camera's cloud and the fused cloud after each keyframe, as a share of the final fused cloud",
-                 result.left_out, [&] { return completeness_figure(read_completeness(run_dir / "metrics.json"), dir); });
+                 result.left_out, [&] { return completeness_figure(completeness_from_json(m, run_dir / "metrics.json"), dir); });
   if (!std::filesystem::is_directory(rig)) {
     result.left_out.push_back(
         fmt::format("per-camera figures: the sequence folder '{}' is not there (orslam report --rig DIR)", rig.string()));
