@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <opencv2/imgcodecs.hpp>
+#include <tbb/parallel_for.h>
 
 #include "core/error.h"
 
@@ -23,9 +24,11 @@ std::vector<DetectedCapture> detect_captures(const std::vector<std::string>& ids
   options.validate();
   camera.validate();
   if (ids.size() != images.size()) throw Error("detect_captures: ids and images differ in number");
-  std::vector<DetectedCapture> out;
-  for (std::size_t i = 0; i < ids.size(); ++i) {
-    DetectedCapture d;
+  // Each capture's image apart from the others, in parallel: the board search is most of
+  // a calibration's time (0.9 s for 80 images of four cameras on one core).
+  std::vector<DetectedCapture> out(ids.size());
+  tbb::parallel_for(std::size_t{0}, ids.size(), [&](std::size_t i) {
+    DetectedCapture& d = out[i];
     d.id = ids[i];
     // A camera that did not see the board in a capture may have no image of it.
     const bool present = std::filesystem::exists(images[i]);
@@ -47,8 +50,7 @@ std::vector<DetectedCapture> detect_captures(const std::vector<std::string>& ids
         d.board = std::move(pose);
       }
     }
-    out.push_back(std::move(d));
-  }
+  });
   return out;
 }
 
