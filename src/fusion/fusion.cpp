@@ -69,9 +69,16 @@ FusionResult fuse_clouds(const std::vector<CameraCloud>& clouds, const FusionOpt
       const recon::Points& target = aligned_have_normals ? aligned_points : estimated_points;
       const recon::Normals& target_normals = aligned_have_normals ? aligned_normals : estimated_normals;
       const std::size_t stride = (points_base.size() + options.icp_max_source_points - 1) / options.icp_max_source_points;
+      // The source's normals for ICP's normal-angle test: the cloud's own (a camera map's,
+      // from its k = 100 neighbourhoods), else estimated on the subsample.
+      const Eigen::Matrix3f base_rotation = cloud.base_from_points.rotation().cast<float>();
       recon::Points source;
-      for (std::size_t i = 0; i < points_base.size(); i += stride) source.push_back(points_base[i]);
-      const recon::Normals source_normals = recon::estimate_normals(source, {.k = 10, .viewpoint = std::nullopt});
+      recon::Normals source_normals;
+      for (std::size_t i = 0; i < points_base.size(); i += stride) {
+        source.push_back(points_base[i]);
+        if (!cloud.normals.empty()) source_normals.push_back(base_rotation * cloud.normals[i]);
+      }
+      if (cloud.normals.empty()) source_normals = recon::estimate_normals(source, {.k = 10, .viewpoint = std::nullopt});
       alignment.icp = recon::icp_point_to_plane(source, target, target_normals, Pose::Identity(), options.icp, source_normals);
       const Pose& correction = alignment.icp.target_from_source;
       alignment.icp_applied =
