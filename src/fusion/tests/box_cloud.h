@@ -1,5 +1,7 @@
 #pragma once
 // Points on the faces of an axis-aligned box (in the box's own frame) for the fusion tests.
+#include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "recon/point_cloud.h"
@@ -42,6 +44,16 @@ inline double box_distance(const Eigen::Vector3d& p, double l, double w, double 
   const Eigen::Vector3d outside = (low - p).cwiseMax(p - high).cwiseMax(0.0);
   if (outside.squaredNorm() > 0.0) return outside.norm();
   return std::min((p - low).minCoeff(), (high - p).minCoeff());
+}
+
+// The outward normal of the box's face nearest to p (a point of box_faces).
+inline Eigen::Vector3f box_normal(const Eigen::Vector3f& p, double l, double w, double h) {
+  const float to_face[5] = {std::abs(p.z()), std::abs(p.x() + static_cast<float>(l / 2)), std::abs(p.x() - static_cast<float>(l / 2)),
+                            std::abs(p.y() + static_cast<float>(w / 2)), std::abs(p.y() - static_cast<float>(w / 2))};
+  const Eigen::Vector3f normals[5] = {Eigen::Vector3f::UnitZ(), -Eigen::Vector3f::UnitX(), Eigen::Vector3f::UnitX(),
+                                      -Eigen::Vector3f::UnitY(), Eigen::Vector3f::UnitY()};
+  (void)h;  // the bottom is open
+  return normals[std::min_element(to_face, to_face + 5) - to_face];
 }
 
 }  // namespace orslam::fusion::testing

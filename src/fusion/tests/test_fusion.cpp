@@ -39,11 +39,15 @@ CameraCloud camera_cloud(const Scene& s, Mount mount, unsigned faces, const RigE
   };
   const Pose room_from_cam_t0 = room_from_cam(s.room_from_base_t0, s.op_from_base_t0);
   const Pose world_from_cam_t = room_from_cam_t0.inverse() * room_from_cam(s.room_from_base_t, s.op_from_base_t);
+  const Pose world_from_table = room_from_cam_t0.inverse() * s.room_from_table;
+  const recon::Points table_points = testing::box_faces(kL, kW, kH, faces, 0.01, 0.001f, faces);
   CameraCloud cloud;
   cloud.name = name;
-  cloud.points = recon::transform_points(room_from_cam_t0.inverse() * s.room_from_table,
-                                         testing::box_faces(kL, kW, kH, faces, 0.01, 0.001f, faces));
+  cloud.points = recon::transform_points(world_from_table, table_points);
   cloud.base_from_points = base_from_world(mount, *used_calibration.of_mount(mount), s.op_from_base_t, world_from_cam_t);
+  // Its normals, as a camera map has them: the faces' normals, in the cloud's frame.
+  const Eigen::Matrix3f rotation = world_from_table.rotation().cast<float>();
+  for (const Eigen::Vector3f& p : table_points) cloud.normals.push_back(rotation * testing::box_normal(p, kL, kW, kH));
   return cloud;
 }
 
@@ -76,14 +80,35 @@ TEST(Fusion, IcpCorrectsAHandEyeError) {
                            *s.calibration.X_cam_op_from_op;
   // Top, +x and -y faces seen by both constrain all six degrees of freedom.
   const unsigned shared = testing::kTop | testing::kPlusX | testing::kMinusY;
-  const std::vector<CameraCloud> clouds{camera_cloud(s, Mount::base, shared, s.calibration, "base"),
-                                        camera_cloud(s, Mount::op, shared | testing::kPlusY, wrong, "op")};
+  std::vector<CameraCloud> clouds{camera_cloud(s, Mount::base, shared, s.calibration, "base"),
+                                  camera_cloud(s, Mount::op, shared | testing::kPlusY, wrong, "op")};
   FusionOptions no_icp;
   no_icp.use_icp = false;
   EXPECT_LT(fraction_near(fuse_clouds(clouds, no_icp).points, s, 0.004), 0.8);
   const FusionResult fused = fuse_clouds(clouds);
   EXPECT_TRUE(fused.cameras[1].icp_applied);
   EXPECT_GT(fraction_near(fused.points, s, 0.004), 0.98);
+  // Clouds without normals: both the target's and the source's are estimated.
+  for (CameraCloud& c : clouds) c.normals.clear();
+  const FusionResult estimated = fuse_clouds(clouds);
+  EXPECT_TRUE(estimated.cameras[1].icp_applied);
+  EXPECT_GT(fraction_near(estimated.points, s, 0.004), 0.98);
+}
+
+TEST(Fusion, IcpTakesTheSourceCloudsOwnNormals) {
+  const Scene s = make_scene();
+  RigExtrinsics wrong = s.calibration;
+  wrong.X_cam_op_from_op = make_pose(so3_exp(Eigen::Vector3d(0.01, 0.0, 0.0)), Eigen::Vector3d(0.012, -0.01, 0.0)) *
+                           *s.calibration.X_cam_op_from_op;
+  const unsigned shared = testing::kTop | testing::kPlusX | testing::kMinusY;
+  std::vector<CameraCloud> clouds{camera_cloud(s, Mount::base, shared, s.calibration, "base"),
+                                  camera_cloud(s, Mount::op, shared | testing::kPlusY, wrong, "op")};
+  // Normals along the surfaces instead of across them: the normal-angle test refuses
+  // every pair, so ICP cannot correct the error; estimated normals would have let it.
+  for (Eigen::Vector3f& n : clouds[1].normals) n = n.unitOrthogonal();
+  const FusionResult refused = fuse_clouds(clouds);
+  EXPECT_FALSE(refused.cameras[1].icp_applied);
+  EXPECT_LT(fraction_near(refused.points, s, 0.004), 0.8);
 }
 
 PinholeCamera vga_camera() {
