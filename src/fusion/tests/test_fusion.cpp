@@ -73,15 +73,21 @@ TEST(Fusion, TwoCamerasWithKnownCalibrationLandOnTheSameSurface) {
   EXPECT_LT(fused.cameras[1].correction.translation().norm(), 0.002);
 }
 
-TEST(Fusion, IcpCorrectsAHandEyeError) {
-  const Scene s = make_scene();
+// The BASE camera's cloud placed with the true calibration, the OP camera's with a hand-eye
+// error of 16 mm and 0.6 degrees. Top, +x and -y faces seen by both constrain all six
+// degrees of freedom.
+std::vector<CameraCloud> clouds_with_a_hand_eye_error(const Scene& s) {
   RigExtrinsics wrong = s.calibration;
   wrong.X_cam_op_from_op = make_pose(so3_exp(Eigen::Vector3d(0.01, 0.0, 0.0)), Eigen::Vector3d(0.012, -0.01, 0.0)) *
                            *s.calibration.X_cam_op_from_op;
-  // Top, +x and -y faces seen by both constrain all six degrees of freedom.
   const unsigned shared = testing::kTop | testing::kPlusX | testing::kMinusY;
-  std::vector<CameraCloud> clouds{camera_cloud(s, Mount::base, shared, s.calibration, "base"),
-                                  camera_cloud(s, Mount::op, shared | testing::kPlusY, wrong, "op")};
+  return {camera_cloud(s, Mount::base, shared, s.calibration, "base"),
+          camera_cloud(s, Mount::op, shared | testing::kPlusY, wrong, "op")};
+}
+
+TEST(Fusion, IcpCorrectsAHandEyeError) {
+  const Scene s = make_scene();
+  std::vector<CameraCloud> clouds = clouds_with_a_hand_eye_error(s);
   FusionOptions no_icp;
   no_icp.use_icp = false;
   EXPECT_LT(fraction_near(fuse_clouds(clouds, no_icp).points, s, 0.004), 0.8);
@@ -97,12 +103,7 @@ TEST(Fusion, IcpCorrectsAHandEyeError) {
 
 TEST(Fusion, IcpTakesTheSourceCloudsOwnNormals) {
   const Scene s = make_scene();
-  RigExtrinsics wrong = s.calibration;
-  wrong.X_cam_op_from_op = make_pose(so3_exp(Eigen::Vector3d(0.01, 0.0, 0.0)), Eigen::Vector3d(0.012, -0.01, 0.0)) *
-                           *s.calibration.X_cam_op_from_op;
-  const unsigned shared = testing::kTop | testing::kPlusX | testing::kMinusY;
-  std::vector<CameraCloud> clouds{camera_cloud(s, Mount::base, shared, s.calibration, "base"),
-                                  camera_cloud(s, Mount::op, shared | testing::kPlusY, wrong, "op")};
+  std::vector<CameraCloud> clouds = clouds_with_a_hand_eye_error(s);
   // Normals along the surfaces instead of across them: the normal-angle test refuses
   // every pair, so ICP cannot correct the error; estimated normals would have let it.
   for (Eigen::Vector3f& n : clouds[1].normals) n = n.unitOrthogonal();
