@@ -88,8 +88,25 @@ class TrueTable {
   std::optional<fusion::TableGeometry> table_;
 };
 
+// The table's pose in the robot-base frame after each fusion, in time order: each
+// keyframe's fusion that found a table (of keyframes at the same time, the later fusion,
+// which takes them all) and the final fusion, in place of a keyframe's at its time.
+Trajectory table_poses(const FusedMap& fused) {
+  Trajectory poses;
+  const auto add = [&](double t, const fusion::TableGeometry& table) {
+    if (!poses.empty() && poses.back().timestamp >= t) poses.pop_back();
+    poses.push_back({t, table.base_from_table});
+  };
+  for (const FusionStep& s : fused.steps) {
+    if (s.fused && s.table) add(s.timestamp, *s.table);
+  }
+  if (fused.table) add(fused.timestamp, *fused.table);
+  return poses;
+}
+
 // What the pipeline computed, written before the evaluation, which reads the ground
-// truth and may fail on it: each camera's trajectories and cloud, the fused cloud.
+// truth and may fail on it: each camera's trajectories and cloud, the fused cloud and
+// the table's poses.
 void write_pipeline_files(const std::filesystem::path& out, const RunResults& results) {
   for (const CameraResult& cam : results.cameras) {
     const std::filesystem::path dir = out / cam.name;
@@ -99,6 +116,8 @@ void write_pipeline_files(const std::filesystem::path& out, const RunResults& re
     write_ply(dir / "table.ply", PointCloudData{cam.table, {}, {}});
   }
   write_ply(out / "global_table.ply", PointCloudData{results.fused.fusion.points, {}, {}});
+  write_trajectory(out / "table_poses.txt", table_poses(results.fused),
+                   "orslam run: base_from_table after each fusion (the robot base at that time; metrics.json table)");
 }
 
 // One camera's metrics.json entry and mask files; network_eval_ms gets the network's

@@ -19,6 +19,7 @@
 #include "io/images.h"
 #include "io/ply.h"
 #include "io/rig.h"
+#include "io/trajectory.h"
 #include "io/yaml_util.h"
 #include "pipeline/camera_stage.h"
 #include "pipeline/pipeline.h"
@@ -114,6 +115,13 @@ TEST(Pipeline, EndToEndOnSimulatedDynamicSequence) {
   EXPECT_LT(error["top"].get<double>(), 0.01);
   EXPECT_LT(error["yaw_deg"].get<double>(), 1.0);
   for (const auto& t : m["table"]["per_keyframe"]) EXPECT_TRUE(t.contains("error"));
+  // The same poses for the robot as a TUM trajectory, in time order, the final fusion's last.
+  const Trajectory table_poses = read_trajectory(request.out / "table_poses.txt");
+  EXPECT_GE(table_poses.size(), m["table"]["per_keyframe"].size() / 2);
+  EXPECT_LE(table_poses.size(), m["table"]["per_keyframe"].size() + 1);
+  ASSERT_FALSE(table_poses.empty());
+  EXPECT_DOUBLE_EQ(table_poses.back().timestamp, m["table"]["timestamp"].get<double>());
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(table_poses.back().pose.translation()[a], m["table"]["pose"][a].get<double>(), 1e-9);
   // A side its views saw end lies near the true one (within the 8 cm looked past it);
   // the first keyframes' boxes, 0.2-0.4 m short on some side, do not have it seen.
   int seen_sides = 0;
