@@ -241,6 +241,25 @@ FusedMap run_fusion(const RigSequence& sequence, const RigExtrinsics& calibratio
   return map;
 }
 
+Trajectory table_poses(const FusedMap& fused) {
+  Trajectory poses;
+  for (const FusionStep& s : fused.steps) {
+    if (!s.fused || !s.table) continue;
+    if (!poses.empty() && poses.back().timestamp == s.timestamp) poses.pop_back();
+    poses.push_back({s.timestamp, s.table->base_from_table});
+  }
+  if (fused.table) {
+    const StampedPose final_pose{fused.timestamp, fused.table->base_from_table};
+    const std::size_t at = first_pose_from(poses, fused.timestamp);
+    if (at < poses.size() && poses[at].timestamp == fused.timestamp) {
+      poses[at] = final_pose;
+    } else {
+      poses.insert(poses.begin() + static_cast<std::ptrdiff_t>(at), final_pose);
+    }
+  }
+  return poses;
+}
+
 std::optional<Pose> world_from_camera_by_rig(const RigSequence& sequence, const RigExtrinsics& calibration,
                                              const std::vector<CameraResult>& cameras, const FusedMap& fused,
                                              std::size_t c, double t) {

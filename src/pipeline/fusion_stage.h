@@ -12,6 +12,7 @@
 #include "fusion/fusion.h"
 #include "fusion/table_geometry.h"
 #include "io/rig.h"
+#include "io/trajectory.h"
 #include "pipeline/camera_stage.h"
 #include "pipeline/pipeline_options.h"
 
@@ -64,6 +65,13 @@ FusedMap run_fusion(const RigSequence& sequence, const RigExtrinsics& calibratio
 FusionStep fuse_keyframe(const RigSequence& sequence, const RigExtrinsics& calibration,
                          const std::vector<CameraResult>& cameras, const PipelineOptions& options, std::size_t camera,
                          double t);
+
+// The table's pose in the robot-base frame after each fusion, in time order: each
+// keyframe's fusion that found a table (of keyframes at the same time, the later fusion,
+// which takes them all) and the final fusion, in place of a keyframe's at its time (the
+// final fusion's time is the last one every camera tracked: keyframes of other cameras
+// may come after it).
+Trajectory table_poses(const FusedMap& fused);
 
 // Camera c's pose in its own SLAM world at time t from another camera of the rig that
 // has a pose near t: that camera's pose, both mounts' calibration and the kinematics at

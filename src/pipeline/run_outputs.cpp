@@ -88,22 +88,6 @@ class TrueTable {
   std::optional<fusion::TableGeometry> table_;
 };
 
-// The table's pose in the robot-base frame after each fusion, in time order: each
-// keyframe's fusion that found a table (of keyframes at the same time, the later fusion,
-// which takes them all) and the final fusion, in place of a keyframe's at its time.
-Trajectory table_poses(const FusedMap& fused) {
-  Trajectory poses;
-  const auto add = [&](double t, const fusion::TableGeometry& table) {
-    if (!poses.empty() && poses.back().timestamp >= t) poses.pop_back();
-    poses.push_back({t, table.base_from_table});
-  };
-  for (const FusionStep& s : fused.steps) {
-    if (s.fused && s.table) add(s.timestamp, *s.table);
-  }
-  if (fused.table) add(fused.timestamp, *fused.table);
-  return poses;
-}
-
 // What the pipeline computed, written before the evaluation, which reads the ground
 // truth and may fail on it: each camera's trajectories and cloud, the fused cloud and
 // the table's poses.

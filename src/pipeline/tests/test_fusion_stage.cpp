@@ -110,5 +110,36 @@ TEST(EvidenceSteps, TheLastViewsUpToTheFusion) {
   EXPECT_EQ(evidence_steps(CameraResult{}, 3.5, true, 2), (Range{0, 0}));
 }
 
+// The table's poses for table_poses.txt: one per time, in time order, the final fusion's
+// at its own time even when other cameras' keyframes came after it.
+TEST(TablePoses, OnePerTimeInOrderWithTheFinalFusionsInPlace) {
+  const auto table_at = [](double x) {
+    fusion::TableGeometry table;
+    table.base_from_table = make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(x, 0.0, 0.0));
+    return table;
+  };
+  const auto step = [](double t, bool fused, std::optional<fusion::TableGeometry> table) {
+    FusionStep s;
+    s.timestamp = t, s.fused = fused, s.table = std::move(table);
+    return s;
+  };
+  FusedMap map;
+  map.steps = {step(1.0, true, table_at(1.0)), step(1.0, true, table_at(2.0)),  // two cameras' keyframes at t = 1
+               step(2.0, false, std::nullopt), step(3.0, true, std::nullopt), step(4.0, true, table_at(4.0))};
+  map.timestamp = 3.5;
+  map.table = table_at(9.0);
+  const auto xs = [](const Trajectory& poses) {
+    std::vector<std::pair<double, double>> out;
+    for (const StampedPose& p : poses) out.emplace_back(p.timestamp, p.pose.translation().x());
+    return out;
+  };
+  using Rows = std::vector<std::pair<double, double>>;
+  EXPECT_EQ(xs(table_poses(map)), (Rows{{1.0, 2.0}, {3.5, 9.0}, {4.0, 4.0}}));
+  map.timestamp = 4.0;  // the final fusion at the last keyframe's time takes its place
+  EXPECT_EQ(xs(table_poses(map)), (Rows{{1.0, 2.0}, {4.0, 9.0}}));
+  map.table.reset();  // no table in the final fused cloud
+  EXPECT_EQ(xs(table_poses(map)), (Rows{{1.0, 2.0}, {4.0, 4.0}}));
+}
+
 }  // namespace
 }  // namespace orslam::pipeline
