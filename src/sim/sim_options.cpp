@@ -67,7 +67,7 @@ void SimOptions::validate() const {
   if (preset != "static" && preset != "dynamic" && preset != "lowlight" && preset != "calibration") {
     throw ConfigError(fmt::format("unknown preset '{}' (static, dynamic, lowlight, calibration)", preset));
   }
-  if (frames < 1) throw ConfigError("frames must be >= 1");
+  if (frames < -1 || frames == 0) throw ConfigError("frames must be >= 1 (or -1 for the preset default)");
   if (width < 16 || height < 16 || width > 8192 || height > 8192) throw ConfigError("width/height must be in [16, 8192]");
   if (people < -1 || people > 64) throw ConfigError("people must be in [0, 64] (or -1 for the preset default)");
   if (!(fps > 0 && fps <= 1000)) throw ConfigError("fps must be in (0, 1000]");
@@ -86,6 +86,11 @@ void SimOptions::validate() const {
   if (!(square_size >= 0.01 && square_size <= 0.1)) throw ConfigError("square_size must be in [0.01, 0.1] m");
   if (threads < 0 || threads > 256) throw ConfigError("threads must be in [0, 256]");
   sensor.validate();
+}
+
+int SimOptions::effective_frames() const {
+  if (frames > 0) return frames;
+  return preset == "calibration" ? 10 : 300;
 }
 
 int SimOptions::effective_people() const {

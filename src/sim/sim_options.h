@@ -12,7 +12,7 @@ namespace orslam::sim {
 
 struct SimOptions {
   std::string preset = "static";  // static | dynamic | lowlight | calibration
-  int frames = 300;
+  int frames = -1;  // -1: preset default (300, 10 s at 30 Hz; calibration: 10, its captures are what it is for)
   std::uint64_t seed = 1;
   int width = 1280;
   int height = 720;
@@ -47,6 +47,7 @@ struct SimOptions {
 
   // Throws ConfigError on an unknown preset or an out-of-range value.
   void validate() const;
+  int effective_frames() const;
   int effective_people() const;
   double light_scale() const;
   PinholeCamera camera() const;  // intrinsics of every camera

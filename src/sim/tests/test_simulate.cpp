@@ -393,5 +393,18 @@ TEST(Options, YamlOverridesFieldsAndRejectsUnknownKeys) {
   EXPECT_EQ(back.frames, 42);
 }
 
+// Without a frame count, a sequence runs 10 s at 30 Hz and a calibration session makes
+// only a few frames: its captures are what it is for.
+TEST(Options, FramesDefaultByPreset) {
+  SimOptions o;
+  EXPECT_EQ(o.effective_frames(), 300);
+  o.preset = "calibration";
+  EXPECT_EQ(o.effective_frames(), 10);
+  o.frames = 40;
+  EXPECT_EQ(o.effective_frames(), 40);
+  o.frames = 0;
+  EXPECT_THROW(o.validate(), ConfigError);
+}
+
 }  // namespace
 }  // namespace orslam::sim
