@@ -203,7 +203,10 @@ SimSummary simulate(const SimOptions& options, const std::filesystem::path& out_
   }
   rig.ground_truth = gt;
   write_rig_yaml(out_dir / "rig.yaml", rig);
-  write_options_yaml(out_dir / "sim_config.yaml", options);
+  SimOptions effective = options;  // the preset's defaults spelled out
+  effective.frames = options.effective_frames();
+  effective.people = options.effective_people();
+  write_options_yaml(out_dir / "sim_config.yaml", effective);
 
   SimSummary summary;
   summary.cameras = static_cast<int>(cams.size());
