@@ -243,20 +243,19 @@ FusedMap run_fusion(const RigSequence& sequence, const RigExtrinsics& calibratio
 
 Trajectory table_poses(const FusedMap& fused) {
   Trajectory poses;
-  for (const FusionStep& s : fused.steps) {
-    if (!s.fused || !s.table) continue;
-    if (!poses.empty() && poses.back().timestamp == s.timestamp) poses.pop_back();
-    poses.push_back({s.timestamp, s.table->base_from_table});
-  }
-  if (fused.table) {
-    const StampedPose final_pose{fused.timestamp, fused.table->base_from_table};
-    const std::size_t at = first_pose_from(poses, fused.timestamp);
-    if (at < poses.size() && poses[at].timestamp == fused.timestamp) {
-      poses[at] = final_pose;
+  // In time order; a pose at a time already there takes its place.
+  const auto put = [&](double t, const fusion::TableGeometry& table) {
+    const std::size_t at = first_pose_from(poses, t);
+    if (at < poses.size() && poses[at].timestamp == t) {
+      poses[at].pose = table.base_from_table;
     } else {
-      poses.insert(poses.begin() + static_cast<std::ptrdiff_t>(at), final_pose);
+      poses.insert(poses.begin() + static_cast<std::ptrdiff_t>(at), {t, table.base_from_table});
     }
+  };
+  for (const FusionStep& s : fused.steps) {
+    if (s.fused && s.table) put(s.timestamp, *s.table);
   }
+  if (fused.table) put(fused.timestamp, *fused.table);
   return poses;
 }
 

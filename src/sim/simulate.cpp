@@ -211,7 +211,7 @@ SimSummary simulate(const SimOptions& options, const std::filesystem::path& out_
   SimSummary summary;
   summary.cameras = static_cast<int>(cams.size());
   summary.photos_loaded = scene.photos_loaded();
-  Progress progress("simulate", static_cast<std::size_t>(options.effective_frames()) * cams.size() +
+  Progress progress("simulate", static_cast<std::size_t>(effective.frames) * cams.size() +
                                     (calibration ? plan.configurations.size() : 0), options.quiet);
   struct Stamped {
     double timestamp, t;
@@ -224,7 +224,7 @@ SimSummary simulate(const SimOptions& options, const std::filesystem::path& out_
   for (std::size_t ci = 0; ci < cams.size(); ++ci) {
     const CameraRig& cam = cams[ci];
     const auto cam_dir = rig_camera_dir(out_dir, cam.name);
-    const auto n = static_cast<std::size_t>(options.effective_frames());
+    const auto n = static_cast<std::size_t>(effective.frames);
     std::vector<StampedFile> rgb(n), depth(n), ir(n), labels(n);
     Trajectory ground_truth(n);
     for (std::size_t k = 0; k < n; ++k) {
@@ -277,7 +277,7 @@ SimSummary simulate(const SimOptions& options, const std::filesystem::path& out_
   }
   write_trajectory(out_dir / "kinematics.txt", kinematics, "op_from_base (forward kinematics), orslam simulate");
   write_trajectory(out_dir / "base_groundtruth.txt", base_gt, "world_from_marker (tracker), orslam simulate");
-  summary.frames = options.effective_frames();
+  summary.frames = effective.frames;
 
   if (calibration) {
     // Captures at t = k s (the motion holds each configuration there), supersampled.
