@@ -64,6 +64,10 @@ void SemanticMap::clear() {
   map_.clear();
   points_.clear();
   normals_.clear();
+  inlier_.clear();
+  keep_.clear();
+  inlier_points_.clear();
+  inlier_normals_.clear();
   icp_target_.clear();
   icp_target_normals_.clear();
   mean_distance_.clear();
@@ -218,8 +222,8 @@ KeyframeUpdate SemanticMap::integrate_points(const Points& points_world, const P
 }
 
 Points SemanticMap::table_points() const {
-  if (options_.objects.keeps_everything()) return points_;
-  return select(points_, kept_objects(points_, options_.objects));
+  if (options_.objects.keeps_everything()) return inlier_points_;
+  return select(inlier_points_, kept_objects(inlier_points_, options_.objects));
 }
 
 std::size_t SemanticMap::remove_contradicted(const cv::Mat& depth, const cv::Mat& mask, const Pose& world_from_cam) {
@@ -239,6 +243,7 @@ std::size_t SemanticMap::keep_voxels(const std::vector<std::uint8_t>& keep) {
   map_.keep(keep);
   keep_flagged(points_, keep);
   keep_flagged(normals_, keep);
+  keep_flagged(inlier_, keep);
   keep_flagged(mean_distance_, keep);
   keep_flagged(reach_distance_, keep);
   keep_flagged(reference_, keep);
@@ -334,7 +339,20 @@ KeyframeUpdate SemanticMap::integrate_voxels(const Pose& world_from_cam, Keyfram
   const OutlierRemovalResult outliers = classify_outliers(mean_distance_, options_.outlier_removal.std_ratio);
   outlier_threshold_ = static_cast<float>(outliers.threshold);
   copy_reusing(points_, merged);
-  update.outliers_removed = keep_voxels(outliers.inlier);
+  // A voxel the test rejects on arrival leaves the map; one that passed before and fails
+  // now is only left out of P_c (see the header): deleting it, as re-running the paper's
+  // removal on the merged cloud does, changes its neighbours' d_i, and what later
+  // keyframes do not see again erodes from its edges inwards, keyframe after keyframe.
+  inlier_ = outliers.inlier;
+  std::vector<std::uint8_t>& keep = keep_;
+  keep.assign(merged.size(), 1);
+  std::copy(inlier_.begin() + static_cast<std::ptrdiff_t>(old_size), inlier_.end(), keep.begin() + static_cast<std::ptrdiff_t>(old_size));
+  update.outliers_removed = keep_voxels(keep);
+  copy_reusing(inlier_points_, points_);
+  keep_flagged(inlier_points_, inlier_);
+  copy_reusing(inlier_normals_, normals_);
+  keep_flagged(inlier_normals_, inlier_);
+  update.outliers_hidden = points_.size() - inlier_points_.size();
   // R: the 95th percentile of the (k+1)-th distances; reaches beyond 2R are recomputed every time.
   if (!reach_distance_.empty()) {
     std::vector<float> sorted = reach_distance_;
@@ -344,7 +362,7 @@ KeyframeUpdate SemanticMap::integrate_voxels(const Pose& world_from_cam, Keyfram
     std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.begin() + static_cast<std::ptrdiff_t>(at));
     typical_reach_ = sorted[sorted.size() / 2];
   }
-  update.map_points = points_.size();
+  update.map_points = inlier_points_.size();
   ++keyframes_integrated_;
   update.outlier_ms = ms_since(outlier_start);
   update.total_ms = update.back_project_ms + ms_since(start);

@@ -12,6 +12,19 @@
 // yields the same kind of cloud at a fraction of the cost. Normals for the next ICP
 // come from the outlier-removal neighbourhoods (nearest normal_k of the k).
 //
+// The outlier removal deletes only the voxels that fail it on arrival. The threshold
+// tightens as the map grows denser elsewhere, so a voxel that passed once may fail later;
+// it stays in the map, left out of P_c until it passes again. Deleting it, as the
+// paper's removal on the merged cloud does, changes its neighbours' d_i, and whatever
+// later keyframes do not see again erodes from its edges inwards, keyframe after
+// keyframe: the table's far end, faces seen at a grazing angle (sparser than the voxel
+// grid), an edge only one keyframe saw. So P_c is what one removal over all of the map's
+// voxels keeps: the same statistic, without the cascade. (With exact labels, on nine
+// simulated sequences, the cascade cost 0.002-0.010 of SLAM DICE and the box 5-26 mm of
+// its length; with the network's labels SLAM DICE moved by at most 0.002, but for one
+// camera of one 1280x720 sequence, -0.006, and fused DICE by 0 to +0.002.)
+// Label evidence still deletes the voxels it contradicts, hidden or not.
+//
 // The outlier removal is incremental: a voxel's mean neighbour distance d_i is
 // recomputed when it was created, when its own move plus a bound on what creations and
 // removals within its neighbourhood did to d_i exceeds outlier_statistic_tolerance (or
@@ -76,7 +89,8 @@ struct KeyframeUpdate {
   bool icp_applied = false;
   Pose correction = Pose::Identity();  // world_from_slam_world: applied to the frame's points
   Pose world_from_cam_refined = Pose::Identity();
-  std::size_t outliers_removed = 0;
+  std::size_t outliers_removed = 0;  // new voxels the outlier test rejected: deleted
+  std::size_t outliers_hidden = 0;   // older voxels it rejects now: in the map, not in P_c
   std::size_t contradicted_removed = 0;  // voxels the keyframes' views voted out (label evidence)
   std::size_t outlier_recomputed = 0;  // voxels whose neighbourhood statistics were recomputed
   std::size_t map_points = 0;
@@ -92,12 +106,12 @@ class SemanticMap {
   // Adds points already in the world frame (same steps after back-projection).
   KeyframeUpdate integrate_points(const Points& points_world, const Pose& world_from_cam);
 
-  const Points& points() const { return points_; }    // P_c, world frame
+  const Points& points() const { return inlier_points_; }  // P_c, world frame
   // P_c without the objects detached from the table (objects): the camera's
   // own result. The fusion takes all of P_c: another camera's view may link a part.
   Points table_points() const;
-  const Normals& normals() const { return normals_; }
-  std::size_t size() const { return points_.size(); }
+  const Normals& normals() const { return inlier_normals_; }
+  std::size_t size() const { return inlier_points_.size(); }
   const SemanticMapOptions& options() const { return options_; }
   void clear();
 
@@ -122,6 +136,7 @@ class SemanticMap {
   Points frame_points_;
   VoxelAccumulator frame_;
   VoxelAccumulator map_;
+  // Every voxel of map_ (same order), the hidden outliers too, and their normals.
   Points points_;
   Normals normals_;
   // The last merged cloud before outlier removal and its normals: the next ICP's target.
@@ -132,6 +147,11 @@ class SemanticMap {
   Points reference_;
   std::vector<float> drift_;  // bound on the change of d_i by creations and removals since it was computed
   std::vector<LabelVotes> votes_;
+  std::vector<std::uint8_t> inlier_;  // passed the last outlier test
+  std::vector<std::uint8_t> keep_;    // the outlier step's flags, kept for their memory
+  // P_c and its normals: the voxels of map_ that passed the last outlier test.
+  Points inlier_points_;
+  Normals inlier_normals_;
   Points changes_;           // removed voxels, to be spread at the next keyframe
   // dirty_voxels' flags and each voxel's block of changes, kept for their memory.
   std::vector<std::uint8_t> dirty_;

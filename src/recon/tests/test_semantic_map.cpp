@@ -146,7 +146,7 @@ TEST(SemanticMap, IncrementalOutlierRemovalMatchesFullRecomputation) {
       const cv::Mat mask = depth > 0;
       full_recomputed += full.integrate(depth, mask, pose).outlier_recomputed;
       const KeyframeUpdate u = fast.integrate(depth, mask, pose);
-      EXPECT_LE(u.outlier_recomputed, u.map_points + u.outliers_removed);
+      EXPECT_LE(u.outlier_recomputed, u.map_points + u.outliers_hidden + u.outliers_removed);
       recomputed += u.outlier_recomputed;
     }
   }
@@ -274,6 +274,47 @@ TEST(SemanticMap, TablePointsLeaveOutObjectsDetachedFromTheTable) {
   SemanticMap unfiltered(testing::vga_camera(), 1000.0, keep_all);
   unfiltered.integrate_points(points, above);
   EXPECT_EQ(unfiltered.table_points().size(), unfiltered.size());
+}
+
+// Points on the plane z = 0 at spacing over [x0, x1) x [y0, y1).
+Points floor_patch(float x0, float x1, float y0, float y1, float spacing) {
+  Points points;
+  for (float x = x0; x < x1 - 1e-6f; x += spacing) {
+    for (float y = y0; y < y1 - 1e-6f; y += spacing) points.emplace_back(x + 0.003f, y + 0.003f, 0.0f);
+  }
+  return points;
+}
+
+TEST(SemanticMap, OutlierRemovalDoesNotErodeWhatLaterKeyframesDoNotSeeAgain) {
+  // The first keyframe sees a patch at the voxel spacing and beside it a strip sampled
+  // sparser (a face seen far away or obliquely); each later one sees the patch again and
+  // a new patch further along, which no keyframe sees again. Deleting the voxels that
+  // fail the tightening threshold ate the strip and every patch's outer rows.
+  SemanticMapOptions options;
+  options.use_icp = false;
+  SemanticMap map(testing::vga_camera(), 1000.0, options);
+  const Pose above = testing::look_at({0.0, 0.25, 3.0}, {0.0, 0.25, 0.0}, Eigen::Vector3d::UnitY());
+  VoxelAccumulator everything(options.voxel_grid);
+  for (int keyframe = 0; keyframe < 8; ++keyframe) {
+    Points points = floor_patch(0.0f, 0.5f, 0.0f, 0.5f, 0.01f);
+    const Points extra = keyframe == 0 ? floor_patch(0.5f, 0.8f, 0.0f, 0.5f, 0.014f)
+                                       : floor_patch(-0.5f * static_cast<float>(keyframe), -0.5f * static_cast<float>(keyframe - 1), 0.0f, 0.5f, 0.01f);
+    points.insert(points.end(), extra.begin(), extra.end());
+    everything.add(points);
+    map.integrate_points(points, above);
+  }
+  // The reference: one removal over every voxel any keyframe made.
+  const Points all = everything.centroids();
+  const OutlierRemovalResult once = statistical_outliers(all);
+  const auto in_strip = [](const Eigen::Vector3f& p) { return p.x() > 0.5f; };
+  std::size_t strip_once = 0;
+  for (std::size_t i = 0; i < all.size(); ++i) strip_once += once.inlier[i] && in_strip(all[i]);
+  ASSERT_GT(strip_once, 300u);
+  const auto strip = static_cast<std::size_t>(std::count_if(map.points().begin(), map.points().end(), in_strip));
+  // Less than the reference by the strip's outer voxels, which failed on arrival.
+  EXPECT_GT(strip, strip_once * 7 / 10);
+  EXPECT_GT(static_cast<double>(map.size()), 0.97 * static_cast<double>(once.num_inliers));
+  EXPECT_LE(map.size(), once.num_inliers);
 }
 
 TEST(SemanticMap, ValidatesOptions) {
