@@ -20,9 +20,9 @@
 // keyframe: the table's far end, faces seen at a grazing angle (sparser than the voxel
 // grid), an edge only one keyframe saw. So P_c is what one removal over all of the map's
 // voxels keeps: the same statistic, without the cascade. (With exact labels, on nine
-// simulated sequences, the cascade cost 0.002-0.010 of SLAM DICE and the box 5-26 mm of
+// simulated sequences, the cascade cost 0.002-0.010 of SLAM DICE and the box 5-27 mm of
 // its length; with the network's labels SLAM DICE moved by at most 0.002, but for one
-// camera of one 1280x720 sequence, -0.006, and fused DICE by 0 to +0.002.)
+// camera of one 1280x720 sequence, -0.006, and fused DICE by -0.001 to +0.002.)
 // Label evidence still deletes the voxels it contradicts, hidden or not.
 //
 // The outlier removal is incremental: a voxel's mean neighbour distance d_i is
