@@ -339,10 +339,8 @@ KeyframeUpdate SemanticMap::integrate_voxels(const Pose& world_from_cam, Keyfram
   const OutlierRemovalResult outliers = classify_outliers(mean_distance_, options_.outlier_removal.std_ratio);
   outlier_threshold_ = static_cast<float>(outliers.threshold);
   copy_reusing(points_, merged);
-  // A voxel the test rejects on arrival leaves the map; one that passed before and fails
-  // now is only left out of P_c (see the header): deleting it, as re-running the paper's
-  // removal on the merged cloud does, changes its neighbours' d_i, and what later
-  // keyframes do not see again erodes from its edges inwards, keyframe after keyframe.
+  // Only the voxels failing on arrival leave the map; older ones failing now are left out
+  // of P_c but stay, neighbours in everyone's d_i (deleting them eroded the map: header).
   inlier_ = outliers.inlier;
   std::vector<std::uint8_t>& keep = keep_;
   keep.assign(merged.size(), 1);
