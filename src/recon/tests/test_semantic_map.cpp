@@ -285,7 +285,7 @@ Points floor_patch(float x0, float x1, float y0, float y1, float spacing) {
   return points;
 }
 
-TEST(SemanticMap, OutlierRemovalDoesNotErodeWhatLaterKeyframesDoNotSeeAgain) {
+TEST(SemanticMap, LateOutliersAreHiddenNotErodedAndStillVotedOn) {
   // The first keyframe sees a patch at the voxel spacing and beside it a strip sampled
   // sparser (a face seen far away or obliquely); each later one sees the patch again and
   // a new patch further along, which no keyframe sees again. Deleting the voxels that
@@ -295,13 +295,14 @@ TEST(SemanticMap, OutlierRemovalDoesNotErodeWhatLaterKeyframesDoNotSeeAgain) {
   SemanticMap map(testing::vga_camera(), 1000.0, options);
   const Pose above = testing::look_at({0.0, 0.25, 3.0}, {0.0, 0.25, 0.0}, Eigen::Vector3d::UnitY());
   VoxelAccumulator everything(options.voxel_grid);
+  KeyframeUpdate last;
   for (int keyframe = 0; keyframe < 8; ++keyframe) {
     Points points = floor_patch(0.0f, 0.5f, 0.0f, 0.5f, 0.01f);
     const Points extra = keyframe == 0 ? floor_patch(0.5f, 0.8f, 0.0f, 0.5f, 0.014f)
                                        : floor_patch(-0.5f * static_cast<float>(keyframe), -0.5f * static_cast<float>(keyframe - 1), 0.0f, 0.5f, 0.01f);
     points.insert(points.end(), extra.begin(), extra.end());
     everything.add(points);
-    map.integrate_points(points, above);
+    last = map.integrate_points(points, above);
   }
   // The reference: one removal over every voxel any keyframe made.
   const Points all = everything.centroids();
@@ -315,6 +316,19 @@ TEST(SemanticMap, OutlierRemovalDoesNotErodeWhatLaterKeyframesDoNotSeeAgain) {
   EXPECT_GT(strip, strip_once * 7 / 10);
   EXPECT_GT(static_cast<double>(map.size()), 0.97 * static_cast<double>(once.num_inliers));
   EXPECT_LE(map.size(), once.num_inliers);
+
+  // Hidden or not, the voxels a keyframe's view contradicts leave the map: a view of the
+  // whole floor with no table in its mask votes every one of them out.
+  ASSERT_GT(last.outliers_hidden, 0u);
+  const Box floor{{-4.0, -1.0, -0.05}, {1.5, 1.5, 0.0}};
+  const Pose high = testing::look_at({-1.35, 0.25, 7.0}, {-1.35, 0.25, 0.0}, Eigen::Vector3d::UnitY());
+  cv::Mat depth, mask;
+  render_box(floor, testing::vga_camera(), high, depth, mask);
+  const std::size_t voxels = map.size() + last.outliers_hidden;
+  const KeyframeUpdate contradicted = map.integrate(depth, cv::Mat::zeros(depth.size(), CV_8UC1), high);
+  EXPECT_EQ(contradicted.contradicted_removed, voxels);
+  EXPECT_EQ(map.size(), 0u);
+  EXPECT_EQ(contradicted.outliers_hidden, 0u);
 }
 
 TEST(SemanticMap, ValidatesOptions) {
