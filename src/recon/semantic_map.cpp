@@ -64,7 +64,6 @@ void SemanticMap::clear() {
   map_.clear();
   points_.clear();
   normals_.clear();
-  inlier_.clear();
   keep_.clear();
   inlier_points_.clear();
   inlier_normals_.clear();
@@ -243,7 +242,6 @@ std::size_t SemanticMap::keep_voxels(const std::vector<std::uint8_t>& keep) {
   map_.keep(keep);
   keep_flagged(points_, keep);
   keep_flagged(normals_, keep);
-  keep_flagged(inlier_, keep);
   keep_flagged(mean_distance_, keep);
   keep_flagged(reach_distance_, keep);
   keep_flagged(reference_, keep);
@@ -336,20 +334,21 @@ KeyframeUpdate SemanticMap::integrate_voxels(const Pose& world_from_cam, Keyfram
       &dirty, typical_reach_);
   copy_reusing(icp_target_normals_, normals_);
   for (std::uint8_t d : dirty) update.outlier_recomputed += d;
-  const OutlierRemovalResult outliers = classify_outliers(mean_distance_, options_.outlier_removal.std_ratio);
+  OutlierRemovalResult outliers = classify_outliers(mean_distance_, options_.outlier_removal.std_ratio);
   outlier_threshold_ = static_cast<float>(outliers.threshold);
   copy_reusing(points_, merged);
   // Only the voxels failing on arrival leave the map; older ones failing now are left out
   // of P_c but stay, neighbours in everyone's d_i (deleting them eroded the map: header).
-  inlier_ = outliers.inlier;
+  std::vector<std::uint8_t>& inlier = outliers.inlier;
   std::vector<std::uint8_t>& keep = keep_;
   keep.assign(merged.size(), 1);
-  std::copy(inlier_.begin() + static_cast<std::ptrdiff_t>(old_size), inlier_.end(), keep.begin() + static_cast<std::ptrdiff_t>(old_size));
+  std::copy(inlier.begin() + static_cast<std::ptrdiff_t>(old_size), inlier.end(), keep.begin() + static_cast<std::ptrdiff_t>(old_size));
   update.outliers_removed = keep_voxels(keep);
+  keep_flagged(inlier, keep);  // aligned with points_ again
   copy_reusing(inlier_points_, points_);
-  keep_flagged(inlier_points_, inlier_);
+  keep_flagged(inlier_points_, inlier);
   copy_reusing(inlier_normals_, normals_);
-  keep_flagged(inlier_normals_, inlier_);
+  keep_flagged(inlier_normals_, inlier);
   update.outliers_hidden = points_.size() - inlier_points_.size();
   // R: the 95th percentile of the (k+1)-th distances; reaches beyond 2R are recomputed every time.
   if (!reach_distance_.empty()) {

@@ -147,8 +147,7 @@ class SemanticMap {
   Points reference_;
   std::vector<float> drift_;  // bound on the change of d_i by creations and removals since it was computed
   std::vector<LabelVotes> votes_;
-  std::vector<std::uint8_t> inlier_;  // passed the last outlier test
-  std::vector<std::uint8_t> keep_;    // the outlier step's flags, kept for their memory
+  std::vector<std::uint8_t> keep_;  // the outlier step's flags, kept for their memory
   // P_c and its normals: the voxels of map_ that passed the last outlier test.
   Points inlier_points_;
   Normals inlier_normals_;
