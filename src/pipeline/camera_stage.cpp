@@ -285,6 +285,7 @@ CameraResult run_camera(const RigCameraStream& stream, const PipelineOptions& op
   std::map<std::size_t, RunLengthMask> lost_labels;  // this thread's; the worker writes network_labels
   auto feed = [&](ReadFrame item) {
     result.read_ms.push_back(item.read_ms);
+    item.input.make_keyframe = options.final_keyframe && item.input.index + 1 == stream.frames.size();
     cv::Mat keyframe_labels;  // the network's labels when SLAM asked for them (a new keyframe)
     bool segmented = false;   // the segmenter ran on this frame (once is enough, also when it failed)
     if (labels_from_segmenter && item.input.problem.empty()) {

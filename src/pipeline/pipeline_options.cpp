@@ -81,6 +81,7 @@ template <typename Visitor>
 void visit_top_level(PipelineOptions& o, Visitor&& v) {
   v("semantic_label_stride", o.semantic_label_stride);
   v("keyframe_max_person_fraction", o.keyframe_max_person_fraction);
+  v("final_keyframe", o.final_keyframe);
   v("sequential", o.sequential);
   v("live", o.live);
   v("fuse_during_run", o.fuse_during_run);

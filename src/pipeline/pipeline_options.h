@@ -18,6 +18,7 @@
 //   evaluation: {dice_stride, truth_tolerance}
 //   semantic_label_stride: 0 (keyframes only; n: also every n-th frame)
 //   keyframe_max_person_fraction: 0.5 (1: every keyframe enters its camera's map)
+//   final_keyframe: true
 //   sequential: false
 //   live: false
 //   fuse_during_run: false, fuse_during_run_beyond_s: 300
@@ -81,6 +82,11 @@ struct PipelineOptions {
   // +0.005, fused mean +0.0004; 0.3 also mended lowlight 312 but cost up to 0.012
   // fused DICE elsewhere (keyframes with a person beside the table).
   double keyframe_max_person_fraction = 0.5;
+  // Each camera's last frame becomes a keyframe when tracked (and not one already):
+  // without it, the surface a camera first saw after its last keyframe was in no map,
+  // yet the final clouds are what every evaluated frame is scored on and what the robot
+  // navigates by.
+  bool final_keyframe = true;
   fusion::TableGeometryOptions table;
   // Which sides of each fused table the views saw end, and the table's size when known
   // (config section table:).

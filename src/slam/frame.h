@@ -76,6 +76,8 @@ struct Frame {
   std::vector<char> on_person;        // per feature, on a person's pixels (semantic labels)
   Pose cam_from_world = Pose::Identity();
   cv::Mat labels;  // optional CV_8UC1 semantic labels
+  bool make_keyframe = false;  // FrameInput::make_keyframe
+  cv::Mat depth;  // CV_16UC1 at tracking size, kept for a frame asked to become a keyframe only
   // The bag-of-words vector and the direct index (vocabulary node -> feature indices),
   // filled once by the tracker when it has a vocabulary and matches the frame against a
   // keyframe or relocalizes it; a keyframe made of the frame takes both. Empty otherwise.

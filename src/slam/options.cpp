@@ -40,6 +40,7 @@ void visit_tracking(TrackingOptions& o, Visitor&& v) {
   v("min_inliers", o.min_inliers);
   v("min_inliers_after_relocalization", o.min_inliers_after_relocalization);
   v("keyframe_max_frames", o.keyframe_max_frames);
+  v("requested_keyframe_min_new_view", o.requested_keyframe_min_new_view);
   v("time_jump", o.time_jump);
   v("max_prediction_error_m", o.max_prediction_error_m);
   v("max_prediction_error_deg", o.max_prediction_error_deg);
@@ -86,6 +87,8 @@ void TrackingOptions::validate() const {
   require(min_inliers >= 10, "tracking.min_inliers must be >= 10");
   require(min_inliers_after_relocalization >= min_inliers, "tracking.min_inliers_after_relocalization < min_inliers");
   require(keyframe_max_frames >= 1, "tracking.keyframe_max_frames must be >= 1");
+  require(requested_keyframe_min_new_view >= 0.0 && requested_keyframe_min_new_view <= 1.0,
+          "tracking.requested_keyframe_min_new_view must lie in [0, 1]");
   require(time_jump > 0, "tracking.time_jump must be > 0");
   require(max_prediction_error_m > 0 && max_prediction_error_deg > 0, "tracking.max_prediction_error_* must be > 0");
   require(max_speed >= 0, "tracking.max_speed must be >= 0");

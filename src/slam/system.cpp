@@ -147,10 +147,12 @@ const FrameRecord& System::process(const FrameInput& input) {
   Frame frame;
   frame.index = input.index;
   frame.timestamp = input.timestamp;
+  frame.make_keyframe = input.make_keyframe;
   const cv::Size size = tracking_size();
   frame.labels = at_size(input.labels, size, cv::INTER_NEAREST_EXACT);
-  frame.features = make_frame_features(at_size(input.gray, size, cv::INTER_AREA),
-                                       at_size(input.depth, size, cv::INTER_NEAREST_EXACT), geometry_, extractor_);
+  const cv::Mat depth = at_size(input.depth, size, cv::INTER_NEAREST_EXACT);
+  frame.features = make_frame_features(at_size(input.gray, size, cv::INTER_AREA), depth, geometry_, extractor_);
+  if (input.make_keyframe) frame.depth = depth;
   std::size_t queued = 0;
   if (options_.sequential) {
     // The last keyframe was mapped at once; tracking sees mapping busy as a threaded run would (options.h).

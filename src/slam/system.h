@@ -46,6 +46,10 @@ struct FrameInput {
   // frame becomes a keyframe, so that a network runs on keyframes alone; its labels keep
   // people out of the keyframe's new landmarks and observations.
   std::function<cv::Mat()> keyframe_labels;
+  // Make the frame a keyframe when it is tracked and enough of its view is new since the
+  // last keyframe (tracking.requested_keyframe_min_new_view), whatever tracking's own rules
+  // say: orslam run's final_keyframe asks it of each camera's last frame.
+  bool make_keyframe = false;
   std::string problem;  // why the input is bad (missing file, ...), empty when fine
 };
 

@@ -8,6 +8,7 @@
 #include <opencv2/calib3d.hpp>
 
 #include "slam/matcher.h"
+#include "slam/new_view.h"
 
 namespace orslam::slam {
 namespace {
@@ -454,6 +455,11 @@ bool Tracker::need_keyframe(const Frame& frame, const Map& map, std::size_t mapp
   const auto max_frames = static_cast<std::uint64_t>(options_.tracking.keyframe_max_frames);
   if (relocalized_once_ && frame.index < last_relocalization_frame_ + max_frames && n_kfs > max_frames) return false;
   if (!map.has_keyframe(reference_)) return true;
+  if (frame.make_keyframe && frame.index > last_keyframe_frame_ &&
+      new_view_fraction(frame.depth, frame.cam_from_world, map.keyframes().rbegin()->second.cam_from_world, g_) >=
+          options_.tracking.requested_keyframe_min_new_view) {
+    return true;
+  }
   const int min_obs = n_kfs <= 2 ? 2 : 3;
   const int ref_matches = map.tracked_landmarks(reference_, min_obs);
   int tracked_close = 0, untracked_close = 0;

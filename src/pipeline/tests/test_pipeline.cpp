@@ -1,6 +1,8 @@
 // End-to-end: a short simulated dynamic two-camera sequence through `orslam run`'s
 // pipeline (sequential, ground-truth segmenter so that no model file is needed),
 // with bounds on ATE, DICE and the fused cloud's accuracy.
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -115,13 +117,17 @@ TEST(Pipeline, EndToEndOnSimulatedDynamicSequence) {
   EXPECT_LT(error["top"].get<double>(), 0.01);
   EXPECT_LT(error["yaw_deg"].get<double>(), 1.0);
   for (const auto& t : m["table"]["per_keyframe"]) EXPECT_TRUE(t.contains("error"));
-  // The same poses for the robot as a TUM trajectory, in time order, the final fusion's last.
+  // The same poses for the robot as a TUM trajectory, in time order, the final fusion's
+  // at its time (the last every camera tracked; another camera's keyframes may follow).
   const Trajectory table_poses = read_trajectory(request.out / "table_poses.txt");
   EXPECT_GE(table_poses.size(), m["table"]["per_keyframe"].size() / 2);
   EXPECT_LE(table_poses.size(), m["table"]["per_keyframe"].size() + 1);
-  ASSERT_FALSE(table_poses.empty());
-  EXPECT_DOUBLE_EQ(table_poses.back().timestamp, m["table"]["timestamp"].get<double>());
-  for (int a = 0; a < 3; ++a) EXPECT_NEAR(table_poses.back().pose.translation()[a], m["table"]["pose"][a].get<double>(), 1e-9);
+  for (std::size_t i = 1; i < table_poses.size(); ++i) EXPECT_LT(table_poses[i - 1].timestamp, table_poses[i].timestamp);
+  const auto final_pose = std::find_if(table_poses.begin(), table_poses.end(), [&](const StampedPose& p) {
+    return p.timestamp == m["table"]["timestamp"].get<double>();
+  });
+  ASSERT_NE(final_pose, table_poses.end());
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(final_pose->pose.translation()[a], m["table"]["pose"][a].get<double>(), 1e-9);
   // A side its views saw end lies near the true one (within the 8 cm looked past it);
   // the first keyframes' boxes, 0.2-0.4 m short on some side, do not have it seen.
   int seen_sides = 0;
@@ -202,6 +208,36 @@ TEST(Pipeline, CrowdedKeyframesStayOutOfTheCameraMaps) {
     }
   }
   EXPECT_GT(crowded, 0);
+}
+
+// Each camera's last frame becomes a keyframe (final_keyframe) where enough of its view
+// is new; with any share enough, the last keyframe of each camera is its last frame, and
+// the final clouds hold that view. Without final_keyframe, tracking alone decides.
+TEST(Pipeline, LastFrameBecomesAKeyframeWhereItsViewIsNew) {
+  const auto run = [](bool final_keyframe, const char* name) {
+    RunRequest request = sequential_request(name);
+    request.options.final_keyframe = final_keyframe;
+    request.options.slam.tracking.requested_keyframe_min_new_view = 0.0;
+    run_pipeline(request);
+    return request.out;
+  };
+  const std::filesystem::path with = run(true, "final_keyframe"), without = run(false, "no_final_keyframe");
+  const RigSequence rig = open_rig_sequence(sequence());
+  int made = 0;
+  for (const RigCameraStream& stream : rig.streams) {
+    SCOPED_TRACE(stream.camera.name);
+    const double last_frame = stream.frames.back().timestamp;
+    const Trajectory trajectory = read_trajectory(with / stream.camera.name / "trajectory.txt");
+    ASSERT_NEAR(trajectory.back().timestamp, last_frame, 1e-6);  // tracked to the end
+    const Trajectory keyframes = read_trajectory(with / stream.camera.name / "keyframes.txt");
+    EXPECT_NEAR(keyframes.back().timestamp, last_frame, 1e-6);
+    const Trajectory tracking_alone = read_trajectory(without / stream.camera.name / "keyframes.txt");
+    if (std::abs(tracking_alone.back().timestamp - last_frame) > 1e-6) {
+      ++made;
+      EXPECT_EQ(keyframes.size(), tracking_alone.size() + 1);
+    }
+  }
+  EXPECT_GT(made, 0);  // tracking alone ended at least one camera without a keyframe
 }
 
 // A live run hands each frame to tracking at its timestamp: the cameras cannot finish
