@@ -128,7 +128,10 @@ FusionResult fuse_clouds(const std::vector<CameraCloud>& clouds, const FusionOpt
   }
   std::vector<std::uint8_t> inlier(centroids.size(), 1);
   if (remove_outliers) {
-    inlier = recon::classify_outliers(std::move(mean_distances), options.outlier_removal.std_ratio).inlier;
+    const double floor = options.outlier_corner_floor ? recon::flat_corner_mean_distance(options.outlier_removal.k,
+                                                                                          options.voxel_grid.voxel_size)
+                                                      : 0.0;
+    inlier = recon::classify_outliers(std::move(mean_distances), options.outlier_removal.std_ratio, floor).inlier;
   }
   result.points = recon::select(centroids, inlier);
   result.outliers_removed = centroids.size() - result.points.size();

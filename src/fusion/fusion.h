@@ -43,6 +43,9 @@ struct EvidenceView {
 struct FusionOptions {
   recon::VoxelGridOptions voxel_grid;           // paper: 10 mm
   recon::OutlierRemovalOptions outlier_removal;  // paper: k = 100, 3 sigma
+  // Ours, as the camera maps' (semantic_map.h): the threshold never below a flat surface's
+  // corner's d_i at the voxel size.
+  bool outlier_corner_floor = true;
   recon::IcpOptions icp;
   bool use_icp = true;
   std::size_t icp_min_points = 300;          // both clouds need this many points

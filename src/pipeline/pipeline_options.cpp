@@ -16,6 +16,7 @@ void visit_cloud_steps(CloudOptions& c, Visitor&& v) {
   v("voxel_size", c.voxel_grid.voxel_size);
   v("outlier_k", c.outlier_removal.k);
   v("outlier_std_ratio", c.outlier_removal.std_ratio);
+  v("outlier_corner_floor", c.outlier_corner_floor);
   v("icp_iterations", c.icp.max_iterations);
   v("use_icp", c.use_icp);
   v("object_gap", c.objects.gap);

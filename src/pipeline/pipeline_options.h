@@ -5,11 +5,11 @@
 // the top level or in a section, is an error naming its file, line and full key:
 //   orb: {...}, tracking: {...}, mapping: {...}, loop: {...}   (slam/options.h)
 //   segmenter: {kind, onnx: {...}, refinement: {disc_radius_px}}  (segmenter_config.h)
-//   semantic_map: {voxel_size, outlier_k, outlier_std_ratio, icp_iterations, pixel_stride, use_icp,
+//   semantic_map: {voxel_size, outlier_k, outlier_std_ratio, outlier_corner_floor, icp_iterations, pixel_stride, use_icp,
 //                  object_gap, min_object_fraction, far_object_gap, far_min_object_fraction,
 //                  outlier_statistic_tolerance, outlier_margin_fraction, outlier_refresh_interval, label_evidence,
 //                  evidence_depth_tolerance, evidence_depth_tolerance_quadratic}
-//   fusion: {voxel_size, outlier_k, outlier_std_ratio, icp_iterations, use_icp, every_keyframes, max_views_per_camera, object_gap,
+//   fusion: {voxel_size, outlier_k, outlier_std_ratio, outlier_corner_floor, icp_iterations, use_icp, every_keyframes, max_views_per_camera, object_gap,
 //            min_object_fraction, far_object_gap, far_min_object_fraction, single_camera_object_gap,
 //            single_camera_min_object_fraction, label_evidence, evidence_view_weighting, own_camera_votes}
 //   reprojection: {closing_radius, occlusion_tolerance, occlusion_tolerance_quadratic, reject_seen_through, splat_depth_gap}

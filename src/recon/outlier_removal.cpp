@@ -1,5 +1,6 @@
 #include "recon/outlier_removal.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -21,7 +22,7 @@ float mean_neighbour_distance(const KnnSummary& neighbourhood) {
   return static_cast<float>(neighbourhood.distance_sum / static_cast<double>(neighbourhood.count));
 }
 
-OutlierRemovalResult classify_outliers(std::vector<float> mean_distances, double std_ratio) {
+OutlierRemovalResult classify_outliers(std::vector<float> mean_distances, double std_ratio, double min_threshold) {
   OutlierRemovalResult result;
   const std::size_t n = mean_distances.size();
   double sum = 0.0, squared_sum = 0.0;
@@ -31,7 +32,7 @@ OutlierRemovalResult classify_outliers(std::vector<float> mean_distances, double
   }
   const double mean = n > 0 ? sum / static_cast<double>(n) : 0.0;
   const double variance = n > 1 ? std::max(0.0, (squared_sum - sum * sum / static_cast<double>(n)) / static_cast<double>(n - 1)) : 0.0;
-  result.threshold = mean + std_ratio * std::sqrt(variance);
+  result.threshold = std::max(mean + std_ratio * std::sqrt(variance), min_threshold);
   result.inlier.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     result.inlier[i] = mean_distances[i] <= result.threshold ? 1 : 0;
@@ -48,6 +49,10 @@ OutlierRemovalResult statistical_outliers(const Points& points, const OutlierRem
     mean_distances[i] = mean_neighbour_distance(neighbourhood);
   });
   return classify_outliers(std::move(mean_distances), options.std_ratio);
+}
+
+double flat_corner_mean_distance(int k, double spacing) {
+  return 4.0 / 3.0 * std::sqrt(static_cast<double>(k) / M_PI) * spacing;
 }
 
 Points remove_statistical_outliers(const Points& points, const OutlierRemovalOptions& options) {

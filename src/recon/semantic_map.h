@@ -49,6 +49,11 @@ struct SemanticMapOptions {
   BackProjectionOptions back_projection{.pixel_stride = 2};
   VoxelGridOptions voxel_grid;           // paper: 10 mm
   OutlierRemovalOptions outlier_removal;  // paper: k = 100, 3 sigma
+  // Ours: the threshold never below a flat surface's corner's d_i at the voxel size
+  // (flat_corner_mean_distance). With exact labels mean + 3 sigma cut each new keyframe's
+  // outline: on ten sequences SLAM DICE 0.003-0.009 lower, the box up to 63 mm short;
+  // the network's labels, whose mistakes widen sigma, mostly pass the floor already.
+  bool outlier_corner_floor = true;
   IcpOptions icp;                         // paper: <= 10 iterations
   LabelEvidenceOptions label_evidence;    // ours: keyframes vote on the voxels they see
   bool use_icp = true;

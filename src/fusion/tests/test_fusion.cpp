@@ -279,6 +279,7 @@ TEST(Fusion, OneCamerasCloudIsNotFilteredForOutliersAgain) {
   }
   FusionOptions options;
   options.use_icp = false;
+  options.outlier_corner_floor = false;  // the paper's statistic, which cuts a clean grid's rim
   const FusionResult one = fuse_clouds({{"a", top, Pose::Identity(), {}}}, options);
   EXPECT_EQ(one.outliers_removed, 0u);
   EXPECT_EQ(one.points.size(), top.size());

@@ -80,6 +80,32 @@ TEST(OutlierRemoval, RemovesFarOutliersOfAPlane) {
   EXPECT_GT(kept.size(), 3000u);
 }
 
+// flat_corner_mean_distance against a square grid's brute-force d_i: the corner's lies
+// near it, its edges' and inner points' below it; and it is the threshold's floor.
+TEST(OutlierRemoval, FlatCornerMeanDistanceBoundsAGridsOutline) {
+  Points grid;
+  for (int x = 0; x < 40; ++x) {
+    for (int y = 0; y < 40; ++y) grid.emplace_back(0.01f * static_cast<float>(x), 0.01f * static_cast<float>(y), 0.0f);
+  }
+  const auto mean_distance = [&](const Eigen::Vector3f& at) {
+    std::vector<float> d;
+    for (const Eigen::Vector3f& p : grid) {
+      if (p != at) d.push_back((p - at).norm());
+    }
+    std::partial_sort(d.begin(), d.begin() + 100, d.end());
+    double sum = 0.0;
+    for (int q = 0; q < 100; ++q) sum += d[static_cast<std::size_t>(q)];
+    return sum / 100.0;
+  };
+  const double floor = flat_corner_mean_distance(100, 0.01);
+  EXPECT_NEAR(floor, 0.0752, 0.0001);
+  EXPECT_NEAR(mean_distance(grid[0]), floor, 0.1 * floor);                  // a corner: 7.0 spacings
+  EXPECT_LT(mean_distance(grid[20]), 0.75 * floor);                         // an edge: 5.1
+  EXPECT_LT(mean_distance(grid[20 * 40 + 20]), 0.55 * floor);               // inside: 3.8
+  EXPECT_DOUBLE_EQ(classify_outliers({0.01f, 0.02f}, 3.0, floor).threshold, floor);
+  EXPECT_GT(classify_outliers({0.01f, 0.02f, 0.5f}, 3.0, floor).threshold, floor);
+}
+
 TEST(KnnGrid, NeighboursMatchBruteForceWithDuplicatesAndSmallClouds) {
   Points points = testing::random_cloud(400, 9, 0.1f);
   for (int i = 0; i < 20; ++i) points.push_back(points[static_cast<std::size_t>(i)]);  // exact duplicates

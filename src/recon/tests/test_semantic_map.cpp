@@ -292,6 +292,7 @@ TEST(SemanticMap, LateOutliersAreHiddenNotErodedAndStillVotedOn) {
   // fail the tightening threshold ate the strip and every patch's outer rows.
   SemanticMapOptions options;
   options.use_icp = false;
+  options.outlier_corner_floor = false;  // the paper's statistic alone, as the reference's
   SemanticMap map(testing::vga_camera(), 1000.0, options);
   const Pose above = testing::look_at({0.0, 0.25, 3.0}, {0.0, 0.25, 0.0}, Eigen::Vector3d::UnitY());
   VoxelAccumulator everything(options.voxel_grid);
@@ -329,6 +330,31 @@ TEST(SemanticMap, LateOutliersAreHiddenNotErodedAndStillVotedOn) {
   EXPECT_EQ(contradicted.contradicted_removed, voxels);
   EXPECT_EQ(map.size(), 0u);
   EXPECT_EQ(contradicted.outliers_hidden, 0u);
+}
+
+// A clean square patch at the voxel spacing: mean + 3 sigma of so clean a cloud lies
+// below its own corners' d_i (in the camera maps, denser elsewhere, below their edges'
+// too), so the paper's statistic alone cuts the patch's corners on arrival; the corner
+// floor keeps all of it. Points far off the patch still go.
+TEST(SemanticMap, CornerFloorKeepsACleanSurfacesOutline) {
+  const Points patch = floor_patch(0.0f, 0.6f, 0.0f, 0.6f, 0.01f);
+  Points with_far = patch;
+  for (int i = 0; i < 5; ++i) with_far.emplace_back(1.5f + 0.3f * static_cast<float>(i), 0.3f, 0.0f);
+  const Pose above = testing::look_at({0.3, 0.3, 3.0}, {0.3, 0.3, 0.0}, Eigen::Vector3d::UnitY());
+  const auto kept = [&](const Points& points, bool corner_floor) {
+    SemanticMapOptions options;
+    options.use_icp = false;
+    options.outlier_corner_floor = corner_floor;
+    SemanticMap map(testing::vga_camera(), 1000.0, options);
+    map.integrate_points(points, above);
+    std::size_t far = 0;
+    for (const Eigen::Vector3f& p : map.points()) far += p.x() > 0.61f;
+    EXPECT_EQ(far, 0u) << corner_floor;
+    return map.size();
+  };
+  EXPECT_LT(kept(patch, false), patch.size() - 40);  // 48 voxels at the corners
+  EXPECT_EQ(kept(patch, true), patch.size());
+  EXPECT_EQ(kept(with_far, true), patch.size());
 }
 
 TEST(SemanticMap, ValidatesOptions) {
