@@ -82,10 +82,11 @@ struct PipelineOptions {
   // +0.005, fused mean +0.0004; 0.3 also mended lowlight 312 but cost up to 0.012
   // fused DICE elsewhere (keyframes with a person beside the table).
   double keyframe_max_person_fraction = 0.5;
-  // Each camera's last frame becomes a keyframe when tracked (and not one already):
-  // without it, the surface a camera first saw after its last keyframe was in no map,
-  // yet the final clouds are what every evaluated frame is scored on and what the robot
-  // navigates by.
+  // Each camera's last frame becomes a keyframe when tracked, not one already, and enough
+  // of its view is new (tracking.requested_keyframe_min_new_view): without it, the surface
+  // a camera first saw after its last keyframe was in no map, yet the final clouds are what
+  // every evaluated frame is scored on and what the robot navigates by. A run stopped
+  // early (stop_early) ends without it.
   bool final_keyframe = true;
   fusion::TableGeometryOptions table;
   // Which sides of each fused table the views saw end, and the table's size when known

@@ -32,7 +32,8 @@
 // it may lie above the last threshold, and for every voxel of the regions (16 voxels a
 // side) whose turn it is, one in outlier_refresh_interval each keyframe (neighbours'
 // sub-millimetre drift is caught by that refresh); see
-// dirty_voxels(). The threshold mean + 3 sigma is recomputed over all d_i each
+// dirty_voxels(). The threshold mean + 3 sigma (never below the corner
+// floor, outlier_corner_floor) is recomputed over all d_i each
 // keyframe. Interval 1 recomputes every voxel every keyframe.
 #include <opencv2/core.hpp>
 

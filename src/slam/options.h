@@ -33,8 +33,8 @@ struct TrackingOptions {
   int min_inliers_after_relocalization = 50;
   int keyframe_max_frames = 30;     // a keyframe at least every this many frames (1 s at 30 Hz) if needed
   // A frame asked to become a keyframe (FrameInput::make_keyframe) becomes one when at
-  // least this share of its features with depth lies outside its reference keyframe's
-  // image; a view the map holds already adds no surface, only one more vote of the
+  // least this share of its depth pixels lies outside the latest keyframe's image
+  // (new_view.h); a view the map holds already adds no surface, only one more vote of the
   // network's mistakes.
   double requested_keyframe_min_new_view = 0.03;
   double time_jump = 0.5;           // seconds between frames beyond which the motion model is dropped
