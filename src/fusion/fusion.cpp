@@ -128,9 +128,8 @@ FusionResult fuse_clouds(const std::vector<CameraCloud>& clouds, const FusionOpt
   }
   std::vector<std::uint8_t> inlier(centroids.size(), 1);
   if (remove_outliers) {
-    const double floor = options.outlier_corner_floor ? recon::flat_corner_mean_distance(options.outlier_removal.k,
-                                                                                          options.voxel_grid.voxel_size)
-                                                      : 0.0;
+    const double floor = recon::outlier_threshold_floor(options.outlier_corner_floor, options.outlier_removal.k,
+                                                        options.voxel_grid.voxel_size);
     inlier = recon::classify_outliers(std::move(mean_distances), options.outlier_removal.std_ratio, floor).inlier;
   }
   result.points = recon::select(centroids, inlier);

@@ -55,6 +55,10 @@ double flat_corner_mean_distance(int k, double spacing) {
   return 4.0 / 3.0 * std::sqrt(static_cast<double>(k) / M_PI) * spacing;
 }
 
+double outlier_threshold_floor(bool corner_floor, int k, double voxel_size) {
+  return corner_floor ? flat_corner_mean_distance(k, voxel_size) : 0.0;
+}
+
 Points remove_statistical_outliers(const Points& points, const OutlierRemovalOptions& options) {
   return select(points, statistical_outliers(points, options).inlier);
 }

@@ -39,6 +39,9 @@ OutlierRemovalResult classify_outliers(std::vector<float> mean_distances, double
 // voxels), so a floor of this under the threshold keeps a surface's outline; isolated
 // junk scores far above it.
 double flat_corner_mean_distance(int k, double spacing);
+// The floor a map or the fusion puts under its threshold (their outlier_corner_floor):
+// the corner's d_i at the voxel size when enabled, else 0 (the paper's mean + 3 sigma alone).
+double outlier_threshold_floor(bool corner_floor, int k, double voxel_size);
 
 OutlierRemovalResult statistical_outliers(const Points& points, const OutlierRemovalOptions& options = {});
 // The inliers, in input order.

@@ -334,9 +334,8 @@ KeyframeUpdate SemanticMap::integrate_voxels(const Pose& world_from_cam, Keyfram
       &dirty, typical_reach_);
   copy_reusing(icp_target_normals_, normals_);
   for (std::uint8_t d : dirty) update.outlier_recomputed += d;
-  const double floor = options_.outlier_corner_floor
-                           ? flat_corner_mean_distance(options_.outlier_removal.k, options_.voxel_grid.voxel_size)
-                           : 0.0;
+  const double floor = outlier_threshold_floor(options_.outlier_corner_floor, options_.outlier_removal.k,
+                                               options_.voxel_grid.voxel_size);
   OutlierRemovalResult outliers = classify_outliers(mean_distance_, options_.outlier_removal.std_ratio, floor);
   outlier_threshold_ = static_cast<float>(outliers.threshold);
   copy_reusing(points_, merged);
