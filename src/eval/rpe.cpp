@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/percentile.h"
 #include "eval/statistics.h"
 #include "io/association.h"
 
@@ -53,11 +54,20 @@ RpeResult compute_rpe(const Trajectory& gt, const Trajectory& est, const RpeOpti
         break;
     }
   }
+  // A partner must lie within half a typical step of i + delta: with delta / 2, the last
+  // half second's poses all paired with the last pose, and poses before a gap in the
+  // tracking with one after it, over shorter or longer intervals than delta, which the
+  // per-interval figures (deg/s) do not correct for.
+  std::vector<double> steps;
+  for (std::size_t i = 1; i < axis.size(); ++i) {
+    if (axis[i] > axis[i - 1]) steps.push_back(axis[i] - axis[i - 1]);
+  }
+  const double tolerance = 0.5 * percentile(steps, 0.5);
   RpeResult result;
-  for (std::size_t i = 0; i < pairs.size(); ++i) {
+  for (std::size_t i = 0; i < pairs.size() && !steps.empty(); ++i) {
     const double target = axis[i] + options.delta;
     const std::size_t j = closest_index(axis, target);
-    if (std::abs(axis[j] - target) > options.delta / 2.0) continue;
+    if (std::abs(axis[j] - target) > tolerance) continue;
     const Pose gt_delta = pairs[i].gt.inverse() * pairs[j].gt;
     const Pose est_delta = pairs[i].est.inverse() * pairs[j].est;
     const Pose error = gt_delta.inverse() * est_delta;

@@ -1,8 +1,9 @@
 #pragma once
 // Relative pose error (Sturm et al. 2012). For every associated pose i, the
 // associated pose j whose timestamp (unit s), index (f) or travelled ground-truth
-// distance (m) is closest to i's plus delta; i is skipped when none lies within
-// delta/2 (for f: when i + delta is past the end). Error
+// distance (m) is closest to i's plus delta; i is skipped when none lies within half
+// the median step between poses (for f: unless j = i + delta), so every pair spans
+// delta to within a step, at the trajectory's end and across tracking gaps too. Error
 //   E = (G_i^-1 G_j)^-1 (P_i^-1 P_j),
 // translation |t_E| (m) and rotation angle of E (degrees). With unit s and delta 1
 // the rotation figures are deg/s, as the paper reports them.

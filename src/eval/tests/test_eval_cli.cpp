@@ -51,7 +51,7 @@ TEST_F(EvalCli, RpeJsonHasTheDocumentedKeys) {
                                           (dir_ / "gt.txt").string(), (dir_ / "est.txt").string()));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto j = nlohmann::json::parse(r.output)["rpe"];
-  EXPECT_EQ(j["pairs"], 115);  // i + 10 within 5 frames of the last index 119
+  EXPECT_EQ(j["pairs"], 110);  // i + 10 up to the last index 119
   EXPECT_EQ(j["unit"], "f");
   for (const char* key : {"trans_rmse", "trans_mean", "rot_rmse_deg", "rot_mean_deg", "delta"}) EXPECT_TRUE(j.contains(key));
 }
