@@ -214,7 +214,14 @@ class KeyframeWorker {
             if (idle) prefault_thread_heap(heap_bytes);
           }
         }) {}
-  ~KeyframeWorker() { finish(); }
+  // Reached without finish() only while another error unwinds run_camera: that one is
+  // reported, the worker's (if any) dropped, as a destructor must not throw.
+  ~KeyframeWorker() {
+    try {
+      finish();
+    } catch (...) {
+    }
+  }
   KeyframeWorker(const KeyframeWorker&) = delete;
   KeyframeWorker& operator=(const KeyframeWorker&) = delete;
 
@@ -302,9 +309,10 @@ CameraResult run_camera(const RigCameraStream& stream, const PipelineOptions& op
     }
     const slam::FrameRecord& record = system.process(item.input);
     if (live) result.latency_ms.push_back(ms_since(item.arrival));
-    if (!record.tracked && item.input.problem.empty()) {
+    if (!record.tracked) {
       // Lost: without a pose the map cannot be reprojected, so the frame's own
-      // segmentation is the mask the pipeline hands on (evaluation.cpp).
+      // segmentation is the mask the pipeline hands on (evaluation.cpp) — also where its
+      // colour or depth image could not be read: the network reads the IR image.
       cv::Mat labels = item.input.labels;
       if (labels.empty() && !segmented) labels = shared_segmenter.segment(stream.frames[item.input.index], size);
       if (!labels.empty()) lost_labels[static_cast<std::size_t>(item.input.index)] = RunLengthMask::pack(labels);

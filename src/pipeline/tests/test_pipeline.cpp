@@ -467,7 +467,8 @@ TEST(Pipeline, ASecondCameraOnAMountIsFusedWithItsOwnPose) {
 
 // The OP camera's images of frames 25-34 are unreadable, so its SLAM has no pose for
 // them: their fused masks show the fused cloud from where the BASE camera, the
-// calibration and the kinematics place the OP camera, on the true table.
+// calibration and the kinematics place the OP camera, on the true table, and their SLAM
+// masks are the network's (which reads the IR image).
 TEST(Pipeline, FramesOneCameraLostAreFusedFromTheRestOfTheRig) {
   const std::filesystem::path rig = scratch() / "lost_frames_seq";
   const std::filesystem::path op = rig / "cameras" / "op";
@@ -507,6 +508,11 @@ TEST(Pipeline, FramesOneCameraLostAreFusedFromTheRestOfTheRig) {
     const std::optional<double> dice = dice_coefficient(fused, truth, kOrTable);
     ASSERT_TRUE(dice);
     EXPECT_GT(*dice, 0.9);
+    // The SLAM mask of a frame whose colour image is unreadable: the network's, from IR.
+    const cv::Mat slam = read_label_image(request.out / "op" / "masks" / "slam" / name);
+    const std::optional<double> slam_dice = dice_coefficient(slam, truth, kOrTable);
+    ASSERT_TRUE(slam_dice);
+    EXPECT_GT(*slam_dice, 0.8);
   }
 }
 
