@@ -15,7 +15,7 @@ namespace orslam::pipeline {
 
 namespace {
 
-constexpr double kMaxPoseGap = 0.1;  // s: a camera pose is interpolated at most this far from a tracked frame
+constexpr double kMaxExtrapolation = 0.1;  // s: a camera's world is placed at most this far beyond its tracked frames
 
 double ms_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -41,12 +41,25 @@ std::optional<Pose> op_from_base_for(Mount mount, const Trajectory& kinematics, 
 
 std::optional<Pose> base_from_world_at(Mount mount, const std::optional<Pose>& cam_from_mount,
                                        const Trajectory& kinematics, const Trajectory& trajectory, double t) {
-  if (!cam_from_mount) return std::nullopt;
-  Pose world_from_cam;
-  if (!interpolate_pose(trajectory, t, world_from_cam, kMaxPoseGap)) return std::nullopt;
-  const std::optional<Pose> op_from_base = op_from_base_for(mount, kinematics, t);
-  if (!op_from_base) return std::nullopt;
-  return fusion::base_from_world(mount, *cam_from_mount, *op_from_base, world_from_cam);
+  if (!cam_from_mount || trajectory.empty()) return std::nullopt;
+  if (t < trajectory.front().timestamp - kMaxExtrapolation || t > trajectory.back().timestamp + kMaxExtrapolation) {
+    return std::nullopt;
+  }
+  const auto at_frame = [&](const StampedPose& p) -> std::optional<Pose> {
+    const std::optional<Pose> op_from_base = op_from_base_for(mount, kinematics, p.timestamp);
+    if (!op_from_base) return std::nullopt;
+    return fusion::base_from_world(mount, *cam_from_mount, *op_from_base, p.pose);
+  };
+  const std::size_t after = first_pose_from(trajectory, t);
+  if (after == trajectory.size()) return at_frame(trajectory.back());
+  if (after == 0 || trajectory[after].timestamp == t) return at_frame(trajectory[after]);
+  // Between two tracked frames, the world's pose in the base frame at each, interpolated:
+  // it moves only as the base does, smoothly, where the camera's own pose also swings
+  // with the OP link — across a stretch of lost tracking too.
+  const StampedPose& before = trajectory[after - 1];
+  const std::optional<Pose> from = at_frame(before), to = at_frame(trajectory[after]);
+  if (!from || !to) return std::nullopt;
+  return interpolate(*from, *to, (t - before.timestamp) / (trajectory[after].timestamp - before.timestamp));
 }
 
 std::pair<std::size_t, std::size_t> evidence_steps(const CameraResult& camera, double t, bool final_fusion,

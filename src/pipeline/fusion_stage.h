@@ -40,9 +40,11 @@ struct FusedMap {
   std::vector<FusionStep> steps;
 };
 
-// The robot-base frame from the SLAM world of each camera at time t (nullopt when the
-// camera has no pose near t, t lies outside the kinematics, or it has no place on its
-// mount: cam_from_mount, from camera_on_mount in io/rig.h).
+// The robot-base frame from the SLAM world of each camera at time t: from its pose and
+// the kinematics at each tracked frame, interpolated between the two around t (also
+// where tracking was lost at t), at most 0.1 s beyond its first and last. nullopt when the
+// camera has no pose near t, those frames lie outside the kinematics, or it has no place
+// on its mount (cam_from_mount, from camera_on_mount in io/rig.h).
 std::optional<Pose> base_from_world_at(Mount mount, const std::optional<Pose>& cam_from_mount,
                                        const Trajectory& kinematics, const Trajectory& trajectory, double t);
 
@@ -73,11 +75,12 @@ FusionStep fuse_keyframe(const RigSequence& sequence, const RigExtrinsics& calib
 // may come after it).
 Trajectory table_poses(const FusedMap& fused);
 
-// Camera c's pose in its own SLAM world at time t from another camera of the rig that
-// has a pose near t: that camera's pose, both mounts' calibration and the kinematics at
-// t place c in the fused frame, and fused.global_from_world[c] brings it into c's world.
-// For the frames c's own tracking lost. nullopt when c or every other camera has no
-// place in the fused frame or no pose near t.
+// Camera c's pose in its own SLAM world at time t from another camera d of the rig:
+// d's world in the base frame (base_from_world_at, so also where d too was lost at t),
+// c's mount's calibration and the kinematics at t place c in the fused frame, and
+// fused.global_from_world[c] brings it into c's world. For the frames c's own tracking
+// lost. nullopt when c or every other camera has no place in the fused frame or no pose
+// near t.
 std::optional<Pose> world_from_camera_by_rig(const RigSequence& sequence, const RigExtrinsics& calibration,
                                              const std::vector<CameraResult>& cameras, const FusedMap& fused,
                                              std::size_t c, double t);

@@ -76,6 +76,32 @@ TEST_F(RigPoseTest, ALostCameraTakesItsPoseFromAnotherCamera) {
   expect_same_pose(*world_from_camera_by_rig(sequence, calibration, cameras, fused, 1, 1.0), true_world_from_cam(1, 1.0));
 }
 
+// The OP camera lost for 0.6 s while the base drives and the link swings: its world is
+// placed in the base frame by interpolating between the poses in the base frame its
+// tracked frames on either side give (each with the kinematics then), and so places the
+// BASE camera lost at the same time: 7.9 mm off the truth in the middle of the gap
+// (the base's acceleration), where interpolating the camera's own pose across the gap
+// and taking the kinematics at t missed by 12.7 mm.
+TEST_F(RigPoseTest, ACameraLostForAWhileStillPlacesItsWorld) {
+  for (std::size_t c = 0; c < 2; ++c) {
+    std::erase_if(cameras[c].trajectory, [](const StampedPose& p) { return p.timestamp > 0.7 && p.timestamp < 1.3; });
+  }
+  cameras[2].trajectory.clear();
+  const double t = 1.0;
+  const std::optional<Pose> base_from_world = base_from_world_at(Mount::op, calibration.X_cam_op_from_op, sequence.kinematics,
+                                                                 cameras[1].trajectory, t);
+  ASSERT_TRUE(base_from_world);
+  const Pose truth = base_from_room(t) * world_from_room[1].inverse();
+  EXPECT_LT((base_from_world->translation() - truth.translation()).norm(), 0.01);
+  const std::optional<Pose> base_cam = world_from_camera_by_rig(sequence, calibration, cameras, fused, 0, t);
+  ASSERT_TRUE(base_cam);
+  EXPECT_LT((base_cam->translation() - true_world_from_cam(0, t).translation()).norm(), 0.01);
+  // Beyond 0.1 s past a camera's last tracked frame its world has no place.
+  cameras[1].trajectory.resize(10);  // up to t = 0.28
+  EXPECT_FALSE(base_from_world_at(Mount::op, calibration.X_cam_op_from_op, sequence.kinematics, cameras[1].trajectory, 0.5));
+  EXPECT_TRUE(base_from_world_at(Mount::op, calibration.X_cam_op_from_op, sequence.kinematics, cameras[1].trajectory, 0.35));
+}
+
 TEST_F(RigPoseTest, NoPoseWithoutAnotherPlacedCameraOrKinematics) {
   FusedMap unplaced = fused;
   unplaced.global_from_world[0] = std::nullopt;
