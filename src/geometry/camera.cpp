@@ -1,5 +1,7 @@
 #include "geometry/camera.h"
 
+#include <cmath>
+
 #include <Eigen/LU>
 #include <fmt/format.h>
 
@@ -9,7 +11,12 @@ namespace orslam {
 
 void PinholeCamera::validate() const {
   if (width <= 0 || height <= 0) throw ConfigError(fmt::format("camera size {}x{} must be positive", width, height));
-  if (!(fx > 0.0) || !(fy > 0.0)) throw ConfigError(fmt::format("camera focal lengths fx={} fy={} must be positive", fx, fy));
+  if (!(fx > 0.0) || !(fy > 0.0) || !std::isfinite(fx) || !std::isfinite(fy)) {
+    throw ConfigError(fmt::format("camera focal lengths fx={} fy={} must be positive", fx, fy));
+  }
+  if (!std::isfinite(cx) || !std::isfinite(cy)) {
+    throw ConfigError(fmt::format("camera principal point cx={} cy={} must be finite", cx, cy));
+  }
   const std::size_t n = distortion.size();
   if (n != 0 && n != 4 && n != 5 && n != 8) {
     throw ConfigError(fmt::format("camera distortion has {} coefficients; expected 0, 4, 5 or 8", n));

@@ -52,6 +52,10 @@ InputError YamlSection::bad_value(const std::string& key, const YAML::Node& valu
   return InputError(path_, line_of(value), fmt::format("bad value for '{}{}'", where_, key));
 }
 
+InputError YamlSection::not_finite(const std::string& key, const YAML::Node& value) const {
+  return InputError(path_, line_of(value), fmt::format("'{}{}' must be a finite number", where_, key));
+}
+
 void read_thread_priority(YamlSection& section, const std::string& key, ThreadPriority& value) {
   section.read_parsed(key, value,
                       [&](const std::string& text) { return ThreadPriority::parse(text, section.where() + key); });

@@ -2,6 +2,7 @@
 // One mapping of a config file, read key by key. Every read marks its key as known, and
 // reject_unknown_keys() fails on any other key, so a misspelt option is an error that
 // names the file, the line and the key instead of a setting quietly left at its default.
+#include <cmath>
 #include <filesystem>
 #include <string>
 #include <type_traits>
@@ -25,7 +26,7 @@ class YamlSection {
   bool has(const std::string& key) const { return static_cast<bool>(node_[key]); }
 
   // value = node[key] as T when the key is there (true); InputError on a value that is
-  // not a T.
+  // not a T, or for numbers, .nan or .inf (YAML reads them; no setting means them).
   template <typename T>
   bool read(const std::string& key, T& value) {
     const YAML::Node v = take(key);
@@ -34,6 +35,13 @@ class YamlSection {
       value = v.as<T>();
     } catch (const YAML::Exception&) {
       throw bad_value(key, v);
+    }
+    if constexpr (std::is_floating_point_v<T>) {
+      if (!std::isfinite(value)) throw not_finite(key, v);
+    } else if constexpr (std::is_same_v<T, std::vector<double>>) {
+      for (double x : value) {
+        if (!std::isfinite(x)) throw not_finite(key, v);
+      }
     }
     return true;
   }
@@ -69,6 +77,7 @@ class YamlSection {
   // InputError(path, line of key, "<problem>") for a value the reader found wrong.
   InputError error_at(const std::string& key, const std::string& problem) const;
   InputError bad_value(const std::string& key, const YAML::Node& value) const;
+  InputError not_finite(const std::string& key, const YAML::Node& value) const;
   const std::filesystem::path& path() const { return path_; }
   const std::string& where() const { return where_; }
 

@@ -1,5 +1,7 @@
 #include "io/yaml_util.h"
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 
 #include <fmt/format.h>
@@ -29,6 +31,9 @@ Pose yaml_pose(const YAML::Node& node, const std::filesystem::path& path, const 
     for (std::size_t i = 0; i < 7; ++i) v[i] = node[i].as<double>();
   } catch (const YAML::Exception&) {
     throw InputError(path, line, fmt::format("'{}' has a non-numeric entry", key));
+  }
+  if (!std::ranges::all_of(v, [](double x) { return std::isfinite(x); })) {
+    throw InputError(path, line, fmt::format("'{}' has an entry that is not a finite number", key));
   }
   if (Eigen::Vector4d(v[3], v[4], v[5], v[6]).norm() < 1e-9) {
     throw InputError(path, line, fmt::format("'{}' has a zero quaternion", key));

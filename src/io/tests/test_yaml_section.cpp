@@ -53,5 +53,23 @@ TEST(YamlSection, BadValueAndNonMappingSectionAreErrors) {
   EXPECT_NO_THROW(root.section("empty").reject_unknown_keys());  // `empty:` with nothing under it
 }
 
+// YAML reads .nan and .inf as numbers; no setting means them, and a NaN focal length or
+// pose passed every "must be positive" test (NaN compares false) and tracked nothing.
+TEST(YamlSection, NanAndInfinityAreNoNumbers) {
+  auto root = section_of("fx: .nan\nfy: .inf\nd: [0.1, -.inf]\nok: 2.5\npose: [0, 0, .nan, 0, 0, 0, 1]\n");
+  double fx = 0, fy = 0, ok = 0;
+  std::vector<double> d;
+  EXPECT_NE(test::input_error_of([&] { root.read("fx", fx); }).find("options.yaml:1: 'fx' must be a finite number"),
+            std::string::npos);
+  EXPECT_NE(test::input_error_of([&] { root.read("fy", fy); }).find("options.yaml:2:"), std::string::npos);
+  EXPECT_NE(test::input_error_of([&] { root.read("d", d); }).find("options.yaml:3: 'd' must be a finite number"),
+            std::string::npos);
+  EXPECT_TRUE(root.read("ok", ok));
+  EXPECT_EQ(ok, 2.5);
+  const YAML::Node node = YAML::Load("pose: [0, 0, .nan, 0, 0, 0, 1]\n");
+  EXPECT_NE(test::input_error_of([&] { yaml_pose(node["pose"], "rig.yaml", "pose"); }).find("not a finite number"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace orslam
