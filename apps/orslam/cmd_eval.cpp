@@ -29,12 +29,10 @@ struct EvalArgs {
   int class_id = 1;
 };
 
-int run_ate(const EvalArgs& a) {
-  const AteResult ate = compute_ate(read_trajectory(a.gt), read_trajectory(a.est), a.ate);
-  if (!a.plot.empty()) write_ate_plot(a.plot, ate, std::filesystem::path(a.est).filename().string());
+void print_ate(const EvalArgs& a, const AteResult& ate) {
   if (a.json) {
     fmt::print("{}\n", nlohmann::json{{"ate", ate_to_json(ate, a.ate.estimate_scale)}}.dump(2));
-    return 0;
+    return;
   }
   const ErrorStatistics& e = ate.error;
   fmt::print("compared_pose_pairs {} pairs\n", e.count);
@@ -45,6 +43,14 @@ int run_ate(const EvalArgs& a) {
   fmt::print("absolute_translational_error.min {:.6f} m\n", e.min);
   fmt::print("absolute_translational_error.max {:.6f} m\n", e.max);
   if (a.ate.estimate_scale) fmt::print("scale {:.6f}\n", ate.gt_from_est.scale);
+}
+
+// The plot comes after the figures are printed: a plot that cannot be written loses none.
+int run_ate(const EvalArgs& a) {
+  const AteResult ate = compute_ate(read_trajectory(a.gt), read_trajectory(a.est), a.ate);
+  print_ate(a, ate);
+  std::fflush(stdout);
+  if (!a.plot.empty()) write_ate_plot(a.plot, ate, std::filesystem::path(a.est).filename().string());
   return 0;
 }
 
