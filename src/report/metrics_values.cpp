@@ -17,7 +17,7 @@ std::optional<double> camera_mean(const nlohmann::json& metrics, const std::vect
   if (!metrics.contains("cameras")) return std::nullopt;
   double sum = 0.0;
   int n = 0;
-  for (const auto& [name, c] : metrics["cameras"].items()) {
+  for (const auto& [name, c] : metrics.at("cameras").items()) {
     if (const nlohmann::json* at = number_at(c, path)) sum += at->get<double>(), ++n;
   }
   return n > 0 ? std::optional(sum / n) : std::nullopt;

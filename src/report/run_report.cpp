@@ -44,12 +44,12 @@ std::string facts_section(const json& m, const std::filesystem::path& run_dir) {
   };
   item("sequence", m.value("sequence", "?"));
   item("output", run_dir.string());
-  item("cameras", std::to_string(m["cameras"].size()));
+  item("cameras", std::to_string(m.at("cameras").size()));
   item("mode", m.value("mode", "?"));
   item("segmenter", m.value("segmenter", "?"));
   item("dynamic landmarks", m.value("dynamic_mode", "?"));
   if (m.contains("calibrated_from")) {
-    const json& c = m["calibrated_from"];
+    const json& c = m.at("calibrated_from");
     item("calibrated from", fmt::format("{} (X from {} of {} captures, Y from {})", c.value("captures_dir", "?"),
                                         c.value("hand_eye_captures", 0), c.value("captures", 0), c.value("y_captures", 0)));
   }
@@ -57,9 +57,9 @@ std::string facts_section(const json& m, const std::filesystem::path& run_dir) {
   for (const auto& [pose, c] : calibration.items()) {
     if (pose == "cameras" || !c.contains("source")) continue;
     const std::string error = c.contains("error_mm") ? fmt::format(" ({:.2f} mm, {:.3f}° from the truth)",
-                                                                   c["error_mm"].get<double>(), c["error_deg"].get<double>())
+                                                                   c.at("error_mm").get<double>(), c.at("error_deg").get<double>())
                                                      : "";
-    item(pose, "from " + c["source"].get<std::string>() + error);
+    item(pose, "from " + c.at("source").get<std::string>() + error);
   }
   if (m.value("stopped_early", false)) item("stopped early", "yes: the figures cover the frames read");
   return html + "</ul>\n";
@@ -77,7 +77,7 @@ std::string cameras_section(const json& m) {
   HtmlTable t{{"camera", "tracked", "keyframes", "relocalized", "ATE (mm)", "RPE (deg/s)", "DICE network", "DICE SLAM",
                "DICE fused", "cloud points", "within 10 mm"},
               {}};
-  for (const auto& [name, c] : m["cameras"].items()) {
+  for (const auto& [name, c] : m.at("cameras").items()) {
     t.rows.push_back(
         {name, fmt::format("{}/{}", c.value("tracked", 0), c.value("frames", 0)), number(c, {"keyframes"}, 1, "{:.0f}"),
          number(c, {"relocalizations"}, 1, "{:.0f}"), number(c, {"ate", "rmse"}, 1000.0, "{:.1f}"),
@@ -92,17 +92,17 @@ std::string table_section(const json& m) {
   if (!m.contains("table")) {
     return fmt::format("<p class=\"warn\">No table pose: {}</p>\n", escape_html(m.value("no_table", "no fused cloud")));
   }
-  const json& table = m["table"];
+  const json& table = m.at("table");
   HtmlTable t{{"", "value"}, {}};
   t.rows.push_back({"fused cloud", number(m, {"fusion", "points"}, 1.0, "{:.0f} points")});
   t.rows.push_back(
       {"fused points within 10 mm of the true table", number(m, {"accuracy", "fused_within_tolerance"}, 100.0, "{:.1f}%")});
-  const json& size = table["box"]["size"];
-  t.rows.push_back({"box (robot-base frame)", fmt::format("{:.2f} × {:.2f} × {:.2f} m", size[0].get<double>(),
-                                                          size[1].get<double>(), size[2].get<double>())});
-  const json& pose = table["pose"];
-  t.rows.push_back({"pose: base_from_table translation (m)", fmt::format("{:.3f} {:.3f} {:.3f}", pose[0].get<double>(),
-                                                                         pose[1].get<double>(), pose[2].get<double>())});
+  const json& size = table.at("box").at("size");
+  t.rows.push_back({"box (robot-base frame)", fmt::format("{:.2f} × {:.2f} × {:.2f} m", size.at(0).get<double>(),
+                                                          size.at(1).get<double>(), size.at(2).get<double>())});
+  const json& pose = table.at("pose");
+  t.rows.push_back({"pose: base_from_table translation (m)", fmt::format("{:.3f} {:.3f} {:.3f}", pose.at(0).get<double>(),
+                                                                         pose.at(1).get<double>(), pose.at(2).get<double>())});
   std::string seen;
   const json sides = table.value("sides_seen", json::object());
   for (const auto& [side, yes] : sides.items()) {
@@ -110,17 +110,17 @@ std::string table_section(const json& m) {
   }
   if (!seen.empty()) t.rows.push_back({"sides", seen});
   if (table.contains("error")) {
-    const json& e = table["error"];
+    const json& e = table.at("error");
     t.rows.push_back(
         {"against the true table",
-         fmt::format("centre {:.1f} mm, top {:.1f} mm, tilt {:.2f}°, yaw {:.2f}°", e["centre"].get<double>() * 1000.0,
-                     e["top"].get<double>() * 1000.0, e["tilt_deg"].get<double>(), e["yaw_deg"].get<double>())});
+         fmt::format("centre {:.1f} mm, top {:.1f} mm, tilt {:.2f}°, yaw {:.2f}°", e.at("centre").get<double>() * 1000.0,
+                     e.at("top").get<double>() * 1000.0, e.at("tilt_deg").get<double>(), e.at("yaw_deg").get<double>())});
   }
   return t.render();
 }
 
 std::string timing_section(const json& m) {
-  const json& t = m["timing"];
+  const json& t = m.at("timing");
   HtmlTable table{{"", "value"}, {}};
   const double pipeline_s = t.value("pipeline_s", 0.0), recording_s = t.value("recording_s", 0.0);
   table.rows.push_back({"pipeline (wall)",
@@ -171,11 +171,13 @@ std::string cloud_section(const json& m, const std::filesystem::path& run_dir, c
   return figure("the fused table cloud in the robot-base frame, coloured by height, with the table's box (red)", left_out, [&] {
     std::optional<TableBox> box;
     if (m.contains("table")) {
-      const json& t = m["table"];
-      const json& q = t["pose"];
-      box = TableBox{{t["box"]["centre"][0].get<double>(), t["box"]["centre"][1].get<double>(), t["box"]["centre"][2].get<double>()},
-                     {t["box"]["size"][0].get<double>(), t["box"]["size"][1].get<double>(), t["box"]["size"][2].get<double>()},
-                     Eigen::Quaterniond(q[6].get<double>(), q[3].get<double>(), q[4].get<double>(), q[5].get<double>())
+      const json& t = m.at("table");
+      const json& q = t.at("pose");
+      const json& centre = t.at("box").at("centre");
+      const json& size = t.at("box").at("size");
+      box = TableBox{{centre.at(0).get<double>(), centre.at(1).get<double>(), centre.at(2).get<double>()},
+                     {size.at(0).get<double>(), size.at(1).get<double>(), size.at(2).get<double>()},
+                     Eigen::Quaterniond(q.at(6).get<double>(), q.at(3).get<double>(), q.at(4).get<double>(), q.at(5).get<double>())
                          .normalized()
                          .toRotationMatrix()};
     }
@@ -185,13 +187,13 @@ std::string cloud_section(const json& m, const std::filesystem::path& run_dir, c
 
 // Each keyframe's table pose error, where the run knew the true table.
 std::string table_pose_section(const json& m, const std::filesystem::path& dir, std::vector<std::string>& left_out) {
-  if (!m.contains("table") || !m["table"].contains("error")) return "";
+  if (!m.contains("table") || !m.at("table").contains("error")) return "";
   return figure("the table's pose at each keyframe against the true table's (logarithmic axes)", left_out, [&] {
     std::vector<TablePoseError> errors;
-    const json steps = m["table"].value("per_keyframe", json::array());
+    const json steps = m.at("table").value("per_keyframe", json::array());
     for (const json& step : steps) {
       if (!step.contains("error")) continue;
-      const json& e = step["error"];
+      const json& e = step.at("error");
       errors.push_back({step.at("timestamp").get<double>(), e.at("centre").get<double>() * 1000.0,
                         e.at("top").get<double>() * 1000.0, e.at("tilt_deg").get<double>(), e.at("yaw_deg").get<double>()});
     }
@@ -217,10 +219,10 @@ std::vector<MaskDice> camera_dice(const json& camera, const std::vector<std::fil
   std::vector<MaskDice> masks;
   const char* kinds[] = {"network", "slam", "fused"};
   const bool stored = std::all_of(std::begin(kinds), std::end(kinds), [&](const char* kind) {
-    return camera.contains("dice") && camera["dice"].contains(kind) && camera["dice"][kind].contains("per_frame");
+    return camera.contains("dice") && camera.at("dice").contains(kind) && camera.at("dice").at(kind).contains("per_frame");
   });
   for (std::size_t k = 0; k < 3; ++k) {
-    masks.push_back({kinds[k], stored ? dice_from_json(camera["dice"][kinds[k]])
+    masks.push_back({kinds[k], stored ? dice_from_json(camera.at("dice").at(kinds[k]))
                                       : evaluate_dice_folders(mask_dirs[k], labels, class_id)});
   }
   return masks;
@@ -269,6 +271,33 @@ json read_metrics(const std::filesystem::path& file) {
   return m;
 }
 
+std::string report_body(const json& m, const std::filesystem::path& run_dir, const std::filesystem::path& rig,
+                        const std::filesystem::path& dir, int class_id, std::vector<std::string>& left_out) {
+  std::string body = fmt::format("<h1>orslam run: {}</h1>\n", escape_html(m.value("sequence", run_dir.string())));
+  body += facts_section(m, run_dir);
+  const bool evaluated = camera_mean(m, {"ate", "rmse"}) || camera_mean(m, {"dice", "fused", "mean"});
+  if (evaluated) body += "<h2>Against the paper (Tables I and II)</h2>\n" + paper_section(m);
+  body += "<h2>Cameras</h2>\n" + cameras_section(m);
+  body += "<h2>The table in the robot-base frame</h2>\n" + table_section(m) + cloud_section(m, run_dir, dir, left_out) +
+          table_pose_section(m, dir, left_out);
+  body += "<h2>Time</h2>\n" + timing_section(m);
+  body += "<h2>Reconstruction completeness (the paper's Fig. 6)</h2>\n";
+  body += figure("each camera's cloud and the fused cloud after each keyframe, as a share of the final fused cloud",
+                 left_out, [&] { return completeness_figure(completeness_from_json(m, run_dir / "metrics.json"), dir); });
+  if (!std::filesystem::is_directory(rig)) {
+    left_out.push_back(
+        fmt::format("per-camera figures: the sequence folder '{}' is not there (orslam report --rig DIR)", rig.string()));
+    body += fmt::format("<p class=\"note\">{}</p>\n", escape_html(left_out.back()));
+  } else {
+    body += "<h2>Per camera</h2>\n";
+    for (const auto& [name, camera] : m.at("cameras").items()) {
+      body += camera_figures(name, camera, run_dir, rig, class_id, dir, left_out);
+    }
+  }
+  body += "<h2>Warnings in run.log</h2>\n" + warnings_section(run_dir / "run.log");
+  return body;
+}
+
 }  // namespace
 
 ReportResult write_run_report(const std::filesystem::path& run_dir, const std::filesystem::path& rig_dir) {
@@ -287,29 +316,12 @@ ReportResult write_run_report(const std::filesystem::path& run_dir, const std::f
     }
   }
 
-  std::string body = fmt::format("<h1>orslam run: {}</h1>\n", escape_html(m.value("sequence", run_dir.string())));
-  body += facts_section(m, run_dir);
-  const bool evaluated = camera_mean(m, {"ate", "rmse"}) || camera_mean(m, {"dice", "fused", "mean"});
-  if (evaluated) body += "<h2>Against the paper (Tables I and II)</h2>\n" + paper_section(m);
-  body += "<h2>Cameras</h2>\n" + cameras_section(m);
-  body += "<h2>The table in the robot-base frame</h2>\n" + table_section(m) + cloud_section(m, run_dir, dir, result.left_out) +
-          table_pose_section(m, dir, result.left_out);
-  body += "<h2>Time</h2>\n" + timing_section(m);
-  body += "<h2>Reconstruction completeness (the paper's Fig. 6)</h2>\n";
-  body += figure("each camera's cloud and the fused cloud after each keyframe, as a share of the final fused cloud",
-                 result.left_out, [&] { return completeness_figure(completeness_from_json(m, run_dir / "metrics.json"), dir); });
-  if (!std::filesystem::is_directory(rig)) {
-    result.left_out.push_back(
-        fmt::format("per-camera figures: the sequence folder '{}' is not there (orslam report --rig DIR)", rig.string()));
-    body += fmt::format("<p class=\"note\">{}</p>\n", escape_html(result.left_out.back()));
-  } else {
-    body += "<h2>Per camera</h2>\n";
-    for (const auto& [name, camera] : m["cameras"].items()) {
-      body += camera_figures(name, camera, run_dir, rig, class_id, dir, result.left_out);
-    }
+  std::string body;
+  try {
+    body = report_body(m, run_dir, rig, dir, class_id, result.left_out);
+  } catch (const json::exception& e) {  // a key or value not where a run puts it
+    throw InputError(run_dir / "metrics.json", fmt::format("is not an orslam run's metrics.json ({})", e.what()));
   }
-  body += "<h2>Warnings in run.log</h2>\n" + warnings_section(run_dir / "run.log");
-
   std::ofstream out(result.html);
   if (!out) throw InputError(result.html, "cannot be written");
   out << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>orslam run report</title>\n<style>"

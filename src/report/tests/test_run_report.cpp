@@ -99,6 +99,22 @@ TEST(RunReport, AFolderWithoutARunNamesItsMetrics) {
   }
 }
 
+// Valid JSON without a run's keys and values where a run puts them: an error naming the
+// file (its const operator[] on a missing key was undefined behaviour: a segfault).
+TEST(RunReport, AMetricsFileOfTheWrongShapeNamesIt) {
+  const std::filesystem::path dir = scratch() / "wrong_shape";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "metrics.json") << R"({"cameras": {}, "timing": {}, "table": {"box": {"size": []}, "pose": []}})";
+  try {
+    write_run_report(dir);
+    FAIL() << "a report of a malformed metrics.json";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find((dir / "metrics.json").string() + ": is not an orslam run's metrics.json"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 // Means over the cameras that have the number; "-" where none has.
 TEST(MetricsValues, CameraMeansSkipCamerasWithoutTheNumber) {
   const nlohmann::json m = nlohmann::json::parse(
