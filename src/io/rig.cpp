@@ -284,10 +284,10 @@ RigSequence open_rig_sequence(const std::filesystem::path& dir) {
     if (!std::filesystem::is_directory(cam_dir)) throw InputError(cam_dir, "camera folder not found");
     RigCameraStream stream;
     stream.camera = cam;
-    if (std::filesystem::exists(cam_dir / "rgb.txt")) {
-      stream.frames = associate_rgb_depth(read_frame_list(cam_dir / "rgb.txt"), read_frame_list(cam_dir / "depth.txt"),
-                                          kMaxAssociationDifference);
-    }
+    // The frame lists are required: without rgb.txt a camera silently had no frames.
+    if (!std::filesystem::exists(cam_dir / "rgb.txt")) throw InputError(cam_dir / "rgb.txt", "file not found");
+    stream.frames = associate_rgb_depth(read_frame_list(cam_dir / "rgb.txt"), read_frame_list(cam_dir / "depth.txt"),
+                                        kMaxAssociationDifference);
     if (std::filesystem::exists(cam_dir / "ir.txt")) {
       attach_nearest(stream.frames, read_frame_list(cam_dir / "ir.txt"), &RgbdFrame::ir);
     }

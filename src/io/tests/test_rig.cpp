@@ -131,6 +131,10 @@ TEST(Rig, OpensSequenceAndAttachesIrAndLabels) {
   EXPECT_TRUE(op.frames[1].labels.empty());
   EXPECT_EQ(op.frames[0].rgb.parent_path().filename(), "rgb");
   EXPECT_TRUE(seq.kinematics.empty());
+  // A camera folder without its frame list is an error naming the list, not a camera
+  // with no frames.
+  std::filesystem::remove(rig_camera_dir(dir, "base") / "rgb.txt");
+  EXPECT_NE(test::input_error_of([&] { open_rig_sequence(dir); }).find("rgb.txt: file not found"), std::string::npos);
 }
 
 TEST(Rig, BadYamlIsReported) {
