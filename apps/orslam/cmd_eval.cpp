@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "command.h"
+#include "core/error.h"
 #include "eval/ate.h"
 #include "eval/ate_plot.h"
 #include "eval/completeness.h"
@@ -29,6 +30,14 @@ struct EvalArgs {
   int class_id = 1;
 };
 
+// A trajectory file for --gt or --est; one with no pose (empty, or comments only) is an
+// error naming it, not "only 0 of 0 poses associate".
+Trajectory read_poses(const std::string& path) {
+  Trajectory t = read_trajectory(path);
+  if (t.empty()) throw InputError(path, "holds no poses");
+  return t;
+}
+
 void print_ate(const EvalArgs& a, const AteResult& ate) {
   if (a.json) {
     fmt::print("{}\n", nlohmann::json{{"ate", ate_to_json(ate, a.ate.estimate_scale)}}.dump(2));
@@ -47,7 +56,7 @@ void print_ate(const EvalArgs& a, const AteResult& ate) {
 
 // The plot comes after the figures are printed: a plot that cannot be written loses none.
 int run_ate(const EvalArgs& a) {
-  const AteResult ate = compute_ate(read_trajectory(a.gt), read_trajectory(a.est), a.ate);
+  const AteResult ate = compute_ate(read_poses(a.gt), read_poses(a.est), a.ate);
   print_ate(a, ate);
   std::fflush(stdout);
   if (!a.plot.empty()) write_ate_plot(a.plot, ate, std::filesystem::path(a.est).filename().string());
@@ -56,7 +65,7 @@ int run_ate(const EvalArgs& a) {
 
 int run_rpe(EvalArgs a) {
   a.rpe.unit = parse_rpe_unit(a.unit);
-  const RpeResult rpe = compute_rpe(read_trajectory(a.gt), read_trajectory(a.est), a.rpe);
+  const RpeResult rpe = compute_rpe(read_poses(a.gt), read_poses(a.est), a.rpe);
   if (a.json) {
     fmt::print("{}\n", nlohmann::json{{"rpe", rpe_to_json(rpe, a.rpe)}}.dump(2));
     return 0;

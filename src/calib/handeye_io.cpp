@@ -1,6 +1,7 @@
 #include "calib/handeye_io.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <regex>
 
@@ -64,7 +65,7 @@ bool is_visp_capture_folder(const std::filesystem::path& dir) {
 
 std::vector<RobotCapture> read_visp_captures(const std::filesystem::path& dir) {
   const std::regex name(R"((.*)_pose_rPe_(\d+)\.yaml)");
-  std::vector<std::pair<int, RobotCapture>> found;
+  std::vector<std::pair<long long, RobotCapture>> found;
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     const std::string file = entry.path().filename().string();
     std::smatch m;
@@ -82,7 +83,12 @@ std::vector<RobotCapture> read_visp_captures(const std::filesystem::path& dir) {
     c.image = dir / fmt::format("{}_image-{}.png", m[1].str(), m[2].str());
     // ViSP's pose vector: translation, then theta-u (the rotation vector).
     c.base_from_flange = make_pose(so3_exp(Eigen::Vector3d(v[3], v[4], v[5])), Eigen::Vector3d(v[0], v[1], v[2]));
-    found.emplace_back(std::stoi(m[2].str()), std::move(c));
+    long long number = 0;
+    const std::string digits = m[2].str();
+    if (std::from_chars(digits.data(), digits.data() + digits.size(), number).ec != std::errc()) {
+      throw InputError(entry.path(), fmt::format("capture number {} is out of range", digits));
+    }
+    found.emplace_back(number, std::move(c));
   }
   if (found.empty()) throw InputError(dir, "no ViSP *_pose_rPe_<N>.yaml files");
   std::sort(found.begin(), found.end(), [](const auto& a, const auto& b) { return a.first < b.first; });

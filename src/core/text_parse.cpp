@@ -83,11 +83,14 @@ bool parse_double(std::string_view field, double& value) {
 }
 
 std::string read_text_file(const std::filesystem::path& path) {
+  if (std::filesystem::is_directory(path)) throw InputError(path, "is a folder, not a file");
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) {
     throw InputError(path, std::filesystem::exists(path) ? "cannot be read" : "file not found");
   }
-  std::string text(static_cast<std::size_t>(in.tellg()), '\0');
+  const std::streamoff size = in.tellg();
+  if (size < 0) throw InputError(path, "cannot be read");
+  std::string text(static_cast<std::size_t>(size), '\0');
   in.seekg(0);
   in.read(text.data(), static_cast<std::streamsize>(text.size()));
   if (!in) throw InputError(path, "cannot be read");

@@ -1,4 +1,5 @@
 #include <charconv>
+#include <filesystem>
 #include <fstream>
 #include <random>
 
@@ -80,6 +81,19 @@ TEST(TextParse, BadNumberNamesFileLineAndColumn) {
 
 TEST(TextParse, MissingFileIsReported) {
   EXPECT_THROW(read_text_file("/nonexistent/orslam.txt"), InputError);
+}
+
+// A folder where a file belongs (its size read as -1 allocated without bound: bad_alloc).
+TEST(TextParse, AFolderIsNoFile) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "orslam_text_parse_folder.txt";
+  std::filesystem::create_directories(dir);
+  try {
+    read_text_file(dir);
+    FAIL() << "read a folder";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("is a folder, not a file"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(dir);
 }
 
 }  // namespace

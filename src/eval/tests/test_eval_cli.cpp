@@ -63,6 +63,11 @@ TEST_F(EvalCli, MalformedInputGivesOneLineErrorAndExitCode2) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
   EXPECT_NE(r.output.find("bad.txt:1: expected 8 columns"), std::string::npos) << r.output;
+  test::write_file(dir_ / "empty.txt", "# timestamp tx ty tz qx qy qz qw\n");
+  const CommandResult empty =
+      run(fmt::format("eval rpe --gt {} --est {}", (dir_ / "gt.txt").string(), (dir_ / "empty.txt").string()));
+  EXPECT_EQ(empty.exit_code, 2);
+  EXPECT_NE(empty.output.find("empty.txt: holds no poses"), std::string::npos) << empty.output;
 }
 
 TEST_F(EvalCli, PlotWritesAnSvg) {
