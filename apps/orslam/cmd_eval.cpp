@@ -106,8 +106,12 @@ int run_dice(const EvalArgs& a) {
     for (std::size_t i = 0; i < summaries.size(); ++i) {
       const DiceSummary& dice = summaries[i];
       const std::string prefix = summaries.size() > 1 ? a.pred_dirs[i] + ": " : "";
-      fmt::print("{}class {}: DICE mean {:.4f} std {:.4f} median {:.4f} over {} frames\n", prefix, a.class_id, dice.mean,
-                 dice.std, dice.median, dice.frames);
+      if (dice.frames == 0) {
+        fmt::print("{}class {}: no DICE: no frame has the class in either mask\n", prefix, a.class_id);
+      } else {
+        fmt::print("{}class {}: DICE mean {:.4f} std {:.4f} median {:.4f} over {} frames\n", prefix, a.class_id,
+                   dice.mean, dice.std, dice.median, dice.frames);
+      }
       fmt::print("{}frames left out: {} with the class in neither mask, {} without a prediction\n", prefix,
                  dice.frames_both_empty, dice.frames_missing_prediction);
     }

@@ -19,9 +19,11 @@ nlohmann::json rpe_to_json(const RpeResult& rpe, const RpeOptions& options) {
 }
 
 nlohmann::json dice_to_json(const DiceSummary& dice) {
-  return {{"mean", dice.mean},
-          {"std", dice.std},
-          {"median", dice.median},
+  // Over no frame the statistics are null, not a DICE of 0 that a script would average in.
+  const auto figure = [&](double value) { return dice.frames == 0 ? nlohmann::json() : nlohmann::json(value); };
+  return {{"mean", figure(dice.mean)},
+          {"std", figure(dice.std)},
+          {"median", figure(dice.median)},
           {"frames", dice.frames},
           {"frames_both_empty", dice.frames_both_empty},
           {"frames_missing_prediction", dice.frames_missing_prediction}};
@@ -35,9 +37,10 @@ nlohmann::json dice_per_frame_json(const DiceSummary& dice) {
 
 DiceSummary dice_from_json(const nlohmann::json& j) {
   DiceSummary dice;
-  dice.mean = j.at("mean").get<double>();
-  dice.std = j.at("std").get<double>();
-  dice.median = j.at("median").get<double>();
+  const auto figure = [&](const char* key) { return j.at(key).is_null() ? 0.0 : j.at(key).get<double>(); };
+  dice.mean = figure("mean");
+  dice.std = figure("std");
+  dice.median = figure("median");
   dice.frames = j.at("frames").get<std::size_t>();
   dice.frames_both_empty = j.value("frames_both_empty", std::size_t{0});
   dice.frames_missing_prediction = j.value("frames_missing_prediction", std::size_t{0});

@@ -12,7 +12,8 @@ namespace orslam {
 nlohmann::json ate_to_json(const AteResult& ate, bool with_scale);
 // {"trans_rmse", "trans_mean", "rot_rmse_deg", "rot_mean_deg", "pairs", "delta", "unit"}.
 nlohmann::json rpe_to_json(const RpeResult& rpe, const RpeOptions& options);
-// {"mean", "std", "median", "frames", "frames_both_empty", "frames_missing_prediction"}.
+// {"mean", "std", "median", "frames", "frames_both_empty", "frames_missing_prediction"};
+// mean, std and median null over no frame.
 nlohmann::json dice_to_json(const DiceSummary& dice);
 // {"<frame>": DICE or null (the class in neither mask)}, the frames named by their files.
 nlohmann::json dice_per_frame_json(const DiceSummary& dice);

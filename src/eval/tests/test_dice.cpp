@@ -66,5 +66,16 @@ TEST(Dice, JsonWithItsFramesReadsBack) {
   EXPECT_DOUBLE_EQ(*back.per_frame[2].dice, 0.7);
 }
 
+// No frame scored (the class in neither mask anywhere, a wrong --class): no DICE, rather
+// than a mean of 0 that reads as total failure.
+TEST(Dice, OverNoFrameTheFiguresAreNull) {
+  const DiceSummary none = summarize_dice({{"1.0.png", std::nullopt}});
+  const nlohmann::json j = dice_to_json(none);
+  EXPECT_EQ(j["frames"], 0);
+  EXPECT_TRUE(j["mean"].is_null());
+  EXPECT_TRUE(j["median"].is_null());
+  EXPECT_EQ(dice_from_json(j).frames, 0u);
+}
+
 }  // namespace
 }  // namespace orslam
