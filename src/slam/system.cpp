@@ -103,8 +103,11 @@ System::System(const SlamOptions& options, const CameraIntrinsics& intrinsics, s
     tracker_.set_dynamic_classifier([this](Frame& frame, const Map& map) { return dynamic_->classify(frame, map); });
     if (dynamic::uses_semantic(mode)) {
       tracker_.set_keyframe_labeller([this](Frame& frame, const Map& map) {
-        if (!frame.labels.empty() || !keyframe_labels_) return;  // labelled frames were classified with them
-        frame.labels = at_size(keyframe_labels_(), tracking_size(), cv::INTER_NEAREST_EXACT);
+        // A frame that came with labels was classified with them, but for the first
+        // keyframe (nothing before it to classify against): labelling again changes nothing.
+        if (frame.labels.empty() && keyframe_labels_) {
+          frame.labels = at_size(keyframe_labels_(), tracking_size(), cv::INTER_NEAREST_EXACT);
+        }
         if (!frame.labels.empty()) dynamic_->label_keyframe(frame, map);
       });
     }

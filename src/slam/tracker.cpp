@@ -150,7 +150,9 @@ bool Tracker::initialize(Frame& frame, Map& map) {
   Keyframe kf = keyframe_of(frame);
   kf.fixed = true;
   const KeyframeId id = map.add_keyframe(std::move(kf));
-  create_depth_landmarks(map, id, g_, std::numeric_limits<int>::max(), frame.dynamic);
+  std::vector<char> skip = frame.dynamic;
+  for (std::size_t i = 0; i < skip.size(); ++i) skip[i] = skip[i] || frame.on_person[i];
+  create_depth_landmarks(map, id, g_, std::numeric_limits<int>::max(), skip);
   frame.landmarks = map.keyframe(id).landmarks;
   reference_ = id;
   last_keyframe_frame_ = frame.index;
@@ -412,18 +414,21 @@ bool Tracker::track_local_map(Frame& frame, Map& map) {
   optimize_frame(frame, map);
   // Dynamic landmarks leave the optimization: the pose is re-estimated from the static ones.
   // A young map (landmarks seen by one or two keyframes) can look dynamic as a whole to the
-  // CRF; when too few static matches would remain the frame keeps all of them.
+  // CRF; when too few static matches would remain the frame keeps all of them but those
+  // on people (the semantic rule is not a verdict of the CRF's: people move).
   if (classify_dynamic(frame, map) > 0) {
     int static_matches = 0;
     for (std::size_t i = 0; i < frame.landmarks.size(); ++i) {
       if (frame.landmarks[i] != kNoId && !frame.outlier[i] && !frame.dynamic[i]) ++static_matches;
     }
     if (static_matches < 2 * options_.tracking.min_inliers) {
-      std::fill(frame.dynamic.begin(), frame.dynamic.end(), 0);
+      frame.dynamic = frame.on_person;
       last_dynamic_rejected_ = 0;
-    } else {
-      optimize_frame(frame, map);
+      for (std::size_t i = 0; i < frame.landmarks.size(); ++i) {
+        last_dynamic_rejected_ += frame.landmarks[i] != kNoId && frame.on_person[i] ? 1 : 0;
+      }
     }
+    if (last_dynamic_rejected_ > 0) optimize_frame(frame, map);
   }
   matches_inliers_ = 0;
   for (std::size_t i = 0; i < frame.landmarks.size(); ++i) {
@@ -485,14 +490,15 @@ bool Tracker::need_keyframe(const Frame& frame, const Map& map, std::size_t mapp
 
 KeyframeId Tracker::create_keyframe(Frame& frame, Map& map) {
   const KeyframeId id = map.add_keyframe(keyframe_of(frame));
+  // Features on people neither observe landmarks nor make new ones, whatever else decided.
+  std::vector<char> skip = frame.dynamic;
+  for (std::size_t i = 0; i < skip.size(); ++i) skip[i] = skip[i] || frame.outlier[i] || frame.on_person[i];
   for (std::size_t i = 0; i < frame.landmarks.size(); ++i) {
     const LandmarkId lm = frame.landmarks[i];
-    if (lm == kNoId || frame.outlier[i] || frame.dynamic[i] || !map.has_landmark(lm)) continue;
+    if (lm == kNoId || skip[i] || !map.has_landmark(lm)) continue;
     map.add_observation(lm, id, static_cast<int>(i));
     map.update_landmark(lm, g_);
   }
-  std::vector<char> skip = frame.dynamic;
-  for (std::size_t i = 0; i < skip.size(); ++i) skip[i] = skip[i] || frame.outlier[i];
   create_depth_landmarks(map, id, g_, options_.mapping.max_new_depth_landmarks, skip);
   map.update_connections(id);
   const Keyframe& made = map.keyframe(id);

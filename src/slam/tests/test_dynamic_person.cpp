@@ -136,6 +136,45 @@ TEST(DynamicPerson, KeyframeLabelsKeepPeopleOutOfTheMap) {
               every.rejected, every.ate_m * 1e3, keyframes.keyframes, keyframes.rejected, keyframes.ate_m * 1e3);
 }
 
+// The first keyframe has no frame before it to classify its features against; where its
+// frame comes with labels, the semantic rule still keeps the people out of its landmarks.
+// Its camera frame is the world: a landmark of it on a person projects onto the person's
+// pixels at the depth measured there.
+TEST(DynamicPerson, FirstKeyframeMakesNoLandmarksOnPeople) {
+  const RigSequence seq = open_rig_sequence(sequence());
+  const RigCameraStream& stream = seq.stream("base");
+  const RgbdFrame& f = stream.frames.front();
+  const cv::Mat labels = read_label_image(f.labels);
+  ASSERT_GT(static_cast<std::size_t>(cv::countNonZero(labels == kHuman)), labels.total() / 20);  // the premise
+  const cv::Mat depth = read_depth_image(f.depth);
+  const auto& camera = stream.camera.intrinsics.camera;
+  const auto on_people = [&](const std::string& mode) {
+    SlamOptions options;
+    options.sequential = true;
+    options.tracking.dynamic_mode = mode;
+    System system(options, stream.camera.intrinsics);
+    FrameInput in;
+    in.timestamp = f.timestamp;
+    cv::cvtColor(read_color_image(f.rgb), in.gray, cv::COLOR_BGR2GRAY);
+    in.depth = depth;
+    in.labels = labels;
+    EXPECT_TRUE(system.process(in).new_keyframe);
+    system.finish();
+    int count = 0;
+    for (const Eigen::Vector3f& p : system.landmark_cloud().points) {
+      const int u = static_cast<int>(std::lround(camera.fx * p.x() / p.z() + camera.cx));
+      const int v = static_cast<int>(std::lround(camera.fy * p.y() / p.z() + camera.cy));
+      if (u < 0 || v < 0 || u >= labels.cols || v >= labels.rows || labels.at<std::uint8_t>(v, u) != kHuman) continue;
+      const double measured = depth.at<std::uint16_t>(v, u) / stream.camera.intrinsics.depth_scale;
+      count += std::abs(measured - p.z()) < 0.05 ? 1 : 0;
+    }
+    return count;
+  };
+  EXPECT_GT(on_people("none"), 20);
+  EXPECT_EQ(on_people("crf+semantic"), 0);
+  EXPECT_EQ(on_people("semantic"), 0);
+}
+
 // Tracking on images scaled down (here by 3/4, labels with them): poses stay metric and
 // the people stay out of the map.
 TEST(DynamicPerson, DownscaledTrackingKeepsTheBound) {
