@@ -88,13 +88,16 @@ LoopClosure close_loop(Map& map, KeyframeId current, KeyframeId candidate, const
   group.push_back(current);
   const std::unordered_set<KeyframeId> in_group(group.begin(), group.end());
   if (in_group.contains(candidate)) return result;
-  std::unordered_set<LandmarkId> moved;
+  // Each landmark moved here, with the group keyframe it moved with: after the pose graph
+  // it follows that keyframe, not its reference (which may lie outside the group: it
+  // would be moved twice). ORB-SLAM's mnCorrectedReference.
+  std::unordered_map<LandmarkId, KeyframeId> corrected_by;
   for (KeyframeId id : group) {
     Keyframe& kf = map.keyframe(id);
     if (kf.fixed) continue;
     kf.cam_from_world = (correction * old_world_from_cam[id]).inverse();
     for (LandmarkId lm : kf.landmarks) {
-      if (lm != kNoId && map.has_landmark(lm) && moved.insert(lm).second) {
+      if (lm != kNoId && map.has_landmark(lm) && corrected_by.emplace(lm, id).second) {
         map.landmark(lm).position = correction * map.landmark(lm).position;
       }
     }
@@ -151,12 +154,13 @@ LoopClosure close_loop(Map& map, KeyframeId current, KeyframeId candidate, const
   for (std::size_t k = 0; k < ids.size(); ++k) {
     if (!fixed[k]) map.keyframe(ids[k]).cam_from_world = poses[k].inverse();
   }
-  // Landmarks follow their reference keyframe.
+  // Landmarks follow the keyframe that corrected them, the others their reference keyframe.
   std::vector<LandmarkId> landmark_ids;
   for (const auto& [id, lm] : map.landmarks()) landmark_ids.push_back(id);
   for (LandmarkId id : landmark_ids) {
     Landmark& lm = map.landmark(id);
-    auto it = index.find(lm.reference);
+    const auto by = corrected_by.find(id);
+    auto it = index.find(by != corrected_by.end() ? by->second : lm.reference);
     if (it == index.end()) continue;
     const auto k = static_cast<std::size_t>(it->second);
     lm.position = poses[k] * (before[k].inverse() * lm.position);

@@ -58,7 +58,22 @@ TEST(LoopCloser, CorrectsADriftedRevisitAndSpreadsTheCorrection) {
     if (revisit[p] == kNoId) continue;
     map.landmark(revisit[p]).position = drift(15) * scene.points[p];
   }
-  for (KeyframeId id : {1, 2, 3, 14, 15, 16}) map.update_connections(id);
+  // Some revisit landmarks seen by 14 or 16 but not by 15 also have their reference in keyframe
+  // 13, outside the current keyframe's (15) covisible group: the group's correction moves
+  // them, and the pose graph must not move them again with keyframe 13.
+  std::vector<std::size_t> also_seen_by_13;
+  for (std::size_t f = 0; f < views[12].point_of.size(); ++f) {
+    const int p = views[12].point_of[f];
+    if (p < 0 || revisit[static_cast<std::size_t>(p)] == kNoId) continue;
+    const auto seen = [&](int k) { return std::ranges::count(views[static_cast<std::size_t>(k - 1)].point_of, p) > 0; };
+    if (!(seen(14) || seen(16)) || seen(15)) continue;
+    const LandmarkId id = revisit[static_cast<std::size_t>(p)];
+    map.add_observation(id, 13, static_cast<int>(f));
+    map.landmark(id).reference = 13;
+    also_seen_by_13.push_back(static_cast<std::size_t>(p));
+  }
+  ASSERT_GE(also_seen_by_13.size(), 5u);
+  for (KeyframeId id : {1, 2, 3, 13, 14, 15, 16}) map.update_connections(id);
   for (KeyframeId id = 4; id <= 13; ++id) {  // odometry links of the middle of the path
     map.keyframe(id).covisibility[id - 1] = map.keyframe(id - 1).covisibility[id] = 200;
   }
@@ -77,6 +92,12 @@ TEST(LoopCloser, CorrectsADriftedRevisitAndSpreadsTheCorrection) {
   // The revisit is back near the truth (the pose graph leaves it a share of the last
   // odometry step's error), the middle of the path much closer to it.
   for (KeyframeId id : {14, 15, 16}) EXPECT_LT(position_error(map, id), 0.1 * error_end_before) << "keyframe " << id;
+  ASSERT_FALSE(map.keyframe(15).covisibility.contains(13));  // outside the group
+  for (const std::size_t p : also_seen_by_13) {
+    const LandmarkId id = revisit[p];
+    if (!map.has_landmark(id)) continue;  // fused into an old one
+    EXPECT_LT((map.landmark(id).position - scene.points[p]).norm(), 0.1 * error_end_before) << "point " << p;
+  }
   EXPECT_LT(position_error(map, 8), 0.5 * error_middle_before);
   EXPECT_LT(position_error(map, 1), 1e-12);  // the fixed keyframe stays
 }
