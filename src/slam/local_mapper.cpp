@@ -286,10 +286,12 @@ void LocalMapper::fuse_neighbours(Map& map, KeyframeId current) {
   map.update_connections(current);
 }
 
-void LocalMapper::cull_keyframes(Map& map, KeyframeId current) {
+std::vector<KeyframeId> LocalMapper::cull_keyframes(Map& map, KeyframeId current) {
+  std::vector<KeyframeId> erased;
   for (KeyframeId id : map.best_covisible(current)) {
     const Keyframe& kf = map.keyframe(id);
-    if (kf.fixed) continue;
+    // A loop's keyframes stay: their loop edge holds the pose graph together (ORB-SLAM too).
+    if (kf.fixed || !kf.loop_edges.empty()) continue;
     int points = 0, redundant = 0;
     for (std::size_t i = 0; i < kf.landmarks.size(); ++i) {
       const Landmark* lm = kf.landmarks[i] == kNoId ? nullptr : map.find_landmark(kf.landmarks[i]);
@@ -308,9 +310,12 @@ void LocalMapper::cull_keyframes(Map& map, KeyframeId current) {
     }
     if (points > 0 && redundant > options_.mapping.keyframe_redundancy * points) {
       map.erase_keyframe(id);
+      if (map.has_keyframe(id)) continue;  // kept: the spanning tree's root
       ++stats_.culled_keyframes;
+      erased.push_back(id);
     }
   }
+  return erased;
 }
 
 }  // namespace orslam::slam

@@ -60,8 +60,8 @@ class LocalMapper {
 
   // Steps before the BA: recent landmark culling, triangulation, fusion, connections.
   void process_keyframe(Map& map, KeyframeId keyframe);
-  // Keyframe culling after the BA.
-  void cull_keyframes(Map& map, KeyframeId keyframe);
+  // Keyframe culling after the BA; returns the keyframes erased.
+  std::vector<KeyframeId> cull_keyframes(Map& map, KeyframeId keyframe);
 
   void count_held_keyframes(int held) { stats_.held_keyframes += held; }
   void count_refused_keyframe() { ++stats_.refused_keyframes; }

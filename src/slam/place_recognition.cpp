@@ -16,6 +16,8 @@ void PlaceRecognition::add(Keyframe& keyframe) {
   database_.add(keyframe.id, keyframe.bow);
 }
 
+void PlaceRecognition::erase(KeyframeId keyframe) { database_.erase(keyframe); }
+
 void PlaceRecognition::index(Frame& frame) const {
   vocabulary_.transform(frame.features.descriptors, frame.bow, frame.bow_features);
 }
@@ -41,7 +43,9 @@ std::vector<KeyframeId> PlaceRecognition::loop_candidates(const Map& map, Keyfra
   if (neighbours.empty()) return {};
   const std::unordered_set<KeyframeId> connected(neighbours.begin(), neighbours.end());
   std::vector<KeyframeId> out;
-  for (const auto& [id, score] : database_.query(kf.bow, 10)) {
+  // Ranked over every keyframe sharing a word: with the best 10 only, the keyframe itself
+  // and its neighbours took the places of an older one scoring above the bar.
+  for (const auto& [id, score] : database_.query(kf.bow, database_.size())) {
     if (id == keyframe || connected.contains(id) || !map.has_keyframe(id) || id + min_age > keyframe) continue;
     if (score >= min_score) out.push_back(id);
   }

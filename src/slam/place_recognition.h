@@ -17,6 +17,8 @@ class PlaceRecognition {
   // Adds the keyframe to the database, filling keyframe.bow / bow_features unless its
   // frame already had them.
   void add(Keyframe& keyframe);
+  // A keyframe erased from the map leaves the database (else it holds a ranked place).
+  void erase(KeyframeId keyframe);
   // Fills frame.bow and frame.bow_features (the direct index at the keyframes' depth).
   void index(Frame& frame) const;
   // Relocalization: best-scoring live keyframes for the frame's BoW vector (computed here

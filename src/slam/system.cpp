@@ -228,6 +228,7 @@ void System::map_keyframe(KeyframeId id) {
         const double timestamp = kf->timestamp;
         map_.erase_keyframe(id);  // which keeps a fixed or parentless keyframe
         if (map_.has_keyframe(id)) return;
+        if (places_) places_->erase(id);
         mapper_.count_refused_keyframe();
         spdlog::info("{}keyframe of frame {} ({:.6f}) left out of the map: local BA would move it {:.0f} mm, {:.1f} deg "
                      "from its tracked pose",
@@ -238,7 +239,11 @@ void System::map_keyframe(KeyframeId id) {
     }
     mapper_.count_held_keyframes(ba.held);
     apply_ba(map_, job, result, geometry_);
-    if (map_.has_keyframe(id)) mapper_.cull_keyframes(map_, id);
+    if (map_.has_keyframe(id)) {
+      for (KeyframeId culled : mapper_.cull_keyframes(map_, id)) {
+        if (places_) places_->erase(culled);
+      }
+    }
   }
   if (places_ && options_.loop.enabled) close_loops(id);
 }
