@@ -4,6 +4,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 #include <tbb/blocked_range.h>
@@ -101,6 +102,7 @@ const std::vector<std::uint8_t>& SemanticMap::dirty_voxels(const Points& merged,
   const auto cell_of = [&](const Eigen::Vector3f& p) { return voxel_coordinates(p, inverse); };
   Points created_or_removed = std::move(changes_);
   changes_.clear();
+  const std::size_t removals = created_or_removed.size();  // the removals first, then the creations
   for (std::size_t j = old_size; j < merged.size(); ++j) created_or_removed.push_back(merged[j]);
   VoxelIndex change_cells(created_or_removed.size() + 16);
   std::vector<std::vector<std::uint32_t>> cell_members;
@@ -135,7 +137,8 @@ const std::vector<std::uint8_t>& SemanticMap::dirty_voxels(const Points& merged,
   // surface) the 5x5x5 block, which holds every change within 2R; farther reaches are
   // recomputed.
   struct Block {
-    std::vector<float> x, y, z;
+    std::vector<float> x, y, z;  // the removals first
+    std::size_t removals = 0;
   };
   std::vector<Block> blocks;
   VoxelIndex block_index(merged.size() / 8 + 16), wide_block_index(merged.size() / 64 + 16);
@@ -152,18 +155,22 @@ const std::vector<std::uint8_t>& SemanticMap::dirty_voxels(const Points& merged,
     block_of[j] = (side == 2 ? wide_block_index : block_index).insert(pack_voxel(home), next);
     if (block_of[j] != next) continue;
     Block& block = blocks.emplace_back();
-    for (int dx = -side; dx <= side; ++dx) {
-      for (int dy = -side; dy <= side; ++dy) {
-        for (int dz = -side; dz <= side; ++dz) {
-          const std::uint32_t c = change_cells.find(pack_voxel(home + Eigen::Vector3i(dx, dy, dz)));
-          if (c == VoxelIndex::kNone) continue;
-          for (std::uint32_t q : cell_members[c]) {
-            block.x.push_back(created_or_removed[q].x());
-            block.y.push_back(created_or_removed[q].y());
-            block.z.push_back(created_or_removed[q].z());
+    for (const bool removed : {true, false}) {
+      for (int dx = -side; dx <= side; ++dx) {
+        for (int dy = -side; dy <= side; ++dy) {
+          for (int dz = -side; dz <= side; ++dz) {
+            const std::uint32_t c = change_cells.find(pack_voxel(home + Eigen::Vector3i(dx, dy, dz)));
+            if (c == VoxelIndex::kNone) continue;
+            for (std::uint32_t q : cell_members[c]) {
+              if ((q < removals) != removed) continue;
+              block.x.push_back(created_or_removed[q].x());
+              block.y.push_back(created_or_removed[q].y());
+              block.z.push_back(created_or_removed[q].z());
+            }
           }
         }
       }
+      if (removed) block.removals = block.x.size();
     }
   }
   // `allowed` folds the two conditions above into one limit on the bound. The bound only
@@ -180,7 +187,14 @@ const std::vector<std::uint8_t>& SemanticMap::dirty_voxels(const Points& merged,
       const float px = merged[j].x(), py = merged[j].y(), pz = merged[j].z(), reach = reach_distance_[j];
       float drift = drift_[j];
       bool too_far = own_move + drift > allowed;
-      for (std::size_t from = 0; from < block.x.size() && !too_far; from += kChunk) {
+      // A removal within reach makes the voxel dirty: it lets the (k+1)-th in, after which
+      // reach_i, the bound's basis, is no longer the (k+1)-th distance (a second removal
+      // would let in one from beyond it).
+      for (std::size_t q = 0; q < block.removals && !too_far; ++q) {
+        const float ex = block.x[q] - px, ey = block.y[q] - py, ez = block.z[q] - pz;
+        too_far = ex * ex + ey * ey + ez * ez < reach * reach;
+      }
+      for (std::size_t from = block.removals; from < block.x.size() && !too_far; from += kChunk) {
         const std::size_t count = std::min(kChunk, block.x.size() - from);
         for (std::size_t q = 0; q < count; ++q) {
           const float ex = block.x[from + q] - px, ey = block.y[from + q] - py, ez = block.z[from + q] - pz;
@@ -328,6 +342,9 @@ KeyframeUpdate SemanticMap::integrate_voxels(const Pose& world_from_cam, Keyfram
         const double sum = neighbourhood.distance_sum - (extra ? farthest : 0.0f);
         mean_distance_[i] = static_cast<float>(sum / static_cast<double>(neighbourhood.count - (extra ? 1 : 0)));
         reach_distance_[i] = farthest;
+        // Without a (k+1)-th neighbour nothing bounds what a new voxel does to d_i (any
+        // one enters the neighbourhood): an unbounded drift makes it dirty next time.
+        if (!extra) drift_[i] = std::numeric_limits<float>::infinity();
         if (neighbourhood.nearest.size() < 2) return;
         normals_[i] = neighbourhood_normal(merged, i, neighbourhood.nearest);
       },

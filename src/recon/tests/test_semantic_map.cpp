@@ -159,6 +159,39 @@ TEST(SemanticMap, IncrementalOutlierRemovalMatchesFullRecomputation) {
   EXPECT_GT(static_cast<double>(near), 0.99 * static_cast<double>(fast.size()));
 }
 
+// A first keyframe of fewer than k + 1 voxels (a speck 0.6 m off the table) has no
+// (k+1)-th neighbour to bound what later voxels do to its d_i: once the table's voxels
+// arrive it is judged again, as recomputing everything judges it, and left out of P_c.
+TEST(SemanticMap, ASmallFirstCloudIsJudgedAgainOnceTheMapGrows) {
+  SemanticMapOptions incremental, full;
+  for (SemanticMapOptions* o : {&incremental, &full}) {
+    o->use_icp = false;
+    o->label_evidence.enabled = false;
+  }
+  full.incremental_outlier_removal = false;
+  SemanticMap a(testing::vga_camera(), 1000.0, incremental), b(testing::vga_camera(), 1000.0, full);
+  Points speck, table;
+  for (float x = 0.0f; x < 0.06f; x += 0.004f) {
+    for (float y = 0.0f; y < 0.05f; y += 0.004f) speck.emplace_back(0.6f + x, 0.6f + y, 2.0f);
+  }
+  for (float x = -0.5f; x < 0.3f; x += 0.004f) {
+    for (float y = -0.4f; y < 0.3f; y += 0.004f) table.emplace_back(x, y, 2.0f);
+  }
+  const auto speck_voxels = [](const SemanticMap& m) {
+    return std::ranges::count_if(m.points(), [](const Eigen::Vector3f& p) { return p.x() > 0.55f && p.y() > 0.55f; });
+  };
+  a.integrate_points(speck, Pose::Identity());
+  b.integrate_points(speck, Pose::Identity());
+  ASSERT_LE(a.size(), 100u);
+  ASSERT_GT(speck_voxels(a), 0);
+  for (int keyframe = 1; keyframe <= 3; ++keyframe) {
+    a.integrate_points(table, Pose::Identity());
+    b.integrate_points(table, Pose::Identity());
+    EXPECT_EQ(speck_voxels(b), 0) << keyframe;
+    EXPECT_EQ(speck_voxels(a), speck_voxels(b)) << keyframe;
+  }
+}
+
 // Depth of the nearest of several boxes, and the mask of those among them flagged.
 void render_scene(const std::vector<std::pair<Box, bool>>& boxes, const PinholeCamera& camera, const Pose& world_from_cam,
                   cv::Mat& depth, cv::Mat& mask) {
