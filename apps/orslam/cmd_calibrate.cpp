@@ -172,6 +172,9 @@ int run_rig(const RigArgs& a) {
     fmt::print("\nrobot-world Y from camera '{}' ({} shared captures):\n", *r.base_camera, r.y_capture_ids.size());
     print_chain_captures(r.y_capture_ids, r.base_chain_rms_px, r.y_consistency, "Y_i");
     print_transform("Y_cam_base_from_base", *r.Y);
+  } else if (r.base_camera) {
+    fmt::print("\nno robot-world Y: '{}' saw the board in none of the captures '{}' used; X written alone\n",
+               *r.base_camera, r.op_camera);
   }
   for (const MountCameraCalibration& c : r.others) {
     print_rejections(c.detections, c.camera);

@@ -1,5 +1,8 @@
 #include "calib/rig_calibration.h"
 
+#include <algorithm>
+#include <map>
+
 #include <fmt/format.h>
 
 #include "core/error.h"
@@ -98,15 +101,30 @@ RigCalibrationResult calibrate_rig(const std::filesystem::path& dir, const RigCo
   result.op_detections = detect_camera(dir, *op, result.captures, options.detection);
   HandEyeOptions hand_eye = options.hand_eye;
   hand_eye.refine = false;  // refined below jointly with Y
-  result.hand_eye = solve_hand_eye_captures(result.op_detections, op_from_base, op->intrinsics.camera,
-                                            options.detection.board, hand_eye);
+  try {
+    result.hand_eye = solve_hand_eye_captures(result.op_detections, op_from_base, op->intrinsics.camera,
+                                              options.detection.board, hand_eye);
+  } catch (const DegenerateInputError& e) {
+    // Too few usable captures: say why the others were left out (the most common reason).
+    std::map<std::string, int> reasons;
+    for (const DetectedCapture& d : result.op_detections) {
+      if (!d.rejected.empty()) ++reasons[d.rejected];
+    }
+    if (reasons.empty()) throw;
+    const auto most =
+        std::max_element(reasons.begin(), reasons.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
+    int left_out = 0;
+    for (const auto& [reason, count] : reasons) left_out += count;
+    throw DegenerateInputError(fmt::format("{} ('{}' left out {} of {} captures, {} of them: {})", e.what(), op->name, left_out,
+                                           result.op_detections.size(), most->second, most->first));
+  }
   const Pose& X = result.hand_eye.cam_from_hand;
+  std::vector<std::vector<Eigen::Vector2d>> base_corners;  // of the captures Y is averaged over
   if (base) {
     result.base_camera = base->name;
     result.base_detections = detect_camera(dir, *base, result.captures, options.detection);
     // Y_i = K_i^-1 S_i X T_i over the captures both cameras saw, averaged on SE(3).
     std::vector<Pose> y_samples;
-    std::vector<std::vector<Eigen::Vector2d>> base_corners;
     for (std::size_t i = 0; i < result.captures.size(); ++i) {
       if (!result.op_detections[i].board || !result.base_detections[i].board) continue;
       const Pose S = result.op_detections[i].board->cam_from_board.inverse();
@@ -114,28 +132,10 @@ RigCalibrationResult calibrate_rig(const std::filesystem::path& dir, const RigCo
       base_corners.push_back(result.base_detections[i].board->corners);
       result.y_capture_ids.push_back(result.captures[i].id);
     }
-    if (y_samples.empty()) {
-      throw DegenerateInputError(fmt::format(
-          "robot-world Y needs a capture where both '{}' and '{}' see the board; there is none", op->name, base->name));
-    }
-    result.Y = pose_mean(y_samples);
-    if (options.hand_eye.refine) {
-      ReprojectionInput input;
-      input.board = options.detection.board;
-      input.hand_camera = op->intrinsics.camera;
-      for (std::size_t i : result.hand_eye.used) {
-        input.hand_corners.push_back(result.op_detections[i].board->corners);
-        input.hand_from_base.push_back(op_from_base[i]);
-      }
-      input.static_camera = base->intrinsics.camera;
-      input.static_corners = base_corners;
-      result.hand_eye.refinement =
-          refine_reprojection(input, X, result.hand_eye.Z, result.Y, options.hand_eye.refinement);
-      result.hand_eye.cam_from_hand = result.hand_eye.refinement->cam_from_hand;
-      result.hand_eye.Z = result.hand_eye.refinement->board_from_base;
-      result.Y = result.hand_eye.refinement->static_cam_from_base;
-    }
-  } else if (options.hand_eye.refine) {
+    // No capture both cameras saw: X stands alone, without Y (the caller says so).
+    if (!y_samples.empty()) result.Y = pose_mean(y_samples);
+  }
+  if (options.hand_eye.refine) {
     ReprojectionInput input;
     input.board = options.detection.board;
     input.hand_camera = op->intrinsics.camera;
@@ -143,9 +143,14 @@ RigCalibrationResult calibrate_rig(const std::filesystem::path& dir, const RigCo
       input.hand_corners.push_back(result.op_detections[i].board->corners);
       input.hand_from_base.push_back(op_from_base[i]);
     }
-    result.hand_eye.refinement = refine_reprojection(input, X, result.hand_eye.Z, std::nullopt, options.hand_eye.refinement);
+    if (result.Y) {
+      input.static_camera = base->intrinsics.camera;
+      input.static_corners = base_corners;
+    }
+    result.hand_eye.refinement = refine_reprojection(input, X, result.hand_eye.Z, result.Y, options.hand_eye.refinement);
     result.hand_eye.cam_from_hand = result.hand_eye.refinement->cam_from_hand;
     result.hand_eye.Z = result.hand_eye.refinement->board_from_base;
+    if (result.Y) result.Y = result.hand_eye.refinement->static_cam_from_base;
   }
   update_residuals(result.hand_eye, result.op_detections, op_from_base, op->intrinsics.camera, options.detection.board);
   if (result.Y) {

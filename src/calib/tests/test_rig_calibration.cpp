@@ -71,7 +71,26 @@ TEST(RigCalibration, ReportsAndSkipsBadCaptures) {
   EXPECT_NE(r.op_detections[1].rejected.find("board not found"), std::string::npos);
   EXPECT_NE(r.op_detections[2].rejected.find("no image"), std::string::npos);
   std::filesystem::remove(dir / "calibration" / "op" / "003.png");
-  EXPECT_THROW(calibrate_rig(dir, read_rig_yaml(dir / "rig.yaml"), options_for(truth, false)), DegenerateInputError);
+  try {
+    calibrate_rig(dir, read_rig_yaml(dir / "rig.yaml"), options_for(truth, false));
+    FAIL() << "X from 2 captures";
+  } catch (const DegenerateInputError& e) {
+    // Why the captures were left out, not only that too few remain.
+    EXPECT_NE(std::string(e.what()).find("'op' left out 4 of 6 captures"), std::string::npos) << e.what();
+  }
+}
+
+// The BASE camera saw the board in no capture: X is still calibrated, without Y.
+TEST(RigCalibration, XWithoutYWhereTheBaseCameraSawNoBoard) {
+  const auto dir = tmp() / "rig_no_base";
+  const testing::SyntheticRigTruth truth = testing::write_synthetic_rig(dir, {.captures = 6});
+  for (const auto& entry : std::filesystem::directory_iterator(dir / "calibration" / "base")) {
+    cv::imwrite(entry.path().string(), cv::Mat(480, 640, CV_8U, cv::Scalar(128)));
+  }
+  const RigCalibrationResult r = calibrate_rig(dir, read_rig_yaml(dir / "rig.yaml"), options_for(truth, true));
+  EXPECT_FALSE(r.Y.has_value());
+  EXPECT_EQ(r.hand_eye.used.size(), 6u);
+  EXPECT_LT(pose_error(r.hand_eye.cam_from_hand, truth.X_cam_op_from_op).translation_mm, 1.0);
 }
 
 }  // namespace
