@@ -83,7 +83,7 @@ FusionResult fuse_clouds(const std::vector<CameraCloud>& clouds, const FusionOpt
       const Pose& correction = alignment.icp.target_from_source;
       alignment.icp_applied =
           static_cast<double>(alignment.icp.num_inliers) >= options.icp_min_inlier_fraction * static_cast<double>(source.size()) &&
-          correction.translation().norm() <= options.icp_max_correction_translation &&
+          recon::correction_shift(correction, source) <= options.icp_max_correction_translation &&
           rotation_angle(correction.rotation()) <= options.icp_max_correction_rotation;
       if (alignment.icp_applied) {
         alignment.correction = correction;

@@ -57,12 +57,11 @@ IcpResult icp_point_to_plane(const Points& source, const Points& target, const N
   // Cells as wide as the largest pair distance: a source point reads its own cell and the
   // neighbours it lies close to, at most 27 (a tenth of a k-d tree's build on the maps).
   const PointGrid target_grid(target, max_distance);
-  IcpResult result;
-  result.target_from_source = initial_target_from_source;
-  for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
-    const Eigen::Matrix3f rotation = result.target_from_source.rotation().cast<float>();
-    const Eigen::Vector3f translation = result.target_from_source.translation().cast<float>();
-    const LinearSystem system = tbb::parallel_deterministic_reduce(
+  // The point-to-plane system (and residual) of the pairs at a pose.
+  const auto linearize = [&](const Pose& target_from_source) {
+    const Eigen::Matrix3f rotation = target_from_source.rotation().cast<float>();
+    const Eigen::Vector3f translation = target_from_source.translation().cast<float>();
+    return tbb::parallel_deterministic_reduce(
         tbb::blocked_range<std::size_t>(0, source.size(), 256), LinearSystem{},
         [&](const tbb::blocked_range<std::size_t>& range, LinearSystem sum) {
           for (std::size_t i = range.begin(); i != range.end(); ++i) {
@@ -87,6 +86,11 @@ IcpResult icp_point_to_plane(const Points& source, const Points& target, const N
           return sum;
         },
         std::plus<LinearSystem>());
+  };
+  IcpResult result;
+  result.target_from_source = initial_target_from_source;
+  for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
+    const LinearSystem system = linearize(result.target_from_source);
     const double previous_rmse = result.rmse;
     const auto previous_inliers = static_cast<double>(result.num_inliers);
     result.iterations = iteration + 1;
@@ -112,7 +116,21 @@ IcpResult icp_point_to_plane(const Points& source, const Points& target, const N
       return result;
     }
   }
+  // Out of iterations, the last step was not small: the residual where it ended (else
+  // rmse and inliers were those before it, and with one iteration rmse = initial_rmse).
+  const LinearSystem last = linearize(result.target_from_source);
+  result.num_inliers = last.inliers;
+  result.rmse = last.inliers > 0 ? std::sqrt(last.squared_error / static_cast<double>(last.inliers)) : 0.0;
+  result.information = last.H.selfadjointView<Eigen::Upper>();
   return result;
+}
+
+double correction_shift(const Pose& correction, const Points& cloud) {
+  if (cloud.empty()) return correction.translation().norm();
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3f& p : cloud) centroid += p.cast<double>();
+  centroid /= static_cast<double>(cloud.size());
+  return (correction * centroid - centroid).norm();
 }
 
 }  // namespace orslam::recon

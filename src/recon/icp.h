@@ -30,8 +30,10 @@ struct IcpResult {
   Pose target_from_source = Pose::Identity();
   bool converged = false;
   int iterations = 0;
-  std::size_t num_inliers = 0;  // pairs within max_correspondence_distance at the last linearization
-  double rmse = 0.0;            // point-to-plane RMS residual of those pairs, metres
+  // Pairs within max_correspondence_distance and their point-to-plane RMS residual
+  // (metres) at the returned pose; once converged, before its last step (below tolerance).
+  std::size_t num_inliers = 0;
+  double rmse = 0.0;
   double initial_rmse = 0.0;    // the same at the initial pose (first linearization)
   Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();  // J^T J, [t; omega]
 };
@@ -42,5 +44,10 @@ struct IcpResult {
 IcpResult icp_point_to_plane(const Points& source, const Points& target, const Normals& target_normals,
                              const Pose& initial_target_from_source = Pose::Identity(), const IcpOptions& options = {},
                              const Normals& source_normals = {});
+
+// How far a correction moves the cloud: the displacement of its centroid. Its
+// translation alone mixes in the rotation times the cloud's distance from the frame's
+// origin (2.5 degrees about a cloud 2.5 m away: |t| 0.109 m, no point moved over 31 mm).
+double correction_shift(const Pose& correction, const Points& cloud);
 
 }  // namespace orslam::recon

@@ -291,7 +291,7 @@ KeyframeUpdate SemanticMap::integrate_voxels(const Pose& world_from_cam, Keyfram
     const Pose& correction = update.icp.target_from_source;
     update.icp_applied = static_cast<double>(update.icp.num_inliers) >=
                              options_.icp_min_inlier_fraction * static_cast<double>(source.size()) &&
-                         correction.translation().norm() <= options_.icp_max_correction_translation &&
+                         correction_shift(correction, source) <= options_.icp_max_correction_translation &&
                          rotation_angle(correction.rotation()) <= options_.icp_max_correction_rotation &&
                          update.icp.rmse <= (1.0 - options_.icp_min_rmse_reduction) * update.icp.initial_rmse;
     if (update.icp_applied) {

@@ -48,6 +48,36 @@ TEST(Icp, RecoversKnownOffset) {
   EXPECT_GT(result.information.trace(), 0.0);
 }
 
+// Out of iterations, the residual reported is the one where ICP ended: with a single
+// iteration it was the initial one, so a rule asking the correction to lower it never passed.
+TEST(Icp, OneIterationReportsTheResidualWhereItEnded) {
+  const Points target = corner_scene(0.01f);
+  const Normals normals = estimate_normals(target, {.k = 10, .viewpoint = Eigen::Vector3f(1.0f, 1.0f, 1.0f)});
+  const Pose target_from_source =
+      make_pose(so3_exp(Eigen::Vector3d(0.0, 0.0, 0.5 * M_PI / 180.0)), Eigen::Vector3d(0.004, -0.003, 0.002));
+  const Points source = transform_points(target_from_source.inverse(), target);
+  const IcpResult one = icp_point_to_plane(source, target, normals, Pose::Identity(),
+                                           {.max_iterations = 1, .max_correspondence_distance = 0.05});
+  EXPECT_FALSE(one.converged);
+  EXPECT_LT(one.rmse, 0.3 * one.initial_rmse);
+}
+
+// A correction's shift is how far it moves the cloud, not its translation: a rotation about
+// the origin moves a cloud 2.5 m away by the arc.
+TEST(Icp, CorrectionShiftIsTheCloudsDisplacement) {
+  const Points cloud =
+      transform_points(make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(2.5, 0.0, 0.0)), corner_scene(0.05f));
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3f& p : cloud) centroid += p.cast<double>();
+  centroid /= static_cast<double>(cloud.size());
+  // 2.5 degrees about the cloud's centroid: a translation of about 0.11 m, no shift.
+  const Eigen::Matrix3d r = so3_exp(Eigen::Vector3d(0.0, 0.0, 2.5 * M_PI / 180.0));
+  const Pose about_centroid = make_pose(r, centroid - r * centroid);
+  EXPECT_GT(about_centroid.translation().norm(), 0.1);
+  EXPECT_LT(correction_shift(about_centroid, cloud), 1e-9);
+  EXPECT_NEAR(correction_shift(make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.0, 0.03, 0.04)), cloud), 0.05, 1e-9);
+}
+
 // Source normals reject pairs whose normals disagree; a zero source normal (none could
 // be estimated) lets its point pair as without normals.
 TEST(Icp, SourceNormalsRejectPairsAndZeroOnesDoNot) {
