@@ -151,7 +151,9 @@ class KeyframeIntegrator {
     } else {
       s.update = map_.integrate(s.depth, table_mask, kf.world_from_cam);
     }
-    if (s.update.frame_points > 0 || !cloud_) {
+    // A new cloud where the map changed: voxels added, or voted out by a keyframe that
+    // added none (a view whose mask holds no table pixel).
+    if (s.update.frame_points > 0 || s.update.contradicted_removed > 0 || !cloud_) {
       cloud_ = std::make_shared<const recon::Points>(map_.points());
       normals_ = std::make_shared<const recon::Normals>(map_.normals());
     }
