@@ -29,7 +29,9 @@
 // recomputed when it was created, when its own move plus a bound on what creations and
 // removals within its neighbourhood did to d_i exceeds outlier_statistic_tolerance (or
 // outlier_margin_fraction of its distance below the last threshold, if larger), when
-// it may lie above the last threshold, and for every voxel of the regions (16 voxels a
+// it may lie above the last threshold, when it has no (k+1)-th neighbour (nothing bounds
+// what a new voxel does then) or a removal lands within its reach (after one, reach is
+// no longer the (k+1)-th distance), and for every voxel of the regions (16 voxels a
 // side) whose turn it is, one in outlier_refresh_interval each keyframe (neighbours'
 // sub-millimetre drift is caught by that refresh); see
 // dirty_voxels(). The threshold mean + 3 sigma (never below the corner
