@@ -417,6 +417,11 @@ bool Tracker::track_local_map(Frame& frame, Map& map) {
   // CRF; when too few static matches would remain the frame keeps all of them but those
   // on people (the semantic rule is not a verdict of the CRF's: people move).
   if (classify_dynamic(frame, map) > 0) {
+    // The semantic rule holds for the first solve's outliers too, which the classifier
+    // skips: the second solve tests every match again.
+    for (std::size_t i = 0; i < frame.landmarks.size(); ++i) {
+      if (frame.landmarks[i] != kNoId && frame.on_person[i]) frame.dynamic[i] = 1;
+    }
     int static_matches = 0;
     for (std::size_t i = 0; i < frame.landmarks.size(); ++i) {
       if (frame.landmarks[i] != kNoId && !frame.outlier[i] && !frame.dynamic[i]) ++static_matches;
