@@ -6,7 +6,7 @@ target_compile_definitions(orslam_slam PRIVATE ORSLAM_DEFAULT_VOCABULARY="${PROJ
 orslam_add_test(slam
   SOURCES tests/test_pose_optimizer.cpp tests/test_optimization.cpp tests/test_tum_regression.cpp tests/test_bad_input.cpp
           tests/test_matcher.cpp tests/test_triangulation.cpp tests/test_loop_consistency.cpp
-          tests/test_loop_closer.cpp tests/test_loop_candidates.cpp tests/test_new_view.cpp
+          tests/test_loop_closer.cpp tests/test_loop_candidates.cpp tests/test_keyframe_culling.cpp tests/test_new_view.cpp
   DEPS orslam_slam)
 # Dynamic landmark rejection end to end on a simulated sequence (issue 7).
 orslam_add_test(slam_dynamic

@@ -157,6 +157,7 @@ void apply_ba(Map& map, const BaJob& job, const BaResult& result, const FrameGeo
 LocalMapper::LocalMapper(const SlamOptions& options, const FrameGeometry& geometry) : options_(options), g_(geometry) {}
 
 void LocalMapper::process_keyframe(Map& map, KeyframeId keyframe) {
+  map.keyframe(keyframe).mapped = true;
   for (LandmarkId lm : map.keyframe(keyframe).landmarks) {
     if (lm == kNoId) continue;
     const Landmark* l = map.find_landmark(lm);
@@ -291,7 +292,8 @@ std::vector<KeyframeId> LocalMapper::cull_keyframes(Map& map, KeyframeId current
   for (KeyframeId id : map.best_covisible(current)) {
     const Keyframe& kf = map.keyframe(id);
     // A loop's keyframes stay: their loop edge holds the pose graph together (ORB-SLAM too).
-    if (kf.fixed || !kf.loop_edges.empty()) continue;
+    // So do those still queued for mapping (threaded: tracking links them in at once).
+    if (kf.fixed || !kf.loop_edges.empty() || !kf.mapped) continue;
     int points = 0, redundant = 0;
     for (std::size_t i = 0; i < kf.landmarks.size(); ++i) {
       const Landmark* lm = kf.landmarks[i] == kNoId ? nullptr : map.find_landmark(kf.landmarks[i]);

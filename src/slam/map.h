@@ -34,6 +34,7 @@ struct Keyframe {
   bow::BowVector bow;             // bag-of-words vector, when a vocabulary is used
   bow::FeatureVector bow_features;  // vocabulary node -> feature indices
   bool fixed = false;                      // the first keyframe anchors the world
+  bool mapped = false;                     // local mapping has processed it (threaded: it may still be queued)
 
   bool is_excluded(std::size_t feature) const { return !excluded.empty() && excluded[feature] != 0; }
   Pose world_from_cam() const { return cam_from_world.inverse(); }
