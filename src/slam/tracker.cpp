@@ -150,9 +150,7 @@ bool Tracker::initialize(Frame& frame, Map& map) {
   Keyframe kf = keyframe_of(frame);
   kf.fixed = true;
   const KeyframeId id = map.add_keyframe(std::move(kf));
-  std::vector<char> skip = frame.dynamic;
-  for (std::size_t i = 0; i < skip.size(); ++i) skip[i] = skip[i] || frame.on_person[i];
-  create_depth_landmarks(map, id, g_, std::numeric_limits<int>::max(), skip);
+  create_depth_landmarks(map, id, g_, std::numeric_limits<int>::max(), frame.dynamic);
   frame.landmarks = map.keyframe(id).landmarks;
   reference_ = id;
   last_keyframe_frame_ = frame.index;
@@ -495,9 +493,8 @@ bool Tracker::need_keyframe(const Frame& frame, const Map& map, std::size_t mapp
 
 KeyframeId Tracker::create_keyframe(Frame& frame, Map& map) {
   const KeyframeId id = map.add_keyframe(keyframe_of(frame));
-  // Features on people neither observe landmarks nor make new ones, whatever else decided.
-  std::vector<char> skip = frame.dynamic;
-  for (std::size_t i = 0; i < skip.size(); ++i) skip[i] = skip[i] || frame.outlier[i] || frame.on_person[i];
+  std::vector<char> skip = frame.dynamic;  // on people too: the keyframe labeller saw to it
+  for (std::size_t i = 0; i < skip.size(); ++i) skip[i] = skip[i] || frame.outlier[i];
   for (std::size_t i = 0; i < frame.landmarks.size(); ++i) {
     const LandmarkId lm = frame.landmarks[i];
     if (lm == kNoId || skip[i] || !map.has_landmark(lm)) continue;
