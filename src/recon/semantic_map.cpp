@@ -141,6 +141,7 @@ const std::vector<std::uint8_t>& SemanticMap::dirty_voxels(const Points& merged,
     std::size_t removals = 0;
   };
   std::vector<Block> blocks;
+  Block creations;  // scratch: a block's creations, gathered while its removals go first
   VoxelIndex block_index(merged.size() / 8 + 16), wide_block_index(merged.size() / 64 + 16);
   std::vector<std::uint32_t>& block_of = block_of_;
   block_of.assign(old_size, VoxelIndex::kNone);
@@ -155,23 +156,27 @@ const std::vector<std::uint8_t>& SemanticMap::dirty_voxels(const Points& merged,
     block_of[j] = (side == 2 ? wide_block_index : block_index).insert(pack_voxel(home), next);
     if (block_of[j] != next) continue;
     Block& block = blocks.emplace_back();
-    for (const bool removed : {true, false}) {
-      for (int dx = -side; dx <= side; ++dx) {
-        for (int dy = -side; dy <= side; ++dy) {
-          for (int dz = -side; dz <= side; ++dz) {
-            const std::uint32_t c = change_cells.find(pack_voxel(home + Eigen::Vector3i(dx, dy, dz)));
-            if (c == VoxelIndex::kNone) continue;
-            for (std::uint32_t q : cell_members[c]) {
-              if ((q < removals) != removed) continue;
-              block.x.push_back(created_or_removed[q].x());
-              block.y.push_back(created_or_removed[q].y());
-              block.z.push_back(created_or_removed[q].z());
-            }
+    creations.x.clear();
+    creations.y.clear();
+    creations.z.clear();
+    for (int dx = -side; dx <= side; ++dx) {
+      for (int dy = -side; dy <= side; ++dy) {
+        for (int dz = -side; dz <= side; ++dz) {
+          const std::uint32_t c = change_cells.find(pack_voxel(home + Eigen::Vector3i(dx, dy, dz)));
+          if (c == VoxelIndex::kNone) continue;
+          for (std::uint32_t q : cell_members[c]) {
+            Block& to = q < removals ? block : creations;
+            to.x.push_back(created_or_removed[q].x());
+            to.y.push_back(created_or_removed[q].y());
+            to.z.push_back(created_or_removed[q].z());
           }
         }
       }
-      if (removed) block.removals = block.x.size();
     }
+    block.removals = block.x.size();
+    block.x.insert(block.x.end(), creations.x.begin(), creations.x.end());
+    block.y.insert(block.y.end(), creations.y.begin(), creations.y.end());
+    block.z.insert(block.z.end(), creations.z.begin(), creations.z.end());
   }
   // `allowed` folds the two conditions above into one limit on the bound. The bound only
   // grows over the changes, so the scan ends at the chunk that makes the voxel dirty.
