@@ -62,9 +62,9 @@ RpeResult compute_rpe(const Trajectory& gt, const Trajectory& est, const RpeOpti
   for (std::size_t i = 1; i < axis.size(); ++i) {
     if (axis[i] > axis[i - 1]) steps.push_back(axis[i] - axis[i - 1]);
   }
-  const double tolerance = 0.5 * percentile(steps, 0.5);
+  const double tolerance = 0.5 * percentile(steps, 0.5);  // 0 without a step: no pose is delta > 0 apart
   RpeResult result;
-  for (std::size_t i = 0; i < pairs.size() && !steps.empty(); ++i) {
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
     const double target = axis[i] + options.delta;
     const std::size_t j = closest_index(axis, target);
     if (std::abs(axis[j] - target) > tolerance) continue;
