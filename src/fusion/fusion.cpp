@@ -28,12 +28,7 @@ void FusionOptions::validate() const {
   if (icp_max_source_points < 1) throw ConfigError("fusion icp_max_source_points must be at least 1");
   objects.validate("fusion");
   single_camera_objects().validate("fusion", "single_camera_");
-  if (!(icp_min_inlier_fraction >= 0.0 && icp_min_inlier_fraction <= 1.0)) {
-    throw ConfigError(fmt::format("fusion icp_min_inlier_fraction = {} must lie in [0, 1]", icp_min_inlier_fraction));
-  }
-  if (!(icp_max_correction_translation > 0.0) || !(icp_max_correction_rotation > 0.0)) {
-    throw ConfigError("fusion icp correction limits must be positive");
-  }
+  icp_acceptance.validate("fusion");
 }
 
 FusionResult fuse_clouds(const std::vector<CameraCloud>& clouds, const FusionOptions& options,
@@ -80,14 +75,10 @@ FusionResult fuse_clouds(const std::vector<CameraCloud>& clouds, const FusionOpt
       }
       if (cloud.normals.empty()) source_normals = recon::estimate_normals(source, {.k = 10, .viewpoint = std::nullopt});
       alignment.icp = recon::icp_point_to_plane(source, target, target_normals, Pose::Identity(), options.icp, source_normals);
-      const Pose& correction = alignment.icp.target_from_source;
-      alignment.icp_applied =
-          static_cast<double>(alignment.icp.num_inliers) >= options.icp_min_inlier_fraction * static_cast<double>(source.size()) &&
-          recon::correction_shift(correction, source) <= options.icp_max_correction_translation &&
-          rotation_angle(correction.rotation()) <= options.icp_max_correction_rotation;
+      alignment.icp_applied = options.icp_acceptance.accepts(alignment.icp, source);
       if (alignment.icp_applied) {
-        alignment.correction = correction;
-        points_base = recon::transform_points(correction, points_base);
+        alignment.correction = alignment.icp.target_from_source;
+        points_base = recon::transform_points(alignment.correction, points_base);
       }
     }
     aligned_have_normals = aligned_have_normals && !cloud.normals.empty();

@@ -51,9 +51,7 @@ struct FusionOptions {
   std::size_t icp_min_points = 300;          // both clouds need this many points
   std::size_t icp_max_source_points = 4000;  // evenly subsampled
   int normal_k = 20;
-  double icp_min_inlier_fraction = 0.2;           // of the source points, to accept the correction
-  double icp_max_correction_translation = 0.10;  // metres the correction moves the cloud's centroid
-  double icp_max_correction_rotation = 0.17;     // radians
+  recon::IcpAcceptance icp_acceptance{.min_inlier_fraction = 0.2};  // moved at most 10 cm, 10 degrees
   // Ours: the keyframes vote on the fused voxels, each vote weighted by its view angle.
   recon::LabelEvidenceOptions label_evidence{.weight_by_view_angle = true};
   // A camera's keyframes already voted on its cloud in its own map (recon/semantic_map.h),

@@ -133,4 +133,19 @@ double correction_shift(const Pose& correction, const Points& cloud) {
   return (correction * centroid - centroid).norm();
 }
 
+bool IcpAcceptance::accepts(const IcpResult& result, const Points& source) const {
+  const Pose& correction = result.target_from_source;
+  return static_cast<double>(result.num_inliers) >= min_inlier_fraction * static_cast<double>(source.size()) &&
+         correction_shift(correction, source) <= max_shift && rotation_angle(correction.rotation()) <= max_rotation;
+}
+
+void IcpAcceptance::validate(std::string_view owner) const {
+  if (!(min_inlier_fraction >= 0.0 && min_inlier_fraction <= 1.0)) {
+    throw ConfigError(fmt::format("{} icp min_inlier_fraction = {} must lie in [0, 1]", owner, min_inlier_fraction));
+  }
+  if (!(max_shift > 0.0) || !(max_rotation > 0.0)) {
+    throw ConfigError(fmt::format("{} icp correction limits (shift {}, rotation {}) must be positive", owner, max_shift, max_rotation));
+  }
+}
+
 }  // namespace orslam::recon

@@ -3,6 +3,8 @@
 // Gauss-Newton on sum_i (n_i . (T p_i - q_i))^2 over nearest-neighbour pairs within
 // max_correspondence_distance, left-multiplicative updates T <- exp(delta) T.
 // Returns a result struct like small_gicp's RegistrationResult.
+#include <string_view>
+
 #include <Eigen/Core>
 
 #include "recon/point_cloud.h"
@@ -49,5 +51,15 @@ IcpResult icp_point_to_plane(const Points& source, const Points& target, const N
 // translation alone mixes in the rotation times the cloud's distance from the frame's
 // origin (2.5 degrees about a cloud 2.5 m away: |t| 0.109 m, no point moved over 31 mm).
 double correction_shift(const Pose& correction, const Points& cloud);
+
+// When a map takes the correction ICP found (Algorithms 1 and 2): enough pairs, and a move
+// small enough to be drift rather than a slide onto another surface.
+struct IcpAcceptance {
+  double min_inlier_fraction = 0.3;  // of the source points
+  double max_shift = 0.10;           // metres the correction moves the source's centroid
+  double max_rotation = 0.17;        // radians (~10 degrees)
+  bool accepts(const IcpResult& result, const Points& source) const;
+  void validate(std::string_view owner) const;
+};
 
 }  // namespace orslam::recon

@@ -48,12 +48,7 @@ void SemanticMapOptions::validate() const {
   if (icp_source_normal_step < 1) throw ConfigError(fmt::format("icp_source_normal_step = {} must be at least 1", icp_source_normal_step));
   if (!(icp_source_normal_max_jump > 0.0)) throw ConfigError("icp_source_normal_max_jump must be positive");
   if (icp_max_source_points < 1) throw ConfigError("icp_max_source_points must be at least 1");
-  if (!(icp_min_inlier_fraction >= 0.0 && icp_min_inlier_fraction <= 1.0)) {
-    throw ConfigError(fmt::format("icp_min_inlier_fraction = {} must lie in [0, 1]", icp_min_inlier_fraction));
-  }
-  if (!(icp_max_correction_translation > 0.0) || !(icp_max_correction_rotation > 0.0)) {
-    throw ConfigError("icp_max_correction_translation and _rotation must be positive");
-  }
+  icp_acceptance.validate("semantic_map");
 }
 
 SemanticMap::SemanticMap(const PinholeCamera& camera, double depth_scale, const SemanticMapOptions& options)
@@ -294,10 +289,7 @@ KeyframeUpdate SemanticMap::integrate_voxels(const Pose& world_from_cam, Keyfram
                                                                                     static_cast<float>(options_.icp_source_normal_max_jump)));
     update.icp = icp_point_to_plane(source, icp_target_, icp_target_normals_, Pose::Identity(), options_.icp, source_normals);
     const Pose& correction = update.icp.target_from_source;
-    update.icp_applied = static_cast<double>(update.icp.num_inliers) >=
-                             options_.icp_min_inlier_fraction * static_cast<double>(source.size()) &&
-                         correction_shift(correction, source) <= options_.icp_max_correction_translation &&
-                         rotation_angle(correction.rotation()) <= options_.icp_max_correction_rotation &&
+    update.icp_applied = options_.icp_acceptance.accepts(update.icp, source) &&
                          update.icp.rmse <= (1.0 - options_.icp_min_rmse_reduction) * update.icp.initial_rmse;
     if (update.icp_applied) {
       update.correction = correction;

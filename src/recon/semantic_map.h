@@ -69,9 +69,7 @@ struct SemanticMapOptions {
   int icp_source_normal_k = 10;
   int icp_source_normal_step = 5;
   double icp_source_normal_max_jump = 0.05;  // metres
-  double icp_min_inlier_fraction = 0.3;      // of the ICP source points, to accept the correction
-  double icp_max_correction_translation = 0.10;  // metres the correction moves the frame's centroid; more is rejected
-  double icp_max_correction_rotation = 0.17;     // radians (~10 degrees)
+  recon::IcpAcceptance icp_acceptance;  // 30% of the source points paired, moved at most 10 cm, 10 degrees
   // A correction must lower the point-to-plane RMSE by this fraction: on a table top
   // seen mostly as one plane, ICP otherwise slides 5-11 mm along it for a 1-6% lower
   // residual (lowlight seed 92, base camera), shifting the map off the surface.

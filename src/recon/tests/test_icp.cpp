@@ -78,6 +78,28 @@ TEST(Icp, CorrectionShiftIsTheCloudsDisplacement) {
   EXPECT_NEAR(correction_shift(make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.0, 0.03, 0.04)), cloud), 0.05, 1e-9);
 }
 
+// A correction is taken with enough pairs and within both limits; each limit alone refuses it.
+TEST(Icp, AcceptanceNeedsPairsAndASmallMove) {
+  const Points source = corner_scene(0.05f);
+  const IcpAcceptance acceptance{.min_inlier_fraction = 0.5, .max_shift = 0.05, .max_rotation = 0.1};
+  IcpResult result;
+  result.num_inliers = source.size() / 2 + 1;
+  result.target_from_source = make_pose(so3_exp(Eigen::Vector3d(0.0, 0.0, 0.05)), Eigen::Vector3d(0.01, 0.0, 0.0));
+  EXPECT_TRUE(acceptance.accepts(result, source));
+  IcpResult few = result;
+  few.num_inliers = source.size() / 2 - 1;
+  EXPECT_FALSE(acceptance.accepts(few, source));
+  IcpResult far = result;
+  far.target_from_source = make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.0, 0.06, 0.0));
+  EXPECT_FALSE(acceptance.accepts(far, source));
+  IcpResult turned = result;
+  turned.target_from_source = make_pose(so3_exp(Eigen::Vector3d(0.15, 0.0, 0.0)), Eigen::Vector3d::Zero());
+  EXPECT_FALSE((IcpAcceptance{.min_inlier_fraction = 0.5, .max_shift = 10.0, .max_rotation = 0.1}.accepts(turned, source)));
+  EXPECT_TRUE((IcpAcceptance{.min_inlier_fraction = 0.5, .max_shift = 10.0, .max_rotation = 0.2}.accepts(turned, source)));
+  EXPECT_THROW((IcpAcceptance{.min_inlier_fraction = 1.5}.validate("test")), ConfigError);
+  EXPECT_THROW((IcpAcceptance{.max_shift = 0.0}.validate("test")), ConfigError);
+}
+
 // Source normals reject pairs whose normals disagree; a zero source normal (none could
 // be estimated) lets its point pair as without normals.
 TEST(Icp, SourceNormalsRejectPairsAndZeroOnesDoNot) {
