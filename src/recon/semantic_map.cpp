@@ -327,31 +327,53 @@ KeyframeUpdate SemanticMap::integrate_voxels(const Pose& world_from_cam, Keyfram
   normals_.resize(merged.size(), Eigen::Vector3f::UnitZ());
   const auto normal_k = static_cast<std::size_t>(options_.normal_k);
   // k + 1 neighbours: d_i over the nearest k, the (k+1)-th bounds the next changes (dirty_voxels).
-  for_each_knn_summary(
-      merged, static_cast<std::size_t>(options_.outlier_removal.k) + 1, normal_k,
-      [&](std::uint32_t i, const KnnSummary& neighbourhood) {
-        reference_[i] = merged[i];
-        drift_[i] = 0.0f;
-        if (neighbourhood.count == 0) return;
-        const float farthest = std::sqrt(neighbourhood.farthest_squared);
-        // The k nearest: all but the farthest, unless the cloud has no more than k others.
-        const bool extra = neighbourhood.count > static_cast<std::size_t>(options_.outlier_removal.k);
-        const double sum = neighbourhood.distance_sum - (extra ? farthest : 0.0f);
-        mean_distance_[i] = static_cast<float>(sum / static_cast<double>(neighbourhood.count - (extra ? 1 : 0)));
-        reach_distance_[i] = farthest;
-        // Without a (k+1)-th neighbour nothing bounds what a new voxel does to d_i (any
-        // one enters the neighbourhood): an unbounded drift makes it dirty next time.
-        if (!extra) drift_[i] = std::numeric_limits<float>::infinity();
-        if (neighbourhood.nearest.size() < 2) return;
-        normals_[i] = neighbourhood_normal(merged, i, neighbourhood.nearest);
-      },
-      &dirty, typical_reach_);
-  copy_reusing(icp_target_normals_, normals_);
+  const auto summarise = [&](std::uint32_t i, const KnnSummary& neighbourhood) {
+    reference_[i] = merged[i];
+    drift_[i] = 0.0f;
+    if (neighbourhood.count == 0) return;
+    const float farthest = std::sqrt(neighbourhood.farthest_squared);
+    // The k nearest: all but the farthest, unless the cloud has no more than k others.
+    const bool extra = neighbourhood.count > static_cast<std::size_t>(options_.outlier_removal.k);
+    const double sum = neighbourhood.distance_sum - (extra ? farthest : 0.0f);
+    mean_distance_[i] = static_cast<float>(sum / static_cast<double>(neighbourhood.count - (extra ? 1 : 0)));
+    reach_distance_[i] = farthest;
+    // Without a (k+1)-th neighbour nothing bounds what a new voxel does to d_i (any
+    // one enters the neighbourhood): an unbounded drift makes it dirty next time.
+    if (!extra) drift_[i] = std::numeric_limits<float>::infinity();
+    if (neighbourhood.nearest.size() < 2) return;
+    normals_[i] = neighbourhood_normal(merged, i, neighbourhood.nearest);
+  };
+  const std::size_t outlier_k = static_cast<std::size_t>(options_.outlier_removal.k) + 1;
+  for_each_knn_summary(merged, outlier_k, normal_k, summarise, &dirty, typical_reach_);
   for (std::uint8_t d : dirty) update.outlier_recomputed += d;
   const double floor = outlier_threshold_floor(options_.outlier_corner_floor, options_.outlier_removal.k,
                                                options_.voxel_grid.voxel_size);
   OutlierRemovalResult outliers = classify_outliers(mean_distance_, options_.outlier_removal.std_ratio, floor);
+  // dirty_voxels left the voxels whose d_i, within its bound, stays below the last
+  // threshold less the tolerance (or is exact). When the new threshold drops further, it
+  // may lie within a voxel's bound of its d_i, and the verdict needs the exact d_i. Each
+  // round makes more of them exact (dirty_ then marks every exact one), so the rounds end.
+  std::vector<std::uint8_t>& ambiguous = ambiguous_;
+  const auto tolerance = static_cast<float>(options_.outlier_statistic_tolerance);
+  while (static_cast<float>(outliers.threshold) < outlier_threshold_ - tolerance) {
+    const auto threshold = static_cast<float>(outliers.threshold);
+    ambiguous.assign(merged.size(), 0);
+    std::size_t count = 0;
+    for (std::size_t j = 0; j < old_size; ++j) {
+      if (dirty_[j] != 0) continue;
+      const float bound = (merged[j] - reference_[j]).norm() + drift_[j];
+      ambiguous[j] = std::abs(mean_distance_[j] - threshold) <= bound ? 1 : 0;
+      count += ambiguous[j];
+    }
+    if (count == 0) break;
+    for_each_knn_summary(merged, outlier_k, normal_k, summarise, &ambiguous, typical_reach_);
+    for (std::size_t j = 0; j < old_size; ++j) dirty_[j] |= ambiguous[j];
+    update.outlier_recomputed += count;
+    outliers = classify_outliers(mean_distance_, options_.outlier_removal.std_ratio, floor);
+  }
+  copy_reusing(icp_target_normals_, normals_);
   outlier_threshold_ = static_cast<float>(outliers.threshold);
+  update.outlier_threshold = outliers.threshold;
   copy_reusing(points_, merged);
   // Only the voxels failing on arrival leave the map; older ones failing now are left out
   // of P_c but stay, neighbours in everyone's d_i (deleting them eroded the map: header).

@@ -35,8 +35,9 @@
 // side) whose turn it is, one in outlier_refresh_interval each keyframe (neighbours'
 // sub-millimetre drift is caught by that refresh); see
 // dirty_voxels(). The threshold mean + 3 sigma (never below the corner
-// floor, outlier_corner_floor) is recomputed over all d_i each
-// keyframe. Interval 1 recomputes every voxel every keyframe.
+// floor, outlier_corner_floor) is recomputed over all d_i each keyframe; when it
+// drops to within a voxel's bound of its d_i, that d_i is recomputed before the
+// verdict. Interval 1 recomputes every voxel every keyframe.
 #include <opencv2/core.hpp>
 
 #include "recon/depth_points.h"
@@ -99,6 +100,7 @@ struct KeyframeUpdate {
   std::size_t outliers_hidden = 0;   // older voxels it rejects now: in the map, not in P_c
   std::size_t contradicted_removed = 0;  // voxels the keyframes' views voted out (label evidence)
   std::size_t outlier_recomputed = 0;  // voxels whose neighbourhood statistics were recomputed
+  double outlier_threshold = 0.0;      // metres: P_c keeps the voxels whose d_i is at most this
   std::size_t map_points = 0;
   double back_project_ms = 0.0, icp_ms = 0.0, evidence_ms = 0.0, merge_ms = 0.0, outlier_ms = 0.0, total_ms = 0.0;
 };
@@ -117,6 +119,7 @@ class SemanticMap {
   // own result. The fusion takes all of P_c: another camera's view may link a part.
   Points table_points() const;
   const Normals& normals() const { return inlier_normals_; }
+  const Points& voxels() const { return points_; }  // every voxel, the hidden outliers too
   std::size_t size() const { return inlier_points_.size(); }
   const SemanticMapOptions& options() const { return options_; }
   void clear();
@@ -161,6 +164,7 @@ class SemanticMap {
   // dirty_voxels' flags and each voxel's block of changes, kept for their memory.
   std::vector<std::uint8_t> dirty_;
   std::vector<std::uint32_t> block_of_;
+  std::vector<std::uint8_t> ambiguous_;  // voxels the new threshold lies within the bound of
   float change_radius_ = 0.0f;  // R: coarse cell of the change grid, >= most k-th distances
   float typical_reach_ = 0.0f;  // median (k+1)-th distance at the last keyframe: sizes the kNN grid
   float outlier_threshold_ = 0.0f;  // the last keyframe's mean + 3 sigma

@@ -1,7 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <map>
 #include <random>
+#include <set>
+#include <tuple>
 
 #include "core/error.h"
 #include "recon/depth_points.h"
@@ -190,6 +193,65 @@ TEST(SemanticMap, ASmallFirstCloudIsJudgedAgainOnceTheMapGrows) {
     EXPECT_EQ(speck_voxels(b), 0) << keyframe;
     EXPECT_EQ(speck_voxels(a), speck_voxels(b)) << keyframe;
   }
+}
+
+// Keyframes of lattice points at voxel centres (no voxel moves), sparse patches first,
+// dense ones after: the threshold drops past d_i that dirty_voxels left because they lay
+// below the last one. Every verdict is the one the exact d_i (brute force over the
+// merged voxels) gets against the map's threshold.
+TEST(SemanticMap, IncrementalOutlierVerdictsFollowADroppingThreshold) {
+  SemanticMapOptions options;
+  options.use_icp = false;
+  options.label_evidence.enabled = false;
+  options.outlier_corner_floor = false;
+  options.outlier_refresh_interval = 1000;
+  const auto key = [](const Eigen::Vector3f& p) {
+    return std::make_tuple(std::lround(p.x() * 200.0f), std::lround(p.y() * 200.0f), std::lround(p.z() * 200.0f));
+  };
+  const auto k = static_cast<std::size_t>(options.outlier_removal.k);
+  std::size_t misjudged = 0, hidden = 0, dropped = 0;
+  for (unsigned seed = 1; seed <= 4; ++seed) {
+    std::mt19937 rng(seed);
+    std::uniform_int_distribution<int> corner(0, 40), side(6, 30), step(2, 5);
+    SemanticMap map(testing::vga_camera(), 1000.0, options);
+    double last_threshold = 0.0;
+    for (int keyframe = 0; keyframe < 7; ++keyframe) {
+      Points points;
+      for (int patch = 0; patch < 3; ++patch) {
+        const int x0 = corner(rng), y0 = corner(rng), w = side(rng), h = side(rng);
+        const int s = keyframe < 3 ? step(rng) : 1;  // sparse first, dense later
+        for (int x = x0; x < x0 + w; x += s) {
+          for (int y = y0; y < y0 + h; y += s) points.emplace_back((x + 0.5f) * 0.01f, (y + 0.5f) * 0.01f, (patch * 7 + 0.5f) * 0.01f);
+        }
+      }
+      // The merged voxels: the map's before this keyframe and the keyframe's.
+      std::map<std::tuple<long, long, long>, Eigen::Vector3f> merged;
+      for (const Eigen::Vector3f& p : map.voxels()) merged.emplace(key(p), p);
+      for (const Eigen::Vector3f& p : points) merged.emplace(key(p), p);
+      const KeyframeUpdate u = map.integrate_points(points, Pose::Identity());
+      hidden += u.outliers_hidden;
+      dropped += u.outlier_threshold < last_threshold - options.outlier_statistic_tolerance;
+      last_threshold = u.outlier_threshold;
+      std::set<std::tuple<long, long, long>> kept;
+      for (const Eigen::Vector3f& p : map.points()) kept.insert(key(p));
+      for (const auto& [voxel, p] : merged) {
+        std::vector<double> distances;
+        for (const auto& [other, q] : merged) {
+          if (other != voxel) distances.push_back((p - q).cast<double>().norm());
+        }
+        const std::size_t n = std::min(k, distances.size());
+        std::nth_element(distances.begin(), distances.begin() + static_cast<std::ptrdiff_t>(n - 1), distances.end());
+        double sum = 0.0;
+        for (std::size_t i = 0; i < n; ++i) sum += distances[i];
+        const double d = sum / static_cast<double>(n);
+        if (std::abs(d - u.outlier_threshold) < 1e-5) continue;  // float sums may decide either way
+        misjudged += (d <= u.outlier_threshold) != kept.contains(voxel);
+      }
+    }
+  }
+  EXPECT_GT(dropped, 0u);  // the case this test is about
+  EXPECT_GT(hidden, 0u);   // older voxels did fail later
+  EXPECT_EQ(misjudged, 0u);
 }
 
 // Depth of the nearest of several boxes, and the mask of those among them flagged.
