@@ -1,5 +1,7 @@
 #include "segmentation/segmenter_config.h"
 
+#include <algorithm>
+
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
@@ -148,13 +150,12 @@ std::unique_ptr<Segmenter> make_segmenter(const SegmenterConfig& config) {
 
 void check_segmenter_inputs(const Segmenter& segmenter, const RigCameraStream& stream) {
   const SegmenterNeeds needs = segmenter.needs();
+  // A camera without any such image is a configuration error; a frame without one is
+  // skipped with a warning (load_segmenter_input), as an unreadable image is.
   const auto lacking = [&](const char* what, const char* list, auto member) {
-    for (const auto& frame : stream.frames) {
-      if ((frame.*member).empty()) {
-        throw ConfigError(fmt::format("segmenter '{}' reads {} images but camera '{}' has none (cameras/{}/{})",
-                                      segmenter.name(), what, stream.camera.name, stream.camera.name, list));
-      }
-    }
+    if (std::ranges::any_of(stream.frames, [&](const RgbdFrame& frame) { return !(frame.*member).empty(); })) return;
+    throw ConfigError(fmt::format("segmenter '{}' reads {} images but camera '{}' has none (cameras/{}/{})", segmenter.name(),
+                                  what, stream.camera.name, stream.camera.name, list));
   };
   if (needs.ir) lacking("IR", "ir.txt", &RgbdFrame::ir);
   if (needs.rgb) lacking("colour", "rgb.txt", &RgbdFrame::rgb);
@@ -162,12 +163,16 @@ void check_segmenter_inputs(const Segmenter& segmenter, const RigCameraStream& s
 }
 
 SegmenterInput load_segmenter_input(const RgbdFrame& frame, const SegmenterNeeds& needs, cv::Size color_size) {
+  const auto listed = [&](const std::filesystem::path& path, const char* list) {
+    if (path.empty()) throw InputError(list, fmt::format("lists no image for frame {:.6f}", frame.timestamp));
+    return path;
+  };
   SegmenterInput input;
   input.timestamp = frame.timestamp;
   input.color_size = color_size;
-  if (needs.ir) input.ir = read_ir_image(frame.ir);
-  if (needs.rgb) input.rgb = read_color_image(frame.rgb, color_size.width, color_size.height);
-  if (needs.labels) input.labels = read_label_image(frame.labels, color_size.width, color_size.height);
+  if (needs.ir) input.ir = read_ir_image(listed(frame.ir, "ir.txt"));
+  if (needs.rgb) input.rgb = read_color_image(listed(frame.rgb, "rgb.txt"), color_size.width, color_size.height);
+  if (needs.labels) input.labels = read_label_image(listed(frame.labels, "labels.txt"), color_size.width, color_size.height);
   return input;
 }
 

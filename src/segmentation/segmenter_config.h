@@ -56,11 +56,12 @@ std::filesystem::path default_segmenter_model_path();
 
 std::unique_ptr<Segmenter> make_segmenter(const SegmenterConfig& config);
 
-// Throws ConfigError when the camera stream lacks an image the segmenter reads
-// (e.g. an IR network on a sequence without ir.txt).
+// Throws ConfigError when no frame of the camera stream has an image the segmenter
+// reads (e.g. an IR network on a sequence without ir.txt).
 void check_segmenter_inputs(const Segmenter& segmenter, const RigCameraStream& stream);
 
-// Reads the images of a frame that the segmenter needs.
+// Reads the images of a frame that the segmenter needs; InputError when one is not
+// listed for the frame or cannot be read.
 SegmenterInput load_segmenter_input(const RgbdFrame& frame, const SegmenterNeeds& needs, cv::Size color_size);
 
 }  // namespace orslam

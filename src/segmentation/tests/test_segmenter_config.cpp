@@ -106,6 +106,17 @@ TEST(SegmenterConfig, SequenceWithoutTheInputChannelIsAConfigError) {
   }
   stream.frames[0].ir = "ir/1.000000.png";
   EXPECT_NO_THROW(check_segmenter_inputs(*segmenter, stream));
+  // One frame without an IR entry: the camera runs, that frame is an input error of its own.
+  RgbdFrame unlisted = frame;
+  unlisted.timestamp = 2.0;
+  stream.frames.push_back(unlisted);
+  EXPECT_NO_THROW(check_segmenter_inputs(*segmenter, stream));
+  try {
+    load_segmenter_input(unlisted, segmenter->needs(), cv::Size(8, 8));
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("ir.txt: lists no image for frame 2.000000"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
