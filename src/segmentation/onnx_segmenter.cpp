@@ -14,6 +14,9 @@ namespace {
 
 int channel_count(InputChannel channel) { return channel == InputChannel::rgb ? 3 : 1; }
 
+// OpenCV's messages run over several lines; an error here is one.
+std::string first_line(const std::string& text) { return text.substr(0, text.find('\n')); }
+
 // The image the network reads, as CV_32F with the channel count of the input.
 cv::Mat network_image(const SegmenterInput& input, InputChannel channel) {
   cv::Mat image;
@@ -93,10 +96,14 @@ OnnxSegmenter::OnnxSegmenter(OnnxSegmenterOptions options) : options_(std::move(
   options_.validate();
   if (!std::filesystem::is_regular_file(options_.model)) throw InputError(options_.model, "ONNX model not found");
   if (!std::ifstream(options_.model, std::ios::binary)) throw InputError(options_.model, "ONNX model is not readable");
+  // A failure becomes one InputError; OpenCV's own multi-line log of it is muted.
+  const auto log_level = cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
   try {
     net_ = cv::dnn::readNetFromONNX(options_.model.string());
+    cv::utils::logging::setLogLevel(log_level);
   } catch (const cv::Exception& e) {
-    throw InputError(options_.model, fmt::format("not a loadable ONNX model ({})", e.err));
+    cv::utils::logging::setLogLevel(log_level);
+    throw InputError(options_.model, fmt::format("not a loadable ONNX model ({})", first_line(e.err)));
   }
   if (net_.empty()) throw InputError(options_.model, "not a loadable ONNX model");
   net_.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
@@ -106,15 +113,14 @@ OnnxSegmenter::OnnxSegmenter(OnnxSegmenterOptions options) : options_(std::move(
   const int blob_size[] = {1, channels, options_.input_height, options_.input_width};
   const cv::Mat blank(4, blob_size, CV_32F, cv::Scalar(0));
   cv::Mat logits;
-  // The probe's failure becomes one InputError; OpenCV's own multi-line log of it is muted.
-  const auto log_level = cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+  cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);  // as above, for the probe run
   try {
     logits = forward(blank);
     cv::utils::logging::setLogLevel(log_level);
   } catch (const cv::Exception& e) {
     cv::utils::logging::setLogLevel(log_level);
     throw InputError(options_.model, fmt::format("network does not run on a 1x{}x{}x{} input ({})", channels,
-                                                 options_.input_height, options_.input_width, e.err));
+                                                 options_.input_height, options_.input_width, first_line(e.err)));
   }
   if (logits.dims != 4 || logits.size[0] != 1) {
     throw InputError(options_.model, "network output must be logits of layout NCHW with N = 1");
@@ -168,7 +174,8 @@ cv::Mat OnnxSegmenter::labels_from_logits(const cv::Mat& logits) const {
   const int classes = logits.size[1];
   const int rows = logits.size[2];
   const int cols = logits.size[3];
-  cv::Mat labels(rows, cols, CV_8UC1);
+  // A pixel no class scores above -inf on (NaN or -inf logits) is class 0's, the tie rule's.
+  cv::Mat labels(rows, cols, CV_8UC1, cv::Scalar(options_.class_map.front()));
   cv::Mat best(rows, cols, CV_32F, cv::Scalar(-std::numeric_limits<float>::infinity()));
   for (int k = 0; k < classes; ++k) {
     const cv::Mat plane(rows, cols, CV_32F, const_cast<float*>(logits.ptr<float>(0, k)));

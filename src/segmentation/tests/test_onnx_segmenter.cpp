@@ -1,6 +1,7 @@
 #include <filesystem>
 #include <cmath>
 #include <fstream>
+#include <limits>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -51,6 +52,23 @@ TEST(OnnxSegmenter, KnownWeightsGiveKnownLabels) {
   EXPECT_EQ(labels.at<uchar>(5, 1), 0);
   EXPECT_EQ(labels.at<uchar>(0, 6), 1);
   EXPECT_EQ(labels.at<uchar>(5, 6), 2);
+}
+
+// A pixel whose logits are all NaN or -inf is class 0's (the tie rule), never an
+// uninitialised byte; a NaN for class 0 does not stop a finite score from winning.
+TEST(OnnxSegmenter, LogitsWithoutANumberGiveClassZero) {
+  OnnxSegmenterOptions options = gray_options();
+  options.class_map = {4, 7, 2};
+  OnnxSegmenter segmenter(options);
+  const int size[] = {1, 3, 2, 2};
+  cv::Mat logits(4, size, CV_32F, cv::Scalar(std::nanf("")));
+  for (int k = 0; k < 3; ++k) logits.ptr<float>(0, k)[1] = -std::numeric_limits<float>::infinity();
+  logits.ptr<float>(0, 2)[2] = 1.0f;  // pixel (1, 0): only class index 2 scores
+  const cv::Mat labels = segmenter.labels_from_logits(logits);
+  EXPECT_EQ(labels.at<uchar>(0, 0), 4);
+  EXPECT_EQ(labels.at<uchar>(0, 1), 4);
+  EXPECT_EQ(labels.at<uchar>(1, 0), 2);
+  EXPECT_EQ(labels.at<uchar>(1, 1), 4);
 }
 
 TEST(OnnxSegmenter, LogTransformCompressesIr) {
@@ -129,6 +147,7 @@ TEST(OnnxSegmenter, UnreadableModelIsAnInputError) {
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("garbage.onnx"), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();  // one line
   }
 }
 
