@@ -1,6 +1,7 @@
 // orslam: semantic RGB-D SLAM for surgical robots. One binary, one subcommand per job.
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 
 #include <CLI/CLI.hpp>
@@ -35,6 +36,11 @@ int main(int argc, char** argv) {
     }
   } catch (const orslam::Error& e) {
     fmt::print(stderr, "orslam: error: {}\n", e.what());
+    return 2;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A path the user gave that cannot be made or written (a file where a folder goes,
+    // no permission): their input, not ours.
+    fmt::print(stderr, "orslam: error: {}: {}\n", e.path1().string(), e.code().message());
     return 2;
   } catch (const std::exception& e) {
     fmt::print(stderr, "orslam: internal error: {}\n", e.what());
