@@ -233,7 +233,7 @@ int run_rig(const RigArgs& a) {
   }
   if (!truth_errors.is_null()) residuals["error_vs_ground_truth"] = truth_errors;
   const std::filesystem::path residual_path = out.parent_path() / (out.stem().string() + "_residuals.json");
-  std::ofstream(residual_path) << residuals.dump(2) << "\n";
+  write_text_file(residual_path, residuals.dump(2) + "\n");
   fmt::print("\nwrote {} and {}\n", out.string(), residual_path.string());
   return 0;
 }

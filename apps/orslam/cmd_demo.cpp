@@ -11,6 +11,7 @@
 
 #include "command.h"
 #include "core/error.h"
+#include "core/text_parse.h"
 #include "pipeline/pipeline.h"
 #include "pipeline/run_summary.h"
 #include "report/paper_results.h"
@@ -28,7 +29,7 @@ struct DemoArgs {
   bool quiet = false;
 };
 
-// A sequence is reused when it was completed with the same settings.
+// A sequence is reused when it was completed with the same settings (its marker says so).
 void ensure_sequence(const std::string& preset, int frames, const DemoArgs& args, const std::filesystem::path& dir) {
   // "uncompressed": sequences from before the simulator stored sensor PNGs uncompressed are remade.
   const std::string stamp =
@@ -42,7 +43,15 @@ void ensure_sequence(const std::string& preset, int frames, const DemoArgs& args
       return;
     }
   }
-  std::filesystem::remove_all(dir);
+  // Only a folder this command made is replaced: one holding its marker (a finished or an
+  // interrupted sequence) or an empty one, never a recording of the user's.
+  namespace fs = std::filesystem;
+  if (fs::exists(dir) && (!fs::is_directory(dir) || (!fs::exists(marker) && !fs::is_empty(dir)))) {
+    throw InputError(dir, "exists and is not a demo sequence: give another --out or move it away");
+  }
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  write_text_file(marker, "incomplete\n");
   sim::SimOptions options;
   options.preset = preset;
   options.frames = frames;
@@ -55,7 +64,7 @@ void ensure_sequence(const std::string& preset, int frames, const DemoArgs& args
     const std::string captures = s.captures > 0 ? fmt::format(" and {} checkerboard captures", s.captures) : "";
     fmt::print(stderr, "demo: simulated {} frames x {} cameras{} in {:.1f} s\n", s.frames, s.cameras, captures, s.seconds);
   }
-  std::ofstream(marker) << stamp;
+  write_text_file(marker, stamp);
 }
 
 void print_tables(const nlohmann::json& metrics) {

@@ -11,6 +11,7 @@
 #include <opencv2/core.hpp>
 
 #include "command.h"
+#include "core/text_parse.h"
 #include "io/rig.h"
 #include "io/yaml_util.h"
 #include "segmentation/segment_sequence.h"
@@ -102,7 +103,7 @@ int run_segment(const SegmentArgs& args) {
     metrics["dice_raw"] = dice_json(result.dice_raw, sequence.config.classes);
     metrics["dice_refined"] = dice_json(result.dice_refined, sequence.config.classes);
   }
-  std::ofstream(out / "metrics.json") << metrics.dump(2) << "\n";
+  write_text_file(out / "metrics.json", metrics.dump(2) + "\n");
   return result.segment_ms.empty() ? 2 : 0;
 }
 

@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "core/prefetch_queue.h"
 #include "core/progress.h"
+#include "core/text_parse.h"
 #include "dynamic/dynamic_labelling.h"
 #include "io/ply.h"
 #include "io/rig.h"
@@ -102,13 +103,11 @@ int run_slam(const SlamArgs& args) {
   write_trajectory(out / "keyframes.txt", system.keyframe_trajectory(), "orslam slam: world_from_cam of the keyframes");
   write_ply(out / "map.ply", system.landmark_cloud());
   const auto records = system.records();
-  {
-    std::ofstream lost(out / "lost.txt");
-    lost << "# timestamp frame_index reason\n";
-    for (const auto& r : records) {
-      if (!r.tracked) lost << fmt::format("{:.6f} {} {}\n", r.timestamp, r.index, r.note.empty() ? "lost" : r.note);
-    }
+  std::string lost = "# timestamp frame_index reason\n";
+  for (const auto& r : records) {
+    if (!r.tracked) lost += fmt::format("{:.6f} {} {}\n", r.timestamp, r.index, r.note.empty() ? "lost" : r.note);
   }
+  write_text_file(out / "lost.txt", lost);
   const slam::SlamStats s = system.stats();
   const double duration = frames.empty() ? 0.0 : frames.back().timestamp - frames.front().timestamp;
   nlohmann::json j;
@@ -136,7 +135,7 @@ int run_slam(const SlamArgs& args) {
                          {"dynamic_rejected", r.dynamic_rejected}, {"tracking_ms", r.tracking_ms}});
   }
   j["per_frame"] = per_frame;
-  std::ofstream(out / "stats.json") << j.dump(2) << "\n";
+  write_text_file(out / "stats.json", j.dump(2) + "\n");
   if (args.json) {
     nlohmann::json summary = j;
     summary.erase("per_frame");

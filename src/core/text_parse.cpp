@@ -97,6 +97,14 @@ std::string read_text_file(const std::filesystem::path& path) {
   return text;
 }
 
+void write_text_file(const std::filesystem::path& path, std::string_view text) {
+  if (std::filesystem::is_directory(path)) throw InputError(path, "is a folder, cannot be written as a file");
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(text.data(), static_cast<std::streamsize>(text.size()));
+  out.close();
+  if (!out) throw InputError(path, "cannot be written");
+}
+
 void for_each_data_line(const std::filesystem::path& path,
                         const std::function<void(std::size_t, const std::vector<std::string_view>&)>& visit) {
   const std::string text = read_text_file(path);

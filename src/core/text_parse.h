@@ -19,6 +19,9 @@ bool parse_double(std::string_view field, double& value);
 // Reads a whole file into memory; throws InputError when it cannot be opened.
 std::string read_text_file(const std::filesystem::path& path);
 
+// Writes text to a file (replacing it); throws InputError when it cannot be written.
+void write_text_file(const std::filesystem::path& path, std::string_view text);
+
 // Calls visit(line_number, fields) for every line that is neither blank nor a
 // '#' comment. The fields view into a buffer valid only during the call.
 void for_each_data_line(const std::filesystem::path& path,

@@ -15,6 +15,7 @@
 #include "core/heap_reserve.h"
 #include "core/progress.h"
 #include "core/starvation_watch.h"
+#include "core/text_parse.h"
 #include "core/thread_priority.h"
 #include "io/rig.h"
 #include "io/yaml_util.h"
@@ -286,7 +287,7 @@ json run_logged(const RunRequest& request, PipelineOptions options, RunLog& log,
     metrics["timing"]["other_programs_cpu_s"] = std::max(0.0, (cpu_at_end.machine_busy_s - cpu_at_start.machine_busy_s) -
                                                                   (cpu_at_end.process_s - cpu_at_start.process_s));
   }
-  std::ofstream(request.out / "metrics.json") << metrics.dump(2) << "\n";
+  write_text_file(request.out / "metrics.json", metrics.dump(2) + "\n");
   log.info(fmt::format("done: pipeline {:.2f} s, total {:.2f} s -> {}", pipeline_s, seconds_since(total_start),
                        request.out.string()));
   return metrics;
