@@ -75,7 +75,10 @@ bool parse_plain_decimal(std::string_view field, double& value) {
 }  // namespace
 
 bool parse_double(std::string_view field, double& value) {
-  if (!field.empty() && field.front() == '+') field.remove_prefix(1);
+  if (!field.empty() && field.front() == '+') {
+    field.remove_prefix(1);
+    if (!field.empty() && (field.front() == '-' || field.front() == '+')) return false;  // "+-1": one sign only
+  }
   if (parse_plain_decimal(field, value)) return true;
   const char* end = field.data() + field.size();
   auto [ptr, ec] = std::from_chars(field.data(), end, value);

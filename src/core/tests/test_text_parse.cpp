@@ -32,6 +32,8 @@ TEST(TextParse, ParsesDoublesStrictly) {
   EXPECT_TRUE(parse_double("+2", v));
   EXPECT_DOUBLE_EQ(v, 2.0);
   EXPECT_FALSE(parse_double("1.2x", v));
+  EXPECT_FALSE(parse_double("+-1", v));
+  EXPECT_FALSE(parse_double("++1", v));
   EXPECT_FALSE(parse_double("", v));
   EXPECT_FALSE(parse_double("nan", v));
 }
@@ -94,6 +96,19 @@ TEST(TextParse, AFolderIsNoFile) {
     EXPECT_NE(std::string(e.what()).find("is a folder, not a file"), std::string::npos) << e.what();
   }
   std::filesystem::remove(dir);
+}
+
+// A written file reads back; a folder in its place or a missing parent is an InputError.
+TEST(TextParse, WriteTextFileChecksTheWrite) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "orslam_text_parse_write";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir / "taken.json");
+  write_text_file(dir / "a.txt", "first\n");
+  write_text_file(dir / "a.txt", "second\n");
+  EXPECT_EQ(read_text_file(dir / "a.txt"), "second\n");
+  EXPECT_THROW(write_text_file(dir / "taken.json", "{}"), InputError);
+  EXPECT_THROW(write_text_file(dir / "no_such_folder" / "b.txt", "x"), InputError);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
