@@ -92,9 +92,12 @@ void Vocabulary::save(const std::filesystem::path& path) const {
 }
 
 Vocabulary Vocabulary::load(const std::filesystem::path& path) {
+  // A folder opens as a stream whose size reads as -1 (allocated as a huge buffer).
+  if (std::filesystem::is_directory(path)) throw InputError(path, "is a folder, not a vocabulary file");
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw InputError(path, "cannot open vocabulary file");
   const std::streamoff size = in.tellg();
+  if (size < 0) throw InputError(path, "cannot read vocabulary file");
   if (size < static_cast<std::streamoff>(kHeaderBytes)) {
     throw InputError(path, fmt::format("not a vocabulary file: {} bytes, shorter than the header", size));
   }

@@ -187,6 +187,8 @@ TEST(Vocabulary, BadFilesAreInputErrorsNamingTheFile) {
   ASSERT_GT(bytes.size(), 1000u);
 
   expect_input_error_naming(scratch("missing.bin"), "cannot open");
+  std::filesystem::create_directories(scratch("folder.bin"));
+  expect_input_error_naming(scratch("folder.bin"), "is a folder");  // was std::bad_alloc
 
   std::vector<char> truncated(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(bytes.size() / 2));
   write_bytes(scratch("truncated.bin"), truncated);
