@@ -152,11 +152,13 @@ OrbFeatures OrbExtractor::extract(const cv::Mat& gray) const {
   OrbFeatures out;
   std::vector<cv::Mat> level_descriptors;
   cv::Mat level_image = gray;
+  const auto too_small = [](cv::Size size) { return size.width < 2 * kEdgeThreshold + 10 || size.height < 2 * kEdgeThreshold + 10; };
   for (int l = 0; l < levels; ++l) {
+    if (l == 0 && too_small(gray.size())) break;  // no pixel far enough from the border: no features
     if (l > 0) {
       const double s = scales_[static_cast<std::size_t>(l)];
       const cv::Size size(static_cast<int>(std::lround(gray.cols / s)), static_cast<int>(std::lround(gray.rows / s)));
-      if (size.width < 2 * kEdgeThreshold + 10 || size.height < 2 * kEdgeThreshold + 10) break;
+      if (too_small(size)) break;
       cv::Mat next;
       cv::resize(level_image, next, size, 0, 0, cv::INTER_LINEAR);
       level_image = next;

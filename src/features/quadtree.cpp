@@ -10,7 +10,9 @@ namespace {
 struct Node {
   float x0, x1, y0, y1;
   std::vector<const cv::KeyPoint*> points;
-  bool leaf() const { return points.size() <= 1; }
+  // Under a pixel a side, its points are one corner: splitting coincident points made
+  // one child like its parent, forever.
+  bool leaf() const { return points.size() <= 1 || (x1 - x0 < 1.0f && y1 - y0 < 1.0f); }
 };
 
 // Splits into up to four non-empty children.

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <set>
 #include <utility>
 
@@ -125,6 +127,12 @@ TEST(OrbExtractor, RejectsBadInputAndOptions) {
   EXPECT_THROW(bad.validate(), ConfigError);
   // A black image has no features but does not fail.
   EXPECT_TRUE(extractor.extract(cv::Mat::zeros(480, 640, CV_8UC1)).keypoints.empty());
+  // Nor does an image smaller than the borders (its ROI had no pixels: cv::Exception).
+  for (const int side : {20, 31, 32, 40}) {
+    const OrbFeatures tiny = extractor.extract(textured_image(side, side, 5));
+    EXPECT_TRUE(tiny.keypoints.empty()) << side;
+    EXPECT_EQ(tiny.descriptors.rows, 0) << side;
+  }
 }
 
 TEST(Quadtree, KeepsStrongestPerNodeAndRespectsTheCount) {
@@ -140,6 +148,16 @@ TEST(Quadtree, KeepsStrongestPerNodeAndRespectsTheCount) {
   std::sort(responses, responses + 2);
   EXPECT_FLOAT_EQ(responses[0], 5.0f);
   EXPECT_FLOAT_EQ(responses[1], 99.0f);
+}
+
+// Keypoints at one position are one node (they split into a copy of their node forever).
+TEST(Quadtree, CoincidentKeypointsEnd) {
+  const std::vector<cv::KeyPoint> keypoints = {{{10.0f, 10.0f}, 7.0f, -1.0f, 1.0f},
+                                               {{10.0f, 10.0f}, 7.0f, -1.0f, 5.0f},
+                                               {{30.0f, 20.0f}, 7.0f, -1.0f, 2.0f}};
+  const std::vector<cv::KeyPoint> kept = distribute_quadtree(keypoints, 0.0f, 40.0f, 0.0f, 40.0f, 3);
+  ASSERT_EQ(kept.size(), 2u);
+  EXPECT_TRUE(std::ranges::any_of(kept, [](const cv::KeyPoint& kp) { return kp.response == 5.0f; }));
 }
 
 }  // namespace
