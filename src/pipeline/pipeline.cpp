@@ -260,7 +260,8 @@ json run_logged(const RunRequest& request, PipelineOptions options, RunLog& log,
   // Outputs and evaluation.
   json metrics = write_run_outputs(request.out, {sequence, cameras, fused, masks}, segmenters, options,
                                    {cameras_s, fusion_s, reprojection_s, pipeline_s}, log);
-  metrics["sequence"] = request.rig.string();
+  // Absolute: `orslam report` reads the sequence from wherever it runs.
+  metrics["sequence"] = std::filesystem::absolute(request.rig).lexically_normal().string();
   metrics["segmenter"] = segmenters.front()->name();
   metrics["mode"] = mode;
   metrics["stopped_early"] = stopped_early;

@@ -73,9 +73,15 @@ std::string paper_section(const json& m) {
   return t.render();
 }
 
+// "within 10 mm": the run's evaluation.truth_tolerance, as metrics.json records it.
+std::string within_tolerance(const json& m) {
+  const json* tolerance = number_at(m, {"accuracy", "tolerance"});
+  return tolerance ? fmt::format("within {:g} mm", tolerance->get<double>() * 1000.0) : "within tolerance";
+}
+
 std::string cameras_section(const json& m) {
   HtmlTable t{{"camera", "tracked", "keyframes", "relocalized", "ATE (mm)", "RPE (deg/s)", "DICE network", "DICE SLAM",
-               "DICE fused", "cloud points", "within 10 mm"},
+               "DICE fused", "cloud points", within_tolerance(m)},
               {}};
   for (const auto& [name, c] : m.at("cameras").items()) {
     t.rows.push_back(
@@ -96,7 +102,7 @@ std::string table_section(const json& m) {
   HtmlTable t{{"", "value"}, {}};
   t.rows.push_back({"fused cloud", number(m, {"fusion", "points"}, 1.0, "{:.0f} points")});
   t.rows.push_back(
-      {"fused points within 10 mm of the true table", number(m, {"accuracy", "fused_within_tolerance"}, 100.0, "{:.1f}%")});
+      {"fused points " + within_tolerance(m) + " of the true table", number(m, {"accuracy", "fused_within_tolerance"}, 100.0, "{:.1f}%")});
   const json& size = table.at("box").at("size");
   t.rows.push_back({"box (robot-base frame)", fmt::format("{:.2f} × {:.2f} × {:.2f} m", size.at(0).get<double>(),
                                                           size.at(1).get<double>(), size.at(2).get<double>())});

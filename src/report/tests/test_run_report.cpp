@@ -69,6 +69,16 @@ TEST(RunReport, ShowsTheRunsFiguresBesideThePapersAndItsPlots) {
        {"completeness.svg", "base_ate.svg", "op_ate.svg", "base_dice.svg", "op_typical.jpg", "base_worst.jpg", "cloud.png", "table_pose.svg"}) {
     EXPECT_GT(std::filesystem::file_size(request.out / "report" / file), 1000u) << file;
   }
+  EXPECT_NE(html.find("fused points within 10 mm of the true table"), std::string::npos);
+  // The tolerance is the run's (evaluation.truth_tolerance), not a fixed 10 mm.
+  nlohmann::json strict = metrics;
+  strict["accuracy"]["tolerance"] = 0.002;
+  const std::filesystem::path strict_run = scratch() / "strict_run";
+  std::filesystem::create_directories(strict_run);
+  std::ofstream(strict_run / "metrics.json") << strict.dump();
+  const std::string strict_html = read(write_run_report(strict_run, rig).html);
+  EXPECT_NE(strict_html.find("fused points within 2 mm of the true table"), std::string::npos);
+  EXPECT_EQ(strict_html.find("within 10 mm"), std::string::npos);
   // Without the sequence the per-camera figures are left out, with why; the rest stays.
   const ReportResult without = write_run_report(request.out, scratch() / "moved_away");
   ASSERT_EQ(without.left_out.size(), 1u);
