@@ -374,7 +374,8 @@ const orslam::cli::CommandRegistration kCalibrate{
       auto rig = std::make_shared<RigArgs>();
       sub.add_option("--rig", rig->rig, "rig sequence folder (rig.yaml, calibration/captures.txt, calibration/<camera>/<id>.png)");
       sub.add_option("--board", rig->board, "inner corners COLSxROWS (default: rig.yaml ground_truth, else 9x6)");
-      sub.add_option("--square", rig->square, "square size in metres (default: rig.yaml ground_truth, else 0.025)");
+      sub.add_option("--square", rig->square, "square size in metres (default: rig.yaml ground_truth, else 0.025)")
+          ->check(cli::positive_number());
       sub.add_option("--method", rig->method, "andreff|tsai|park|horaud|cv_andreff|daniilidis|all")->capture_default_str();
       sub.add_flag("--refine", rig->refine, "joint Ceres refinement of X, Y and the board pose on all corners");
       sub.add_option("--max-reproj", rig->max_rms_px, "leave out captures whose PnP rms error (px) is above this")
@@ -388,7 +389,8 @@ const orslam::cli::CommandRegistration kCalibrate{
       he->add_option("--intrinsics", h->intrinsics, "intrinsics YAML, or a ViSP camera .xml");
       he->add_option("--pairs", h->pairs, "14 numbers per line: base_from_flange tq, cam_from_board tq");
       he->add_option("--board", h->board, "inner corners COLSxROWS")->capture_default_str();
-      he->add_option("--square", h->square, "square size in metres (ViSP folders: read from chessboard-data.txt)");
+      he->add_option("--square", h->square, "square size in metres (ViSP folders: read from chessboard-data.txt)")
+          ->check(cli::positive_number());
       he->add_flag("--eye-in-hand", h->eye_in_hand, "camera on the flange (default)");
       he->add_flag("--eye-to-hand", h->eye_to_hand, "camera fixed on the base, board on the flange");
       he->add_option("--method", h->method, "andreff|tsai|park|horaud|cv_andreff|daniilidis|all")->capture_default_str();

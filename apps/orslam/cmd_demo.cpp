@@ -104,7 +104,7 @@ const CommandRegistration kDemo{
                      "output folder (sequence/, calibration_capture/ and run/ inside, run/calibration.yaml the "
                      "calibration; default out/demo)");
       sub.add_option("--frames", args->frames, "frames per camera (default 300: 10 s at 30 Hz)")
-          ->check(CLI::PositiveNumber);
+          ->check(cli::positive_number());
       sub.add_option("--seed", args->seed, "simulation seed (default 7)");
       sub.add_option("--preset", args->preset, "simulation preset (default dynamic)")
           ->check(CLI::IsMember({"static", "dynamic", "lowlight"}));

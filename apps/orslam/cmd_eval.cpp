@@ -187,10 +187,11 @@ const CommandRegistration kEval{
       dice->add_option("--gt", args->gt_dir, "ground-truth label PNGs (same file names)")->required();
       dice->add_option("--class", args->class_id, "class id (1 = or_table, 2 = human)")->required();
       dice->add_flag("--json", args->json, "print JSON");
-      dice->add_option("--overlay", args->overlay_dir,
+      CLI::Option* overlay = dice->add_option("--overlay", args->overlay_dir,
                        "write DIR/<frame>.png: each prediction against the ground truth (green: both, red: only predicted, "
                        "blue: missed), side by side");
-      dice->add_option("--image", args->image_dir, "with --overlay: the frames' images beneath (e.g. cameras/<name>/ir)");
+      dice->add_option("--image", args->image_dir, "with --overlay: the frames' images beneath (e.g. cameras/<name>/ir)")
+          ->needs(overlay);
       CLI::App* completeness = app.add_subcommand(
           "completeness", "reconstruction completeness after each keyframe (the paper's Fig. 6) of an orslam run");
       completeness->add_option("--metrics", args->metrics, "the run's metrics.json")->required();

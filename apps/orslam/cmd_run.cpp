@@ -55,7 +55,7 @@ const CommandRegistration kRun{
       sub.add_option("--square", args->square,
                      "with --calibrate: square size in metres (default: rig.yaml ground_truth, else 0.025)")
           ->needs(calibrate)
-          ->check(CLI::PositiveNumber);
+          ->check(cli::positive_number());
       sub.add_option("--segmenter", args->segmenter,
                      "onnx (default; ground-truth labels with a warning when the default model is absent), labels "
                      "or ground-truth")

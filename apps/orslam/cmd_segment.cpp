@@ -118,8 +118,9 @@ const CommandRegistration kSegment{
       sub.add_option("--model", args->model, "ONNX model (default: the shipped models/segmenter.onnx)");
       sub.add_option("--dir", args->labels_dir, "label folder of the labels segmenter (<timestamp>.png)");
       sub.add_option("--config", args->config, "segmenter YAML: the keys of orslam config's segmenter: section to change");
-      sub.add_option("--radius", args->radius, "opening disc radius in px (default 10; 0 = no refinement)");
-      sub.add_option("--threads", args->threads, "OpenCV threads (default: OpenCV's choice)");
+      sub.add_option("--radius", args->radius, "opening disc radius in px (default 10; 0 = no refinement)")
+          ->check(cli::non_negative_number());
+      sub.add_option("--threads", args->threads, "OpenCV threads (default: OpenCV's choice)")->check(cli::positive_number());
       sub.add_option("--out", args->out, "output folder (raw/, refined/, metrics.json)")->required();
       sub.add_flag("--quiet", args->quiet, "no progress output");
       return [args] { return run_segment(*args); };

@@ -153,9 +153,11 @@ const cli::CommandRegistration kSlam{
     "slam", "ORB-feature RGB-D SLAM on a TUM or rig sequence", [](CLI::App& sub) {
       auto args = std::make_shared<SlamArgs>();
       auto* tum = sub.add_option("--tum", args->tum, "TUM RGB-D sequence folder");
-      sub.add_option("--intrinsics", args->intrinsics, "fr1|fr2|fr3 or an intrinsics YAML file (with --tum)");
+      auto* intrinsics = sub.add_option("--intrinsics", args->intrinsics, "fr1|fr2|fr3 or an intrinsics YAML file (with --tum)");
       auto* rig = sub.add_option("--rig", args->rig, "rig sequence folder");
-      sub.add_option("--camera", args->camera, "camera name in the rig (with --rig)");
+      auto* camera = sub.add_option("--camera", args->camera, "camera name in the rig (with --rig)");
+      intrinsics->needs(tum);
+      camera->needs(rig);
       tum->excludes(rig);
       rig->excludes(tum);
       sub.add_option("--out", args->out, "output folder")->required();

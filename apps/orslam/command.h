@@ -29,6 +29,11 @@ struct CommandRegistration {
   CommandRegistration(std::string name, std::string description, CommandSetup setup);
 };
 
+// Option checks: CLI11's PositiveNumber and NonNegativeNumber name their range up to
+// DBL_MAX in full; these say in a few words what the option wants.
+CLI::Validator positive_number();
+CLI::Validator non_negative_number();
+
 // For --quiet runs: the libraries' spdlog lines below error level no longer reach
 // stderr, while other sinks (a run's run.log, pipeline/run_log.h) still get them.
 void quiet_library_log_on_stderr();

@@ -8,7 +8,10 @@
 namespace orslam {
 
 void MaskRefinementOptions::validate() const {
-  if (disc_radius_px < 0) throw ConfigError(fmt::format("refinement disc radius must be >= 0, got {}", disc_radius_px));
+  // Above a few hundred pixels the disc is wider than any image (100000 asked OpenCV for 40 GB).
+  if (disc_radius_px < 0 || disc_radius_px > 1000) {
+    throw ConfigError(fmt::format("refinement disc radius must lie in [0, 1000] px, got {}", disc_radius_px));
+  }
 }
 
 cv::Mat refine_mask(const cv::Mat& labels, const MaskRefinementOptions& options) {

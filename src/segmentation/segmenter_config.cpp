@@ -53,7 +53,7 @@ void SegmenterConfig::validate() const {
       break;
     }
     case SegmenterKind::labels:
-      if (labels_dir.empty()) throw ConfigError("labels segmenter: no label folder given (labels.dir / --dir)");
+      if (labels_dir.empty()) throw ConfigError("labels segmenter: no label folder given (labels.dir in the config, or --dir / --labels-dir)");
       if (!(labels_max_difference >= 0.0)) throw ConfigError("labels segmenter: max_difference must be >= 0");
       break;
     case SegmenterKind::ground_truth: break;

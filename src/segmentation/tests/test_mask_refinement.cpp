@@ -61,6 +61,8 @@ TEST(MaskRefinement, RejectsNegativeRadiusAndWrongType) {
   MaskRefinementOptions bad;
   bad.disc_radius_px = -1;
   EXPECT_THROW(bad.validate(), ConfigError);
+  bad.disc_radius_px = 100000;  // a 40 GB disc
+  EXPECT_THROW(bad.validate(), ConfigError);
   EXPECT_THROW(refine_mask(cv::Mat::zeros(4, 4, CV_16UC1), {}), ConfigError);
 }
 
