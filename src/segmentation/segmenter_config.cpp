@@ -100,10 +100,15 @@ SegmenterConfig read_segmenter_config(const std::filesystem::path& file) {
 }
 
 YAML::Node segmenter_config_to_yaml(const SegmenterConfig& config) {
+  // Absolute: the reader resolves a relative path against the file's own folder, which
+  // is rarely the folder the path was given from.
+  const auto absolute = [](const std::filesystem::path& path) {
+    return path.empty() ? std::string() : std::filesystem::absolute(path).lexically_normal().string();
+  };
   YAML::Node node;
   node["kind"] = to_string(config.kind);
   YAML::Node onnx;
-  onnx["model"] = config.onnx.model.string();
+  onnx["model"] = absolute(config.onnx.model);
   onnx["input_channel"] = to_string(config.onnx.input_channel);
   onnx["input_size"] = yaml_flow_list(std::vector<int>{config.onnx.input_width, config.onnx.input_height});
   onnx["transform"] = to_string(config.onnx.transform);
@@ -112,7 +117,7 @@ YAML::Node segmenter_config_to_yaml(const SegmenterConfig& config) {
   onnx["std"] = yaml_number_list(config.onnx.std);
   onnx["class_map"] = yaml_flow_list(config.onnx.class_map);
   node["onnx"] = onnx;
-  node["labels"]["dir"] = config.labels_dir.string();
+  node["labels"]["dir"] = absolute(config.labels_dir);
   node["labels"]["max_difference"] = yaml_number(config.labels_max_difference);
   node["refinement"]["disc_radius_px"] = config.refinement.disc_radius_px;
   return node;

@@ -55,6 +55,12 @@ TEST(SegmenterConfig, ReadsYamlUnderSegmenterKeyWithRelativePaths) {
   const auto again = segmenter_config_from_yaml(written);
   EXPECT_EQ(again.onnx.class_map, config.onnx.class_map);
   EXPECT_EQ(again.onnx.model, config.onnx.model);
+  // A relative path (as given on the command line) is written absolute: read back from a
+  // file elsewhere it still names the same model (it was taken relative to that file).
+  SegmenterConfig relative = config;
+  relative.onnx.model = "models/net.onnx";
+  YamlSection elsewhere(segmenter_config_to_yaml(relative), scratch() / "out" / "segmenter.yaml");
+  EXPECT_EQ(segmenter_config_from_yaml(elsewhere).onnx.model, std::filesystem::current_path() / "models/net.onnx");
 }
 
 TEST(SegmenterConfig, BadValuesAreConfigErrors) {
