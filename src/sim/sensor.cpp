@@ -37,6 +37,7 @@ void SensorModel::validate() const {
     throw ConfigError("sensor: probabilities must be in [0, 1]");
   }
   if (!(ir_gain > 0)) throw ConfigError("sensor: ir_gain must be > 0");
+  if (!(edge_jump >= 0)) throw ConfigError("sensor: edge_jump must be >= 0");  // negative: every pixel an edge
 }
 
 cv::Mat make_color_image(const cv::Mat& radiance, const SensorModel& model, std::uint64_t key) {

@@ -121,6 +121,11 @@ void apply_options_yaml(SimOptions& options, const std::filesystem::path& path) 
   YamlSection sensor = root.section("sensor");
   visit_sensor(options.sensor, yaml_reader(sensor));
   for (const YamlSection* section : {&root, &sensor}) section->reject_unknown_keys();
+  try {
+    options.validate();
+  } catch (const ConfigError& e) {
+    throw InputError(path, e.what());  // a value out of its range: name the file it came from
+  }
 }
 
 void write_options_yaml(const std::filesystem::path& path, const SimOptions& options) {

@@ -54,7 +54,8 @@ struct SimOptions {
 };
 
 // Overrides fields from a YAML mapping of field names (sensor fields under `sensor:`);
-// InputError naming the file, line and key on an unknown key or a bad value.
+// InputError naming the file, line and key on an unknown key or a value of the wrong
+// type, naming the file and the key on a value out of its range.
 void apply_options_yaml(SimOptions& options, const std::filesystem::path& path);
 void write_options_yaml(const std::filesystem::path& path, const SimOptions& options);
 

@@ -382,6 +382,15 @@ TEST(Options, YamlOverridesFieldsAndRejectsUnknownKeys) {
   EXPECT_LT(o.light_scale(), 0.1);
   EXPECT_THROW(apply_options_yaml(o, dir / "bad.yaml"), InputError);
   EXPECT_THROW(apply_options_yaml(o, dir / "bad_value.yaml"), InputError);
+  // A value out of its range names the file (it was a ConfigError without it).
+  std::ofstream(dir / "out_of_range.yaml") << "sensor:\n  edge_jump: -1\n";
+  try {
+    SimOptions fresh;
+    apply_options_yaml(fresh, dir / "out_of_range.yaml");
+    FAIL() << "edge_jump -1 accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("out_of_range.yaml: sensor: edge_jump"), std::string::npos) << e.what();
+  }
   o.preset = "sunny";
   EXPECT_THROW(o.validate(), ConfigError);
   // The effective configuration written next to a sequence reads back.
