@@ -108,6 +108,9 @@ json run_logged(const RunRequest& request, PipelineOptions options, RunLog& log,
   }
   warn_of_kinematics_gaps(sequence, log);
   fuse_long_recording_during_run(options, sequence, log);
+  std::vector<std::string> camera_names;
+  for (const RigCameraStream& s : sequence.streams) camera_names.push_back(s.camera.name);
+  remove_earlier_run_outputs(request.out, camera_names);
   save_yaml_file(request.out / "config.yaml", pipeline_options_to_yaml(options));
   const std::string mode = options.sequential ? "sequential" : options.live ? "live" : "threaded";
   log.info(fmt::format("{}: {} cameras, segmenter {}, {} mode{}", request.rig.string(), sequence.streams.size(),

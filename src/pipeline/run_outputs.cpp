@@ -88,6 +88,17 @@ class TrueTable {
   std::optional<fusion::TableGeometry> table_;
 };
 
+}  // namespace
+
+void remove_earlier_run_outputs(const std::filesystem::path& out, const std::vector<std::string>& cameras) {
+  for (const std::string& camera : cameras) std::filesystem::remove_all(out / camera / "masks");
+  std::filesystem::remove_all(out / "report");
+  std::filesystem::remove(out / "report.html");
+  std::filesystem::remove(out / "tables.jsonl");
+}
+
+namespace {
+
 // What the pipeline computed, written before the evaluation, which reads the ground
 // truth and may fail on it: each camera's trajectories and cloud, the fused cloud and
 // the table's poses.

@@ -38,6 +38,11 @@ struct StageSeconds {
   double pipeline = 0.0;  // all three
 };
 
+// Removes what an earlier run into out left that this one may not write again: the
+// cameras' masks (another stride or sequence names other frames), report.html and
+// report/ (written only with --report), tables.jsonl (only when fusing during the run).
+void remove_earlier_run_outputs(const std::filesystem::path& out, const std::vector<std::string>& cameras);
+
 // Writes the files into out and returns metrics.json's "cameras", "completeness",
 // "table", "fusion", "accuracy" and "timing" (with the evaluation's own time in
 // timing.evaluation_s), with a progress line (unless the log is quiet). segmenters: one
