@@ -140,6 +140,8 @@ struct RigArgs {
 int run_rig(const RigArgs& a) {
   if (a.rig.empty()) throw ConfigError("calibrate needs --rig DIR (or the handeye subcommand)");
   if (a.out.empty()) throw ConfigError("calibrate --rig needs --out rig.yaml");
+  // Before the work, not after it: --out names the file to write.
+  if (std::filesystem::is_directory(a.out)) throw InputError(a.out, "is a folder; --out names the rig.yaml to write");
   const std::filesystem::path dir = a.rig;
   RigConfig config = read_rig_yaml(dir / "rig.yaml");
   RigCalibrationOptions options;
