@@ -188,12 +188,16 @@ OrbFeatures OrbExtractor::extract(const cv::Mat& gray) const {
     cv::Mat desc;
     orb->compute(level_image, kept, desc);
     // cv::ORB drops keypoints it cannot describe; `kept` and the rows of desc stay aligned.
+    // To full-image pixels: cv::resize maps pixel centres, x_0 = (x_l + 0.5) W_0 / W_l - 0.5
+    // (composed over the chained levels), with each level's rounded size; pt * 1.2^l put
+    // coarse levels' keypoints up to 2 px up and left of their corner.
     const double s = scales_[static_cast<std::size_t>(l)];
+    const double sx = static_cast<double>(gray.cols) / w, sy = static_cast<double>(gray.rows) / h;
     for (std::size_t i = 0; i < kept.size(); ++i) {
       cv::KeyPoint kp = kept[i];
       kp.octave = l;
-      kp.pt.x = static_cast<float>(kp.pt.x * s);
-      kp.pt.y = static_cast<float>(kp.pt.y * s);
+      kp.pt.x = static_cast<float>((kp.pt.x + 0.5) * sx - 0.5);
+      kp.pt.y = static_cast<float>((kp.pt.y + 0.5) * sy - 0.5);
       kp.size = static_cast<float>((2 * kHalfPatch + 1) * s);
       out.keypoints.push_back(kp);
     }

@@ -118,6 +118,54 @@ TEST(OrbExtractor, DescriptorsMatchAcrossAShift) {
   EXPECT_GT(consistent, static_cast<int>(0.9 * static_cast<double>(matches.size())));
 }
 
+// Blobs of known sub-pixel centres, sized for every pyramid level: the keypoints of each
+// level sit on their blobs in full-image pixels on average (pixel centres mapped through
+// the levels' real sizes; pt * 1.2^l was 1-1.5 px up and left at levels 4-7).
+TEST(OrbExtractor, CoarseLevelKeypointsLandOnTheirCorners) {
+  OrbExtractor extractor;
+  std::vector<double> sum_x(8, 0.0), sum_y(8, 0.0);
+  std::vector<int> count(8, 0);
+  cv::RNG rng(3);
+  for (int trial = 0; trial < 24; ++trial) {
+    cv::Mat image(480, 640, CV_32F, cv::Scalar(60));
+    std::vector<cv::Point2d> centres;
+    const double sigma = 1.0 + 0.25 * (trial % 12);
+    for (int y = 45; y < 435; y += 44) {
+      for (int x = 45; x < 595; x += 44) {
+        const cv::Point2d c(x + rng.uniform(-10.0, 10.0), y + rng.uniform(-10.0, 10.0));
+        centres.push_back(c);
+        for (int v = -15; v <= 15; ++v) {
+          for (int u = -15; u <= 15; ++u) {
+            const int px = static_cast<int>(std::round(c.x)) + u, py = static_cast<int>(std::round(c.y)) + v;
+            const double d2 = (px - c.x) * (px - c.x) + (py - c.y) * (py - c.y);
+            image.at<float>(py, px) += static_cast<float>(180.0 * std::exp(-d2 / (2.0 * sigma * sigma)));
+          }
+        }
+      }
+    }
+    cv::Mat gray;
+    image.convertTo(gray, CV_8U);
+    const OrbFeatures features = extractor.extract(gray);
+    for (const cv::KeyPoint& kp : features.keypoints) {
+      cv::Point2d nearest;
+      double best = 1e9;
+      for (const cv::Point2d& c : centres) {
+        const cv::Point2d d(kp.pt.x - c.x, kp.pt.y - c.y);
+        if (std::hypot(d.x, d.y) < best) best = std::hypot(d.x, d.y), nearest = d;
+      }
+      const auto l = static_cast<std::size_t>(kp.octave);
+      if (best >= 1.5 * extractor.scales()[l]) continue;
+      sum_x[l] += nearest.x, sum_y[l] += nearest.y, ++count[l];
+    }
+  }
+  for (std::size_t l = 0; l < 8; ++l) {
+    if (count[l] < 30) continue;
+    EXPECT_LT(std::abs(sum_x[l] / count[l]), 0.35) << "level " << l << ", " << count[l] << " keypoints";
+    EXPECT_LT(std::abs(sum_y[l] / count[l]), 0.35) << "level " << l << ", " << count[l] << " keypoints";
+  }
+  EXPECT_GE(std::count_if(count.begin() + 3, count.end(), [](int n) { return n >= 30; }), 3);
+}
+
 TEST(OrbExtractor, RejectsBadInputAndOptions) {
   const OrbExtractor extractor;
   EXPECT_THROW(extractor.extract(cv::Mat()), DegenerateInputError);
