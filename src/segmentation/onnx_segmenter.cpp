@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
+#include "segmentation/onnx_model_check.h"
 
 namespace orslam {
 namespace {
@@ -96,6 +97,7 @@ OnnxSegmenter::OnnxSegmenter(OnnxSegmenterOptions options) : options_(std::move(
   options_.validate();
   if (!std::filesystem::is_regular_file(options_.model)) throw InputError(options_.model, "ONNX model not found");
   if (!std::ifstream(options_.model, std::ios::binary)) throw InputError(options_.model, "ONNX model is not readable");
+  check_onnx_tensors(options_.model);
   // A failure becomes one InputError; OpenCV's own multi-line log of it is muted.
   const auto log_level = cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
   try {
