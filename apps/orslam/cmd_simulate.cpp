@@ -20,7 +20,7 @@ const orslam::cli::CommandRegistration kSimulate{
     "simulate", "Write a synthetic OR rig sequence with ground truth", [](CLI::App& sub) {
       auto args = std::make_shared<SimulateArgs>();
       sub.add_option("--out", args->out, "output folder of the rig sequence")->required();
-      auto* preset = sub.add_option("--preset", args->preset, "static | dynamic | lowlight | calibration");
+      auto* preset = sub.add_option("--preset", args->preset, "static (default: no people) | dynamic | lowlight | calibration");
       auto* frames = sub.add_option("--frames", args->frames, "frames per camera (default 300; calibration: 10)");
       auto* seed = sub.add_option("--seed", args->seed, "random seed (default 1)");
       auto* width = sub.add_option("--width", args->width, "image width (default 1280)");

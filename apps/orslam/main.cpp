@@ -28,7 +28,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help exits 0; every mistake on the command line 2, as bad input in a file does
+    // (CLI11's own codes run from 104 to 109).
+    return app.exit(e) == 0 ? 0 : 2;
   }
   try {
     for (const auto& [sub, action] : actions) {

@@ -50,6 +50,19 @@ TEST_F(ConfigCli, AMisspeltKeyFailsWithOneLineNamingIt) {
   EXPECT_EQ(r.output.find('\n'), r.output.size() - 1) << r.output;  // one line
 }
 
+// An output path through a file is the user's input: one line and status 2 (an "internal
+// error", status 3, before); a command-line mistake is status 2 too, --help 0.
+TEST_F(ConfigCli, OutputThroughAFileAndCommandLineMistakesExitTwo) {
+  const auto file = dir_ / "a_file";
+  std::ofstream(file) << "x";
+  const auto r = test::run_orslam("config --out " + (file / "config.yaml").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("orslam: error: "), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find('\n'), r.output.size() - 1) << r.output;  // one line
+  EXPECT_EQ(test::run_orslam("config --no-such-option").exit_code, 2);
+  EXPECT_EQ(test::run_orslam("config --help").exit_code, 0);
+}
+
 // `orslam slam --config` reads the same file: a misspelt key outside its own sections
 // fails there too, before any frame is read.
 TEST_F(ConfigCli, SlamRejectsAMisspeltTopLevelKey) {
