@@ -65,6 +65,13 @@ int DynamicRejector::classify(Frame& frame, const Map& map) {
 
   const dynamic::FrameLabelling labelling = dynamic::label_frame(mode_, cues, reference, frame.labels, kDynamicClasses);
   if (dynamic::uses_semantic(mode_) && !frame.labels.empty()) remember_labels(frame, map);
+  // Without labels the semantic verdicts are the remembered ones: they mark the features
+  // on people as labels would, for the tracker's fallback that keeps only those out.
+  if (dynamic::uses_semantic(mode_) && frame.labels.empty()) {
+    for (std::size_t k = 0; k < features.size(); ++k) {
+      if (cues[k].on_dynamic_class_before) frame.on_person[features[k]] = 1;
+    }
+  }
   int rejected = 0;
   for (std::size_t k = 0; k < features.size(); ++k) {
     frame.dynamic[features[k]] = labelling.is_dynamic[k];

@@ -73,7 +73,8 @@ struct Frame {
   std::vector<LandmarkId> landmarks;  // per feature, kNoId when unmatched
   std::vector<char> outlier;          // per feature, set by pose optimization
   std::vector<char> dynamic;          // per feature, set by dynamic rejection
-  std::vector<char> on_person;        // per feature, on a person's pixels (semantic labels)
+  std::vector<char> on_person;        // per feature, on a person's pixels (semantic labels; without
+                                      // labels, a landmark remembered on a person)
   Pose cam_from_world = Pose::Identity();
   cv::Mat labels;  // optional CV_8UC1 semantic labels
   bool make_keyframe = false;  // FrameInput::make_keyframe

@@ -57,13 +57,15 @@ constexpr int kKeyframeLabels = -1;
 // labels_every: labels on frames i % labels_every == 0 (0 = none); kKeyframeLabels: labels
 // only when SLAM asks for them (FrameInput::keyframe_labels).
 // max_image_width: tracking.max_image_width (0: the images' own 320 pixels).
-RunResult run_slam(const std::string& mode, int labels_every, int max_image_width = 0) {
+// min_inliers: tracking.min_inliers (and after relocalization); 0: the default.
+RunResult run_slam(const std::string& mode, int labels_every, int max_image_width = 0, int min_inliers = 0) {
   const RigSequence seq = open_rig_sequence(sequence());
   const RigCameraStream& stream = seq.stream("base");
   SlamOptions options;
   options.sequential = true;
   options.tracking.dynamic_mode = mode;  // other options at their defaults, which suit 320 x 240 too
   options.tracking.max_image_width = max_image_width;
+  if (min_inliers > 0) options.tracking.min_inliers = options.tracking.min_inliers_after_relocalization = min_inliers;
   System system(options, stream.camera.intrinsics);
   RunResult out;
   for (std::size_t i = 0; i < stream.frames.size(); ++i) {
@@ -122,6 +124,13 @@ TEST(DynamicPerson, SemanticRuleHoldsBetweenLabelledFrames) {
   EXPECT_GT(fifth.rejected, every.rejected / 2);
   EXPECT_LT(fifth.ate_m, kAteBoundM);
   EXPECT_LE(fifth.ate_m, 1.5 * every.ate_m + 0.001);
+}
+
+// When too few static matches would remain the tracker keeps only the semantic verdicts;
+// on a frame without labels those are the landmarks remembered on people (it kept none).
+TEST(DynamicPerson, FallbackKeepsRememberedPeopleOutOnUnlabelledFrames) {
+  const RunResult fallback = run_slam("crf+semantic", 5, 0, 120);  // 240 static matches needed: often short
+  EXPECT_GT(fallback.rejected_unlabelled, fallback.rejected / 4) << fallback.rejected;  // 65 of 433 before
 }
 
 TEST(DynamicPerson, KeyframeLabelsKeepPeopleOutOfTheMap) {
