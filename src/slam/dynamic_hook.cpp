@@ -34,6 +34,7 @@ int DynamicRejector::classify(Frame& frame, const Map& map) {
     if (lm == nullptr || frame.outlier[i]) continue;
     dynamic::LandmarkCues c;
     double error = 0.0;
+    int in_front = 0;  // the mean is over the observations that project (one behind its camera does not)
     for (const auto& [kf_id, f] : lm->observations) {
       const Keyframe& kf = map.keyframe(kf_id);
       const Eigen::Vector3d pc = kf.cam_from_world * lm->position;
@@ -41,8 +42,9 @@ int DynamicRejector::classify(Frame& frame, const Map& map) {
       const Eigen::Vector2d pred(g_.camera.fx * pc.x() / pc.z() + g_.camera.cx, g_.camera.fy * pc.y() / pc.z() + g_.camera.cy);
       const auto feature = static_cast<std::size_t>(f);
       error += (pred - kf.features.points[feature]).norm() / g_.scales[static_cast<std::size_t>(kf.features.level(feature))];
+      ++in_front;
     }
-    c.alpha = lm->observations.empty() ? 0.0 : error / static_cast<double>(lm->observations.size());
+    c.alpha = in_front == 0 ? 0.0 : error / in_front;
     c.beta = static_cast<int>(lm->observations.size());
     c.beta_possible = static_cast<int>(keyframe_ids.end() - std::lower_bound(keyframe_ids.begin(), keyframe_ids.end(),
                                                                            lm->first_keyframe));
