@@ -10,6 +10,7 @@
 #include <zlib.h>
 
 #include "core/error.h"
+#include "io/adler32.h"
 
 namespace orslam {
 namespace {
@@ -124,7 +125,7 @@ std::optional<cv::Mat> decode_stored_png(std::span<const unsigned char> bytes, c
   if (filled != total) throw corrupt("less image data than the header says");
   unsigned char adler[4];
   if (!stream.read(adler, 4)) throw corrupt("truncated image data");
-  if (static_cast<std::uint32_t>(adler32_z(1, rows.data(), total)) != big_endian_32(adler)) {
+  if (adler32(1, std::span<const unsigned char>(rows.data(), total)) != big_endian_32(adler)) {
     throw corrupt("image data checksum mismatch");
   }
 
