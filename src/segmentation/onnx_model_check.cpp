@@ -8,7 +8,6 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
-#include "core/text_parse.h"
 
 namespace orslam {
 namespace {
@@ -197,8 +196,7 @@ class TensorCheck {
 
 }  // namespace
 
-void check_onnx_tensors(const std::filesystem::path& model) {
-  const std::string bytes = read_text_file(model);
+void check_onnx_tensors(std::string_view bytes, const std::filesystem::path& model) {
   try {
     TensorCheck(model).model(bytes);
   } catch (const BrokenWire&) {

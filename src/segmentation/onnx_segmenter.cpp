@@ -1,13 +1,12 @@
 #include "segmentation/onnx_segmenter.h"
 
-#include <fstream>
-
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
+#include "core/text_parse.h"
 #include "segmentation/onnx_model_check.h"
 
 namespace orslam {
@@ -96,12 +95,18 @@ void OnnxSegmenterOptions::validate() const {
 OnnxSegmenter::OnnxSegmenter(OnnxSegmenterOptions options) : options_(std::move(options)) {
   options_.validate();
   if (!std::filesystem::is_regular_file(options_.model)) throw InputError(options_.model, "ONNX model not found");
-  if (!std::ifstream(options_.model, std::ios::binary)) throw InputError(options_.model, "ONNX model is not readable");
-  check_onnx_tensors(options_.model);
+  // Read once: the bytes checked are the bytes OpenCV loads.
+  std::string model_bytes;
+  try {
+    model_bytes = read_text_file(options_.model);
+  } catch (const InputError&) {
+    throw InputError(options_.model, "ONNX model is not readable");
+  }
+  check_onnx_tensors(model_bytes, options_.model);
   // A failure becomes one InputError; OpenCV's own multi-line log of it is muted.
   const auto log_level = cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
   try {
-    net_ = cv::dnn::readNetFromONNX(options_.model.string());
+    net_ = cv::dnn::readNetFromONNX(model_bytes.data(), model_bytes.size());
     cv::utils::logging::setLogLevel(log_level);
   } catch (const cv::Exception& e) {
     cv::utils::logging::setLogLevel(log_level);

@@ -9,6 +9,7 @@
 
 #include "core/error.h"
 #include "core/testing/process_scratch.h"
+#include "core/text_parse.h"
 #include "segmentation/onnx_model_check.h"
 
 namespace orslam {
@@ -49,7 +50,7 @@ std::filesystem::path model_file(const std::string& name, const std::string& ten
 
 std::string error_of(const std::filesystem::path& file) {
   try {
-    check_onnx_tensors(file);
+    check_onnx_tensors(read_text_file(file), file);
   } catch (const InputError& e) {
     return e.what();
   }
@@ -57,9 +58,9 @@ std::string error_of(const std::filesystem::path& file) {
 }
 
 TEST(OnnxModelCheck, ShippedAndTestModelsPass) {
-  EXPECT_NO_THROW(check_onnx_tensors(std::filesystem::path(ORSLAM_SOURCE_MODELS_DIR) / "segmenter.onnx"));
-  EXPECT_NO_THROW(check_onnx_tensors(kData / "tiny_gray_3class.onnx"));
-  EXPECT_NO_THROW(check_onnx_tensors(kData / "tiny_rgb_2class.onnx"));
+  EXPECT_EQ(error_of(std::filesystem::path(ORSLAM_SOURCE_MODELS_DIR) / "segmenter.onnx"), "");
+  EXPECT_EQ(error_of(kData / "tiny_gray_3class.onnx"), "");
+  EXPECT_EQ(error_of(kData / "tiny_rgb_2class.onnx"), "");
   EXPECT_EQ(error_of(model_file("ok.onnx", tensor({2, 1, 3, 3}, 72))), "");
   EXPECT_EQ(error_of(model_file("ok_constant.onnx", tensor({2, 1, 3, 3}, 72), true)), "");
 }
